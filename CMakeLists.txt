@@ -1,0 +1,49 @@
+cmake_minimum_required(VERSION 3.25)
+project(pipetrace VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+find_package(glm REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(tinyobjloader REQUIRED)
+find_package(doctest REQUIRED)
+find_package(PkgConfig REQUIRED)
+# Debian's OpenImageIO CMake config names /usr/include/opencv4, which exists only with
+# OpenCV installed; its pkg-config file does not.
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+
+add_library(pipetrace_core STATIC
+  src/scene/scene.cpp
+  src/scene/load.cpp
+  src/scene/obj.cpp
+  src/pipeline/transforms.cpp
+  src/plan/plan.cpp
+  src/pipeline/world.cpp
+  src/pipeline/eye.cpp
+  src/pipeline/cull.cpp
+  src/pipeline/clip.cpp
+  src/pipeline/screen.cpp
+  src/pipeline/raster.cpp
+  src/pipeline/depth.cpp
+  src/pipeline/shade.cpp
+  src/pipeline/pipeline.cpp
+  src/trace/recorder.cpp
+  src/frame/image_io.cpp
+)
+target_include_directories(pipetrace_core PUBLIC src)
+target_compile_options(pipetrace_core PRIVATE -Wall -Wextra -Wpedantic)
+target_link_libraries(pipetrace_core PUBLIC glm::glm nlohmann_json::nlohmann_json
+                      tinyobjloader::tinyobjloader_double PkgConfig::OIIO)
+
+add_executable(pipetrace src/cli/main.cpp src/cli/bench.cpp)
+target_link_libraries(pipetrace PRIVATE pipetrace_core CLI11::CLI11)
+target_compile_options(pipetrace PRIVATE -Wall -Wextra)
+
+enable_testing()
+add_subdirectory(tests)

@@ -1,0 +1,130 @@
+// The `pipetrace` command: render, trace and bench a scene.
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+#include <CLI/CLI.hpp>
+
+#include "cli/bench.h"
+#include "pipeline/pipeline.h"
+#include "scene/load.h"
+
+namespace fs = std::filesystem;
+using namespace pt;
+
+namespace {
+
+// An output folder is ours to fill if it is new, empty, or an earlier trace or render of ours.
+void prepare_output(const std::string& dir) {
+  std::error_code ec;
+  if (fs::exists(dir, ec)) {
+    if (!fs::is_directory(dir, ec)) throw InputError(dir + ": exists and is not a folder; choose another -o");
+    bool ours = fs::exists(fs::path(dir) / "trace.json") || fs::exists(fs::path(dir) / "colour.png");
+    if (!fs::is_empty(dir, ec) && !ours)
+      throw InputError(dir + ": is not empty and holds no earlier pipetrace output; choose an empty or new folder");
+    for (const auto& entry : fs::directory_iterator(dir)) fs::remove_all(entry.path());
+  }
+  fs::create_directories(dir, ec);
+  if (ec) throw InputError(dir + ": cannot create the folder: " + ec.message());
+}
+
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  for (std::string part; std::getline(ss, part, sep);) out.push_back(part);
+  return out;
+}
+
+long long parse_int(const std::string& s, const std::string& option) {
+  size_t used = 0;
+  long long v = 0;
+  try {
+    v = std::stoll(s, &used);
+  } catch (...) {
+    used = 0;
+  }
+  if (used != s.size() || s.empty()) throw InputError(option + ": \"" + s + "\" is not a whole number");
+  return v;
+}
+
+TraceFilter make_filter(const std::string& stages, const std::string& polygons, const std::string& window, int every) {
+  TraceFilter f;
+  if (!stages.empty()) {
+    f.stages.fill(false);
+    for (const std::string& name : split(stages, ',')) {
+      auto s = stage_from_name(name);
+      if (!s) throw InputError("--stages: unknown stage \"" + name + "\"; stages are world,eye,cull,clip,screen,raster,depth,shade");
+      f.stages[int(*s)] = true;
+    }
+  }
+  if (!polygons.empty()) {
+    f.polygons.emplace();
+    for (const std::string& p : split(polygons, ',')) {
+      long long v = parse_int(p, "--polygons");
+      if (v < 0 || v > UINT32_MAX) throw InputError("--polygons: " + p + " is not a polygon id");
+      f.polygons->insert(uint32_t(v));
+    }
+  }
+  if (!window.empty()) {
+    auto parts = split(window, ',');
+    if (parts.size() != 4) throw InputError("--window: expected x0,y0,x1,y1 (pixels x0 <= i < x1, y0 <= j < y1)");
+    std::array<int, 4> w{};
+    for (int k = 0; k < 4; ++k) w[k] = int(parse_int(parts[k], "--window"));
+    if (w[2] <= w[0] || w[3] <= w[1]) throw InputError("--window: x1 must exceed x0 and y1 must exceed y0");
+    f.window = w;
+  }
+  if (every < 0) throw InputError("--snapshot-every: must be 0 (only the final z-buffer) or more");
+  f.snapshot_every = every;
+  return f;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"pipetrace: the classical rendering pipeline, one visible step at a time"};
+  app.require_subcommand(1);
+  std::string scene_path, out_dir, stages, polygons, window;
+  int every = 1, runs = 9;
+  bool full = false;
+
+  auto* render = app.add_subcommand("render", "render SCENE into DIR: colour.png, depth.exr, depth.png");
+  auto* trace = app.add_subcommand("trace", "render SCENE and write a trace of every stage into DIR");
+  auto* bench = app.add_subcommand("bench", "time each stage of SCENE, median of several runs, tracing off and on");
+  for (auto* c : {render, trace, bench}) {
+    c->add_option("scene", scene_path, "scene file (.json)")->required();
+    c->add_flag("--full-plan", full, "run every stage on everything, skipping nothing the planner could skip");
+  }
+  for (auto* c : {render, trace}) c->add_option("-o,--out", out_dir, "output folder")->required();
+  trace->add_option("--stages", stages, "only these stages, e.g. cull,clip");
+  trace->add_option("--polygons", polygons, "only these polygon ids, e.g. 3,7");
+  trace->add_option("--window", window, "only pixels x0 <= i < x1, y0 <= j < y1: x0,y0,x1,y1");
+  trace->add_option("--snapshot-every", every, "z-buffer snapshot every K polygons (0: only the final one)");
+  bench->add_option("--runs", runs, "runs per measurement (the median is shown)")->check(CLI::Range(1, 1000));
+
+  CLI11_PARSE(app, argc, argv);
+  try {
+    Scene scene = load_scene(scene_path);
+    Plan plan = make_plan(scene, PlanOptions{full});
+    if (bench->parsed()) return run_bench(scene, plan, runs);
+    TraceFilter filter = make_filter(stages, polygons, window, every);
+    prepare_output(out_dir);
+    if (render->parsed()) {
+      Recorder off;
+      RunResult r = run_pipeline(scene, plan, off);
+      write_frame(r.frame, out_dir);
+      std::cout << "image: " << out_dir << "/colour.png\ndepth: " << out_dir << "/depth.exr\n";
+    } else {
+      Recorder rec(out_dir, filter);
+      RunResult r = run_pipeline(scene, plan, rec);
+      write_trace(scene, plan, r, rec);
+      std::cout << "image: " << out_dir << "/colour.png\ntrace: " << out_dir << "/trace.json\n";
+    }
+    return 0;
+  } catch (const InputError& e) {
+    std::cerr << "pipetrace: error: " << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "pipetrace: error: " << e.what() << "\n";
+    return 3;
+  }
+}

@@ -1,0 +1,119 @@
+// Step 4: project to clip coordinates (E10) and clip against the view volume in homogeneous
+// coordinates, before any division (E11-E13), so vertices behind the eye come out right.
+#include "pipeline/stages.h"
+#include "pipeline/transforms.h"
+
+namespace pt {
+namespace {
+
+ojson boundary_rows(const std::vector<ClipVertex>& poly) {
+  ojson b = ojson::array();
+  for (const ClipVertex& v : poly) {
+    Boundaries bb = boundaries(v.p);
+    b.push_back(ojson(std::vector<double>(bb.b, bb.b + 6)));
+  }
+  return b;
+}
+
+ojson vertex_rows(const std::vector<ClipVertex>& poly) {
+  ojson r = ojson::array();
+  for (const ClipVertex& v : poly) r.push_back(arr(v.p));
+  return r;
+}
+
+// E13 against one plane: keep vertices with b >= 0, add one where an edge strictly crosses.
+void clip_plane(int plane, const std::vector<ClipVertex>& in, std::vector<ClipVertex>& out, ojson* crossings) {
+  out.clear();
+  const size_t n = in.size();
+  for (size_t i = 0; i < n; ++i) {
+    const ClipVertex& a = in[i];
+    const ClipVertex& b = in[(i + 1) % n];
+    double b0 = boundaries(a.p).b[plane], b1 = boundaries(b.p).b[plane];
+    if (b0 >= 0) out.push_back(a);
+    if ((b0 > 0 && b1 < 0) || (b0 < 0 && b1 > 0)) {
+      double t = b0 / (b0 - b1);
+      ClipVertex v{a.p + t * (b.p - a.p)};
+      out.push_back(v);
+      if (crossings)
+        crossings->push_back({{"edge", {i, (i + 1) % n}}, {"b0", b0}, {"b1", b1}, {"t", t}, {"vertex", arr(v.p)}});
+    }
+  }
+}
+
+}  // namespace
+
+ClipOut clip_stage(const Scene& scene, const Plan& plan, const Topology& topo, const EyeOut& eye,
+                   const CullOut& cull, StageLog* log) {
+  const dmat4 P = perspective(scene.camera, double(scene.width) / scene.height);  // E10
+  if (log) {
+    log->set("eq", ojson::array({"E10", "E11", "E12", "E13"}));
+    log->set("P", rows(P));
+    log->set("planes", {"left: w+x", "right: w-x", "bottom: w+y", "top: w-y", "near: z", "far: w-z"});
+  }
+  ClipOut out;
+  std::vector<ClipVertex> poly, next;
+  for (uint32_t id : cull.visible) {
+    const uint32_t object = topo.object[id];
+    const ObjectClip decision = plan.object_clip[object];
+    const bool traced = log && log->polygon(id);
+    if (decision == ObjectClip::Reject) {
+      if (traced) log->add({{"polygon", id}, {"eq", "E12"}, {"verdict", "reject"}, {"by", "object"}, {"why", plan.object_why[object]}});
+      continue;
+    }
+    poly.clear();
+    for (uint32_t k = topo.offsets[id]; k < topo.offsets[id + 1]; ++k)
+      poly.push_back({P * dvec4(eye.positions[topo.corners[k]], 1.0)});
+    ojson rec;
+    if (traced) {
+      rec = {{"polygon", id}, {"eq", "E11"}, {"clip", vertex_rows(poly)}, {"boundaries", boundary_rows(poly)}};
+    }
+    if (decision == ObjectClip::Accept) {
+      if (traced) rec["verdict"] = "accept", rec["by"] = "object", log->add(rec);
+      for (const ClipVertex& v : poly) out.vertices.push_back(v);
+      out.close(id);
+      continue;
+    }
+    // E12 for this polygon: which planes have every vertex outside, and which have any.
+    int all_out = 0, any_out = 0;
+    for (int plane = 0; plane < 6; ++plane) {
+      bool all = true, any = false;
+      for (const ClipVertex& v : poly) {
+        bool outside = boundaries(v.p).b[plane] < 0;
+        all &= outside, any |= outside;
+      }
+      all_out |= all << plane, any_out |= any << plane;
+    }
+    if (all_out) {
+      if (traced) {
+        ojson planes = ojson::array();
+        for (int plane = 0; plane < 6; ++plane)
+          if (all_out >> plane & 1) planes.push_back(kPlaneNames[plane]);
+        rec["verdict"] = "reject", rec["eq_verdict"] = "E12", rec["outside"] = planes, log->add(rec);
+      }
+      continue;
+    }
+    if (!any_out) {
+      if (traced) rec["verdict"] = "accept", rec["eq_verdict"] = "E12", log->add(rec);
+    } else {
+      ojson planes = ojson::array();
+      for (int plane = 0; plane < 6 && poly.size() >= 3; ++plane) {
+        if (!(any_out >> plane & 1)) continue;  // no vertex was ever outside this plane
+        ojson crossings = ojson::array();
+        clip_plane(plane, poly, next, traced ? &crossings : nullptr);
+        poly.swap(next);
+        if (traced) planes.push_back({{"plane", kPlaneNames[plane]}, {"eq", "E13"}, {"crossings", crossings}, {"after", vertex_rows(poly)}});
+      }
+      if (traced) {
+        rec["verdict"] = poly.size() >= 3 ? "clipped" : "clipped away";
+        rec["planes"] = planes;
+        log->add(rec);
+      }
+      if (poly.size() < 3) continue;
+    }
+    for (const ClipVertex& v : poly) out.vertices.push_back(v);
+    out.close(id);
+  }
+  return out;
+}
+
+}  // namespace pt

@@ -1,0 +1,79 @@
+// Step 7: hidden surface removal with the z-buffer (E18, E19).
+#include <algorithm>
+#include <cstdio>
+
+#include "frame/image_io.h"
+#include "pipeline/stages.h"
+
+namespace pt {
+namespace {
+
+// E18: zs is linear in screen space, so interpolating it along the span is exact.
+inline double span_depth(const Span& s, double xc) {
+  double t = std::clamp((xc - s.xa) / (s.xb - s.xa), 0.0, 1.0);
+  return s.za + t * (s.zb - s.za);
+}
+
+struct Snapshots {
+  StageLog* log;
+  double zlo = 1.0, zhi = 0.0;  // one grey scale for every snapshot, from all spans' ends
+  ojson take(const DepthOut& d, const std::string& name) {
+    auto [exr_rel, exr] = log->file(name + ".exr");
+    auto [png_rel, png] = log->file(name + ".png");
+    write_depth_exr(exr, d.width, d.height, d.z);
+    write_depth_png(png, d.width, d.height, d.z, zlo, zhi);
+    return {{"exr", exr_rel}, {"png", png_rel}};
+  }
+};
+
+}  // namespace
+
+DepthOut depth_stage(const Scene& scene, const Plan& plan, const ScreenOut& screen, const RasterOut& raster,
+                     StageLog* log) {
+  DepthOut d;
+  d.width = scene.width, d.height = scene.height;
+  d.z.assign(size_t(d.width) * d.height, 1.0f);  // E19: start at the far plane
+  d.owner.assign(d.z.size(), -1);
+  const bool test = plan.depth_test;
+  Snapshots snaps{log};
+  if (log) {
+    log->set("eq", ojson::array({"E18", "E19"}));
+    log->set("depth_test", test);
+    log->set("format", "float32");
+    for (const Span& s : raster.spans) snaps.zlo = std::min({snaps.zlo, s.za, s.zb}), snaps.zhi = std::max({snaps.zhi, s.za, s.zb});
+    log->set("grey_scale", {{"white", snaps.zlo}, {"dark", snaps.zhi}, {"black", "empty (z = 1)"}});
+  }
+  const int every = log ? log->filter().snapshot_every : 0;
+  for (uint32_t k = 0; k < screen.size(); ++k) {
+    const uint32_t id = screen.ids[k];
+    const bool traced = log && log->polygon(id);
+    uint32_t fragments = 0, kept = 0;
+    ojson frags = ojson::array();
+    for (uint32_t si = raster.offsets[k]; si < raster.offsets[k + 1]; ++si) {
+      const Span& s = raster.spans[si];
+      float* Z = &d.z[size_t(s.y) * d.width];
+      int32_t* owner = &d.owner[size_t(s.y) * d.width];
+      for (int32_t i = s.first; i <= s.last; ++i) {
+        const float z = float(span_depth(s, i + 0.5));
+        const bool keep = !test || z < Z[i];  // E19: strictly nearer wins; ties keep the first
+        if (traced && log->filter().window && log->pixel(i, s.y))
+          frags.push_back({{"pixel", {i, s.y}}, {"z", z}, {"Z_before", Z[i]}, {"kept", keep}});
+        ++fragments;
+        if (keep) Z[i] = z, owner[i] = int32_t(si), ++kept;
+      }
+    }
+    if (!traced) continue;
+    ojson rec = {{"polygon", id}, {"eq", "E19"}, {"fragments", fragments}, {"kept", kept}, {"rejected", fragments - kept}};
+    if (log->filter().window) rec["window_fragments"] = frags;
+    if (every > 0 && (k + 1) % every == 0 && k + 1 < screen.size()) {
+      char name[40];
+      std::snprintf(name, sizeof name, "after-polygon-%04u", id);
+      rec["snapshot"] = snaps.take(d, name);
+    }
+    log->add(rec);
+  }
+  if (log) log->set("final", snaps.take(d, "final"));
+  return d;
+}
+
+}  // namespace pt

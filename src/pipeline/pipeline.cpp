@@ -1,0 +1,80 @@
+#include "pipeline/pipeline.h"
+
+#include <chrono>
+#include <filesystem>
+
+#include "frame/image_io.h"
+#include "pipeline/stages.h"
+
+namespace pt {
+namespace {
+
+template <class F>
+auto timed(double& seconds, F&& f) {
+  auto t0 = std::chrono::steady_clock::now();
+  auto out = f();
+  seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+}  // namespace
+
+RunResult run_pipeline(const Scene& scene, const Plan& plan, Recorder& rec) {
+  RunResult r;
+  auto& t = r.seconds;
+  auto S = [&](Stage s) { return rec.stage(s); };
+  const WorldOut world = timed(t[0], [&] { return world_stage(scene, plan, S(Stage::World)); });
+  const EyeOut eye = timed(t[1], [&] { return eye_stage(scene, world, S(Stage::Eye)); });
+  const CullOut cull = timed(t[2], [&] { return cull_stage(scene, world, eye, S(Stage::Cull)); });
+  const ClipOut clip = timed(t[3], [&] { return clip_stage(scene, plan, world.topology, eye, cull, S(Stage::Clip)); });
+  const ScreenOut screen = timed(t[4], [&] { return screen_stage(scene, clip, S(Stage::Screen)); });
+  const RasterOut raster = timed(t[5], [&] { return raster_stage(scene, screen, S(Stage::Raster)); });
+  const DepthOut depth = timed(t[6], [&] { return depth_stage(scene, plan, screen, raster, S(Stage::Depth)); });
+  r.frame = timed(t[7], [&] { return shade_stage(scene, plan, world, screen, raster, depth, S(Stage::Shade)); });
+  r.ran = plan.run;
+  return r;
+}
+
+ojson conventions() {
+  return {{"eye", "left-handed: x right, y up, looking down +z"},
+          {"matrices", "column vectors p' = M p; written row by row"},
+          {"clip", "-w<=x<=w, -w<=y<=w, 0<=z<=w; boundaries w+x, w-x, w+y, w-y, z, w-z"},
+          {"screen", "xs, ys in [-1, 1], zs in [0, 1]"},
+          {"pixel", "pixel (i, j) covers [i, i+1) x [j, j+1), sampled at its centre (i + 1/2, j + 1/2)"},
+          {"rows", "row 0 at the top"},
+          {"front_faces", "clockwise as the viewer sees them (E9), unless front_face is ccw"},
+          {"fill", "top-left: a span is [xstart, xend); an edge owns scanlines y1 <= y < y2 (E17)"},
+          {"arithmetic", "exact: vertices snapped to 1/256 pixel, coverage in 64-bit integers"},
+          {"depth_buffer", "float32, cleared to 1; a fragment is kept iff z < Z (E19)"},
+          {"colour", "linear RGB, clamped to [0, 1] and rounded to 8 bits in PNGs; no gamma"}};
+}
+
+ojson write_frame(const Frame& f, const std::string& dir) {
+  std::filesystem::create_directories(dir);
+  write_rgb_png(dir + "/colour.png", f.width, f.height, f.rgb);
+  write_depth_exr(dir + "/depth.exr", f.width, f.height, f.depth);
+  double lo = 1.0, hi = 0.0;
+  for (float z : f.depth)
+    if (z < 1.0f) lo = std::min(lo, double(z)), hi = std::max(hi, double(z));
+  write_depth_png(dir + "/depth.png", f.width, f.height, f.depth, lo, hi);
+  return {{"colour", "colour.png"}, {"depth", "depth.exr"}, {"depth_picture", "depth.png"}};
+}
+
+void write_trace(const Scene& scene, const Plan& plan, const RunResult& result, Recorder& rec) {
+  const std::string& dir = rec.dir();
+  ojson stages = rec.write_stages(result.ran);
+  ojson frame = write_frame(result.frame, dir);
+  ojson m;
+  m["pipetrace_trace"] = 1;
+  m["scene_file"] = std::filesystem::path(scene.file).filename().string();
+  m["scene"] = scene.source;
+  m["image"] = {{"width", scene.width}, {"height", scene.height}};
+  m["conventions"] = conventions();
+  m["defaults_applied"] = scene.defaults_applied;
+  m["plan"] = plan.to_json();
+  m["stages"] = stages;
+  m["frame"] = frame;
+  write_json(dir + "/trace.json", m, true);  // last: a folder with trace.json is a complete trace
+}
+
+}  // namespace pt

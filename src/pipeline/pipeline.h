@@ -1,0 +1,29 @@
+// Runs the stages in order: scene -> plan -> stages -> frame and trace. Data flows one way.
+#pragma once
+#include <array>
+#include <string>
+
+#include "pipeline/types.h"
+#include "plan/plan.h"
+#include "trace/recorder.h"
+
+namespace pt {
+
+struct RunResult {
+  Frame frame;
+  std::array<double, kStageCount> seconds{};  // wall time per stage
+  std::array<bool, kStageCount> ran{};
+};
+
+RunResult run_pipeline(const Scene& scene, const Plan& plan, Recorder& recorder);
+
+// The manifest's fixed facts: the conventions every number in the trace follows.
+ojson conventions();
+
+// Writes the frame (colour.png, depth.exr, depth.png) into dir; returns their names.
+ojson write_frame(const Frame& frame, const std::string& dir);
+
+// Writes a whole trace folder: every stage's JSON, the frame, and trace.json last.
+void write_trace(const Scene& scene, const Plan& plan, const RunResult& result, Recorder& recorder);
+
+}  // namespace pt

@@ -1,0 +1,36 @@
+// Step 5: perspective division (E14) and the viewport (E15).
+#include "pipeline/stages.h"
+#include "pipeline/transforms.h"
+
+namespace pt {
+
+ScreenOut screen_stage(const Scene& scene, const ClipOut& clip, StageLog* log) {
+  const double W = scene.width, H = scene.height;
+  ScreenOut out;
+  out.vertices.reserve(clip.vertices.size());
+  out.offsets = clip.offsets;
+  out.ids = clip.ids;
+  for (const ClipVertex& v : clip.vertices) {
+    const double inv_w = 1.0 / v.p.w;  // w >= h > 0 after the near plane
+    const double xs = v.p.x * inv_w, ys = v.p.y * inv_w, zs = v.p.z * inv_w;  // E14
+    out.vertices.push_back({(xs + 1) / 2 * W, (1 - ys) / 2 * H, zs, inv_w});   // E15
+  }
+  if (log) {
+    log->set("eq", ojson::array({"E14", "E15"}));
+    log->set("viewport", {{"width", scene.width}, {"height", scene.height}});
+    for (size_t k = 0; k < out.size(); ++k) {
+      if (!log->polygon(out.ids[k])) continue;
+      ojson verts = ojson::array();
+      for (uint32_t i = out.offsets[k]; i < out.offsets[k + 1]; ++i) {
+        const dvec4& c = clip.vertices[i].p;
+        const ScreenVertex& s = out.vertices[i];
+        verts.push_back({{"clip", arr(c)}, {"eq", "E14"}, {"ndc", {c.x / c.w, c.y / c.w, c.z / c.w}},
+                         {"eq_viewport", "E15"}, {"pixel", {s.x, s.y}}, {"zs", s.z}});
+      }
+      log->add({{"polygon", out.ids[k]}, {"vertices", verts}});
+    }
+  }
+  return out;
+}
+
+}  // namespace pt

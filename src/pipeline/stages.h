@@ -1,0 +1,25 @@
+// The lecture's pipeline, one function per step, each in the file named after it:
+//   out = stage(in, ..., recorder log or nullptr)
+// A null log means the stage is not traced and records nothing.
+#pragma once
+#include "pipeline/types.h"
+#include "plan/plan.h"
+#include "trace/recorder.h"
+
+namespace pt {
+
+enum class RasterMode { Exact };  // float and double arrive with the robustness work
+
+WorldOut world_stage(const Scene& scene, const Plan& plan, StageLog* log);                  // E1-E5, E7, E8
+EyeOut eye_stage(const Scene& scene, const WorldOut& world, StageLog* log);                 // E6
+CullOut cull_stage(const Scene& scene, const WorldOut& world, const EyeOut& eye, StageLog* log);  // E9
+ClipOut clip_stage(const Scene& scene, const Plan& plan, const Topology& topo, const EyeOut& eye,
+                   const CullOut& cull, StageLog* log);                                     // E10-E13
+ScreenOut screen_stage(const Scene& scene, const ClipOut& clip, StageLog* log);             // E14, E15
+RasterOut raster_stage(const Scene& scene, const ScreenOut& screen, StageLog* log);         // E16, E17
+DepthOut depth_stage(const Scene& scene, const Plan& plan, const ScreenOut& screen, const RasterOut& raster,
+                     StageLog* log);                                                        // E18, E19
+Frame shade_stage(const Scene& scene, const Plan& plan, const WorldOut& world, const ScreenOut& screen,
+                  const RasterOut& raster, const DepthOut& depth, StageLog* log);           // E24, E25
+
+}  // namespace pt

@@ -1,0 +1,48 @@
+// The lecture's matrices, built one way and used by every stage and the planner.
+#pragma once
+#include <vector>
+
+#include "scene/scene.h"
+
+namespace pt {
+
+dmat4 translation(dvec3 t);                // E2
+dmat4 scaling(dvec3 s);                    // E3
+dmat4 rotation(char axis, double degrees); // E4, axis 'x', 'y' or 'z'
+
+// E5: every object's model -> world matrix, M_world = M_parent_world * M_local.
+std::vector<dmat4> world_matrices(const Scene& scene);
+
+// E6: world -> eye, with the camera's axes.
+struct ViewFrame {
+  dvec3 C, U, V, N;
+  dmat4 matrix;
+};
+ViewFrame view_matrix(const Camera& cam);
+
+// E10: eye -> clip. `aspect` a = W / H widens the view plane.
+dmat4 perspective(const Camera& cam, double aspect);
+
+// E8: the inverse of a 3x3 matrix from cross products of its columns, and E7's normal matrix.
+dmat3 inverse_by_cross_products(const dmat3& m);
+dmat3 normal_matrix(const dmat4& m);  // (M3^-1)^T
+
+// E9: Newell's normal of a polygon, Σ (Pi - C) x (Pi+1 - C) with C the first corner.
+dvec3 newell_normal(const std::vector<dvec3>& p);
+
+// E11: the six boundary values, in the lecture's order (left, right, bottom, top, near, far).
+struct Boundaries {
+  double b[6];
+};
+inline Boundaries boundaries(const dvec4& p) {
+  return {{p.w + p.x, p.w - p.x, p.w + p.y, p.w - p.y, p.z, p.w - p.z}};
+}
+extern const char* const kPlaneNames[6];
+
+// Matrices and vectors for the trace: matrices row by row, as the lecture writes them.
+ojson rows(const dmat4& m);
+ojson rows(const dmat3& m);
+ojson arr(const dvec3& v);
+ojson arr(const dvec4& v);
+
+}  // namespace pt

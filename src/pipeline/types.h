@@ -1,0 +1,95 @@
+// The plain values handed from one stage to the next. A stage reads its inputs and returns
+// its output; it never reaches into another stage. Polygons are known everywhere by their id:
+// their index in draw order (objects in file order, parents before children, faces in order).
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "scene/scene.h"
+
+namespace pt {
+
+// Which object and face a polygon came from, and its corners in the shared vertex arrays.
+struct Topology {
+  std::vector<uint32_t> corners;  // indices into a stage's vertex array
+  std::vector<uint32_t> offsets;  // polygon p: corners[offsets[p] .. offsets[p+1])
+  std::vector<uint32_t> object;   // per polygon
+  std::vector<uint32_t> face;     // per polygon, index within its object
+  std::vector<uint32_t> first_vertex;  // per object: where its vertices start
+  size_t polygons() const { return object.size(); }
+};
+
+// world: model -> world (E5), normals (E7, E8).
+struct WorldOut {
+  Topology topology;
+  std::vector<dvec3> positions;     // world space, one per model vertex
+  std::vector<dmat4> matrices;      // per object, M_world
+  std::vector<double> orientation;  // per object: +1, or -1 where det(M_world) < 0 (a mirror)
+  std::vector<dvec3> face_normals;  // per polygon, unit, world space; empty when unlit
+  std::vector<dvec3> centroids;     // per polygon, world space; empty when unlit (E25)
+};
+
+// eye: world -> eye (E6). Same vertices, same topology.
+struct EyeOut {
+  std::vector<dvec3> positions;
+};
+
+// cull: the polygons that face the viewer (E9), in draw order.
+struct CullOut {
+  std::vector<uint32_t> visible;
+};
+
+// Polygons whose corners are stored one after another (clipping makes new vertices).
+template <class Vertex>
+struct PolygonList {
+  std::vector<Vertex> vertices;
+  std::vector<uint32_t> offsets{0};  // polygon k: vertices[offsets[k] .. offsets[k+1])
+  std::vector<uint32_t> ids;         // the source polygon of each
+  size_t size() const { return ids.size(); }
+  void close(uint32_t id) {
+    ids.push_back(id);
+    offsets.push_back(uint32_t(vertices.size()));
+  }
+};
+
+// clip: homogeneous clip coordinates (E10) after Sutherland-Hodgman (E11-E13). Where Gouraud
+// and Phong add per-vertex attributes, they join this vertex and are interpolated with E13's t.
+struct ClipVertex {
+  dvec4 p;
+};
+using ClipOut = PolygonList<ClipVertex>;
+
+// screen: after the divide (E14) and the viewport (E15): pixel x, y and depth zs.
+struct ScreenVertex {
+  double x, y, z;
+  double inv_w;  // 1/w, kept for perspective-correct interpolation (E26)
+};
+using ScreenOut = PolygonList<ScreenVertex>;
+
+// raster: one x-span per polygon per scanline it covers (E16, E17). Pixels first..last of
+// row y are covered; za, zb are the depths at the span's ends xa, xb (E18).
+struct Span {
+  uint32_t polygon;  // index into ScreenOut (not the source id)
+  int32_t y, first, last;
+  double xa, xb, za, zb;
+};
+struct RasterOut {
+  std::vector<Span> spans;        // polygon by polygon, top row first
+  std::vector<uint32_t> offsets;  // ScreenOut polygon k: spans[offsets[k] .. offsets[k+1])
+};
+
+// depth: the z-buffer (E19), and which span last wrote each pixel (-1: background).
+struct DepthOut {
+  int width = 0, height = 0;
+  std::vector<float> z;
+  std::vector<int32_t> owner;
+};
+
+// shade: linear RGB, row 0 at the top, 3 floats per pixel.
+struct Frame {
+  int width = 0, height = 0;
+  std::vector<float> rgb;
+  std::vector<float> depth;
+};
+
+}  // namespace pt

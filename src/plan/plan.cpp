@@ -1,0 +1,167 @@
+#include "plan/plan.h"
+
+#include <algorithm>
+#include <map>
+
+#include "pipeline/transforms.h"
+
+namespace pt {
+namespace {
+
+constexpr size_t kConvexityBudget = 4'000'000;  // vertex-plane tests; beyond it, keep the z-buffer
+
+std::string plane_list(const std::vector<int>& planes) {
+  std::string s;
+  for (int p : planes) s += std::string(s.empty() ? "" : ", ") + kPlaneNames[p];
+  return s;
+}
+
+ObjectClip classify(const Object& obj, const dmat4& to_clip, std::string& why) {
+  dvec3 lo(1e300), hi(-1e300);
+  for (const dvec3& v : obj.vertices) lo = glm::min(lo, v), hi = glm::max(hi, v);
+  bool inside_all = true;
+  std::vector<int> out_all;
+  int outside_count[6] = {};
+  for (int c = 0; c < 8; ++c) {
+    dvec3 corner((c & 1) ? hi.x : lo.x, (c & 2) ? hi.y : lo.y, (c & 4) ? hi.z : lo.z);
+    Boundaries b = boundaries(to_clip * dvec4(corner, 1.0));
+    for (int p = 0; p < 6; ++p) {
+      if (b.b[p] < 0) inside_all = false, ++outside_count[p];
+    }
+  }
+  for (int p = 0; p < 6; ++p)
+    if (outside_count[p] == 8) out_all.push_back(p);
+  if (!out_all.empty()) {
+    why = "trivial reject (E12): its bounding box lies outside the " + plane_list(out_all) + " plane" +
+          (out_all.size() > 1 ? "s" : "");
+    return ObjectClip::Reject;
+  }
+  if (inside_all) {
+    why = "trivial accept (E12): its bounding box lies inside every plane";
+    return ObjectClip::Accept;
+  }
+  std::vector<int> crossed;
+  for (int p = 0; p < 6; ++p)
+    if (outside_count[p] > 0) crossed.push_back(p);
+  why = "its bounding box crosses the " + plane_list(crossed) + " plane" + (crossed.size() > 1 ? "s" : "") +
+        ": each polygon is clipped (E12, E13)";
+  return ObjectClip::Clip;
+}
+
+}  // namespace
+
+bool closed_convex(const Object& obj, std::string& why) {
+  const size_t faces = obj.face_count();
+  // Closed: each directed edge a->b appears once and its twin b->a once.
+  std::map<std::pair<uint32_t, uint32_t>, int> edges;
+  for (size_t f = 0; f < faces; ++f) {
+    uint32_t s = obj.face_offsets[f], e = obj.face_offsets[f + 1];
+    for (uint32_t k = s; k < e; ++k) ++edges[{obj.corners[k], obj.corners[k + 1 < e ? k + 1 : s]}];
+  }
+  for (const auto& [edge, count] : edges) {
+    auto twin = edges.find({edge.second, edge.first});
+    if (count != 1 || twin == edges.end() || twin->second != 1) {
+      why = "it is not closed: edge " + std::to_string(edge.first) + "-" + std::to_string(edge.second) +
+            " does not have exactly one opposite neighbour";
+      return false;
+    }
+  }
+  if (faces * obj.vertices.size() > kConvexityBudget) {
+    why = "it has too many polygons to prove it convex cheaply";
+    return false;
+  }
+  for (size_t f = 0; f < faces; ++f) {
+    std::vector<dvec3> p;
+    for (uint32_t k = obj.face_offsets[f]; k < obj.face_offsets[f + 1]; ++k) p.push_back(obj.vertices[obj.corners[k]]);
+    dvec3 n = newell_normal(p);  // E9: outward for clockwise-from-outside faces
+    if (obj.front_ccw) n = -n;
+    double size = 0;
+    for (const dvec3& v : p) size = std::max(size, glm::length(v - p[0]));
+    for (const dvec3& v : obj.vertices) {
+      if (glm::dot(v - p[0], n) > 1e-9 * glm::length(n) * size) {
+        why = "it is not convex: a vertex lies outside the plane of face " + std::to_string(f);
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
+Plan make_plan(const Scene& scene, const PlanOptions& options) {
+  Plan plan;
+  auto set = [&](Stage s, bool run, std::string why) {
+    plan.run[int(s)] = run;
+    plan.why[int(s)] = std::move(why);
+  };
+  set(Stage::World, true, "every vertex is placed in the world (E5)");
+  set(Stage::Eye, true, "every vertex is seen from the camera (E6)");
+
+  bool any_cull = std::any_of(scene.objects.begin(), scene.objects.end(), [](const Object& o) { return o.cull && o.face_count(); });
+  set(Stage::Cull, any_cull, any_cull ? "back faces are removed (E9)" : "culling is off for every object");
+
+  const dmat4 to_eye = view_matrix(scene.camera).matrix;
+  const dmat4 to_clip = perspective(scene.camera, double(scene.width) / scene.height) * to_eye;
+  const std::vector<dmat4> world = world_matrices(scene);
+  size_t to_clip_count = 0;
+  for (size_t i = 0; i < scene.objects.size(); ++i) {
+    std::string why;
+    ObjectClip c = ObjectClip::Clip;
+    if (scene.objects[i].face_count() == 0) {
+      why = "it has no polygons of its own";
+      c = ObjectClip::Reject;
+    } else if (options.full) {
+      why = "full plan: every polygon goes through the clipper";
+    } else {
+      c = classify(scene.objects[i], to_clip * world[i], why);
+    }
+    to_clip_count += c == ObjectClip::Clip;
+    plan.object_clip.push_back(c);
+    plan.object_why.push_back(why);
+  }
+  set(Stage::Clip, to_clip_count > 0,
+      to_clip_count > 0 ? std::to_string(to_clip_count) + " object(s) cross the clip volume: their polygons are clipped (E11-E13)"
+                        : "projection (E10) only: every object was trivially accepted or rejected (E12)");
+  set(Stage::Screen, true, "perspective division and viewport (E14, E15)");
+  set(Stage::Raster, true, "scanline spans (E16, E17)");
+
+  // E12's corollary in seed 000: for a single closed convex object, the faces left after
+  // culling never overlap on screen, so no depth test is needed.
+  std::vector<size_t> drawn;
+  for (size_t i = 0; i < scene.objects.size(); ++i)
+    if (plan.object_clip[i] != ObjectClip::Reject) drawn.push_back(i);
+  std::string why;
+  bool convex_alone = !options.full && drawn.size() == 1 && scene.objects[drawn[0]].cull &&
+                      closed_convex(scene.objects[drawn[0]], why);
+  if (options.full) why = "full plan: every fragment is depth-tested";
+  else if (drawn.size() != 1) why = std::to_string(drawn.size()) + " objects are drawn: they may hide each other";
+  else if (!scene.objects[drawn[0]].cull) why = "culling is off, so back faces may hide front faces";
+  else if (!convex_alone) why = "the one object drawn may hide itself: " + why;
+  plan.depth_test = !convex_alone;
+  set(Stage::Depth, plan.depth_test,
+      convex_alone ? "one closed convex object with culling: culling alone solves visibility (seed 000); pixels are written in draw order"
+                   : "z-buffer (E18, E19): " + why);
+
+  plan.lighting = scene.lit();
+  set(Stage::Shade, true,
+      plan.lighting ? std::string(to_string(scene.shading)) + " shading with the Phong reflection model (E24, E25)"
+      : scene.shading == Shading::None ? "shading is \"none\": each material colour is shown as it is; no normals are computed"
+                                       : "no lights: each material colour is shown as it is; no normals are computed");
+  return plan;
+}
+
+ojson Plan::to_json() const {
+  ojson stages = ojson::array();
+  for (int i = 0; i < kStageCount; ++i) stages.push_back({{"stage", stage_name(Stage(i))}, {"run", run[i]}, {"why", why[i]}});
+  ojson effects = ojson::array();
+  effects.push_back({{"effect", "depth_test"}, {"on", depth_test}, {"why", why[int(Stage::Depth)]}});
+  effects.push_back({{"effect", "lighting"}, {"on", lighting}, {"why", why[int(Stage::Shade)]}});
+  effects.push_back({{"effect", "normals"}, {"on", lighting}, {"why", lighting ? "lighting needs face normals (E7, E25)" : "nothing is lit"}});
+  ojson objects = ojson::array();
+  const char* names[] = {"accept", "reject", "clip"};
+  for (size_t i = 0; i < object_clip.size(); ++i)
+    objects.push_back({{"object", i}, {"clip", names[int(object_clip[i])]}, {"why", object_why[i]}});
+  return {{"stages", stages}, {"effects", effects}, {"objects", objects}};
+}
+
+}  // namespace pt
+

@@ -1,0 +1,36 @@
+// The planner: from the scene alone, decide which stages and effects are needed, and say why.
+#pragma once
+#include <array>
+#include <string>
+#include <vector>
+
+#include "scene/scene.h"
+#include "trace/recorder.h"
+
+namespace pt {
+
+// E12 applied to a whole object through the corners of its model-space bounding box: if they
+// are all inside the clip volume the object is too; if all are outside one plane, so is it.
+enum class ObjectClip { Accept, Reject, Clip };
+
+struct Plan {
+  std::array<bool, kStageCount> run{};
+  std::array<std::string, kStageCount> why;
+  bool depth_test = true;  // E19; false only where culling alone solves visibility
+  bool lighting = true;    // E24; false for an unlit scene: colours are shown as they are
+  std::vector<ObjectClip> object_clip;
+  std::vector<std::string> object_why;
+  ojson to_json() const;
+};
+
+struct PlanOptions {
+  bool full = false;  // run every stage on everything (the reference a reduced plan must match)
+};
+
+Plan make_plan(const Scene& scene, const PlanOptions& options = {});
+
+// Is this object's polygon set closed (every edge shared by exactly two faces, in opposite
+// directions) and convex (no vertex in front of any face's plane)? Gives the reason if not.
+bool closed_convex(const Object& obj, std::string& why);
+
+}  // namespace pt

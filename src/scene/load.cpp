@@ -1,0 +1,468 @@
+#include "scene/load.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include "pipeline/transforms.h"
+#include "scene/obj.h"
+
+namespace pt {
+namespace {
+
+constexpr int kMaxDepth = 64;  // deeper documents are refused before anything recurses
+
+size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diag = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] != b[j - 1])});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+std::string type_name(const ojson& j) {
+  if (j.is_number()) return "a number";
+  if (j.is_string()) return "a string";
+  if (j.is_boolean()) return "true/false";
+  if (j.is_array()) return "an array";
+  if (j.is_object()) return "an object";
+  return "null";
+}
+
+// A JSON value with the path that leads to it, so every complaint can say where.
+class Node {
+ public:
+  Node(const ojson& j, std::string path, const std::string& file)
+      : j_(j), path_(std::move(path)), file_(file) {}
+
+  const ojson& json() const { return j_; }
+  const std::string& path() const { return path_; }
+
+  [[noreturn]] void fail(const std::string& what) const {
+    throw InputError(file_ + ": " + (path_.empty() ? "(top level)" : path_) + ": " + what);
+  }
+
+  Node operator[](const std::string& key) const {
+    return Node(j_.at(key), path_.empty() ? key : path_ + "." + key, file_);
+  }
+  Node at(size_t i) const { return Node(j_.at(i), path_ + "[" + std::to_string(i) + "]", file_); }
+  bool has(const std::string& key) const { return j_.contains(key); }
+
+  // Every key must be one we know: a typo is named, never silently ignored.
+  void only_keys(std::initializer_list<const char*> allowed) const {
+    for (auto it = j_.begin(); it != j_.end(); ++it) {
+      const std::string& k = it.key();
+      bool ok = std::any_of(allowed.begin(), allowed.end(), [&](const char* a) { return k == a; });
+      if (ok) continue;
+      std::string best;
+      size_t best_d = 3;
+      for (const char* a : allowed)
+        if (size_t d = edit_distance(k, a); d < best_d) best_d = d, best = a;
+      std::string list;
+      for (const char* a : allowed) list += std::string(list.empty() ? "" : ", ") + a;
+      fail("unknown key \"" + k + "\"" + (best.empty() ? "" : " (did you mean \"" + best + "\"?)") +
+           "; accepted keys: " + list);
+    }
+  }
+
+  void expect_object() const {
+    if (!j_.is_object()) fail("expected an object { ... }, found " + type_name(j_));
+  }
+  void expect_array() const {
+    if (!j_.is_array()) fail("expected an array [ ... ], found " + type_name(j_));
+  }
+
+  double number() const {
+    if (!j_.is_number()) fail("expected a number, found " + type_name(j_));
+    double v = j_.get<double>();
+    if (!std::isfinite(v)) fail("expected a finite number");
+    return v;
+  }
+  double number_in(double lo, double hi, const std::string& why) const {
+    double v = number();
+    if (!(v >= lo && v <= hi)) fail("the value " + fmt(v) + " is out of range: " + why);
+    return v;
+  }
+  // An integer, checked for range before conversion (get<int> would truncate or wrap).
+  long long integer(long long lo, long long hi) const {
+    if (!j_.is_number()) fail("expected a whole number, found " + type_name(j_));
+    double v = j_.get<double>();
+    if (!std::isfinite(v) || v != std::floor(v)) fail("expected a whole number, found " + j_.dump());
+    if (v < double(lo) || v > double(hi))
+      fail("the value " + j_.dump() + " is out of range: expected " + std::to_string(lo) + " to " +
+           std::to_string(hi));
+    return static_cast<long long>(v);
+  }
+  bool boolean() const {
+    if (!j_.is_boolean()) fail("expected true or false, found " + type_name(j_));
+    return j_.get<bool>();
+  }
+  std::string string() const {
+    if (!j_.is_string()) fail("expected a string, found " + type_name(j_));
+    return j_.get<std::string>();
+  }
+  dvec3 vec3() const {
+    if (!j_.is_array() || j_.size() != 3) fail("expected an array of 3 numbers [x, y, z], found " + brief());
+    return {at(0).number(), at(1).number(), at(2).number()};
+  }
+  std::string brief() const {
+    std::string s = j_.dump();
+    return s.size() > 40 ? s.substr(0, 37) + "..." : s;
+  }
+  static std::string fmt(double v) {
+    std::ostringstream os;
+    os << v;
+    return os.str();
+  }
+
+ private:
+  const ojson& j_;
+  std::string path_;
+  const std::string& file_;
+};
+
+struct Loader {
+  Scene& scene;
+  std::string base_dir;
+
+  // A value the user left out: use the default and write it down for the trace.
+  template <class T>
+  T defaulted(const Node& parent, const std::string& key, const T& def) {
+    std::string p = parent.path().empty() ? key : parent.path() + "." + key;
+    scene.defaults_applied[p] = def;
+    return def;
+  }
+
+  void image(const Node& top) {
+    if (!top.has("image")) {
+      scene.defaults_applied["image"] = {{"width", scene.width}, {"height", scene.height},
+                                         {"background", {0, 0, 0}}};
+      return;
+    }
+    Node im = top["image"];
+    im.expect_object();
+    im.only_keys({"width", "height", "background"});
+    auto side = [&](const char* k, int def) {
+      return im.has(k) ? int(im[k].integer(1, kMaxImageSide)) : defaulted(im, k, def);
+    };
+    scene.width = side("width", 64);
+    scene.height = side("height", 48);
+    if ((long long)scene.width * scene.height > kMaxImagePixels)
+      im.fail("an image of " + std::to_string(scene.width) + " x " + std::to_string(scene.height) +
+              " is more than the limit of " + std::to_string(kMaxImagePixels) + " pixels; make it smaller");
+    if (im.has("background")) {
+      scene.background = colour(im["background"]);
+    } else {
+      defaulted(im, "background", std::vector<double>{0, 0, 0});
+    }
+  }
+
+  dvec3 colour(const Node& n) {
+    dvec3 c = n.vec3();
+    for (int i = 0; i < 3; ++i)
+      if (c[i] < 0) n.fail("colour components must be >= 0 (found " + Node::fmt(c[i]) + ")");
+    return c;
+  }
+
+  void camera(const Node& top) {
+    Camera& c = scene.camera;
+    if (!top.has("camera")) {
+      scene.defaults_applied["camera"] = {{"eye", {0, 0, 0}}, {"target", {0, 0, 1}}, {"up", {0, 1, 0}},
+                                          {"D", c.D}, {"F", c.F}, {"h", c.h}};
+      return;
+    }
+    Node cam = top["camera"];
+    cam.expect_object();
+    cam.only_keys({"eye", "target", "up", "D", "F", "h"});
+    auto v3 = [&](const char* k, dvec3 def) {
+      return cam.has(k) ? cam[k].vec3() : (defaulted(cam, k, std::vector<double>{def.x, def.y, def.z}), def);
+    };
+    auto num = [&](const char* k, double def) { return cam.has(k) ? cam[k].number() : defaulted(cam, k, def); };
+    c.eye = v3("eye", c.eye);
+    c.target = v3("target", c.target);
+    c.up = v3("up", c.up);
+    c.D = num("D", c.D);
+    c.F = num("F", c.F);
+    c.h = num("h", c.h);
+    if (!(c.D > 0)) cam.fail("D (the view plane distance) must be > 0; found " + Node::fmt(c.D));
+    if (!(c.F > c.D)) cam.fail("F (the far plane) must be greater than D = " + Node::fmt(c.D) + "; found " + Node::fmt(c.F));
+    if (!(c.h > 0)) cam.fail("h (the view-plane half-height) must be > 0; found " + Node::fmt(c.h));
+    dvec3 n = c.target - c.eye;
+    if (glm::length(n) < 1e-12) cam.fail("eye and target are the same point; the view direction is undefined");
+    if (glm::length(glm::cross(c.up, glm::normalize(n))) < 1e-9)
+      cam.fail("up is parallel to the view direction (target - eye); choose an up that is not");
+  }
+
+  void shading(const Node& top) {
+    if (!top.has("shading")) {
+      defaulted(top, "shading", std::string("flat"));
+      scene.shading = Shading::Flat;
+      return;
+    }
+    std::string s = top["shading"].string();
+    if (s == "none") scene.shading = Shading::None;
+    else if (s == "flat") scene.shading = Shading::Flat;
+    else if (s == "gouraud" || s == "phong")
+      top["shading"].fail("\"" + s + "\" shading is not in this version of pipetrace yet; use \"flat\" or \"none\"");
+    else
+      top["shading"].fail("expected one of \"none\", \"flat\"; found \"" + s + "\"");
+  }
+
+  void lights(const Node& top) {
+    if (!top.has("lights")) {
+      defaulted(top, "lights", ojson::array());
+      return;
+    }
+    Node ls = top["lights"];
+    ls.expect_array();
+    for (size_t i = 0; i < ls.json().size(); ++i) {
+      Node l = ls.at(i);
+      l.expect_object();
+      if (!l.has("type")) l.fail("missing \"type\": one of \"ambient\", \"point\", \"directional\"");
+      std::string t = l["type"].string();
+      Light light;
+      if (t == "ambient") {
+        l.only_keys({"type", "intensity"});
+        light.type = Light::Ambient;
+      } else if (t == "point") {
+        l.only_keys({"type", "intensity", "position"});
+        light.type = Light::Point;
+        if (!l.has("position")) l.fail("a point light needs \"position\": [x, y, z]");
+        light.position = l["position"].vec3();
+      } else if (t == "directional") {
+        l.only_keys({"type", "intensity", "direction"});
+        light.type = Light::Directional;
+        if (!l.has("direction")) l.fail("a directional light needs \"direction\": [x, y, z], the way the light travels");
+        light.direction = l["direction"].vec3();
+        if (glm::length(light.direction) < 1e-12) l["direction"].fail("the direction must not be zero");
+        light.direction = glm::normalize(light.direction);
+      } else {
+        l["type"].fail("expected \"ambient\", \"point\" or \"directional\"; found \"" + t + "\"");
+      }
+      light.intensity = l.has("intensity") ? colour(l["intensity"]) : (defaulted(l, "intensity", std::vector<double>{1, 1, 1}), dvec3(1));
+      scene.lights.push_back(light);
+    }
+  }
+
+  Material material(const Node& o, const Material& inherited) {
+    if (!o.has("material")) return inherited;
+    Node m = o["material"];
+    m.expect_object();
+    m.only_keys({"color", "colour", "ka", "kd", "ks", "n"});
+    Material mat = inherited;
+    if (m.has("color") && m.has("colour")) m.fail("give \"color\" or \"colour\", not both");
+    if (m.has("color")) mat.colour = colour(m["color"]);
+    if (m.has("colour")) mat.colour = colour(m["colour"]);
+    auto k = [&](const char* key, double& v) {
+      if (m.has(key)) v = m[key].number_in(0, 1e6, "reflection coefficients must be >= 0");
+    };
+    k("ka", mat.ka);
+    k("kd", mat.kd);
+    k("ks", mat.ks);
+    if (m.has("n")) mat.n = m["n"].number_in(0, 1e6, "the specular exponent n must be >= 0");
+    return mat;
+  }
+
+  void transform(const Node& o, Object& obj) {
+    if (!o.has("transform")) return;
+    Node ts = o["transform"];
+    ts.expect_array();
+    for (size_t i = 0; i < ts.json().size(); ++i) {
+      Node t = ts.at(i);
+      t.expect_object();
+      if (t.json().size() != 1)
+        t.fail("each transform step is one key, e.g. { \"rotate_y\": 30 }; found " + t.brief());
+      t.only_keys({"translate", "scale", "rotate_x", "rotate_y", "rotate_z", "matrix"});
+      TransformStep step;
+      step.kind = t.json().begin().key();
+      Node v = t[step.kind];
+      step.value = v.json();
+      if (step.kind == "translate") {
+        step.matrix = translation(v.vec3());
+      } else if (step.kind == "scale") {
+        dvec3 s = v.json().is_number() ? dvec3(v.number()) : v.vec3();
+        if (s.x == 0 || s.y == 0 || s.z == 0) v.fail("a scale of 0 flattens the object; every factor must be non-zero");
+        step.matrix = scaling(s);
+      } else if (step.kind == "matrix") {
+        step.matrix = matrix_rows(v);
+      } else {
+        step.matrix = rotation(step.kind.back(), v.number());
+      }
+      obj.transform.push_back(step);
+      obj.local = step.matrix * obj.local;  // E5: M = Mn ... M2 M1, M1 applied first
+    }
+  }
+
+  dmat4 matrix_rows(const Node& v) {
+    if (!v.json().is_array() || v.json().size() != 4) v.fail("expected 4 rows of 4 numbers, row by row");
+    dmat4 m(1.0);
+    for (int r = 0; r < 4; ++r) {
+      Node row = v.at(r);
+      if (!row.json().is_array() || row.json().size() != 4) row.fail("expected a row of 4 numbers");
+      for (int c = 0; c < 4; ++c) m[c][r] = row.at(c).number();  // GLM is column-major
+    }
+    if (m[0][3] != 0 || m[1][3] != 0 || m[2][3] != 0 || m[3][3] != 1)
+      v.fail("the last row must be [0, 0, 0, 1]: a modelling matrix is affine");
+    if (std::abs(glm::determinant(dmat3(m))) < 1e-12) v.fail("the matrix is singular (determinant 0)");
+    return m;
+  }
+
+  void geometry(const Node& o, Object& obj) {
+    bool inline_mesh = o.has("vertices") || o.has("faces");
+    if (inline_mesh && o.has("mesh")) o.fail("give either \"vertices\" and \"faces\" or \"mesh\", not both");
+    if (o.has("mesh")) {
+      std::filesystem::path p = o["mesh"].string();
+      if (p.is_relative()) p = std::filesystem::path(base_dir) / p;
+      load_obj(p.string(), o.path() + ".mesh", obj);
+      return;
+    }
+    if (!inline_mesh) return;  // a pure group node: only children
+    if (!o.has("vertices") || !o.has("faces")) o.fail("an inline mesh needs both \"vertices\" and \"faces\"");
+    Node vs = o["vertices"];
+    vs.expect_array();
+    for (size_t i = 0; i < vs.json().size(); ++i) obj.vertices.push_back(vs.at(i).vec3());
+    Node fs = o["faces"];
+    fs.expect_array();
+    obj.face_offsets.push_back(0);
+    for (size_t f = 0; f < fs.json().size(); ++f) {
+      Node face = fs.at(f);
+      face.expect_array();
+      if (face.json().size() < 3) face.fail("a polygon needs at least 3 vertex indices");
+      for (size_t k = 0; k < face.json().size(); ++k)
+        obj.corners.push_back(uint32_t(face.at(k).integer(0, (long long)obj.vertices.size() - 1)));
+      obj.face_offsets.push_back(uint32_t(obj.corners.size()));
+      check_polygon(obj, f, face);
+    }
+  }
+
+  void check_polygon(const Object& obj, size_t f, const Node& face) {
+    std::vector<dvec3> p;
+    for (uint32_t k = obj.face_offsets[f]; k < obj.face_offsets[f + 1]; ++k) p.push_back(obj.vertices[obj.corners[k]]);
+    std::string problem = polygon_problem(p);
+    if (!problem.empty()) face.fail(problem);
+  }
+
+  void object(const Node& o, int parent, const Object* up) {
+    o.expect_object();
+    o.only_keys({"name", "vertices", "faces", "mesh", "transform", "material", "children", "cull", "front_face"});
+    Object obj;
+    obj.path = o.path();
+    obj.parent = parent;
+    obj.name = o.has("name") ? o["name"].string() : o.path();
+    obj.material = material(o, up ? up->material : scene_material_default(o));
+    obj.cull = o.has("cull") ? o["cull"].boolean() : (up ? up->cull : scene_cull);
+    obj.front_ccw = o.has("front_face") ? winding(o["front_face"]) : (up ? up->front_ccw : scene_ccw);
+    transform(o, obj);
+    geometry(o, obj);
+    int me = int(scene.objects.size());
+    scene.objects.push_back(std::move(obj));
+    if (!o.has("children")) return;
+    Node ch = o["children"];
+    ch.expect_array();
+    for (size_t i = 0; i < ch.json().size(); ++i) object(ch.at(i), me, &scene.objects[me]);
+  }
+
+  Material scene_material_default(const Node& o) {
+    if (!o.has("material")) {
+      Material m;
+      scene.defaults_applied[o.path() + ".material"] = {
+          {"color", {m.colour.x, m.colour.y, m.colour.z}}, {"ka", m.ka}, {"kd", m.kd}, {"ks", m.ks}, {"n", m.n}};
+    }
+    return Material{};
+  }
+
+  bool winding(const Node& n) {
+    std::string w = n.string();
+    if (w != "cw" && w != "ccw") n.fail("expected \"cw\" or \"ccw\"; found \"" + w + "\"");
+    return w == "ccw";
+  }
+
+  bool scene_cull = true, scene_ccw = false;
+
+  void load(const Node& top) {
+    top.expect_object();
+    top.only_keys({"pipetrace", "image", "camera", "shading", "lights", "objects", "cull", "front_face"});
+    if (!top.has("pipetrace")) top.fail("missing \"pipetrace\": 1 (the scene format version)");
+    if (top["pipetrace"].integer(1, 1000) != 1) top["pipetrace"].fail("this pipetrace reads scene format 1");
+    image(top);
+    camera(top);
+    shading(top);
+    lights(top);
+    scene_cull = top.has("cull") ? top["cull"].boolean() : defaulted(top, "cull", true);
+    scene_ccw = top.has("front_face") ? winding(top["front_face"]) : (defaulted(top, "front_face", std::string("cw")), false);
+    if (!top.has("objects")) top.fail("missing \"objects\": [ ... ]");
+    Node os = top["objects"];
+    os.expect_array();
+    for (size_t i = 0; i < os.json().size(); ++i) object(os.at(i), -1, nullptr);
+  }
+};
+
+}  // namespace
+
+std::string polygon_problem(const std::vector<dvec3>& p) {
+  for (size_t k = 0; k < p.size(); ++k)
+    if (p[k] == p[(k + 1) % p.size()]) return "corners " + std::to_string(k) + " and " + std::to_string((k + 1) % p.size()) + " are the same point; remove the repeat";
+  if (p.size() == 3) return "";
+  dvec3 n = newell_normal(p);
+  double len = glm::length(n);
+  double size = 0;
+  for (const dvec3& v : p) size = std::max(size, glm::length(v - p[0]));
+  if (len <= 1e-12 * size * size) return "";  // degenerate (zero area): draws nothing, refused nowhere
+  n /= len;
+  for (size_t k = 0; k < p.size(); ++k) {
+    if (std::abs(glm::dot(p[k] - p[0], n)) > 1e-6 * size)
+      return "the polygon is not planar (corner " + std::to_string(k) + " is off the plane of the others); split it into triangles";
+    dvec3 a = p[(k + 1) % p.size()] - p[k], b = p[(k + 2) % p.size()] - p[(k + 1) % p.size()];
+    if (glm::dot(glm::cross(a, b), n) < -1e-9 * glm::length(a) * glm::length(b))
+      return "the polygon is not convex (it turns the other way at corner " + std::to_string((k + 1) % p.size()) + "); split it into convex polygons";
+  }
+  return "";
+}
+
+Scene parse_scene(const std::string& text, const std::string& file, const std::string& base_dir) {
+  Scene scene;
+  scene.file = file;
+  ojson j;
+  try {
+    // The callback sees every value's depth before it is built: refuse deep documents early.
+    j = ojson::parse(text, [&](int depth, ojson::parse_event_t, ojson&) {
+      if (depth > kMaxDepth) throw InputError(file + ": nested more than " + std::to_string(kMaxDepth) + " levels deep; a scene never needs that");
+      return true;
+    });
+  } catch (const ojson::parse_error& e) {
+    std::string what = e.what();
+    auto at = what.find("parse error");
+    throw InputError(file + ": malformed JSON: " + (at == std::string::npos ? what : what.substr(at)));
+  } catch (const ojson::out_of_range& e) {
+    throw InputError(file + ": a number is too large to read (" + std::string(e.what()) + ")");
+  }
+  Loader loader{scene, base_dir};
+  loader.load(Node(j, "", file));
+  scene.source = j;
+  if (scene.polygon_count() == 0) throw InputError(file + ": objects: the scene has no polygons to draw");
+  return scene;
+}
+
+Scene load_scene(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw InputError(path + ": no such file; check the path");
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path + ": is a folder; give the scene's .json file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot be read (permissions?)");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  std::string base = std::filesystem::path(path).parent_path().string();
+  return parse_scene(ss.str(), path, base.empty() ? "." : base);
+}
+
+}  // namespace pt

@@ -1,0 +1,19 @@
+// Reading a scene file: parse, validate every key, resolve mesh files, flatten the hierarchy.
+#pragma once
+#include <string>
+
+#include "scene/scene.h"
+
+namespace pt {
+
+// Throws InputError naming the file, the JSON path and the fix.
+Scene load_scene(const std::string& path);
+// The same, from text already in memory (`file` only names it in messages).
+Scene parse_scene(const std::string& text, const std::string& file, const std::string& base_dir);
+
+}  // namespace pt
+
+namespace pt {
+// Why a polygon cannot be drawn as one convex planar polygon, or "" if it can (E9's faces).
+std::string polygon_problem(const std::vector<dvec3>& corners);
+}  // namespace pt

@@ -1,0 +1,23 @@
+#include "scene/scene.h"
+
+namespace pt {
+
+const char* to_string(Shading s) {
+  switch (s) {
+    case Shading::None: return "none";
+    case Shading::Flat: return "flat";
+    case Shading::Gouraud: return "gouraud";
+    case Shading::Phong: return "phong";
+  }
+  return "?";
+}
+
+bool Scene::lit() const { return shading != Shading::None && !lights.empty(); }
+
+size_t Scene::polygon_count() const {
+  size_t n = 0;
+  for (const Object& o : objects) n += o.face_count();
+  return n;
+}
+
+}  // namespace pt

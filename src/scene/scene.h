@@ -1,0 +1,85 @@
+// The scene: what the user wrote in scene.json, validated, with every default made explicit.
+#pragma once
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+#include <nlohmann/json.hpp>
+
+namespace pt {
+
+using glm::dmat3;
+using glm::dmat4;
+using glm::dvec3;
+using glm::dvec4;
+using ojson = nlohmann::ordered_json;
+
+// A mistake in the user's input: says which file, where in it, and what was expected.
+struct InputError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+enum class Shading { None, Flat, Gouraud, Phong };
+const char* to_string(Shading s);
+
+struct Material {
+  dvec3 colour{0.8, 0.8, 0.8};
+  double ka = 1.0, kd = 0.8, ks = 0.0, n = 10.0;  // E24
+};
+
+// One step of an object's transform list (E2-E4, or a matrix given row by row).
+struct TransformStep {
+  std::string kind;  // "translate", "scale", "rotate_x", "rotate_y", "rotate_z", "matrix"
+  ojson value;       // as written, for the trace
+  dmat4 matrix{1.0};
+};
+
+// One object with its own polygons, after the hierarchy has been flattened: `parent` is the
+// index of the parent object (-1 for a root); parents always come before their children.
+struct Object {
+  std::string name;
+  std::string path;  // JSON path in the scene file, e.g. "objects[0].children[1]"
+  int parent = -1;
+  std::vector<TransformStep> transform;
+  dmat4 local{1.0};  // E5: Mn ... M2 M1 of its own transform list
+  Material material;
+  bool cull = true;
+  bool front_ccw = false;  // E9: clockwise front faces unless the scene says otherwise
+  std::vector<dvec3> vertices;          // model space
+  std::vector<uint32_t> corners;        // polygon corners, indices into vertices
+  std::vector<uint32_t> face_offsets;   // polygon f is corners[face_offsets[f] .. face_offsets[f+1])
+  size_t face_count() const { return face_offsets.empty() ? 0 : face_offsets.size() - 1; }
+};
+
+struct Camera {
+  dvec3 eye{0, 0, 0}, target{0, 0, 1}, up{0, 1, 0};  // E6
+  double D = 1.0, F = 100.0, h = 1.0;                // E10: view plane, far plane, half-height
+};
+
+struct Light {
+  enum Type { Ambient, Point, Directional } type = Ambient;
+  dvec3 intensity{1, 1, 1};
+  dvec3 position{0, 0, 0};   // point lights
+  dvec3 direction{0, 0, 1};  // directional lights: the way the light travels
+};
+
+struct Scene {
+  std::string file;  // where it was read from, for messages and the trace
+  int width = 64, height = 48;
+  dvec3 background{0, 0, 0};
+  Camera camera;
+  Shading shading = Shading::Flat;
+  std::vector<Light> lights;
+  std::vector<Object> objects;  // parents before children, in file order (E5 draw order)
+  ojson defaults_applied = ojson::object();  // JSON path -> value, for every default used
+  ojson source;                              // the scene as written, for the trace
+  bool lit() const;
+  size_t polygon_count() const;
+};
+
+constexpr int kMaxImageSide = 16384;          // refused above this, per side
+constexpr long long kMaxImagePixels = 1LL << 26;  // and above 64 Mpixel in all
+
+}  // namespace pt

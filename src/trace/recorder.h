@@ -1,0 +1,82 @@
+// The recorder every stage is handed. A stage asks once whether its stage is traced
+// (`stage()` returns nullptr when not) and then adds records; it never writes files itself.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace pt {
+
+using ojson = nlohmann::ordered_json;
+
+enum class Stage : int { World, Eye, Cull, Clip, Screen, Raster, Depth, Shade };
+constexpr int kStageCount = 8;
+const char* stage_name(Stage s);
+std::optional<Stage> stage_from_name(const std::string& name);
+
+struct TraceFilter {
+  std::array<bool, kStageCount> stages{true, true, true, true, true, true, true, true};
+  std::optional<std::set<uint32_t>> polygons;  // only these polygon ids
+  std::optional<std::array<int, 4>> window;    // pixels x0 <= i < x1, y0 <= j < y1
+  int snapshot_every = 1;                      // z-buffer snapshot every k polygons; 0: only the last
+};
+
+// Limits that keep a trace from filling the disk; past them the trace is refused, not cut.
+constexpr size_t kMaxTraceRecords = 2'000'000;
+constexpr size_t kMaxSnapshots = 2000;
+
+class StageLog {
+ public:
+  StageLog(Stage s, const TraceFilter& f, std::string dir) : stage_(s), filter_(f), dir_(std::move(dir)) {}
+  bool polygon(uint32_t id) const { return !filter_.polygons || filter_.polygons->count(id); }
+  bool pixel(int i, int j) const;
+  bool window_overlaps(int x0, int x1, int j) const;  // does [x0, x1] on row j meet the window
+  const TraceFilter& filter() const { return filter_; }
+
+  void set(const std::string& key, ojson value) { header_[key] = std::move(value); }
+  void add(ojson record);
+  // A file this stage writes beside its JSON: returns the path relative to the trace folder
+  // and the full path to write to. Counts toward the snapshot limit.
+  std::pair<std::string, std::string> file(const std::string& name);
+
+  Stage stage() const { return stage_; }
+  ojson to_json() const;
+  size_t records() const { return records_.size(); }
+  std::string json_name() const;
+
+ private:
+  Stage stage_;
+  const TraceFilter& filter_;
+  std::string dir_;
+  ojson header_ = ojson::object();
+  ojson records_ = ojson::array();
+  std::vector<std::string> files_;
+};
+
+class Recorder {
+ public:
+  Recorder() = default;  // records nothing: the untraced render
+  Recorder(std::string dir, TraceFilter filter);
+  bool on() const { return !dir_.empty(); }
+  StageLog* stage(Stage s);
+  const std::string& dir() const { return dir_; }
+  // Writes every stage's JSON; the manifest (trace.json) is written last by the caller.
+  ojson write_stages(const std::array<bool, kStageCount>& ran);
+
+ private:
+  std::string dir_;
+  TraceFilter filter_;
+  std::vector<StageLog> logs_;
+};
+
+// Writes JSON deterministically: keys in insertion order, a final newline; one record per line
+// unless `pretty` (indented, for the manifest). Refuses NaN and infinity (nlohmann would write
+// them as null).
+void write_json(const std::string& path, const ojson& j, bool pretty = false);
+
+}  // namespace pt
