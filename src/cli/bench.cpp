@@ -18,7 +18,9 @@ double median(std::vector<double> v) {
 std::array<double, kStageCount + 1> measure(const Scene& scene, const Plan& plan, int runs, const std::string& dir) {
   std::array<std::vector<double>, kStageCount + 1> t;
   for (int r = 0; r < runs; ++r) {
-    Recorder rec = dir.empty() ? Recorder() : Recorder(dir, TraceFilter{});
+    TraceFilter everything;
+    everything.snapshot_every = 0;  // only the final z-buffer: snapshots measure the disk, not us
+    Recorder rec = dir.empty() ? Recorder() : Recorder(dir, everything);
     RunResult res = run_pipeline(scene, plan, rec);
     double total = 0;
     for (int s = 0; s < kStageCount; ++s) t[s].push_back(res.seconds[s]), total += res.seconds[s];

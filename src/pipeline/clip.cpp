@@ -51,6 +51,9 @@ ClipOut clip_stage(const Scene& scene, const Plan& plan, const Topology& topo, c
     log->set("planes", {"left: w+x", "right: w-x", "bottom: w+y", "top: w-y", "near: z", "far: w-z"});
   }
   ClipOut out;
+  out.vertices.reserve(topo.corners.size());
+  out.ids.reserve(cull.visible.size());
+  out.offsets.reserve(cull.visible.size() + 1);
   std::vector<ClipVertex> poly, next;
   for (uint32_t id : cull.visible) {
     const uint32_t object = topo.object[id];

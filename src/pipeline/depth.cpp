@@ -8,11 +8,14 @@
 namespace pt {
 namespace {
 
-// E18: zs is linear in screen space, so interpolating it along the span is exact.
-inline double span_depth(const Span& s, double xc) {
-  double t = std::clamp((xc - s.xa) / (s.xb - s.xa), 0.0, 1.0);
-  return s.za + t * (s.zb - s.za);
-}
+// E18: zs is linear in screen space, so interpolating it along the span is exact. Each pixel's
+// depth is computed directly from the span's ends (no running sum), and kept between them.
+struct SpanDepth {
+  double xa, za, slope, lo, hi;
+  explicit SpanDepth(const Span& s)
+      : xa(s.xa), za(s.za), slope((s.zb - s.za) / (s.xb - s.xa)), lo(std::min(s.za, s.zb)), hi(std::max(s.za, s.zb)) {}
+  double at(double xc) const { return std::clamp(za + (xc - xa) * slope, lo, hi); }
+};
 
 struct Snapshots {
   StageLog* log;
@@ -53,8 +56,9 @@ DepthOut depth_stage(const Scene& scene, const Plan& plan, const ScreenOut& scre
       const Span& s = raster.spans[si];
       float* Z = &d.z[size_t(s.y) * d.width];
       int32_t* owner = &d.owner[size_t(s.y) * d.width];
+      const SpanDepth depth(s);
       for (int32_t i = s.first; i <= s.last; ++i) {
-        const float z = float(span_depth(s, i + 0.5));
+        const float z = float(depth.at(i + 0.5));
         const bool keep = !test || z < Z[i];  // E19: strictly nearer wins; ties keep the first
         if (traced && log->filter().window && log->pixel(i, s.y))
           frags.push_back({{"pixel", {i, s.y}}, {"z", z}, {"Z_before", Z[i]}, {"kept", keep}});

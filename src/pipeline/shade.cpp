@@ -20,8 +20,8 @@ Reflection phong_model(const Scene& scene, const Material& m, const dvec3& P, co
   dvec3 ambient(0.0);
   for (const Light& l : scene.lights)
     if (l.type == Light::Ambient) ambient += l.intensity;
-  Reflection r{m.ka * m.colour * ambient, ojson::array()};
-  ojson lights = ojson::array();
+  Reflection r{m.ka * m.colour * ambient, nullptr};
+  ojson lights;  // null, and allocation-free, unless traced
   for (const Light& l : scene.lights) {
     if (l.type == Light::Ambient) continue;
     const dvec3 L = l.type == Light::Point ? glm::normalize(l.position - P) : -l.direction;
@@ -36,7 +36,7 @@ Reflection phong_model(const Scene& scene, const Material& m, const dvec3& P, co
       lights.push_back({{"L", arr(L)}, {"N_dot_L", NL}, {"R", arr(R)}, {"R_dot_V", RV},
                         {"diffuse", arr(diffuse)}, {"specular", arr(specular)}});
   }
-  if (trace) r.terms = {{"N", arr(N)}, {"V", arr(V)}, {"ambient", arr(m.ka * m.colour * ambient)}, {"lights", lights}};
+  if (trace) r.terms = {{"N", arr(N)}, {"V", arr(V)}, {"ambient", arr(m.ka * m.colour * ambient)}, {"lights", lights.is_null() ? ojson::array() : lights}};
   return r;
 }
 

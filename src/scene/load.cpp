@@ -254,12 +254,19 @@ struct Loader {
     }
   }
 
-  Material material(const Node& o, const Material& inherited) {
-    if (!o.has("material")) return inherited;
+  // A child's material changes only the keys it names; a root object's missing keys take
+  // the defaults, and each default is written down.
+  Material material(const Node& o, const Material& inherited, bool root) {
+    if (!o.has("material")) return root ? scene_material_default(o) : inherited;
     Node m = o["material"];
     m.expect_object();
     m.only_keys({"color", "colour", "ka", "kd", "ks", "n"});
     Material mat = inherited;
+    if (root) {
+      if (!m.has("color") && !m.has("colour")) defaulted(m, "color", std::vector<double>{mat.colour.x, mat.colour.y, mat.colour.z});
+      for (auto [key, value] : {std::pair{"ka", mat.ka}, {"kd", mat.kd}, {"ks", mat.ks}, {"n", mat.n}})
+        if (!m.has(key)) defaulted(m, key, value);
+    }
     if (m.has("color") && m.has("colour")) m.fail("give \"color\" or \"colour\", not both");
     if (m.has("color")) mat.colour = colour(m["color"]);
     if (m.has("colour")) mat.colour = colour(m["colour"]);
@@ -359,7 +366,7 @@ struct Loader {
     obj.path = o.path();
     obj.parent = parent;
     obj.name = o.has("name") ? o["name"].string() : o.path();
-    obj.material = material(o, up ? up->material : scene_material_default(o));
+    obj.material = material(o, up ? up->material : Material{}, up == nullptr);
     obj.cull = o.has("cull") ? o["cull"].boolean() : (up ? up->cull : scene_cull);
     obj.front_ccw = o.has("front_face") ? winding(o["front_face"]) : (up ? up->front_ccw : scene_ccw);
     transform(o, obj);
