@@ -35,7 +35,7 @@ CullOut cull_stage(const Scene& scene, const WorldOut& world, const EyeOut& eye,
       log->add(rec);
     }
   }
-  if (log) log->set("eq", "E9");
+  if (log) log->set("eq", ojson::array({"E9"}));
   return out;
 }
 

@@ -40,7 +40,7 @@ DepthOut depth_stage(const Scene& scene, const Plan& plan, const ScreenOut& scre
   const bool test = plan.depth_test;
   Snapshots snaps{log};
   if (log) {
-    log->set("eq", ojson::array({"E18", "E19"}));
+    log->set("eq", test ? ojson::array({"E18", "E19"}) : ojson::array({"E18"}));
     log->set("depth_test", test);
     log->set("format", "float32");
     for (const Span& s : raster.spans) snaps.zlo = std::min({snaps.zlo, s.za, s.zb}), snaps.zhi = std::max({snaps.zhi, s.za, s.zb});
@@ -67,7 +67,7 @@ DepthOut depth_stage(const Scene& scene, const Plan& plan, const ScreenOut& scre
       }
     }
     if (!traced) continue;
-    ojson rec = {{"polygon", id}, {"eq", "E19"}, {"fragments", fragments}, {"kept", kept}, {"rejected", fragments - kept}};
+    ojson rec = {{"polygon", id}, {"eq", test ? "E19" : "E18"}, {"fragments", fragments}, {"kept", kept}, {"rejected", fragments - kept}};
     if (log->filter().window) rec["window_fragments"] = frags;
     if (every > 0 && (k + 1) % every == 0 && k + 1 < screen.size()) {
       char name[40];

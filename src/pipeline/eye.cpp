@@ -10,11 +10,12 @@ EyeOut eye_stage(const Scene& scene, const WorldOut& world, StageLog* log) {
   out.positions.reserve(world.positions.size());
   for (const dvec3& p : world.positions) out.positions.push_back(dvec3(view.matrix * dvec4(p, 1.0)));
   if (log) {
-    log->set("eq", "E6");
+    log->set("eq", ojson::array({"E6"}));
     log->set("camera", {{"C", arr(view.C)}, {"U", arr(view.U)}, {"V", arr(view.V)}, {"N", arr(view.N)},
                         {"M_view", rows(view.matrix)}});
+    const std::vector<bool> wanted = traced_vertices(world.topology, *log);
     for (size_t v = 0; v < out.positions.size(); ++v)
-      log->add({{"vertex", v}, {"eq", "E6"}, {"world", arr(world.positions[v])}, {"eye", arr(out.positions[v])}});
+      if (wanted[v]) log->add({{"vertex", v}, {"eq", "E6"}, {"world", arr(world.positions[v])}, {"eye", arr(out.positions[v])}});
   }
   return out;
 }

@@ -72,6 +72,7 @@ void write_trace(const Scene& scene, const Plan& plan, const RunResult& result, 
   m["conventions"] = conventions();
   m["defaults_applied"] = scene.defaults_applied;
   m["plan"] = plan.to_json();
+  m["trace_filter"] = rec.filter_json();
   m["stages"] = stages;
   m["frame"] = frame;
   write_json(dir + "/trace.json", m, true);  // last: a folder with trace.json is a complete trace

@@ -16,6 +16,7 @@ struct Topology {
   std::vector<uint32_t> object;   // per polygon
   std::vector<uint32_t> face;     // per polygon, index within its object
   std::vector<uint32_t> first_vertex;  // per object: where its vertices start
+  size_t vertices = 0;                 // all objects' vertices together
   size_t polygons() const { return object.size(); }
 };
 

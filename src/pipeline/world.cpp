@@ -29,21 +29,31 @@ Topology build_topology(const Scene& scene) {
     }
     base += uint32_t(obj.vertices.size());
   }
+  t.vertices = base;
   return t;
 }
 
-void record_object(StageLog& log, const Object& obj, size_t index, const dmat4& world, bool normals) {
+ojson object_json(const Object& obj, size_t index, const dmat4& world, bool normals) {
   ojson steps = ojson::array();
   for (const TransformStep& s : obj.transform)
-    steps.push_back({{"eq", step_eq(s.kind)}, {s.kind, s.value}, {"matrix", rows(s.matrix)}});
+    steps.push_back({{"eq", step_eq(s.kind)}, {"step", s.kind}, {"value", s.value}, {"matrix", rows(s.matrix)}});
   ojson rec = {{"object", index}, {"name", obj.name}, {"path", obj.path}, {"parent", obj.parent},
                {"transform", steps}, {"eq", "E5"}, {"M_local", rows(obj.local)}, {"M_world", rows(world)},
                {"det", glm::determinant(dmat3(world))}};
   if (normals) rec["normal_matrix"] = {{"eq", "E7"}, {"via", "E8"}, {"matrix", rows(normal_matrix(world))}};
-  log.add(rec);
+  return rec;
 }
 
 }  // namespace
+
+std::vector<bool> traced_vertices(const Topology& t, const StageLog& log) {
+  std::vector<bool> wanted(t.vertices, !log.filter().polygons);
+  if (log.filter().polygons)
+    for (uint32_t id : *log.filter().polygons)
+      if (id < t.polygons())
+        for (uint32_t k = t.offsets[id]; k < t.offsets[id + 1]; ++k) wanted[t.corners[k]] = true;
+  return wanted;
+}
 
 WorldOut world_stage(const Scene& scene, const Plan& plan, StageLog* log) {
   WorldOut out;
@@ -53,7 +63,6 @@ WorldOut world_stage(const Scene& scene, const Plan& plan, StageLog* log) {
     const dmat4& m = out.matrices[o];
     out.orientation.push_back(glm::determinant(dmat3(m)) < 0 ? -1.0 : 1.0);
     for (const dvec3& v : scene.objects[o].vertices) out.positions.push_back(dvec3(m * dvec4(v, 1.0)));  // E1
-    if (log) record_object(*log, scene.objects[o], o, m, plan.lighting);
   }
   if (plan.lighting) {
     // E7: the model-space face normal carried by (M3^-1)^T stays perpendicular to the face.
@@ -76,13 +85,19 @@ WorldOut world_stage(const Scene& scene, const Plan& plan, StageLog* log) {
     }
   }
   if (log) {
-    log->set("eq", ojson::array({"E1", "E2", "E3", "E4", "E5", "E7", "E8"}));
-    ojson verts = ojson::array();
+    log->set("eq", plan.lighting ? ojson::array({"E1", "E2", "E3", "E4", "E5", "E7", "E8"})
+                                 : ojson::array({"E1", "E2", "E3", "E4", "E5"}));
+    ojson objects = ojson::array();
+    for (size_t o = 0; o < scene.objects.size(); ++o) objects.push_back(object_json(scene.objects[o], o, out.matrices[o], plan.lighting));
+    log->set("objects", objects);
+    const std::vector<bool> wanted = traced_vertices(out.topology, *log);
     for (size_t o = 0; o < scene.objects.size(); ++o)
-      for (size_t v = 0; v < scene.objects[o].vertices.size(); ++v)
-        verts.push_back({{"object", o}, {"vertex", v}, {"eq", "E1"}, {"model", arr(scene.objects[o].vertices[v])},
-                         {"world", arr(out.positions[out.topology.first_vertex[o] + v])}});
-    log->set("vertices", verts);
+      for (size_t v = 0; v < scene.objects[o].vertices.size(); ++v) {
+        const size_t id = out.topology.first_vertex[o] + v;
+        if (wanted[id])
+          log->add({{"vertex", id}, {"object", o}, {"index", v}, {"eq", "E1"}, {"model", arr(scene.objects[o].vertices[v])},
+                    {"world", arr(out.positions[id])}});
+      }
     if (plan.lighting) {
       ojson normals = ojson::array();
       for (size_t p = 0; p < out.topology.polygons(); ++p)

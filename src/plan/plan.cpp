@@ -89,6 +89,7 @@ bool closed_convex(const Object& obj, std::string& why) {
 
 Plan make_plan(const Scene& scene, const PlanOptions& options) {
   Plan plan;
+  plan.full = options.full;
   auto set = [&](Stage s, bool run, std::string why) {
     plan.run[int(s)] = run;
     plan.why[int(s)] = std::move(why);
@@ -160,7 +161,7 @@ ojson Plan::to_json() const {
   const char* names[] = {"accept", "reject", "clip"};
   for (size_t i = 0; i < object_clip.size(); ++i)
     objects.push_back({{"object", i}, {"clip", names[int(object_clip[i])]}, {"why", object_why[i]}});
-  return {{"stages", stages}, {"effects", effects}, {"objects", objects}};
+  return {{"full", full}, {"stages", stages}, {"effects", effects}, {"objects", objects}};
 }
 
 }  // namespace pt

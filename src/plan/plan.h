@@ -20,6 +20,7 @@ struct Plan {
   bool lighting = true;    // E24; false for an unlit scene: colours are shown as they are
   std::vector<ObjectClip> object_clip;
   std::vector<std::string> object_why;
+  bool full = false;  // made with PlanOptions::full
   ojson to_json() const;
 };
 

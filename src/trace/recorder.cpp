@@ -96,6 +96,17 @@ Recorder::Recorder(std::string dir, TraceFilter filter) : dir_(std::move(dir)), 
   for (int i = 0; i < kStageCount; ++i) logs_.emplace_back(Stage(i), filter_, dir_);
 }
 
+ojson Recorder::filter_json() const {
+  ojson stages = ojson::array();
+  for (int i = 0; i < kStageCount; ++i)
+    if (filter_.stages[i]) stages.push_back(kNames[i]);
+  ojson j = {{"stages", stages}};
+  j["polygons"] = filter_.polygons ? ojson(*filter_.polygons) : ojson("all");
+  j["window"] = filter_.window ? ojson(*filter_.window) : ojson("all");
+  j["snapshot_every"] = filter_.snapshot_every;
+  return j;
+}
+
 StageLog* Recorder::stage(Stage s) {
   if (!on() || !filter_.stages[int(s)]) return nullptr;
   return &logs_[int(s)];

@@ -65,6 +65,7 @@ class Recorder {
   bool on() const { return !dir_.empty(); }
   StageLog* stage(Stage s);
   const std::string& dir() const { return dir_; }
+  ojson filter_json() const;  // what this trace was narrowed to, for the manifest
   // Writes every stage's JSON; the manifest (trace.json) is written last by the caller.
   ojson write_stages(const std::array<bool, kStageCount>& ran);
 
