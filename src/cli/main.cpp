@@ -14,14 +14,28 @@ using namespace pt;
 
 namespace {
 
-// An output folder is ours to fill if it is new, empty, or an earlier trace or render of ours.
+// A name pipetrace itself writes into an output folder.
+bool ours(const fs::path& entry) {
+  const std::string name = entry.filename().string();
+  if (name == "trace.json" || name == "colour.png" || name == "depth.exr" || name == "depth.png") return true;
+  for (int s = 0; s < kStageCount; ++s) {
+    char prefix[8];
+    std::snprintf(prefix, sizeof prefix, "%02d-", s + 1);
+    if (name == std::string(prefix) + stage_name(Stage(s)) + ".json" || name == std::string(prefix) + stage_name(Stage(s))) return true;
+  }
+  return false;
+}
+
+// An output folder is ours to fill if it is new, empty, or holds only what pipetrace writes
+// (an earlier trace or render): then those files are replaced. Anything else is left alone.
 void prepare_output(const std::string& dir) {
   std::error_code ec;
   if (fs::exists(dir, ec)) {
     if (!fs::is_directory(dir, ec)) throw InputError(dir + ": exists and is not a folder; choose another -o");
-    bool ours = fs::exists(fs::path(dir) / "trace.json") || fs::exists(fs::path(dir) / "colour.png");
-    if (!fs::is_empty(dir, ec) && !ours)
-      throw InputError(dir + ": is not empty and holds no earlier pipetrace output; choose an empty or new folder");
+    for (const auto& entry : fs::directory_iterator(dir))
+      if (!ours(entry.path()))
+        throw InputError(dir + ": holds " + entry.path().filename().string() +
+                         ", which pipetrace did not write; choose an empty or new folder");
     for (const auto& entry : fs::directory_iterator(dir)) fs::remove_all(entry.path());
   }
   fs::create_directories(dir, ec);

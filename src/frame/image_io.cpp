@@ -31,6 +31,8 @@ void write_depth_exr(const std::string& path, int w, int h, const std::vector<fl
   OIIO::ImageSpec spec(w, h, 1, OIIO::TypeDesc::FLOAT);
   spec.channelnames = {"Z"};
   spec.attribute("compression", "zip");
+  // OpenEXR stamps the time of writing unless told a date: a fixed one keeps traces byte-identical.
+  spec.attribute("DateTime", "2000:01:01 00:00:00");
   write(path, spec, z.data());
 }
 

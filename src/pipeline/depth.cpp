@@ -59,7 +59,9 @@ DepthOut depth_stage(const Scene& scene, const Plan& plan, const ScreenOut& scre
       const SpanDepth depth(s);
       for (int32_t i = s.first; i <= s.last; ++i) {
         const float z = float(depth.at(i + 0.5));
-        const bool keep = !test || z < Z[i];  // E19: strictly nearer wins; ties keep the first
+        // E19: strictly nearer wins, ties keep the first. Without the test, z < 1 still holds
+        // back a polygon on the far plane, as the cleared buffer would.
+        const bool keep = z < (test ? Z[i] : 1.0f);
         if (traced && log->filter().window && log->pixel(i, s.y))
           frags.push_back({{"pixel", {i, s.y}}, {"z", z}, {"Z_before", Z[i]}, {"kept", keep}});
         ++fragments;

@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <numbers>
 #include <sstream>
 
 #include "pipeline/transforms.h"
@@ -194,11 +196,13 @@ struct Loader {
     c.D = num("D", c.D);
     c.F = num("F", c.F);
     c.h = num("h", c.h);
-    if (!(c.D > 0)) cam.fail("D (the view plane distance) must be > 0; found " + Node::fmt(c.D));
-    if (!(c.F > c.D)) cam.fail("F (the far plane) must be greater than D = " + Node::fmt(c.D) + "; found " + Node::fmt(c.F));
-    if (!(c.h > 0)) cam.fail("h (the view-plane half-height) must be > 0; found " + Node::fmt(c.h));
+    auto at = [&](const char* key) { return cam.has(key) ? cam[key] : cam; };
+    if (!(c.D > 0)) at("D").fail("D (the view plane distance) must be > 0; found " + Node::fmt(c.D));
+    if (!(c.F > c.D)) at("F").fail("F (the far plane) must be greater than D = " + Node::fmt(c.D) + "; found " + Node::fmt(c.F));
+    if (!(c.h > 0)) at("h").fail("h (the view-plane half-height) must be > 0; found " + Node::fmt(c.h));
     dvec3 n = c.target - c.eye;
     if (glm::length(n) < 1e-12) cam.fail("eye and target are the same point; the view direction is undefined");
+    if (glm::length(c.up) < 1e-12) at("up").fail("up must not be the zero vector; [0, 1, 0] is the usual choice");
     if (glm::length(glm::cross(c.up, glm::normalize(n))) < 1e-9)
       cam.fail("up is parallel to the view direction (target - eye); choose an up that is not");
   }
@@ -330,7 +334,7 @@ struct Loader {
     if (o.has("mesh")) {
       std::filesystem::path p = o["mesh"].string();
       if (p.is_relative()) p = std::filesystem::path(base_dir) / p;
-      load_obj(p.string(), o.path() + ".mesh", obj);
+      load_obj(p.string(), scene.file + ": " + o.path() + ".mesh", obj);
       return;
     }
     if (!inline_mesh) return;  // a pure group node: only children
@@ -338,6 +342,7 @@ struct Loader {
     Node vs = o["vertices"];
     vs.expect_array();
     for (size_t i = 0; i < vs.json().size(); ++i) obj.vertices.push_back(vs.at(i).vec3());
+    if (obj.vertices.empty()) vs.fail("the vertex list is empty; faces need vertices to index");
     Node fs = o["faces"];
     fs.expect_array();
     obj.face_offsets.push_back(0);
@@ -400,7 +405,8 @@ struct Loader {
     top.expect_object();
     top.only_keys({"pipetrace", "image", "camera", "shading", "lights", "objects", "cull", "front_face"});
     if (!top.has("pipetrace")) top.fail("missing \"pipetrace\": 1 (the scene format version)");
-    if (top["pipetrace"].integer(1, 1000) != 1) top["pipetrace"].fail("this pipetrace reads scene format 1");
+    if (!top["pipetrace"].json().is_number() || top["pipetrace"].json() != 1)
+      top["pipetrace"].fail("this pipetrace reads scene format 1; found " + top["pipetrace"].brief());
     image(top);
     camera(top);
     shading(top);
@@ -414,25 +420,102 @@ struct Loader {
   }
 };
 
+// nlohmann's number-overflow error names no place. A second, SAX pass follows the JSON path
+// and stops where the overflow is thrown, so the path is still there to report.
+class PathTracker : public nlohmann::json_sax<ojson> {
+ public:
+  std::string path() const {
+    std::string p;
+    for (const Level& l : stack_) p += l.array ? "[" + std::to_string(l.index) + "]" : (p.empty() ? "" : ".") + l.key;
+    return p.empty() ? "(top level)" : p;
+  }
+  bool null() override { return value(); }
+  bool boolean(bool) override { return value(); }
+  bool number_integer(number_integer_t) override { return value(); }
+  bool number_unsigned(number_unsigned_t) override { return value(); }
+  bool number_float(number_float_t, const string_t&) override { return value(); }
+  bool string(string_t&) override { return value(); }
+  bool binary(binary_t&) override { return value(); }
+  bool start_object(std::size_t) override { return open(false); }
+  bool end_object() override { return close(); }
+  bool start_array(std::size_t) override { return open(true); }
+  bool end_array() override { return close(); }
+  bool key(string_t& k) override {
+    stack_.back().key = k;
+    return true;
+  }
+  // Called (not thrown) for the overflow: the path so far is where the number stands.
+  bool parse_error(std::size_t, const std::string& token, const nlohmann::detail::exception&) override {
+    token_ = token;
+    value();  // the overflowing number takes its place in an array
+    return false;
+  }
+  const std::string& token() const { return token_; }
+
+ private:
+  struct Level {
+    bool array;
+    size_t index = 0;
+    std::string key;
+    bool started = false;
+  };
+  std::vector<Level> stack_;
+  std::string token_;
+  bool value() {  // a value arrives: in an array it is the next element
+    if (!stack_.empty() && stack_.back().array) stack_.back().index += stack_.back().started, stack_.back().started = true;
+    return true;
+  }
+  bool open(bool array) {
+    value();
+    stack_.push_back({array});
+    return true;
+  }
+  bool close() {
+    stack_.pop_back();
+    return true;
+  }
+};
+
+std::string overflowing_number(const std::string& text) {
+  PathTracker tracker;
+  ojson::sax_parse(text, &tracker);
+  return tracker.path() + ": the number " + tracker.token() + " ";
+}
+
 }  // namespace
 
 std::string polygon_problem(const std::vector<dvec3>& p) {
-  for (size_t k = 0; k < p.size(); ++k)
-    if (p[k] == p[(k + 1) % p.size()]) return "corners " + std::to_string(k) + " and " + std::to_string((k + 1) % p.size()) + " are the same point; remove the repeat";
-  if (p.size() == 3) return "";
-  dvec3 n = newell_normal(p);
-  double len = glm::length(n);
+  const size_t n = p.size();
+  for (size_t k = 0; k < n; ++k)
+    if (p[k] == p[(k + 1) % n])
+      return "corners " + std::to_string(k) + " and " + std::to_string((k + 1) % n) + " are the same point; remove the repeat";
   double size = 0;
-  for (const dvec3& v : p) size = std::max(size, glm::length(v - p[0]));
-  if (len <= 1e-12 * size * size) return "";  // degenerate (zero area): draws nothing, refused nowhere
-  n /= len;
-  for (size_t k = 0; k < p.size(); ++k) {
-    if (std::abs(glm::dot(p[k] - p[0], n)) > 1e-6 * size)
+  size_t far = 0;
+  for (size_t k = 0; k < n; ++k)
+    if (double d = glm::length(p[k] - p[0]); d > size) size = d, far = k;
+  const dvec3 axis = (p[far] - p[0]) / size;
+  bool collinear = true;
+  for (const dvec3& v : p) collinear &= glm::length(glm::cross(v - p[0], axis)) <= 1e-9 * size;
+  if (collinear) return "";  // zero area: accepted, and draws nothing
+  if (n == 3) return "";
+  dvec3 normal = newell_normal(p);
+  if (glm::length(normal) <= 1e-12 * size * size)
+    return "the polygon is not convex: it crosses itself (its signed area is zero); give its corners in order around it";
+  normal = glm::normalize(normal);
+  // Convex and simple: every corner turns the same way, and the turns add up to one full turn
+  // (a pentagram turns the same way at every corner too, but twice round).
+  double turning = 0;
+  for (size_t k = 0; k < n; ++k) {
+    if (std::abs(glm::dot(p[k] - p[0], normal)) > 1e-6 * size)
       return "the polygon is not planar (corner " + std::to_string(k) + " is off the plane of the others); split it into triangles";
-    dvec3 a = p[(k + 1) % p.size()] - p[k], b = p[(k + 2) % p.size()] - p[(k + 1) % p.size()];
-    if (glm::dot(glm::cross(a, b), n) < -1e-9 * glm::length(a) * glm::length(b))
-      return "the polygon is not convex (it turns the other way at corner " + std::to_string((k + 1) % p.size()) + "); split it into convex polygons";
+    const dvec3 a = p[(k + 1) % n] - p[k], b = p[(k + 2) % n] - p[(k + 1) % n];
+    const double sin_turn = glm::dot(glm::cross(a, b), normal);
+    if (sin_turn < -1e-9 * glm::length(a) * glm::length(b))
+      return "the polygon is not convex (it turns the other way at corner " + std::to_string((k + 1) % n) + "); split it into convex polygons";
+    turning += std::atan2(sin_turn, glm::dot(a, b));
   }
+  if (std::abs(turning - 2 * std::numbers::pi) > 1e-6)
+    return "the polygon is not convex: it winds round more than once, like a star; split it into convex polygons";
   return "";
 }
 
@@ -450,8 +533,8 @@ Scene parse_scene(const std::string& text, const std::string& file, const std::s
     std::string what = e.what();
     auto at = what.find("parse error");
     throw InputError(file + ": malformed JSON: " + (at == std::string::npos ? what : what.substr(at)));
-  } catch (const ojson::out_of_range& e) {
-    throw InputError(file + ": a number is too large to read (" + std::string(e.what()) + ")");
+  } catch (const ojson::out_of_range&) {
+    throw InputError(file + ": " + overflowing_number(text) + "is too large for a double; write a smaller one");
   }
   Loader loader{scene, base_dir};
   loader.load(Node(j, "", file));

@@ -13,6 +13,7 @@ namespace pt {
 void load_obj(const std::string& file, const std::string& where, Object& obj) {
   auto fail = [&](const std::string& what) { throw InputError(file + " (from " + where + "): " + what); };
   std::error_code ec;
+  if (std::filesystem::is_directory(file, ec)) fail("is a folder, not a mesh file");
   if (!std::filesystem::is_regular_file(file, ec)) fail("no such mesh file; the path is relative to the scene file");
   {
     std::ifstream probe(file);
@@ -43,6 +44,11 @@ void load_obj(const std::string& file, const std::string& where, Object& obj) {
   obj.face_offsets.push_back(0);
   size_t face = 0;
   for (const auto& shape : reader.GetShapes()) {
+    // tinyobjloader counts a face's corners in 8 bits: a longer face would come back cut short.
+    size_t corners = 0;
+    for (unsigned char n : shape.mesh.num_face_vertices) corners += n;
+    if (corners != shape.mesh.indices.size())
+      fail("a face has more than 255 corners, more than tinyobjloader can read; split it");
     size_t k = 0;
     for (unsigned char n : shape.mesh.num_face_vertices) {
       std::vector<dvec3> corners;
