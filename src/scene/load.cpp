@@ -467,7 +467,7 @@ class PathTracker : public nlohmann::json_sax<ojson> {
   }
   bool open(bool array) {
     value();
-    stack_.push_back({array});
+    stack_.push_back(Level{array, 0, {}, false});
     return true;
   }
   bool close() {
