@@ -17,6 +17,18 @@ struct SpanDepth {
   double at(double xc) const { return std::clamp(za + (xc - xa) * slope, lo, hi); }
 };
 
+// The value a z-buffer of the scene's format holds for depth z (E19): float32 rounds to the
+// nearest float; unorm16 and unorm24 hold round(z (2^n - 1)), here as the float k / (2^n - 1),
+// which keeps every level distinct and in order.
+struct DepthQuantizer {
+  double levels;  // 2^n - 1, or 0 for float32
+  explicit DepthQuantizer(DepthFormat f)
+      : levels(f == DepthFormat::Unorm16 ? 65535.0 : f == DepthFormat::Unorm24 ? 16777215.0 : 0.0) {}
+  float operator()(double z) const {
+    return levels == 0 ? float(z) : float(std::nearbyint(std::clamp(z, 0.0, 1.0) * levels) / levels);
+  }
+};
+
 struct Snapshots {
   StageLog* log;
   double zlo = 1.0, zhi = 0.0;  // one grey scale for every snapshot, from all spans' ends
@@ -38,11 +50,12 @@ DepthOut depth_stage(const Scene& scene, const Plan& plan, const ScreenOut& scre
   d.z.assign(size_t(d.width) * d.height, 1.0f);  // E19: start at the far plane
   d.owner.assign(d.z.size(), -1);
   const bool test = plan.depth_test;
+  const DepthQuantizer quantize(scene.depth_format);
   Snapshots snaps{log};
   if (log) {
     log->set("eq", test ? ojson::array({"E18", "E19"}) : ojson::array({"E18"}));
     log->set("depth_test", test);
-    log->set("format", "float32");
+    log->set("format", to_string(scene.depth_format));
     for (const Span& s : raster.spans) snaps.zlo = std::min({snaps.zlo, s.za, s.zb}), snaps.zhi = std::max({snaps.zhi, s.za, s.zb});
     log->set("grey_scale", {{"white", snaps.zlo}, {"dark", snaps.zhi}, {"black", "empty (z = 1)"}});
   }
@@ -58,7 +71,7 @@ DepthOut depth_stage(const Scene& scene, const Plan& plan, const ScreenOut& scre
       int32_t* owner = &d.owner[size_t(s.y) * d.width];
       const SpanDepth depth(s);
       for (int32_t i = s.first; i <= s.last; ++i) {
-        const float z = float(depth.at(i + 0.5));
+        const float z = quantize(depth.at(i + 0.5));
         // E19: strictly nearer wins, ties keep the first. Without the test, z < 1 still holds
         // back a polygon on the far plane, as the cleared buffer would.
         const bool keep = z < (test ? Z[i] : 1.0f);

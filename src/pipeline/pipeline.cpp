@@ -35,7 +35,10 @@ RunResult run_pipeline(const Scene& scene, const Plan& plan, Recorder& rec) {
   return r;
 }
 
-ojson conventions() {
+ojson conventions(const Scene& scene) {
+  const std::string arithmetic = scene.arithmetic == Arithmetic::Exact
+      ? "exact: vertices snapped to 1/256 pixel, coverage decided in 64-bit integers"
+      : std::string(to_string(scene.arithmetic)) + ": the lecture's incremental x += dx/dy per scanline, unsnapped";
   return {{"eye", "left-handed: x right, y up, looking down +z"},
           {"matrices", "column vectors p' = M p; written row by row"},
           {"clip", "-w<=x<=w, -w<=y<=w, 0<=z<=w; boundaries w+x, w-x, w+y, w-y, z, w-z"},
@@ -44,8 +47,8 @@ ojson conventions() {
           {"rows", "row 0 at the top"},
           {"front_faces", "clockwise as the viewer sees them (E9), unless front_face is ccw"},
           {"fill", "top-left: a span is [xstart, xend); an edge owns scanlines y1 <= y < y2 (E17)"},
-          {"arithmetic", "exact: vertices snapped to 1/256 pixel, coverage in 64-bit integers"},
-          {"depth_buffer", "float32, cleared to 1; a fragment is kept iff z < Z (E19)"},
+          {"arithmetic", arithmetic},
+          {"depth_buffer", std::string(to_string(scene.depth_format)) + ", cleared to 1; a fragment is kept iff z < Z (E19)"},
           {"colour", "linear RGB, clamped to [0, 1] and rounded to 8 bits in PNGs; no gamma"}};
 }
 
@@ -69,7 +72,7 @@ void write_trace(const Scene& scene, const Plan& plan, const RunResult& result, 
   m["scene_file"] = std::filesystem::path(scene.file).filename().string();
   m["scene"] = scene.source;
   m["image"] = {{"width", scene.width}, {"height", scene.height}};
-  m["conventions"] = conventions();
+  m["conventions"] = conventions(scene);
   m["defaults_applied"] = scene.defaults_applied;
   m["plan"] = plan.to_json();
   m["trace_filter"] = rec.filter_json();

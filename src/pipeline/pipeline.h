@@ -18,7 +18,7 @@ struct RunResult {
 RunResult run_pipeline(const Scene& scene, const Plan& plan, Recorder& recorder);
 
 // The manifest's fixed facts: the conventions every number in the trace follows.
-ojson conventions();
+ojson conventions(const Scene& scene);
 
 // Writes the frame (colour.png, depth.exr, depth.png) into dir; returns their names.
 ojson write_frame(const Frame& frame, const std::string& dir);

@@ -11,7 +11,6 @@ namespace pt {
 // The vertices a trace shows: those of the polygons it shows (all, unless --polygons).
 std::vector<bool> traced_vertices(const Topology& topology, const StageLog& log);
 
-enum class RasterMode { Exact };  // float and double arrive with the robustness work
 
 WorldOut world_stage(const Scene& scene, const Plan& plan, StageLog* log);                  // E1-E5, E7, E8
 EyeOut eye_stage(const Scene& scene, const WorldOut& world, StageLog* log);                 // E6

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <sstream>
 
 #include "pipeline/transforms.h"
@@ -222,6 +223,42 @@ struct Loader {
       top["shading"].fail("expected one of \"none\", \"flat\"; found \"" + s + "\"");
   }
 
+  // The accuracy knobs: { "raster": { "arithmetic": ... }, "depth": { "format": ... } }.
+  template <class E>
+  E choice(const Node& parent, const char* key, std::initializer_list<E> options, E def) {
+    if (!parent.has(key)) {
+      defaulted(parent, key, std::string(to_string(def)));
+      return def;
+    }
+    std::string v = parent[key].string(), list;
+    for (E e : options) {
+      if (v == to_string(e)) return e;
+      list += std::string(list.empty() ? "" : ", ") + "\"" + to_string(e) + "\"";
+    }
+    parent[key].fail("expected one of " + list + "; found \"" + v + "\"");
+  }
+
+  void knobs(const Node& top) {
+    auto section = [&](const char* name, const char* key) {
+      if (!top.has(name)) {
+        scene.defaults_applied[name] = ojson::object();
+        return std::optional<Node>();
+      }
+      Node n = top[name];
+      n.expect_object();
+      n.only_keys({key});
+      return std::optional<Node>(n);
+    };
+    if (auto r = section("raster", "arithmetic"))
+      scene.arithmetic = choice(*r, "arithmetic", {Arithmetic::Exact, Arithmetic::Float, Arithmetic::Double}, Arithmetic::Exact);
+    else
+      scene.defaults_applied["raster"]["arithmetic"] = "exact";
+    if (auto d = section("depth", "format"))
+      scene.depth_format = choice(*d, "format", {DepthFormat::Float32, DepthFormat::Unorm16, DepthFormat::Unorm24}, DepthFormat::Float32);
+    else
+      scene.defaults_applied["depth"]["format"] = "float32";
+  }
+
   void lights(const Node& top) {
     if (!top.has("lights")) {
       defaulted(top, "lights", ojson::array());
@@ -403,13 +440,14 @@ struct Loader {
 
   void load(const Node& top) {
     top.expect_object();
-    top.only_keys({"pipetrace", "image", "camera", "shading", "lights", "objects", "cull", "front_face"});
+    top.only_keys({"pipetrace", "image", "camera", "shading", "raster", "depth", "lights", "objects", "cull", "front_face"});
     if (!top.has("pipetrace")) top.fail("missing \"pipetrace\": 1 (the scene format version)");
     if (!top["pipetrace"].json().is_number() || top["pipetrace"].json() != 1)
       top["pipetrace"].fail("this pipetrace reads scene format 1; found " + top["pipetrace"].brief());
     image(top);
     camera(top);
     shading(top);
+    knobs(top);
     lights(top);
     scene_cull = top.has("cull") ? top["cull"].boolean() : defaulted(top, "cull", true);
     scene_ccw = top.has("front_face") ? winding(top["front_face"]) : (defaulted(top, "front_face", std::string("cw")), false);

@@ -12,6 +12,24 @@ const char* to_string(Shading s) {
   return "?";
 }
 
+const char* to_string(Arithmetic a) {
+  switch (a) {
+    case Arithmetic::Exact: return "exact";
+    case Arithmetic::Float: return "float";
+    case Arithmetic::Double: return "double";
+  }
+  return "?";
+}
+
+const char* to_string(DepthFormat f) {
+  switch (f) {
+    case DepthFormat::Float32: return "float32";
+    case DepthFormat::Unorm16: return "unorm16";
+    case DepthFormat::Unorm24: return "unorm24";
+  }
+  return "?";
+}
+
 bool Scene::lit() const { return shading != Shading::None && !lights.empty(); }
 
 size_t Scene::polygon_count() const {

@@ -24,6 +24,17 @@ struct InputError : std::runtime_error {
 enum class Shading { None, Flat, Gouraud, Phong };
 const char* to_string(Shading s);
 
+// The rasterizer's arithmetic (E16, E17). exact: vertices snapped to 1/256 pixel and every
+// decision made in 64-bit integers. float / double: the lecture's incremental form,
+// x += dx/dy per scanline, in that precision, kept so a learner can watch it fail.
+enum class Arithmetic { Exact, Float, Double };
+const char* to_string(Arithmetic a);
+
+// The z-buffer's number format (E19): 32-bit float, or unsigned integers of 16 or 24 bits
+// holding round(zs * (2^n - 1)).
+enum class DepthFormat { Float32, Unorm16, Unorm24 };
+const char* to_string(DepthFormat f);
+
 struct Material {
   dvec3 colour{0.8, 0.8, 0.8};
   double ka = 1.0, kd = 0.8, ks = 0.0, n = 10.0;  // E24
@@ -71,6 +82,8 @@ struct Scene {
   dvec3 background{0, 0, 0};
   Camera camera;
   Shading shading = Shading::Flat;
+  Arithmetic arithmetic = Arithmetic::Exact;
+  DepthFormat depth_format = DepthFormat::Float32;
   std::vector<Light> lights;
   std::vector<Object> objects;  // parents before children, in file order (E5 draw order)
   ojson defaults_applied = ojson::object();  // JSON path -> value, for every default used
