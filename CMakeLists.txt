@@ -35,6 +35,7 @@ add_library(pipetrace_core STATIC
   src/pipeline/pipeline.cpp
   src/trace/recorder.cpp
   src/frame/image_io.cpp
+  src/robust/hard_cases.cpp
 )
 target_include_directories(pipetrace_core PUBLIC src)
 target_compile_options(pipetrace_core PRIVATE -Wall -Wextra -Wpedantic)
