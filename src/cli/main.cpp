@@ -1,4 +1,5 @@
 // The `pipetrace` command: render, trace and bench a scene.
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <sstream>
@@ -6,6 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli/bench.h"
+#include "robust/hard_cases.h"
 #include "pipeline/pipeline.h"
 #include "scene/load.h"
 
@@ -92,6 +94,31 @@ TraceFilter make_filter(const std::string& stages, const std::string& polygons, 
   return f;
 }
 
+// The suite as a table: a case per row, an arithmetic per column; exit 1 if exact breaks any.
+int print_hard_cases() {
+  const Arithmetic modes[] = {Arithmetic::Exact, Arithmetic::Float, Arithmetic::Double};
+  bool exact_ok = true;
+  std::printf("%-24s %-8s %-8s %-8s\n", "case", "exact", "float", "double");
+  std::vector<std::string> details;
+  for (const std::string& id : hard_case_ids()) {
+    std::printf("%-24s", id.c_str());
+    for (Arithmetic a : modes) {
+      HardCaseResult r = run_hard_case(id, a);
+      if (a == Arithmetic::Exact) exact_ok &= r.holds;
+      std::printf(" %-8s", r.holds ? "holds" : "BREAKS");
+      details.push_back(id + " [" + to_string(a) + "]: " + r.property + ": " + r.detail);
+    }
+    std::printf("\n");
+  }
+  std::printf("\n");
+  for (const std::string& d : details) std::printf("%s\n", d.c_str());
+  std::printf("\ndepth precision (case 8): smallest separation of two parallel planes kept in order\n");
+  std::printf("%-8s %8s %8s %8s %14s %14s\n", "format", "D", "F", "ze", "measured", "E14 predicts");
+  for (const DepthPrecisionRow& r : depth_precision_table())
+    std::printf("%-8s %8g %8g %8g %14.6g %14.6g\n", to_string(r.format), r.D, r.F, r.ze, r.smallest_separation, r.predicted);
+  return exact_ok ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -114,10 +141,21 @@ int main(int argc, char** argv) {
   trace->add_option("--window", window, "only pixels x0 <= i < x1, y0 <= j < y1: x0,y0,x1,y1");
   trace->add_option("--snapshot-every", every, "z-buffer snapshot every K polygons (0: only the final one)");
   bench->add_option("--runs", runs, "runs per measurement (the median is shown)")->check(CLI::Range(1, 1000));
+  std::string arithmetic, depth_format;
+  for (auto* c : {render, trace, bench}) {
+    c->add_option("--arithmetic", arithmetic, "rasterizer arithmetic, overriding the scene's")->check(CLI::IsMember({"exact", "float", "double"}));
+    c->add_option("--depth-format", depth_format, "z-buffer format, overriding the scene's")->check(CLI::IsMember({"float32", "unorm16", "unorm24"}));
+  }
+  auto* hard = app.add_subcommand("hard-cases", "run the hard-case suite in every arithmetic and print which cases break");
 
   CLI11_PARSE(app, argc, argv);
+  if (hard->parsed()) return print_hard_cases();
   try {
     Scene scene = load_scene(scene_path);
+    if (!arithmetic.empty())
+      scene.arithmetic = arithmetic == "float" ? Arithmetic::Float : arithmetic == "double" ? Arithmetic::Double : Arithmetic::Exact;
+    if (!depth_format.empty())
+      scene.depth_format = depth_format == "unorm16" ? DepthFormat::Unorm16 : depth_format == "unorm24" ? DepthFormat::Unorm24 : DepthFormat::Float32;
     Plan plan = make_plan(scene, PlanOptions{full});
     if (bench->parsed()) return run_bench(scene, plan, runs);
     TraceFilter filter = make_filter(stages, polygons, window, every);
