@@ -128,9 +128,14 @@ std::vector<Crossing> crossings(const ojson& rec, const std::string& plane) {
   return c;
 }
 
-// Checks one plane's two crossings against hand values, in either order.
+// Checks one plane's two crossings against hand values, in either order. The hand values
+// follow the polygon's edge order; the trace walks each crossing edge from its inside end
+// (b0 > 0), so a hand value with b0 < 0 is the same crossing seen from the other end:
+// b0 and b1 swap and t becomes 1 - t.
 void check_crossings(const ojson& rec, const std::string& plane, std::vector<Crossing> want) {
   std::vector<Crossing> got = crossings(rec, plane);
+  for (Crossing& w : want)
+    if (w.b0 < 0) w = {w.b1, w.b0, 1 - w.t};
   INFO("plane " << plane);
   REQUIRE(got.size() == want.size());
   auto by_b0 = [](const Crossing& a, const Crossing& b) { return a.b0 < b.b0; };

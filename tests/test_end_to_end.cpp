@@ -295,9 +295,14 @@ ClipCounts check_clip_records(const json& clip) {
         const double b0 = boundary(a, plane), b1 = boundary(b, plane);
         if (b0 >= 0) mine.push_back(a);
         if ((b0 > 0 && b1 < 0) || (b0 < 0 && b1 > 0)) {
-          const double t = b0 / (b0 - b1);
-          mine.push_back({a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), a[2] + t * (b[2] - a[2]), a[3] + t * (b[3] - a[3])});
-          edges.push_back({i, (i + 1) % sz});
+          // E13 from the edge's inside end (the trace's convention, so that two polygons
+          // sharing the edge compute the same vertex).
+          const bool fwd = b0 > 0;
+          const V4 &f = fwd ? a : b, &g = fwd ? b : a;
+          const double bf = fwd ? b0 : b1, bg = fwd ? b1 : b0;
+          const double t = bf / (bf - bg);
+          mine.push_back({f[0] + t * (g[0] - f[0]), f[1] + t * (g[1] - f[1]), f[2] + t * (g[2] - f[2]), f[3] + t * (g[3] - f[3])});
+          edges.push_back(fwd ? std::array<size_t, 2>{i, (i + 1) % sz} : std::array<size_t, 2>{(i + 1) % sz, i});
         }
       }
       // Each recorded crossing: its edge, b0, b1 from the previous vertices; t = b0/(b0-b1);
@@ -358,8 +363,9 @@ TEST_CASE("e2e: a polygon cut by the near plane, with t worked out by hand") {
   // tests/scenes/near_cut.json: eye at the origin, D = 1, F = 10, h = 1, so (E10) the clip z
   // is (10/9)(ze - 1) and w = ze. The ramp runs from ze = 0.5 (z = -5/9, outside near) to
   // ze = 3 (z = 20/9), |x|, |y| <= 0.2 < w everywhere: only the near plane cuts. Edge 1 -> 2:
-  // t = (-5/9)/(-5/9 - 20/9) = 0.2; edge 3 -> 0: t = (20/9)/(20/9 + 5/9) = 0.8; both new
-  // vertices at ze = 0.5 + 0.2 * 2.5 = 3 - 0.8 * 2.5 = 1 = D: w = 1, z = 0.
+  // walked from its inside end 2 (the trace's convention), t = (20/9)/(20/9 + 5/9) = 0.8;
+  // edge 3 -> 0: t = (20/9)/(20/9 + 5/9) = 0.8; both new vertices at ze = 3 - 0.8 * 2.5 = 1 = D:
+  // w = 1, z = 0.
   Scratch s("near-cut");
   Run r = pipetrace("trace " + quote(std::string(PIPETRACE_SOURCE_DIR) + "/tests/scenes/near_cut.json") + " -o " + quote(s / "out"), s);
   INFO("stderr: " << r.err);
@@ -374,8 +380,8 @@ TEST_CASE("e2e: a polygon cut by the near plane, with t worked out by hand") {
   const json& near = rec["planes"][0];
   CHECK(near["plane"] == "near");
   REQUIRE(near["crossings"].size() == 2);
-  CHECK(near["crossings"][0]["edge"] == json::array({1, 2}));
-  CHECK(near["crossings"][0]["t"].get<double>() == doctest::Approx(0.2).epsilon(1e-12));
+  CHECK(near["crossings"][0]["edge"] == json::array({2, 1}));
+  CHECK(near["crossings"][0]["t"].get<double>() == doctest::Approx(0.8).epsilon(1e-12));
   CHECK(near["crossings"][1]["edge"] == json::array({3, 0}));
   CHECK(near["crossings"][1]["t"].get<double>() == doctest::Approx(0.8).epsilon(1e-12));
   for (const auto& x : near["crossings"]) {

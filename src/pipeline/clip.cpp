@@ -21,6 +21,19 @@ ojson vertex_rows(const std::vector<ClipVertex>& poly) {
   return r;
 }
 
+// The new vertex lies on the plane; rounding in P0 + t (P1 - P0) can leave it a hair outside
+// (w - z = -7e-15, so zs = 1.0000000000000002). Put it exactly on.
+void onto_plane(int plane, dvec4& p) {
+  switch (plane) {
+    case 0: p.x = -p.w; break;  // left: w + x = 0
+    case 1: p.x = p.w; break;   // right: w - x = 0
+    case 2: p.y = -p.w; break;  // bottom
+    case 3: p.y = p.w; break;   // top
+    case 4: p.z = 0; break;     // near: z = 0
+    case 5: p.z = p.w; break;   // far: w - z = 0
+  }
+}
+
 // E13 against one plane: keep vertices with b >= 0, add one where an edge strictly crosses.
 void clip_plane(int plane, const std::vector<ClipVertex>& in, std::vector<ClipVertex>& out, ojson* crossings) {
   out.clear();
@@ -31,11 +44,19 @@ void clip_plane(int plane, const std::vector<ClipVertex>& in, std::vector<ClipVe
     double b0 = boundaries(a.p).b[plane], b1 = boundaries(b.p).b[plane];
     if (b0 >= 0) out.push_back(a);
     if ((b0 > 0 && b1 < 0) || (b0 < 0 && b1 > 0)) {
-      double t = b0 / (b0 - b1);
-      ClipVertex v{a.p + t * (b.p - a.p)};
+      // Always from the inside end to the outside one: a neighbour that walks this edge the
+      // other way computes the very same vertex, bit for bit, so shared edges stay shared.
+      const bool forward = b0 > 0;
+      const ClipVertex &from = forward ? a : b, &to = forward ? b : a;
+      const double bf = forward ? b0 : b1, bt = forward ? b1 : b0;
+      const double t = bf / (bf - bt);
+      ClipVertex v{from.p + t * (to.p - from.p)};
+      onto_plane(plane, v.p);
       out.push_back(v);
-      if (crossings)
-        crossings->push_back({{"edge", {i, (i + 1) % n}}, {"b0", b0}, {"b1", b1}, {"t", t}, {"vertex", arr(v.p)}});
+      if (crossings) {
+        const size_t fi = forward ? i : (i + 1) % n, ti = forward ? (i + 1) % n : i;
+        crossings->push_back({{"edge", {fi, ti}}, {"b0", bf}, {"b1", bt}, {"t", t}, {"vertex", arr(v.p)}});
+      }
     }
   }
 }

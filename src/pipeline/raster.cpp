@@ -150,6 +150,7 @@ class Rasterizer {
     v_.clear();
     for (uint32_t i = screen.offsets[k]; i < screen.offsets[k + 1]; ++i) {
       const ScreenVertex& s = screen.vertices[i];
+      if (!std::isfinite(s.x) || !std::isfinite(s.y)) return;  // the loader refuses overflow; never convert NaN
       v_.push_back({Mode::coord(guard(s.x, scene_.width)), Mode::coord(guard(s.y, scene_.height)), s.z});
     }
     const typename Mode::N a2 = area2(v_);

@@ -520,6 +520,25 @@ std::string overflowing_number(const std::string& text) {
   return tracker.path() + ": the number " + tracker.token() + " ";
 }
 
+// Finite numbers can still overflow when multiplied (scale 1e300 twice): refuse a scene whose
+// matrices or world positions are not finite, before any stage sees a NaN.
+void check_world_finite(const Scene& scene) {
+  const std::vector<dmat4> world = world_matrices(scene);
+  for (size_t o = 0; o < scene.objects.size(); ++o) {
+    const Object& obj = scene.objects[o];
+    for (int c = 0; c < 4; ++c)
+      for (int r = 0; r < 4; ++r)
+        if (!std::isfinite(world[o][c][r]))
+          throw InputError(scene.file + ": " + obj.path + ".transform: the transforms multiply to a matrix with entries beyond 1e308; use smaller factors");
+    for (size_t v = 0; v < obj.vertices.size(); ++v) {
+      const dvec4 p = world[o] * dvec4(obj.vertices[v], 1.0);
+      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+        throw InputError(scene.file + ": " + obj.path + ".vertices[" + std::to_string(v) +
+                         "]: its transforms place it beyond 1e308; use smaller coordinates or factors");
+    }
+  }
+}
+
 }  // namespace
 
 std::string polygon_problem(const std::vector<dvec3>& p) {
@@ -576,6 +595,7 @@ Scene parse_scene(const std::string& text, const std::string& file, const std::s
   }
   Loader loader{scene, base_dir};
   loader.load(Node(j, "", file));
+  check_world_finite(scene);
   scene.source = j;
   if (scene.polygon_count() == 0) throw InputError(file + ": objects: the scene has no polygons to draw");
   return scene;

@@ -2,7 +2,9 @@
 
 #include <cmath>
 #include <filesystem>
+#include <cstdlib>
 #include <fstream>
+#include <sstream>
 
 #include <tiny_obj_loader.h>
 
@@ -28,14 +30,19 @@ void load_obj(const std::string& file, const std::string& where, Object& obj) {
   const auto& attrib = reader.GetAttrib();
   const auto& v = attrib.vertices;
   if (v.empty()) fail("has no vertices (\"v x y z\" lines); is it an OBJ file?");
-  // tinyobjloader reads "nan" and "inf" as 0, so look at the text itself for them.
+  // tinyobjloader reads "nan" and "inf" as 0, so read each vertex line's numbers ourselves.
   {
     std::ifstream in(file);
     std::string line;
     for (int n = 1; std::getline(in, line); ++n) {
       if (line.rfind("v ", 0) != 0) continue;
-      for (const char* bad : {"nan", "NaN", "NAN", "inf", "Inf", "INF"})
-        if (line.find(bad) != std::string::npos) fail("line " + std::to_string(n) + ": a vertex coordinate is not a finite number: " + line);
+      std::istringstream words(line.substr(2));
+      for (std::string w; words >> w;) {
+        char* end = nullptr;
+        const double x = std::strtod(w.c_str(), &end);
+        if (*end != '\0' || !std::isfinite(x))
+          fail("line " + std::to_string(n) + ": the vertex coordinate \"" + w + "\" is not a finite number");
+      }
     }
   }
   for (size_t i = 0; i < v.size(); i += 3) obj.vertices.push_back({v[i], v[i + 1], v[i + 2]});
