@@ -557,7 +557,8 @@ TEST_CASE("e2e: --polygons 1 leaves only polygon 1's records") {
   CHECK(cull["records"][0]["face"] == 0);
   for (const char* f : {"04-clip.json", "05-screen.json", "06-raster.json", "07-depth.json", "08-shade.json"}) {
     CAPTURE(f);
-    for (const auto& rec : read_json(s / ("out/" + std::string(f)))["records"]) CHECK(rec["polygon"] == 1);
+    const json stage = read_json(s / ("out/" + std::string(f)));  // kept alive while we loop over it
+    for (const auto& rec : stage["records"]) CHECK(rec["polygon"] == 1);
   }
 }
 

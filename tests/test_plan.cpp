@@ -515,3 +515,37 @@ TEST_CASE("plan: the same square lit (flat, E24/E25) has the colour worked out b
   CHECK(bg.g == float(0.2));
   CHECK(bg.b == float(0.3));
 }
+
+TEST_CASE("plan: a quad lying exactly on the near plane is drawn the same by the reduced and the full plan") {
+  // Found in review: the planner's bounding-box test (one matrix product) and the clipper's
+  // per-polygon test (three) round differently, so a tie on the plane must be left to the
+  // clipper. The quad sits at ze = D = 1 for cameras moved along the view axis: world z = C + 1.
+  for (double c : {-3.0, -1.7, -0.3, 0.1, 2.9, 7.3}) {
+    CAPTURE(c);
+    ojson j = {{"pipetrace", 1}, {"image", {{"width", 16}, {"height", 16}}},
+               {"camera", {{"eye", {0.0, 0.0, c}}, {"target", {0.0, 0.0, c + 5}}, {"D", 1}, {"F", 10}, {"h", 1}}},
+               {"shading", "none"},
+               {"objects", {{{"vertices", {{-3, 3, c + 1}, {3, 3, c + 1}, {3, -3, c + 1}, {-3, -3, c + 1}}},
+                             {"faces", {{0, 1, 2, 3}}}}}}};
+    pt::Scene s = parse(j);
+    pt::Plan reduced = pt::make_plan(s), full = pt::make_plan(s, pt::PlanOptions{true});
+    CHECK(reduced.object_clip[0] != pt::ObjectClip::Reject);
+    CHECK(render(s, reduced).rgb == render(s, full).rgb);
+  }
+}
+
+TEST_CASE("shade: a light exactly at the centroid gives a finite colour (E24)") {
+  // Unit square at ze = 2 facing the eye, material C = (1, 1, 1), kd = 0.5, ks = 1, n = 0.
+  // A point light exactly at the centroid has no direction L: the model takes L = N, so
+  // N.L = 1 and R = N; V = N as well (the eye is straight in front): diffuse 0.5, specular
+  // 1 * 1^0 = 1, I = 1.5 (the PNG clamps it, the Frame keeps it).
+  ojson j = {{"pipetrace", 1}, {"image", {{"width", 8}, {"height", 8}}},
+             {"camera", {{"D", 1}, {"F", 10}, {"h", 1}}},
+             {"lights", {{{"type", "point"}, {"position", {0, 0, 2}}}}},
+             {"objects", {{{"vertices", {{-1, 1, 2}, {1, 1, 2}, {1, -1, 2}, {-1, -1, 2}}}, {"faces", {{0, 1, 2, 3}}},
+                           {"material", {{"color", {1, 1, 1}}, {"ka", 0}, {"kd", 0.5}, {"ks", 1}, {"n", 0}}}}}}};
+  pt::Scene s = parse(j);
+  pt::Frame f = render(s, pt::make_plan(s));
+  for (float v : f.rgb) CHECK(std::isfinite(v));
+  CHECK(f.rgb[3 * (4 * 8 + 4)] == doctest::Approx(1.5));
+}

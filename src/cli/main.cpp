@@ -85,7 +85,11 @@ TraceFilter make_filter(const std::string& stages, const std::string& polygons, 
     auto parts = split(window, ',');
     if (parts.size() != 4) throw InputError("--window: expected x0,y0,x1,y1 (pixels x0 <= i < x1, y0 <= j < y1)");
     std::array<int, 4> w{};
-    for (int k = 0; k < 4; ++k) w[k] = int(parse_int(parts[k], "--window"));
+    for (int k = 0; k < 4; ++k) {
+      const long long v = parse_int(parts[k], "--window");
+      if (v < 0 || v > kMaxImageSide) throw InputError("--window: " + parts[k] + " is outside 0 to " + std::to_string(kMaxImageSide));
+      w[k] = int(v);
+    }
     if (w[2] <= w[0] || w[3] <= w[1]) throw InputError("--window: x1 must exceed x0 and y1 must exceed y0");
     f.window = w;
   }
@@ -152,10 +156,14 @@ int main(int argc, char** argv) {
   if (hard->parsed()) return print_hard_cases();
   try {
     Scene scene = load_scene(scene_path);
-    if (!arithmetic.empty())
-      scene.arithmetic = arithmetic == "float" ? Arithmetic::Float : arithmetic == "double" ? Arithmetic::Double : Arithmetic::Exact;
-    if (!depth_format.empty())
-      scene.depth_format = depth_format == "unorm16" ? DepthFormat::Unorm16 : depth_format == "unorm24" ? DepthFormat::Unorm24 : DepthFormat::Float32;
+    if (!arithmetic.empty()) {  // CLI11 has checked the name
+      scene.arithmetic = *from_string(arithmetic, {Arithmetic::Exact, Arithmetic::Float, Arithmetic::Double});
+      scene.override_knob("raster", "arithmetic", arithmetic);
+    }
+    if (!depth_format.empty()) {
+      scene.depth_format = *from_string(depth_format, {DepthFormat::Float32, DepthFormat::Unorm16, DepthFormat::Unorm24});
+      scene.override_knob("depth", "format", depth_format);
+    }
     Plan plan = make_plan(scene, PlanOptions{full});
     if (bench->parsed()) return run_bench(scene, plan, runs);
     TraceFilter filter = make_filter(stages, polygons, window, every);

@@ -119,10 +119,10 @@ ClipOut clip_stage(const Scene& scene, const Plan& plan, const Topology& topo, c
     if (!any_out) {
       if (traced) rec["verdict"] = "accept", rec["eq_verdict"] = "E12", log->add(rec);
     } else {
-      ojson planes = ojson::array();
+      ojson planes = traced ? ojson::array() : ojson();  // no allocation unless traced
       for (int plane = 0; plane < 6 && poly.size() >= 3; ++plane) {
         if (!(any_out >> plane & 1)) continue;  // no vertex was ever outside this plane
-        ojson crossings = ojson::array();
+        ojson crossings = traced ? ojson::array() : ojson();
         clip_plane(plane, poly, next, traced ? &crossings : nullptr);
         poly.swap(next);
         if (traced) planes.push_back({{"plane", kPlaneNames[plane]}, {"eq", "E13"}, {"crossings", crossings}, {"after", vertex_rows(poly)}});

@@ -2,7 +2,6 @@
 #include <algorithm>
 #include <cstdio>
 
-#include "frame/image_io.h"
 #include "pipeline/stages.h"
 
 namespace pt {
@@ -29,18 +28,6 @@ struct DepthQuantizer {
   }
 };
 
-struct Snapshots {
-  StageLog* log;
-  double zlo = 1.0, zhi = 0.0;  // one grey scale for every snapshot, from all spans' ends
-  ojson take(const DepthOut& d, const std::string& name) {
-    auto [exr_rel, exr] = log->file(name + ".exr");
-    auto [png_rel, png] = log->file(name + ".png");
-    write_depth_exr(exr, d.width, d.height, d.z);
-    write_depth_png(png, d.width, d.height, d.z, zlo, zhi);
-    return {{"exr", exr_rel}, {"png", png_rel}};
-  }
-};
-
 }  // namespace
 
 DepthOut depth_stage(const Scene& scene, const Plan& plan, const ScreenOut& screen, const RasterOut& raster,
@@ -51,20 +38,21 @@ DepthOut depth_stage(const Scene& scene, const Plan& plan, const ScreenOut& scre
   d.owner.assign(d.z.size(), -1);
   const bool test = plan.depth_test;
   const DepthQuantizer quantize(scene.depth_format);
-  Snapshots snaps{log};
+  double zlo = 1.0, zhi = 0.0;  // one grey scale for every snapshot, from all spans' ends
   if (log) {
     log->set("eq", test ? ojson::array({"E18", "E19"}) : ojson::array({"E18"}));
     log->set("depth_test", test);
     log->set("format", to_string(scene.depth_format));
-    for (const Span& s : raster.spans) snaps.zlo = std::min({snaps.zlo, s.za, s.zb}), snaps.zhi = std::max({snaps.zhi, s.za, s.zb});
-    log->set("grey_scale", {{"white", snaps.zlo}, {"dark", snaps.zhi}, {"black", "empty (z = 1)"}});
+    for (const Span& s : raster.spans) zlo = std::min({zlo, s.za, s.zb}), zhi = std::max({zhi, s.za, s.zb});
+    log->set("grey_scale", {{"white", zlo}, {"dark", zhi}, {"black", "empty (z = 1)"}});
   }
   const int every = log ? log->filter().snapshot_every : 0;
   for (uint32_t k = 0; k < screen.size(); ++k) {
     const uint32_t id = screen.ids[k];
     const bool traced = log && log->polygon(id);
     uint32_t fragments = 0, kept = 0;
-    ojson frags = ojson::array();
+    const bool window = traced && log->filter().window.has_value();
+    ojson frags;  // null (no allocation) unless a window is traced
     for (uint32_t si = raster.offsets[k]; si < raster.offsets[k + 1]; ++si) {
       const Span& s = raster.spans[si];
       float* Z = &d.z[size_t(s.y) * d.width];
@@ -75,7 +63,7 @@ DepthOut depth_stage(const Scene& scene, const Plan& plan, const ScreenOut& scre
         // E19: strictly nearer wins, ties keep the first. Without the test, z < 1 still holds
         // back a polygon on the far plane, as the cleared buffer would.
         const bool keep = z < (test ? Z[i] : 1.0f);
-        if (traced && log->filter().window && log->pixel(i, s.y))
+        if (window && log->pixel(i, s.y))
           frags.push_back({{"pixel", {i, s.y}}, {"z", z}, {"Z_before", Z[i]}, {"kept", keep}});
         ++fragments;
         if (keep) Z[i] = z, owner[i] = int32_t(si), ++kept;
@@ -83,15 +71,18 @@ DepthOut depth_stage(const Scene& scene, const Plan& plan, const ScreenOut& scre
     }
     if (!traced) continue;
     ojson rec = {{"polygon", id}, {"eq", test ? "E19" : "E18"}, {"fragments", fragments}, {"kept", kept}, {"rejected", fragments - kept}};
-    if (log->filter().window) rec["window_fragments"] = frags;
+    if (window) {
+      log->count(frags.size());
+      rec["window_fragments"] = frags.is_null() ? ojson::array() : frags;
+    }
     if (every > 0 && (k + 1) % every == 0 && k + 1 < screen.size()) {
       char name[40];
       std::snprintf(name, sizeof name, "after-polygon-%04u", id);
-      rec["snapshot"] = snaps.take(d, name);
+      rec["snapshot"] = log->depth_snapshot(name, d.width, d.height, d.z, zlo, zhi);
     }
     log->add(rec);
   }
-  if (log) log->set("final", snaps.take(d, "final"));
+  if (log) log->set("final", log->depth_snapshot("final", d.width, d.height, d.z, zlo, zhi));
   return d;
 }
 

@@ -74,6 +74,7 @@ void write_trace(const Scene& scene, const Plan& plan, const RunResult& result, 
   m["image"] = {{"width", scene.width}, {"height", scene.height}};
   m["conventions"] = conventions(scene);
   m["defaults_applied"] = scene.defaults_applied;
+  m["overrides"] = scene.overrides;
   m["plan"] = plan.to_json();
   m["trace_filter"] = rec.filter_json();
   m["stages"] = stages;

@@ -24,7 +24,8 @@ ScreenOut screen_stage(const Scene& scene, const ClipOut& clip, StageLog* log) {
       for (uint32_t i = out.offsets[k]; i < out.offsets[k + 1]; ++i) {
         const dvec4& c = clip.vertices[i].p;
         const ScreenVertex& s = out.vertices[i];
-        verts.push_back({{"clip", arr(c)}, {"ndc", {c.x / c.w, c.y / c.w, c.z / c.w}}, {"pixel", {s.x, s.y}}});
+        const double inv_w = s.inv_w;  // the same product the stage computed
+        verts.push_back({{"clip", arr(c)}, {"ndc", {c.x * inv_w, c.y * inv_w, c.z * inv_w}}, {"pixel", {s.x, s.y}}});
       }
       log->add({{"polygon", out.ids[k]}, {"eq", "E14"}, {"eq_viewport", "E15"}, {"vertices", verts}});
     }

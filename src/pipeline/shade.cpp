@@ -16,7 +16,10 @@ struct Reflection {
 
 // E24 at point P with unit normal N, seen from the eye at E.
 Reflection phong_model(const Scene& scene, const Material& m, const dvec3& P, const dvec3& N, const dvec3& E, bool trace) {
-  const dvec3 V = glm::normalize(E - P);
+  // A surface point at the eye (an edge-on polygon) or at a light has no direction to it:
+  // take the normal, rather than normalising a zero vector into NaN.
+  auto unit = [&](const dvec3& v) { return glm::length(v) > 0 ? glm::normalize(v) : N; };
+  const dvec3 V = unit(E - P);
   dvec3 ambient(0.0);
   for (const Light& l : scene.lights)
     if (l.type == Light::Ambient) ambient += l.intensity;
@@ -24,13 +27,14 @@ Reflection phong_model(const Scene& scene, const Material& m, const dvec3& P, co
   ojson lights;  // null, and allocation-free, unless traced
   for (const Light& l : scene.lights) {
     if (l.type == Light::Ambient) continue;
-    const dvec3 L = l.type == Light::Point ? glm::normalize(l.position - P) : -l.direction;
+    const dvec3 L = l.type == Light::Point ? unit(l.position - P) : -l.direction;
     const double NL = glm::dot(N, L);
     const dvec3 R = 2.0 * NL * N - L;
     const double RV = glm::dot(R, V);
     const dvec3 diffuse = l.intensity * m.kd * m.colour * std::max(0.0, NL);
     // The specular term is 0 where the light is behind the surface (N.L <= 0).
-    const dvec3 specular = NL > 0 ? l.intensity * m.ks * std::pow(std::max(0.0, RV), m.n) : dvec3(0.0);
+    // (and where R.V <= 0: pow(0, 0) would otherwise be 1 for n = 0)
+    const dvec3 specular = NL > 0 && RV > 0 ? l.intensity * m.ks * std::pow(RV, m.n) : dvec3(0.0);
     r.I += diffuse + specular;
     if (trace)
       lights.push_back({{"L", arr(L)}, {"N_dot_L", NL}, {"R", arr(R)}, {"R_dot_V", RV},

@@ -24,9 +24,14 @@ ObjectClip classify(const Object& obj, const dmat4& to_clip, std::string& why) {
   int outside_count[6] = {};
   for (int c = 0; c < 8; ++c) {
     dvec3 corner((c & 1) ? hi.x : lo.x, (c & 2) ? hi.y : lo.y, (c & 4) ? hi.z : lo.z);
-    Boundaries b = boundaries(to_clip * dvec4(corner, 1.0));
+    const dvec4 q = to_clip * dvec4(corner, 1.0);
+    Boundaries b = boundaries(q);
+    // The clip stage computes these values in another order and rounds differently: decide
+    // for the whole object only with a margin, and leave the near-ties to the clipper.
+    const double margin = 1e-9 * std::max({std::abs(q.x), std::abs(q.y), std::abs(q.z), std::abs(q.w)});
     for (int p = 0; p < 6; ++p) {
-      if (b.b[p] < 0) inside_all = false, ++outside_count[p];
+      if (b.b[p] <= margin) inside_all = false;
+      if (b.b[p] < -margin) ++outside_count[p];
     }
   }
   for (int p = 0; p < 6; ++p)

@@ -204,6 +204,11 @@ struct Loader {
     dvec3 n = c.target - c.eye;
     if (glm::length(n) < 1e-12) cam.fail("eye and target are the same point; the view direction is undefined");
     if (glm::length(c.up) < 1e-12) at("up").fail("up must not be the zero vector; [0, 1, 0] is the usual choice");
+    // E10's entries hF/(D(F-D)) and hF/(F-D) must stay finite, and depth needs some room.
+    if (c.F / c.D > 1e12) at("F").fail("F / D is more than 1e12; no depth buffer can tell depths apart there; bring F nearer or D farther");
+    if (c.h / c.D > 1e6 || c.h / c.D < 1e-6) at("h").fail("h / D (the tangent of half the field of view) must lie between 1e-6 and 1e6");
+    const double p22 = c.h * c.F / (c.D * (c.F - c.D));
+    if (!std::isfinite(p22) || !std::isfinite(c.h * c.F)) cam.fail("D, F and h are so extreme that the perspective matrix (E10) overflows");
     if (glm::length(glm::cross(c.up, glm::normalize(n))) < 1e-9)
       cam.fail("up is parallel to the view direction (target - eye); choose an up that is not");
   }
@@ -230,11 +235,10 @@ struct Loader {
       defaulted(parent, key, std::string(to_string(def)));
       return def;
     }
-    std::string v = parent[key].string(), list;
-    for (E e : options) {
-      if (v == to_string(e)) return e;
-      list += std::string(list.empty() ? "" : ", ") + "\"" + to_string(e) + "\"";
-    }
+    const std::string v = parent[key].string();
+    if (auto e = from_string(v, options)) return *e;
+    std::string list;
+    for (E e : options) list += std::string(list.empty() ? "" : ", ") + "\"" + to_string(e) + "\"";
     parent[key].fail("expected one of " + list + "; found \"" + v + "\"");
   }
 
@@ -530,6 +534,9 @@ void check_world_finite(const Scene& scene) {
       for (int r = 0; r < 4; ++r)
         if (!std::isfinite(world[o][c][r]))
           throw InputError(scene.file + ": " + obj.path + ".transform: the transforms multiply to a matrix with entries beyond 1e308; use smaller factors");
+    // E8 divides by the determinant: a product that underflows to 0 has no normal matrix.
+    if (std::abs(glm::determinant(dmat3(world[o]))) < 1e-200)
+      throw InputError(scene.file + ": " + obj.path + ".transform: the transforms shrink the object to nothing (determinant below 1e-200); use larger factors");
     for (size_t v = 0; v < obj.vertices.size(); ++v) {
       const dvec4 p = world[o] * dvec4(obj.vertices[v], 1.0);
       if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
@@ -541,10 +548,16 @@ void check_world_finite(const Scene& scene) {
 
 }  // namespace
 
-std::string polygon_problem(const std::vector<dvec3>& p) {
-  const size_t n = p.size();
+std::string polygon_problem(const std::vector<dvec3>& corners) {
+  const size_t n = corners.size();
+  // Judge the shape, not its size: move corner 0 to the origin and scale the polygon to ~1.
+  double extent = 0;
+  for (const dvec3& v : corners)
+    for (int c = 0; c < 3; ++c) extent = std::max(extent, std::abs(v[c] - corners[0][c]));
+  std::vector<dvec3> p;
+  for (const dvec3& v : corners) p.push_back(extent > 0 ? (v - corners[0]) / extent : dvec3(0.0));
   for (size_t k = 0; k < n; ++k)
-    if (p[k] == p[(k + 1) % n])
+    if (corners[k] == corners[(k + 1) % n])
       return "corners " + std::to_string(k) + " and " + std::to_string((k + 1) % n) + " are the same point; remove the repeat";
   double size = 0;
   size_t far = 0;

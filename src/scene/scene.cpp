@@ -32,6 +32,11 @@ const char* to_string(DepthFormat f) {
 
 bool Scene::lit() const { return shading != Shading::None && !lights.empty(); }
 
+void Scene::override_knob(const std::string& section, const std::string& key, const std::string& value) {
+  if (defaults_applied.contains(section)) defaults_applied[section].erase(key);
+  overrides[section + "." + key] = value;
+}
+
 size_t Scene::polygon_count() const {
   size_t n = 0;
   for (const Object& o : objects) n += o.face_count();

@@ -1,6 +1,8 @@
 // The scene: what the user wrote in scene.json, validated, with every default made explicit.
 #pragma once
 #include <cstdint>
+#include <initializer_list>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -29,6 +31,14 @@ const char* to_string(Shading s);
 // x += dx/dy per scanline, in that precision, kept so a learner can watch it fail.
 enum class Arithmetic { Exact, Float, Double };
 const char* to_string(Arithmetic a);
+
+// The knob value named `name`, if any of `options` has that name.
+template <class E>
+std::optional<E> from_string(const std::string& name, std::initializer_list<E> options) {
+  for (E e : options)
+    if (name == to_string(e)) return e;
+  return std::nullopt;
+}
 
 // The z-buffer's number format (E19): 32-bit float, or unsigned integers of 16 or 24 bits
 // holding round(zs * (2^n - 1)).
@@ -87,9 +97,12 @@ struct Scene {
   std::vector<Light> lights;
   std::vector<Object> objects;  // parents before children, in file order (E5 draw order)
   ojson defaults_applied = ojson::object();  // JSON path -> value, for every default used
+  ojson overrides = ojson::object();         // JSON path -> value, for every command-line override
   ojson source;                              // the scene as written, for the trace
   bool lit() const;
   size_t polygon_count() const;
+  // A command-line override of a knob: applied, and written down in place of its default.
+  void override_knob(const std::string& section, const std::string& key, const std::string& value);
 };
 
 constexpr int kMaxImageSide = 16384;          // refused above this, per side

@@ -6,6 +6,8 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "frame/image_io.h"
+
 namespace pt {
 namespace {
 constexpr const char* kNames[kStageCount] = {"world", "eye", "cull", "clip", "screen", "raster", "depth", "shade"};
@@ -65,21 +67,31 @@ std::string StageLog::json_name() const {
   return buf;
 }
 
-void StageLog::add(ojson record) {
-  if (records_.size() >= kMaxTraceRecords)
+void StageLog::count(size_t n) {
+  entries_ += n;
+  if (entries_ > kMaxTraceRecords)
     throw std::runtime_error(std::string("the ") + kNames[int(stage_)] + " stage would write more than " +
                              std::to_string(kMaxTraceRecords) + " records; narrow the trace with --polygons or --window");
+}
+
+void StageLog::add(ojson record) {
+  count(1);
   records_.push_back(std::move(record));
 }
 
-std::pair<std::string, std::string> StageLog::file(const std::string& name) {
-  if (files_.size() >= kMaxSnapshots)
+ojson StageLog::depth_snapshot(const std::string& name, int w, int h, const std::vector<float>& z, double zlo, double zhi) {
+  // Limited by pixels written, not files: a big image fills the disk with few snapshots.
+  pixels_ += size_t(w) * h;
+  if (files_.size() >= kMaxSnapshots || pixels_ > kMaxSnapshotPixels)
     throw std::runtime_error(std::string("the ") + kNames[int(stage_)] + " stage would write more than " +
-                             std::to_string(kMaxSnapshots) + " images; use --snapshot-every K");
-  std::string rel = json_name() + "/" + name;
+                             std::to_string(kMaxSnapshots) + " snapshots or " + std::to_string(kMaxSnapshotPixels) +
+                             " pixels of them; use --snapshot-every K (0: only the final one)");
   std::filesystem::create_directories(dir_ + "/" + json_name());
+  const std::string rel = json_name() + "/" + name;
+  write_depth_exr(dir_ + "/" + rel + ".exr", w, h, z);
+  write_depth_png(dir_ + "/" + rel + ".png", w, h, z, zlo, zhi);
   files_.push_back(rel);
-  return {rel, dir_ + "/" + rel};
+  return {{"exr", rel + ".exr"}, {"png", rel + ".png"}};
 }
 
 ojson StageLog::to_json() const {

@@ -29,6 +29,7 @@ struct TraceFilter {
 // Limits that keep a trace from filling the disk; past them the trace is refused, not cut.
 constexpr size_t kMaxTraceRecords = 2'000'000;
 constexpr size_t kMaxSnapshots = 2000;
+constexpr size_t kMaxSnapshotPixels = size_t(1) << 30;  // about 4 GiB of float depths
 
 class StageLog {
  public:
@@ -40,9 +41,10 @@ class StageLog {
 
   void set(const std::string& key, ojson value) { header_[key] = std::move(value); }
   void add(ojson record);
-  // A file this stage writes beside its JSON: returns the path relative to the trace folder
-  // and the full path to write to. Counts toward the snapshot limit.
-  std::pair<std::string, std::string> file(const std::string& name);
+  void count(size_t n);  // n more entries nested in a record (e.g. fragments): they count too
+  // A picture of the z-buffer beside this stage's JSON, as EXR (raw depths) and PNG (grey:
+  // zlo white, zhi dark, empty black); returns the two paths relative to the trace folder.
+  ojson depth_snapshot(const std::string& name, int w, int h, const std::vector<float>& z, double zlo, double zhi);
 
   Stage stage() const { return stage_; }
   ojson to_json() const;
@@ -56,12 +58,15 @@ class StageLog {
   ojson header_ = ojson::object();
   ojson records_ = ojson::array();
   std::vector<std::string> files_;
+  size_t entries_ = 0, pixels_ = 0;
 };
 
 class Recorder {
  public:
   Recorder() = default;  // records nothing: the untraced render
   Recorder(std::string dir, TraceFilter filter);
+  Recorder(const Recorder&) = delete;  // each StageLog refers to this recorder's filter
+  Recorder& operator=(const Recorder&) = delete;
   bool on() const { return !dir_.empty(); }
   StageLog* stage(Stage s);
   const std::string& dir() const { return dir_; }

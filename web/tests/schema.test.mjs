@@ -136,6 +136,7 @@ function manifest(traced = STAGES) {
     conventions: Object.fromEntries(
       ["eye", "matrices", "clip", "screen", "pixel", "rows", "front_faces", "fill", "arithmetic", "depth_buffer", "colour"].map((k) => [k, "..."])),
     defaults_applied: { cull: true, front_face: "cw" },
+    overrides: {},
     plan: {
       full: false,
       stages: STAGES.map((stage) => ({ stage, run: true, why: "needed" })),
