@@ -48,3 +48,9 @@ target_compile_options(pipetrace PRIVATE -Wall -Wextra)
 
 enable_testing()
 add_subdirectory(tests)
+
+# libFuzzer targets (clang only); tools/fuzz configures build-fuzz with this on.
+option(PIPETRACE_FUZZ "build the libFuzzer targets in fuzz/ (needs clang)" OFF)
+if(PIPETRACE_FUZZ)
+  add_subdirectory(fuzz)
+endif()
