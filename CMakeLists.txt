@@ -22,7 +22,9 @@ add_library(pipetrace_core STATIC
   src/scene/scene.cpp
   src/scene/load.cpp
   src/scene/obj.cpp
+  src/pipeline/types.cpp
   src/pipeline/transforms.cpp
+  src/pipeline/reflection.cpp
   src/plan/plan.cpp
   src/pipeline/world.cpp
   src/pipeline/eye.cpp

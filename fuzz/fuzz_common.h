@@ -95,7 +95,7 @@ inline void check_stages(const pt::Scene& scene, const pt::Plan& plan) {
   const pt::WorldOut world = pt::world_stage(scene, plan, nullptr);
   const pt::EyeOut eye = pt::eye_stage(scene, world, nullptr);
   const pt::CullOut cull = pt::cull_stage(scene, world, eye, nullptr);
-  const pt::ClipOut clip = pt::clip_stage(scene, plan, world.topology, eye, cull, nullptr);
+  const pt::ClipOut clip = pt::clip_stage(scene, plan, world, eye, cull, nullptr);
   for (size_t k = 0; k < clip.size(); ++k)
     for (uint32_t i = clip.offsets[k]; i < clip.offsets[k + 1]; ++i) {
       const pt::dvec4& p = clip.vertices[i].p;

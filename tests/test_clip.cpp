@@ -67,7 +67,8 @@ struct ClipRun {
 
 ClipRun run_clip(const std::vector<dvec3>& eye_pts, ObjectClip decision = ObjectClip::Clip) {
   const Scene s = clip_scene();
-  Topology t;
+  WorldOut w;
+  Topology& t = w.topology;
   t.offsets = {0, uint32_t(eye_pts.size())};
   for (uint32_t k = 0; k < eye_pts.size(); ++k) t.corners.push_back(k);
   t.object = {0}, t.face = {0}, t.first_vertex = {0};
@@ -78,7 +79,7 @@ ClipRun run_clip(const std::vector<dvec3>& eye_pts, ObjectClip decision = Object
   plan.object_why = {"by hand"};
   TraceFilter filter;
   StageLog log(Stage::Clip, filter, "unused-trace-dir");
-  ClipRun r{clip_stage(s, plan, t, eye, cull, &log), {}};
+  ClipRun r{clip_stage(s, plan, w, eye, cull, &log), {}};
   const ojson j = log.to_json();
   if (j["records"].size() == 1) r.record = j["records"][0];
   return r;

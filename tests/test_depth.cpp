@@ -62,7 +62,7 @@ DepthRun run_scene(const std::string& json) {
   const WorldOut world = world_stage(s, plan, nullptr);
   const EyeOut eye = eye_stage(s, world, nullptr);
   const CullOut cull = cull_stage(s, world, eye, nullptr);
-  const ClipOut clip = clip_stage(s, plan, world.topology, eye, cull, nullptr);
+  const ClipOut clip = clip_stage(s, plan, world, eye, cull, nullptr);
   const ScreenOut screen = screen_stage(s, clip, nullptr);
   DepthRun r;
   r.raster = raster_stage(s, screen, nullptr);

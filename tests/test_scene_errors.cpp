@@ -443,16 +443,14 @@ TEST_CASE("scene errors: transforms") {
 }
 
 TEST_CASE("scene errors: shading") {
-  SUBCASE("gouraud is not supported yet and says so") {
-    const std::string msg = error_of(with([](ojson& j) { j["shading"] = "gouraud"; }));
-    INFO("message: " << msg);
-    CHECK(has(msg, "bad.json"));
-    CHECK(has(msg, "shading"));
-    CHECK(has(msg, "gouraud"));
-    CHECK((has(msg, "not in this version") || has(msg, "not supported") || has(msg, "not yet")));
-  }
   SUBCASE("an unknown shading names the accepted ones") {
-    expect_error(with([](ojson& j) { j["shading"] = "toon"; }), {"bad.json", "shading", "\"toon\"", "flat", "none"});
+    expect_error(with([](ojson& j) { j["shading"] = "toon"; }), {"bad.json", "shading", "\"toon\"", "flat", "none", "gouraud", "phong"});
+  }
+  SUBCASE("an unknown shading on an object names the object") {
+    expect_error(with([](ojson& j) { j["objects"][0]["shading"] = "gooraud"; }), {"bad.json", "objects[0].shading", "\"gooraud\"", "gouraud"});
+  }
+  SUBCASE("an unknown interpolation names the accepted ones") {
+    expect_error(with([](ojson& j) { j["interpolation"] = "linear"; }), {"bad.json", "interpolation", "\"linear\"", "affine", "perspective"});
   }
 }
 

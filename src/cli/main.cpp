@@ -145,8 +145,11 @@ int main(int argc, char** argv) {
   trace->add_option("--window", window, "only pixels x0 <= i < x1, y0 <= j < y1: x0,y0,x1,y1");
   trace->add_option("--snapshot-every", every, "z-buffer snapshot every K polygons (0: only the final one)");
   bench->add_option("--runs", runs, "runs per measurement (the median is shown)")->check(CLI::Range(1, 1000));
-  std::string arithmetic, depth_format;
+  std::string arithmetic, depth_format, shading, interpolation;
   for (auto* c : {render, trace, bench}) {
+    c->add_option("--shading", shading, "shading for every object, overriding the scene's")->check(CLI::IsMember({"none", "flat", "gouraud", "phong"}));
+    c->add_option("--interpolation", interpolation, "affine (the lecture's) or perspective (E26), overriding the scene's")
+        ->check(CLI::IsMember({"affine", "perspective"}));
     c->add_option("--arithmetic", arithmetic, "rasterizer arithmetic, overriding the scene's")->check(CLI::IsMember({"exact", "float", "double"}));
     c->add_option("--depth-format", depth_format, "z-buffer format, overriding the scene's")->check(CLI::IsMember({"float32", "unorm16", "unorm24"}));
   }
@@ -163,6 +166,15 @@ int main(int argc, char** argv) {
     if (!depth_format.empty()) {
       scene.depth_format = *from_string(depth_format, {DepthFormat::Float32, DepthFormat::Unorm16, DepthFormat::Unorm24});
       scene.override_knob("depth", "format", depth_format);
+    }
+    if (!shading.empty()) {
+      scene.shading = *from_string(shading, {Shading::None, Shading::Flat, Shading::Gouraud, Shading::Phong});
+      for (Object& o : scene.objects) o.shading = scene.shading;
+      scene.override_knob("", "shading", shading + " (every object)");
+    }
+    if (!interpolation.empty()) {
+      scene.interpolation = *from_string(interpolation, {Interpolation::Affine, Interpolation::Perspective});
+      scene.override_knob("", "interpolation", interpolation);
     }
     Plan plan = make_plan(scene, PlanOptions{full});
     if (bench->parsed()) return run_bench(scene, plan, runs);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <memory>
 #include <stdexcept>
 
@@ -45,6 +46,34 @@ void write_depth_png(const std::string& path, int w, int h, const std::vector<fl
     px[i] = (unsigned char)std::lround(255.0 - t * 191.0);  // 255 nearest .. 64 farthest
   }
   write(path, OIIO::ImageSpec(w, h, 1, OIIO::TypeDesc::UINT8), px.data());
+}
+
+std::string read_rgb_image(const std::string& path, long long max_pixels, int& w, int& h, std::vector<float>& rgb) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return "no such image file; the path is relative to the scene file";
+  OIIO::ImageSpec config;
+  config.attribute("oiio:UnassociatedAlpha", 1);  // PNG colours as stored, not divided by alpha
+  auto in = OIIO::ImageInput::open(path, &config);
+  if (!in) return "not an image OpenImageIO can read (PNG, JPEG, EXR): " + OIIO::geterror();
+  const OIIO::ImageSpec& spec = in->spec();
+  // The header is checked before anything is allocated: a tiny file can claim a huge image.
+  if (spec.width < 1 || spec.height < 1 || spec.depth != 1) return "has no pixels, or is a volume";
+  if ((long long)spec.width * spec.height > max_pixels)
+    return "is " + std::to_string(spec.width) + " x " + std::to_string(spec.height) + ", more than the limit of " +
+           std::to_string(max_pixels) + " pixels; make it smaller";
+  w = spec.width, h = spec.height;
+  const int channels = spec.nchannels >= 3 ? 3 : 1;  // RGB(A), or grey (with alpha): alpha is not colour
+  std::vector<float> px(size_t(w) * h * channels);
+  if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, px.data()))
+    return "could not be read whole (truncated?): " + in->geterror();
+  rgb.resize(size_t(w) * h * 3);
+  for (size_t p = 0; p < size_t(w) * h; ++p)
+    for (int c = 0; c < 3; ++c) {
+      const float v = px[p * channels + std::min(c, channels - 1)];
+      if (!std::isfinite(v)) return "has a texel that is not a finite number (row " + std::to_string(p / w) + ")";
+      rgb[p * 3 + c] = v;
+    }
+  return "";
 }
 
 }  // namespace pt

@@ -1,23 +1,34 @@
 // Step 4: project to clip coordinates (E10) and clip against the view volume in homogeneous
 // coordinates, before any division (E11-E13), so vertices behind the eye come out right.
+#include <algorithm>
+#include <array>
+
 #include "pipeline/stages.h"
 #include "pipeline/transforms.h"
 
 namespace pt {
 namespace {
 
-ojson boundary_rows(const std::vector<ClipVertex>& poly) {
+// A corner being clipped: its position and the attributes that go with it (E13).
+constexpr int kMaxAttributes = 17;  // I 3, A 3, S 3, N 3, P 3, uv 2
+struct Corner {
+  dvec4 p;
+  std::array<double, kMaxAttributes> a;
+};
+static_assert(kMaxAttributes >= 17, "room for every Attributes slot");
+
+ojson boundary_rows(const std::vector<Corner>& poly) {
   ojson b = ojson::array();
-  for (const ClipVertex& v : poly) {
+  for (const Corner& v : poly) {
     Boundaries bb = boundaries(v.p);
     b.push_back(ojson(std::vector<double>(bb.b, bb.b + 6)));
   }
   return b;
 }
 
-ojson vertex_rows(const std::vector<ClipVertex>& poly) {
+ojson vertex_rows(const std::vector<Corner>& poly) {
   ojson r = ojson::array();
-  for (const ClipVertex& v : poly) r.push_back(arr(v.p));
+  for (const Corner& v : poly) r.push_back(arr(v.p));
   return r;
 }
 
@@ -35,27 +46,29 @@ void onto_plane(int plane, dvec4& p) {
 }
 
 // E13 against one plane: keep vertices with b >= 0, add one where an edge strictly crosses.
-void clip_plane(int plane, const std::vector<ClipVertex>& in, std::vector<ClipVertex>& out, ojson* crossings) {
+void clip_plane(int plane, int stride, const std::vector<Corner>& in, std::vector<Corner>& out, ojson* crossings) {
   out.clear();
   const size_t n = in.size();
   for (size_t i = 0; i < n; ++i) {
-    const ClipVertex& a = in[i];
-    const ClipVertex& b = in[(i + 1) % n];
+    const Corner& a = in[i];
+    const Corner& b = in[(i + 1) % n];
     double b0 = boundaries(a.p).b[plane], b1 = boundaries(b.p).b[plane];
     if (b0 >= 0) out.push_back(a);
     if ((b0 > 0 && b1 < 0) || (b0 < 0 && b1 > 0)) {
       // Always from the inside end to the outside one: a neighbour that walks this edge the
       // other way computes the very same vertex, bit for bit, so shared edges stay shared.
       const bool forward = b0 > 0;
-      const ClipVertex &from = forward ? a : b, &to = forward ? b : a;
+      const Corner &from = forward ? a : b, &to = forward ? b : a;
       const double bf = forward ? b0 : b1, bt = forward ? b1 : b0;
       const double t = bf / (bf - bt);
-      ClipVertex v{from.p + t * (to.p - from.p)};
+      Corner v{from.p + t * (to.p - from.p), {}};
+      for (int k = 0; k < stride; ++k) v.a[k] = from.a[k] + t * (to.a[k] - from.a[k]);  // the same t (E13)
       onto_plane(plane, v.p);
       out.push_back(v);
       if (crossings) {
         const size_t fi = forward ? i : (i + 1) % n, ti = forward ? (i + 1) % n : i;
         crossings->push_back({{"edge", {fi, ti}}, {"b0", bf}, {"b1", bt}, {"t", t}, {"vertex", arr(v.p)}});
+        if (stride) crossings->back()["attributes"] = std::vector<double>(v.a.begin(), v.a.begin() + stride);
       }
     }
   }
@@ -63,7 +76,7 @@ void clip_plane(int plane, const std::vector<ClipVertex>& in, std::vector<ClipVe
 
 }  // namespace
 
-ClipOut clip_stage(const Scene& scene, const Plan& plan, const Topology& topo, const EyeOut& eye,
+ClipOut clip_stage(const Scene& scene, const Plan& plan, const WorldOut& world, const EyeOut& eye,
                    const CullOut& cull, StageLog* log) {
   const dmat4 P = perspective(scene.camera, double(scene.width) / scene.height);  // E10
   if (log) {
@@ -71,11 +84,22 @@ ClipOut clip_stage(const Scene& scene, const Plan& plan, const Topology& topo, c
     log->set("P", rows(P));
     log->set("planes", {"left: w+x", "right: w-x", "bottom: w+y", "top: w-y", "near: z", "far: w-z"});
   }
+  const Topology& topo = world.topology;
   ClipOut out;
+  out.layout = plan.attributes;
+  const int stride = plan.attributes.count;
+  const std::vector<double>& attributes = world.attributes;
   out.vertices.reserve(topo.corners.size());
   out.ids.reserve(cull.visible.size());
   out.offsets.reserve(cull.visible.size() + 1);
-  std::vector<ClipVertex> poly, next;
+  std::vector<Corner> poly, next;
+  auto emit = [&](uint32_t id) {
+    for (const Corner& v : poly) {
+      out.vertices.push_back({v.p});
+      out.attributes.insert(out.attributes.end(), v.a.begin(), v.a.begin() + stride);
+    }
+    out.close(id);
+  };
   for (uint32_t id : cull.visible) {
     const uint32_t object = topo.object[id];
     const ObjectClip decision = plan.object_clip[object];
@@ -85,23 +109,25 @@ ClipOut clip_stage(const Scene& scene, const Plan& plan, const Topology& topo, c
       continue;
     }
     poly.clear();
-    for (uint32_t k = topo.offsets[id]; k < topo.offsets[id + 1]; ++k)
-      poly.push_back({P * dvec4(eye.positions[topo.corners[k]], 1.0)});
+    for (uint32_t k = topo.offsets[id]; k < topo.offsets[id + 1]; ++k) {
+      const uint32_t v = topo.corners[k];
+      poly.push_back({P * dvec4(eye.positions[v], 1.0), {}});
+      std::copy_n(attributes.begin() + size_t(v) * stride, stride, poly.back().a.begin());
+    }
     ojson rec;
     if (traced) {
       rec = {{"polygon", id}, {"eq", "E11"}, {"clip", vertex_rows(poly)}, {"boundaries", boundary_rows(poly)}};
     }
     if (decision == ObjectClip::Accept) {
       if (traced) rec["verdict"] = "accept", rec["by"] = "object", log->add(rec);
-      for (const ClipVertex& v : poly) out.vertices.push_back(v);
-      out.close(id);
+      emit(id);
       continue;
     }
     // E12 for this polygon: which planes have every vertex outside, and which have any.
     int all_out = 0, any_out = 0;
     for (int plane = 0; plane < 6; ++plane) {
       bool all = true, any = false;
-      for (const ClipVertex& v : poly) {
+      for (const Corner& v : poly) {
         bool outside = boundaries(v.p).b[plane] < 0;
         all &= outside, any |= outside;
       }
@@ -123,7 +149,7 @@ ClipOut clip_stage(const Scene& scene, const Plan& plan, const Topology& topo, c
       for (int plane = 0; plane < 6 && poly.size() >= 3; ++plane) {
         if (!(any_out >> plane & 1)) continue;  // no vertex was ever outside this plane
         ojson crossings = traced ? ojson::array() : ojson();
-        clip_plane(plane, poly, next, traced ? &crossings : nullptr);
+        clip_plane(plane, stride, poly, next, traced ? &crossings : nullptr);
         poly.swap(next);
         if (traced) planes.push_back({{"plane", kPlaneNames[plane]}, {"eq", "E13"}, {"crossings", crossings}, {"after", vertex_rows(poly)}});
       }
@@ -134,8 +160,7 @@ ClipOut clip_stage(const Scene& scene, const Plan& plan, const Topology& topo, c
       }
       if (poly.size() < 3) continue;
     }
-    for (const ClipVertex& v : poly) out.vertices.push_back(v);
-    out.close(id);
+    emit(id);
   }
   return out;
 }

@@ -26,7 +26,7 @@ RunResult run_pipeline(const Scene& scene, const Plan& plan, Recorder& rec) {
   const WorldOut world = timed(t[0], [&] { return world_stage(scene, plan, S(Stage::World)); });
   const EyeOut eye = timed(t[1], [&] { return eye_stage(scene, world, S(Stage::Eye)); });
   const CullOut cull = timed(t[2], [&] { return cull_stage(scene, world, eye, S(Stage::Cull)); });
-  const ClipOut clip = timed(t[3], [&] { return clip_stage(scene, plan, world.topology, eye, cull, S(Stage::Clip)); });
+  const ClipOut clip = timed(t[3], [&] { return clip_stage(scene, plan, world, eye, cull, S(Stage::Clip)); });
   const ScreenOut screen = timed(t[4], [&] { return screen_stage(scene, clip, S(Stage::Screen)); });
   const RasterOut raster = timed(t[5], [&] { return raster_stage(scene, screen, S(Stage::Raster)); });
   const DepthOut depth = timed(t[6], [&] { return depth_stage(scene, plan, screen, raster, S(Stage::Depth)); });

@@ -32,6 +32,7 @@ struct ExactEdge {
   bool left;  // the span starts at a left edge and ends at a right edge
   int64_t j0, j1;  // the scanlines it owns: centres ty <= 256 j + 128 < by
   int64_t num = 0;  // x at the current scanline is num / den (E16), in 1/256 pixel
+  const double *ta = nullptr, *ba = nullptr;  // the attributes at top and bottom
   int64_t den() const { return by - ty; }
 
   void at(int64_t j) { num = tx * den() + (j * kSub + kHalf - ty) * (bx - tx); }
@@ -39,6 +40,11 @@ struct ExactEdge {
   int64_t first_pixel_at_or_right() const { return ceil_div(num - kHalf * den(), kSub * den()); }
   double x() const { return double(num) / double(den() * kSub); }
   double z(int64_t j) const { return tz + double(j * kSub + kHalf - ty) / double(den()) * (bz - tz); }
+  // E20 as the lecture writes it, Ia = [I1 (ys - y2) + I2 (y1 - ys)] / (y1 - y2), 1 the top.
+  void values(int64_t j, int n, double* out) const {
+    const double ys = double(j * kSub + kHalf), y1 = double(ty), y2 = double(by);
+    for (int k = 0; k < n; ++k) out[k] = (ta[k] * (ys - y2) + ba[k] * (y1 - ys)) / (y1 - y2);
+  }
   ojson json() const {
     return {{"from", {double(tx) / kSub, double(ty) / kSub}}, {"to", {double(bx) / kSub, double(by) / kSub}},
             {"x", x()}, {"x_num", num}, {"x_den", den() * kSub}};
@@ -51,6 +57,7 @@ struct StepEdge {
   bool left;
   int64_t j0, j1;
   T dxdy, dzdy, xj, zj;  // the running x and z (E16 by increments)
+  const double *ta = nullptr, *ba = nullptr;
 
   void at(int64_t j) {
     if (j == j0) {
@@ -63,6 +70,10 @@ struct StepEdge {
   int64_t first_pixel_at_or_right() const { return int64_t(std::ceil(xj - T(0.5))); }
   double x() const { return double(xj); }
   double z(int64_t) const { return double(zj); }
+  void values(int64_t j, int n, double* out) const {  // E20, in double whatever T is
+    const double ys = double(j) + 0.5, y1 = double(ty), y2 = double(by);
+    for (int k = 0; k < n; ++k) out[k] = (ta[k] * (ys - y2) + ba[k] * (y1 - ys)) / (y1 - y2);
+  }
   ojson json() const { return {{"from", {double(tx), double(ty)}}, {"to", {double(bx), double(by)}}, {"x", x()}}; }
 };
 
@@ -70,6 +81,7 @@ template <class N>
 struct Corner {
   N x, y;
   double z;
+  uint32_t i;  // which corner of the polygon: its attributes are values[i * stride ...]
 };
 
 // Twice the signed area in pixel coordinates (y down): positive means clockwise on screen.
@@ -107,7 +119,7 @@ struct StepMode {
   static Edge edge(const Corner<N>& t, const Corner<N>& u, bool left) {
     const T dy = u.y - t.y;
     return {t.x, t.y, u.x, u.y, T(t.z), T(u.z), left, int64_t(std::ceil(t.y - T(0.5))),
-            int64_t(std::ceil(u.y - T(0.5))) - 1, (u.x - t.x) / dy, (T(u.z) - T(t.z)) / dy, 0, 0};
+            int64_t(std::ceil(u.y - T(0.5))) - 1, (u.x - t.x) / dy, (T(u.z) - T(t.z)) / dy, 0, 0, nullptr, nullptr};
   }
 };
 
@@ -133,10 +145,24 @@ void spans(std::vector<Edge>& edges, uint32_t k, uint32_t id, int W, int H, Rast
     if (first > last) continue;
     Span s{k, int32_t(j), int32_t(first), int32_t(last), le->x(), re->x(), le->z(j), re->z(j)};
     out.spans.push_back(s);
-    if (traced && log->window_overlaps(s.first, s.last, s.y))
-      log->add({{"polygon", id}, {"scanline", j}, {"y", double(j) + 0.5}, {"eq", "E16"},
-                {"edges", {le->json(), re->json()}}, {"xstart", s.xa}, {"xend", s.xb},
-                {"first", s.first}, {"last", s.last}, {"fill", "E17"}, {"z", {s.za, s.zb}}, {"eq_z", "E18"}});
+    const int n = out.stride;
+    if (n) {
+      out.attributes.resize(out.attributes.size() + 2 * n);
+      double* ends = &out.attributes[out.attributes.size() - 2 * n];
+      le->values(j, n, ends), re->values(j, n, ends + n);
+    }
+    if (traced && log->window_overlaps(s.first, s.last, s.y)) {
+      ojson rec = {{"polygon", id}, {"scanline", j}, {"y", double(j) + 0.5}, {"eq", "E16"},
+                   {"edges", {le->json(), re->json()}}, {"xstart", s.xa}, {"xend", s.xb},
+                   {"first", s.first}, {"last", s.last}, {"fill", "E17"}, {"z", {s.za, s.zb}}, {"eq_z", "E18"}};
+      if (n) {
+        const double* ends = &out.attributes[out.attributes.size() - 2 * n];
+        rec["eq_attributes"] = out.perspective ? "E20 on a/w and 1/w (E26)" : "E20";
+        rec["at_xstart"] = out.layout.named(ends, out.perspective);
+        rec["at_xend"] = out.layout.named(ends + n, out.perspective);
+      }
+      log->add(rec);
+    }
   }
 }
 
@@ -148,10 +174,17 @@ class Rasterizer {
 
   void polygon(const ScreenOut& screen, uint32_t k, ojson* polys) {
     v_.clear();
+    values_.clear();
     for (uint32_t i = screen.offsets[k]; i < screen.offsets[k + 1]; ++i) {
       const ScreenVertex& s = screen.vertices[i];
       if (!std::isfinite(s.x) || !std::isfinite(s.y)) return;  // the loader refuses overflow; never convert NaN
-      v_.push_back({Mode::coord(guard(s.x, scene_.width)), Mode::coord(guard(s.y, scene_.height)), s.z});
+      v_.push_back({Mode::coord(guard(s.x, scene_.width)), Mode::coord(guard(s.y, scene_.height)), s.z,
+                    uint32_t(v_.size())});
+      // E26: interpolate a/w and 1/w in screen space, divide per pixel; affine: a itself.
+      const double* a = &screen.attributes[size_t(i) * screen.layout.count];
+      const double scale = out_.perspective ? s.inv_w : 1.0;
+      for (int c = 0; c < screen.layout.count; ++c) values_.push_back(a[c] * scale);
+      if (out_.perspective) values_.push_back(s.inv_w);
     }
     const typename Mode::N a2 = area2(v_);
     if (polys) {
@@ -167,6 +200,10 @@ class Rasterizer {
       const bool down = b.y > a.y;
       // Clockwise on screen, edges going down bound the span on the right.
       edges_.push_back(Mode::edge(down ? a : b, down ? b : a, down != (a2 > 0)));
+      if (out_.stride) {
+        edges_.back().ta = &values_[(down ? a : b).i * out_.stride];
+        edges_.back().ba = &values_[(down ? b : a).i * out_.stride];
+      }
     }
     spans(edges_, k, screen.ids[k], scene_.width, scene_.height, out_, log_);
   }
@@ -177,6 +214,7 @@ class Rasterizer {
   StageLog* log_;
   std::vector<Corner<typename Mode::N>> v_;
   std::vector<typename Mode::Edge> edges_;
+  std::vector<double> values_;  // per corner, out_.stride values
 };
 
 template <class Mode>
@@ -192,6 +230,9 @@ void raster_all(const Scene& scene, const ScreenOut& screen, RasterOut& out, Sta
 
 RasterOut raster_stage(const Scene& scene, const ScreenOut& screen, StageLog* log) {
   RasterOut out;
+  out.layout = screen.layout;
+  out.perspective = screen.layout.count > 0 && scene.interpolation == Interpolation::Perspective;
+  out.stride = screen.layout.count + (out.perspective ? 1 : 0);
   out.offsets.reserve(screen.size() + 1);
   out.offsets.push_back(0);
   ojson polys = ojson::array();
@@ -209,6 +250,10 @@ RasterOut raster_stage(const Scene& scene, const ScreenOut& screen, StageLog* lo
       log->set("arithmetic", {{"mode", to_string(scene.arithmetic)}, {"snap", "none"},
                               {"coverage", "incremental: x += dx/dy per scanline, pixel i in span iff xstart <= i + 1/2 < xend"}});
     log->set("polygons", polys);
+    if (out.stride)
+      log->set("attributes", {{"slots", out.layout.to_json()}, {"interpolation", to_string(scene.interpolation)},
+                              {"eq", out.perspective ? ojson::array({"E20", "E26"}) : ojson::array({"E20"})},
+                              {"along_edges", out.perspective ? "E20 applied to each value divided by w, and to 1/w" : "E20"}});
   }
   return out;
 }

@@ -10,6 +10,8 @@ ScreenOut screen_stage(const Scene& scene, const ClipOut& clip, StageLog* log) {
   out.vertices.reserve(clip.vertices.size());
   out.offsets = clip.offsets;
   out.ids = clip.ids;
+  out.attributes = clip.attributes;  // unchanged: E26 divides them by w only where they are interpolated
+  out.layout = clip.layout;
   for (const ClipVertex& v : clip.vertices) {
     const double inv_w = 1.0 / v.p.w;  // w >= h > 0 after the near plane
     const double xs = v.p.x * inv_w, ys = v.p.y * inv_w, zs = v.p.z * inv_w;  // E14
@@ -25,7 +27,8 @@ ScreenOut screen_stage(const Scene& scene, const ClipOut& clip, StageLog* log) {
         const dvec4& c = clip.vertices[i].p;
         const ScreenVertex& s = out.vertices[i];
         const double inv_w = s.inv_w;  // the same product the stage computed
-        verts.push_back({{"clip", arr(c)}, {"ndc", {c.x * inv_w, c.y * inv_w, c.z * inv_w}}, {"pixel", {s.x, s.y}}});
+        verts.push_back({{"clip", arr(c)}, {"ndc", {c.x * inv_w, c.y * inv_w, c.z * inv_w}}, {"pixel", {s.x, s.y}}, {"inv_w", inv_w}});
+        if (out.layout.count) verts.back()["attributes"] = out.layout.named(&out.attributes[size_t(i) * out.layout.count]);
       }
       log->add({{"polygon", out.ids[k]}, {"eq", "E14"}, {"eq_viewport", "E15"}, {"vertices", verts}});
     }

@@ -15,7 +15,7 @@ std::vector<bool> traced_vertices(const Topology& topology, const StageLog& log)
 WorldOut world_stage(const Scene& scene, const Plan& plan, StageLog* log);                  // E1-E5, E7, E8
 EyeOut eye_stage(const Scene& scene, const WorldOut& world, StageLog* log);                 // E6
 CullOut cull_stage(const Scene& scene, const WorldOut& world, const EyeOut& eye, StageLog* log);  // E9
-ClipOut clip_stage(const Scene& scene, const Plan& plan, const Topology& topo, const EyeOut& eye,
+ClipOut clip_stage(const Scene& scene, const Plan& plan, const WorldOut& world, const EyeOut& eye,
                    const CullOut& cull, StageLog* log);                                     // E10-E13
 ScreenOut screen_stage(const Scene& scene, const ClipOut& clip, StageLog* log);             // E14, E15
 RasterOut raster_stage(const Scene& scene, const ScreenOut& screen, StageLog* log);         // E16, E17

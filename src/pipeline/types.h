@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "scene/scene.h"
 
 namespace pt {
@@ -20,6 +22,21 @@ struct Topology {
   size_t polygons() const { return object.size(); }
 };
 
+// The values each vertex carries through clipping (E13) and rasterization (E20-E22, E26),
+// packed one after another; a slot is -1 where no drawn object needs it, and then costs nothing.
+struct Attributes {
+  int I = -1;         // Gouraud, untextured: the intensity E24 gives at the vertex (3)
+  int A = -1, S = -1; // Gouraud, textured: E24's parts, I = C A + S with C the texel per pixel (3 + 3)
+  int N = -1, P = -1; // Phong: the world-space normal and position (3 + 3), for E24 per pixel
+  int uv = -1;        // textured objects: texture coordinates (2)
+  int count = 0;
+  int add(int size) { return (count += size) - size; }
+  ojson to_json() const;  // the slots, for the plan
+  // One vertex's (or span end's) values by name, {"I": [r, g, b], "uv": [u, v]}; with over_w,
+  // values divided by w ("I/w") followed by "1/w", as perspective-correct interpolation holds them.
+  ojson named(const double* v, bool over_w = false) const;
+};
+
 // world: model -> world (E5), normals (E7, E8).
 struct WorldOut {
   Topology topology;
@@ -28,6 +45,8 @@ struct WorldOut {
   std::vector<double> orientation;  // per object: +1, or -1 where det(M_world) < 0 (a mirror)
   std::vector<dvec3> face_normals;  // per polygon, unit, world space; empty when unlit
   std::vector<dvec3> centroids;     // per polygon, world space; empty when unlit (E25)
+  std::vector<dvec3> vertex_normals;  // per vertex, unit, world space (E23 or the mesh's, E7); empty unless needed
+  std::vector<double> attributes;     // per vertex, the plan's Attributes slots one after another
 };
 
 // eye: world -> eye (E6). Same vertices, same topology.
@@ -44,6 +63,8 @@ struct CullOut {
 template <class Vertex>
 struct PolygonList {
   std::vector<Vertex> vertices;
+  std::vector<double> attributes;  // per vertex, layout.count values
+  Attributes layout;
   std::vector<uint32_t> offsets{0};  // polygon k: vertices[offsets[k] .. offsets[k+1])
   std::vector<uint32_t> ids;         // the source polygon of each
   size_t size() const { return ids.size(); }
@@ -53,8 +74,8 @@ struct PolygonList {
   }
 };
 
-// clip: homogeneous clip coordinates (E10) after Sutherland-Hodgman (E11-E13). Where Gouraud
-// and Phong add per-vertex attributes, they join this vertex and are interpolated with E13's t.
+// clip: homogeneous clip coordinates (E10) after Sutherland-Hodgman (E11-E13); a new vertex's
+// attributes are interpolated with its position's t.
 struct ClipVertex {
   dvec4 p;
 };
@@ -76,6 +97,12 @@ struct Span {
 };
 struct RasterOut {
   std::vector<Span> spans;        // polygon by polygon, top row first
+  // Per span, the attributes at xa then at xb (E20), `stride` values each. Affine: the values;
+  // perspective-correct (E26): each value divided by w, then 1/w itself.
+  std::vector<double> attributes;
+  Attributes layout;
+  bool perspective = false;
+  int stride = 0;  // layout.count, + 1 for 1/w when perspective
   std::vector<uint32_t> offsets;  // ScreenOut polygon k: spans[offsets[k] .. offsets[k+1])
 };
 

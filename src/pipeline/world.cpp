@@ -1,6 +1,7 @@
 // Step 1 of the lecture: polygons leave the database and are placed in world space.
 #include <cmath>
 
+#include "pipeline/reflection.h"
 #include "pipeline/stages.h"
 #include "pipeline/transforms.h"
 
@@ -40,8 +41,96 @@ ojson object_json(const Object& obj, size_t index, const dmat4& world, bool norm
   ojson rec = {{"object", index}, {"name", obj.name}, {"path", obj.path}, {"parent", obj.parent},
                {"transform", steps}, {"eq", "E5"}, {"M_local", rows(obj.local)}, {"M_world", rows(world)},
                {"det", glm::determinant(dmat3(world))}};
-  if (normals) rec["normal_matrix"] = {{"eq", "E7"}, {"via", "E8"}, {"matrix", rows(normal_matrix(world))}};
+  if (normals) {
+    // E8's cross products against GLM's general inverse: a second method, in the trace.
+    const dmat3 by_e8 = normal_matrix(world), by_glm = glm::transpose(glm::inverse(dmat3(world)));
+    double diff = 0;
+    for (int c = 0; c < 3; ++c)
+      for (int r = 0; r < 3; ++r) diff = std::max(diff, std::abs(by_e8[c][r] - by_glm[c][r]));
+    rec["normal_matrix"] = {{"eq", "E7"}, {"via", "E8"}, {"matrix", rows(by_e8)}, {"glm_inverse_transpose", rows(by_glm)},
+                            {"max_difference", diff}};
+  }
   return rec;
+}
+
+// E23: a vertex's normal is the normalised sum of the unit normals of the polygons around it;
+// a mesh's own normals are carried to the world by the normal matrix instead (E7).
+void vertex_normals(const Scene& scene, const std::vector<dmat3>& nm, WorldOut& out, std::vector<ojson>* from) {
+  const Topology& t = out.topology;
+  out.vertex_normals.assign(t.vertices, dvec3(0.0));
+  std::vector<std::vector<uint32_t>> around(from ? t.vertices : 0);
+  for (size_t p = 0; p < t.polygons(); ++p) {
+    if (!scene.objects[t.object[p]].normals.empty()) continue;
+    for (uint32_t k = t.offsets[p]; k < t.offsets[p + 1]; ++k) {
+      out.vertex_normals[t.corners[k]] += out.face_normals[p];
+      if (from) around[t.corners[k]].push_back(uint32_t(p));
+    }
+  }
+  for (size_t o = 0; o < scene.objects.size(); ++o) {
+    const Object& obj = scene.objects[o];
+    for (size_t v = 0; v < obj.vertices.size(); ++v) {
+      dvec3& n = out.vertex_normals[t.first_vertex[o] + v];
+      if (!obj.normals.empty()) n = nm[o] * obj.normals[v];
+      const double len = glm::length(n);
+      n = len > 0 ? n / len : dvec3(0.0);  // a vertex of zero-area polygons only: never lit by it
+      if (from)
+        (*from)[t.first_vertex[o] + v] = obj.normals.empty()
+            ? ojson{{"eq", "E23"}, {"polygons", around[t.first_vertex[o] + v]}}
+            : ojson{{"eq", "E7"}, {"from", "the scene's normal, by the normal matrix"}, {"model", arr(obj.normals[v])}};
+    }
+  }
+}
+
+// The values each vertex carries to the clipper (the plan's Attributes): E24 at the vertex for
+// Gouraud, the normal and position for Phong, texture coordinates for a texture.
+void vertex_attributes(const Scene& scene, const Plan& plan, WorldOut& out, std::vector<ojson>* light) {
+  const Attributes& a = plan.attributes;
+  const Topology& t = out.topology;
+  out.attributes.assign(t.vertices * a.count, 0.0);
+  for (size_t o = 0; o < scene.objects.size(); ++o) {
+    const Object& obj = scene.objects[o];
+    const bool lit = scene.lit(obj), textured = obj.material.texture != nullptr;
+    for (size_t v = 0; v < obj.vertices.size(); ++v) {
+      const size_t id = t.first_vertex[o] + v;
+      double* at = &out.attributes[id * a.count];
+      auto put = [&](int slot, const auto& value) {
+        for (int c = 0; c < value.length(); ++c) at[slot + c] = value[c];
+      };
+      if (lit && obj.shading == Shading::Gouraud) {
+        ojson terms;
+        const Reflection r = reflect(scene, obj.material, out.positions[id], out.vertex_normals[id], scene.camera.eye,
+                                     light ? &terms : nullptr);
+        if (textured) put(a.A, r.A), put(a.S, r.S);
+        else put(a.I, r.I(obj.material.colour));
+        if (light) {
+          terms["C"] = textured ? ojson("the texel colour, per pixel") : arr(obj.material.colour);
+          if (!textured) terms["I"] = arr(r.I(obj.material.colour));
+          (*light)[id] = terms;
+        }
+      }
+      if (lit && obj.shading == Shading::Phong) put(a.N, out.vertex_normals[id]), put(a.P, out.positions[id]);
+      if (textured) put(a.uv, obj.uv[v]);
+    }
+  }
+}
+
+// E7: the model-space face normal carried by (M3^-1)^T stays perpendicular to the face.
+void face_normals(const Scene& scene, const std::vector<dmat3>& nm, WorldOut& out) {
+  const Topology& t = out.topology;
+  std::vector<dvec3> corners;
+  for (size_t p = 0; p < t.polygons(); ++p) {
+    const Object& obj = scene.objects[t.object[p]];
+    corners.clear();
+    dvec3 centroid(0.0);
+    for (uint32_t k = t.offsets[p]; k < t.offsets[p + 1]; ++k) {
+      corners.push_back(obj.vertices[t.corners[k] - t.first_vertex[t.object[p]]]);
+      centroid += out.positions[t.corners[k]];
+    }
+    dvec3 n = nm[t.object[p]] * newell_normal(corners) * (obj.front_ccw ? -1.0 : 1.0);
+    double len = glm::length(n);
+    out.face_normals.push_back(len > 0 ? n / len : dvec3(0.0));
+    out.centroids.push_back(centroid / double(corners.size()));
+  }
 }
 
 }  // namespace
@@ -64,29 +153,19 @@ WorldOut world_stage(const Scene& scene, const Plan& plan, StageLog* log) {
     out.orientation.push_back(glm::determinant(dmat3(m)) < 0 ? -1.0 : 1.0);
     for (const dvec3& v : scene.objects[o].vertices) out.positions.push_back(dvec3(m * dvec4(v, 1.0)));  // E1
   }
-  if (plan.lighting) {
-    // E7: the model-space face normal carried by (M3^-1)^T stays perpendicular to the face.
-    const Topology& t = out.topology;
-    std::vector<dmat3> nm;
-    for (const dmat4& m : out.matrices) nm.push_back(normal_matrix(m));
-    std::vector<dvec3> corners;
-    for (size_t p = 0; p < t.polygons(); ++p) {
-      const Object& obj = scene.objects[t.object[p]];
-      corners.clear();
-      dvec3 centroid(0.0);
-      for (uint32_t k = t.offsets[p]; k < t.offsets[p + 1]; ++k) {
-        corners.push_back(obj.vertices[t.corners[k] - t.first_vertex[t.object[p]]]);
-        centroid += out.positions[t.corners[k]];
-      }
-      dvec3 n = nm[t.object[p]] * newell_normal(corners) * (obj.front_ccw ? -1.0 : 1.0);
-      double len = glm::length(n);
-      out.face_normals.push_back(len > 0 ? n / len : dvec3(0.0));
-      out.centroids.push_back(centroid / double(corners.size()));
-    }
-  }
+  std::vector<dmat3> nm;
+  for (const dmat4& m : out.matrices) nm.push_back(normal_matrix(m));
+  if (plan.lighting) face_normals(scene, nm, out);
+  std::vector<ojson> normal_from, light;
+  if (log) normal_from.resize(plan.vertex_normals ? out.topology.vertices : 0), light.resize(out.topology.vertices);
+  if (plan.vertex_normals) vertex_normals(scene, nm, out, log ? &normal_from : nullptr);
+  if (plan.attributes.count) vertex_attributes(scene, plan, out, log ? &light : nullptr);
   if (log) {
-    log->set("eq", plan.lighting ? ojson::array({"E1", "E2", "E3", "E4", "E5", "E7", "E8"})
-                                 : ojson::array({"E1", "E2", "E3", "E4", "E5"}));
+    ojson eqs = {"E1", "E2", "E3", "E4", "E5"};
+    if (plan.lighting) eqs.push_back("E7"), eqs.push_back("E8");
+    if (plan.vertex_normals) eqs.push_back("E23");
+    if (plan.vertex_lighting) eqs.push_back("E24");
+    log->set("eq", eqs);
     ojson objects = ojson::array();
     for (size_t o = 0; o < scene.objects.size(); ++o) objects.push_back(object_json(scene.objects[o], o, out.matrices[o], plan.lighting));
     log->set("objects", objects);
@@ -94,9 +173,15 @@ WorldOut world_stage(const Scene& scene, const Plan& plan, StageLog* log) {
     for (size_t o = 0; o < scene.objects.size(); ++o)
       for (size_t v = 0; v < scene.objects[o].vertices.size(); ++v) {
         const size_t id = out.topology.first_vertex[o] + v;
-        if (wanted[id])
-          log->add({{"vertex", id}, {"object", o}, {"index", v}, {"eq", "E1"}, {"model", arr(scene.objects[o].vertices[v])},
-                    {"world", arr(out.positions[id])}});
+        if (!wanted[id]) continue;
+        ojson rec = {{"vertex", id}, {"object", o}, {"index", v}, {"eq", "E1"}, {"model", arr(scene.objects[o].vertices[v])},
+                     {"world", arr(out.positions[id])}};
+        if (!normal_from.empty() && glm::length(out.vertex_normals[id]) > 0)
+          rec["normal"] = arr(out.vertex_normals[id]), rec["normal_from"] = normal_from[id];
+        if (!light[id].is_null()) rec["eq_light"] = "E24", rec["light"] = light[id];
+        if (plan.attributes.uv >= 0 && !scene.objects[o].uv.empty())
+          rec["uv"] = {scene.objects[o].uv[v].x, scene.objects[o].uv[v].y};
+        log->add(rec);
       }
     if (plan.lighting) {
       ojson normals = ojson::array();

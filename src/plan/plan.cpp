@@ -53,6 +53,38 @@ ObjectClip classify(const Object& obj, const dmat4& to_clip, std::string& why) {
   return ObjectClip::Clip;
 }
 
+// "flat shading (E25) for 2 objects, phong (E22) for 1": the models the drawn objects use.
+std::string shading_summary(const Scene& scene, const std::vector<size_t>& drawn) {
+  const char* eq[] = {"", "E25", "E20, E21", "E22"};
+  std::string s;
+  for (Shading m : {Shading::Flat, Shading::Gouraud, Shading::Phong}) {
+    size_t n = std::count_if(drawn.begin(), drawn.end(), [&](size_t i) { return scene.lit(scene.objects[i]) && scene.objects[i].shading == m; });
+    if (n) s += std::string(s.empty() ? "" : "; ") + to_string(m) + " shading (" + eq[int(m)] + ") for " + std::to_string(n) + " object(s)";
+  }
+  return s + ", with the Phong reflection model (E24)";
+}
+
+// Which values the vertices must carry: only those a drawn object uses.
+void plan_attributes(const Scene& scene, const std::vector<size_t>& drawn, Plan& plan) {
+  bool intensity = false, parts = false, phong = false, textured = false;
+  for (size_t i : drawn) {
+    const Object& o = scene.objects[i];
+    const bool lit = scene.lit(o), tex = o.material.texture != nullptr;
+    intensity |= lit && o.shading == Shading::Gouraud && !tex;
+    parts |= lit && o.shading == Shading::Gouraud && tex;
+    phong |= lit && o.shading == Shading::Phong;
+    textured |= tex;
+  }
+  Attributes& a = plan.attributes;
+  auto why = [&](const std::string& w) { plan.attribute_why.push_back(w); };
+  if (intensity) a.I = a.add(3), why("I: Gouraud interpolates the vertex intensities (E20, E21)");
+  if (parts) a.A = a.add(3), a.S = a.add(3), why("A, S: textured Gouraud interpolates E24's parts; the texel colour multiplies A per pixel");
+  if (phong) a.N = a.add(3), a.P = a.add(3), why("N, P: Phong interpolates normals and positions, then applies E24 per pixel (E22)");
+  if (textured) a.uv = a.add(2), why("uv: a textured object needs its texture coordinates per pixel");
+  plan.vertex_lighting = intensity || parts;
+  plan.vertex_normals = plan.vertex_lighting || phong;
+}
+
 }  // namespace
 
 bool closed_convex(const Object& obj, std::string& why) {
@@ -149,9 +181,10 @@ Plan make_plan(const Scene& scene, const PlanOptions& options) {
 
   plan.lighting = scene.lit();
   set(Stage::Shade, true,
-      plan.lighting ? std::string(to_string(scene.shading)) + " shading with the Phong reflection model (E24, E25)"
-      : scene.shading == Shading::None ? "shading is \"none\": each material colour is shown as it is; no normals are computed"
-                                       : "no lights: each material colour is shown as it is; no normals are computed");
+      plan.lighting ? shading_summary(scene, drawn)
+      : scene.lights.empty() ? "no lights: each material colour is shown as it is; no normals are computed"
+                             : "shading is \"none\": each material colour is shown as it is; no normals are computed");
+  plan_attributes(scene, drawn, plan);
   return plan;
 }
 
@@ -161,7 +194,15 @@ ojson Plan::to_json() const {
   ojson effects = ojson::array();
   effects.push_back({{"effect", "depth_test"}, {"on", depth_test}, {"why", why[int(Stage::Depth)]}});
   effects.push_back({{"effect", "lighting"}, {"on", lighting}, {"why", why[int(Stage::Shade)]}});
-  effects.push_back({{"effect", "normals"}, {"on", lighting}, {"why", lighting ? "lighting needs face normals (E7, E25)" : "nothing is lit"}});
+  effects.push_back({{"effect", "normals"}, {"on", lighting}, {"why", lighting ? "lighting needs face normals (E7, E9, E25)" : "nothing is lit"}});
+  effects.push_back({{"effect", "vertex_normals"}, {"on", vertex_normals},
+                     {"why", vertex_normals ? "a Gouraud or Phong object is lit: normals at the vertices (E23, E7)"
+                                            : "no lit Gouraud or Phong object: face normals are enough"}});
+  effects.push_back({{"effect", "vertex_lighting"}, {"on", vertex_lighting},
+                     {"why", vertex_lighting ? "a Gouraud object is lit: E24 at each vertex (E20)" : "no lit Gouraud object"}});
+  effects.push_back({{"effect", "interpolated_attributes"}, {"on", attributes.count > 0},
+                     {"why", attribute_why.empty() ? "flat or unlit, untextured: a polygon's colour is one value" : ojson(attribute_why)},
+                     {"slots", attributes.to_json()}});
   ojson objects = ojson::array();
   const char* names[] = {"accept", "reject", "clip"};
   for (size_t i = 0; i < object_clip.size(); ++i)

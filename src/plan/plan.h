@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "pipeline/types.h"
 #include "scene/scene.h"
 #include "trace/recorder.h"
 
@@ -18,6 +19,10 @@ struct Plan {
   std::array<std::string, kStageCount> why;
   bool depth_test = true;  // E19; false only where culling alone solves visibility
   bool lighting = true;    // E24; false for an unlit scene: colours are shown as they are
+  bool vertex_normals = false;   // E23 (or the mesh's): a Gouraud or Phong object is lit
+  bool vertex_lighting = false;  // E24 at the vertices: a Gouraud object is lit
+  Attributes attributes;
+  std::vector<std::string> attribute_why;
   std::vector<ObjectClip> object_clip;
   std::vector<std::string> object_why;
   bool full = false;  // made with PlanOptions::full

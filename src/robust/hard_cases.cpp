@@ -244,7 +244,7 @@ Stages run_stages(const Scene& scene) {
   s.world = world_stage(scene, s.plan, nullptr);
   s.eye = eye_stage(scene, s.world, nullptr);
   s.cull = cull_stage(scene, s.world, s.eye, nullptr);
-  s.clip = clip_stage(scene, s.plan, s.world.topology, s.eye, s.cull, nullptr);
+  s.clip = clip_stage(scene, s.plan, s.world, s.eye, s.cull, nullptr);
   s.screen = screen_stage(scene, s.clip, nullptr);
   s.raster = raster_stage(scene, s.screen, nullptr);
   s.depth = depth_stage(scene, s.plan, s.screen, s.raster, nullptr);

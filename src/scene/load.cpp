@@ -10,6 +10,7 @@
 #include <optional>
 #include <sstream>
 
+#include "frame/image_io.h"
 #include "pipeline/transforms.h"
 #include "scene/obj.h"
 
@@ -213,19 +214,20 @@ struct Loader {
       cam.fail("up is parallel to the view direction (target - eye); choose an up that is not");
   }
 
+  Shading shading_of(const Node& n) {
+    std::string s = n.string();
+    if (auto e = from_string(s, {Shading::None, Shading::Flat, Shading::Gouraud, Shading::Phong})) return *e;
+    n.fail("expected one of \"none\", \"flat\", \"gouraud\", \"phong\"; found \"" + s + "\"");
+  }
+
   void shading(const Node& top) {
     if (!top.has("shading")) {
       defaulted(top, "shading", std::string("flat"));
       scene.shading = Shading::Flat;
-      return;
+    } else {
+      scene.shading = shading_of(top["shading"]);
     }
-    std::string s = top["shading"].string();
-    if (s == "none") scene.shading = Shading::None;
-    else if (s == "flat") scene.shading = Shading::Flat;
-    else if (s == "gouraud" || s == "phong")
-      top["shading"].fail("\"" + s + "\" shading is not in this version of pipetrace yet; use \"flat\" or \"none\"");
-    else
-      top["shading"].fail("expected one of \"none\", \"flat\"; found \"" + s + "\"");
+    scene.interpolation = choice(top, "interpolation", {Interpolation::Affine, Interpolation::Perspective}, Interpolation::Affine);
   }
 
   // The accuracy knobs: { "raster": { "arithmetic": ... }, "depth": { "format": ... } }.
@@ -305,7 +307,7 @@ struct Loader {
     if (!o.has("material")) return root ? scene_material_default(o) : inherited;
     Node m = o["material"];
     m.expect_object();
-    m.only_keys({"color", "colour", "ka", "kd", "ks", "n"});
+    m.only_keys({"color", "colour", "ka", "kd", "ks", "n", "texture"});
     Material mat = inherited;
     if (root) {
       if (!m.has("color") && !m.has("colour")) defaulted(m, "color", std::vector<double>{mat.colour.x, mat.colour.y, mat.colour.z});
@@ -322,7 +324,49 @@ struct Loader {
     k("kd", mat.kd);
     k("ks", mat.ks);
     if (m.has("n")) mat.n = m["n"].number_in(0, 1e6, "the specular exponent n must be >= 0");
+    if (m.has("texture")) mat.texture = texture(m["texture"]);
     return mat;
+  }
+
+  // { "file": "wood.png" } or { "checker": { ... } }, each with an optional "sampling".
+  std::shared_ptr<const Texture> texture(const Node& t) {
+    t.expect_object();
+    t.only_keys({"file", "checker", "sampling"});
+    if (t.has("file") == t.has("checker")) t.fail("give either \"file\": \"image.png\" or \"checker\": { ... }");
+    Texture tex;
+    tex.sampling = choice(t, "sampling", {Sampling::Nearest, Sampling::Bilinear}, Sampling::Bilinear);
+    if (t.has("file")) {
+      std::filesystem::path p = t["file"].string();
+      if (p.is_relative()) p = std::filesystem::path(base_dir) / p;
+      tex.source = t["file"].string();
+      std::string problem = read_rgb_image(p.string(), kMaxTexturePixels, tex.width, tex.height, tex.rgb);
+      if (!problem.empty()) t["file"].fail(p.string() + ": " + problem);
+      return std::make_shared<const Texture>(std::move(tex));
+    }
+    Node c = t["checker"];
+    c.expect_object();
+    c.only_keys({"squares", "size", "colours", "colors"});
+    const int squares = c.has("squares") ? int(c["squares"].integer(1, 4096)) : defaulted(c, "squares", 8);
+    const int size = c.has("size") ? int(c["size"].integer(1, 4096)) : defaulted(c, "size", 64);
+    if (size % squares) c.fail("size (" + std::to_string(size) + " texels) must be a multiple of squares (" + std::to_string(squares) + ")");
+    dvec3 colours[2] = {dvec3(0.9), dvec3(0.1)};
+    if (c.has("colours") || c.has("colors")) {
+      Node cs = c[c.has("colours") ? "colours" : "colors"];
+      if (!cs.json().is_array() || cs.json().size() != 2) cs.fail("expected two colours [[r, g, b], [r, g, b]]");
+      colours[0] = colour(cs.at(0)), colours[1] = colour(cs.at(1));
+    } else {
+      defaulted(c, "colours", std::vector<std::vector<double>>{{0.9, 0.9, 0.9}, {0.1, 0.1, 0.1}});
+    }
+    tex.source = "checker";
+    tex.width = tex.height = size;
+    const int per = size / squares;
+    for (int row = 0; row < size; ++row)
+      for (int col = 0; col < size; ++col) {
+        // Square (0, 0), at u = v = 0 (the bottom-left), has the first colour.
+        const dvec3& k = colours[(col / per + (size - 1 - row) / per) % 2];
+        tex.rgb.insert(tex.rgb.end(), {float(k.r), float(k.g), float(k.b)});
+      }
+    return std::make_shared<const Texture>(std::move(tex));
   }
 
   void transform(const Node& o, Object& obj) {
@@ -398,6 +442,35 @@ struct Loader {
     }
   }
 
+  // Optional per-vertex data beside an inline mesh: "normals" (model space) and "uv".
+  void per_vertex(const Node& o, Object& obj) {
+    auto list = [&](const char* key) {
+      Node n = o[key];
+      if (o.has("mesh")) n.fail(std::string("a mesh file brings its own ") + key + " (vn / vt lines); give them there");
+      n.expect_array();
+      if (n.json().size() != obj.vertices.size())
+        n.fail("expected one entry per vertex (" + std::to_string(obj.vertices.size()) + "), found " + std::to_string(n.json().size()));
+      return n;
+    };
+    if (o.has("normals")) {
+      Node ns = list("normals");
+      for (size_t i = 0; i < ns.json().size(); ++i) {
+        obj.normals.push_back(ns.at(i).vec3());
+        if (glm::length(obj.normals.back()) < 1e-12) ns.at(i).fail("a normal must not be the zero vector");
+      }
+    }
+    if (o.has("uv")) {
+      Node us = list("uv");
+      for (size_t i = 0; i < us.json().size(); ++i) {
+        Node u = us.at(i);
+        if (!u.json().is_array() || u.json().size() != 2) u.fail("expected [u, v], found " + u.brief());
+        obj.uv.push_back({u.at(0).number(), u.at(1).number()});
+      }
+    }
+    if (obj.material.texture && obj.face_count() && obj.uv.empty())
+      o.fail("its material has a texture, but it has no texture coordinates: add \"uv\": [[u, v], ...], one per vertex");
+  }
+
   void check_polygon(const Object& obj, size_t f, const Node& face) {
     std::vector<dvec3> p;
     for (uint32_t k = obj.face_offsets[f]; k < obj.face_offsets[f + 1]; ++k) p.push_back(obj.vertices[obj.corners[k]]);
@@ -407,16 +480,19 @@ struct Loader {
 
   void object(const Node& o, int parent, const Object* up) {
     o.expect_object();
-    o.only_keys({"name", "vertices", "faces", "mesh", "transform", "material", "children", "cull", "front_face"});
+    o.only_keys({"name", "vertices", "faces", "normals", "uv", "mesh", "transform", "material", "shading", "children",
+                 "cull", "front_face"});
     Object obj;
     obj.path = o.path();
     obj.parent = parent;
     obj.name = o.has("name") ? o["name"].string() : o.path();
     obj.material = material(o, up ? up->material : Material{}, up == nullptr);
+    obj.shading = o.has("shading") ? shading_of(o["shading"]) : (up ? up->shading : scene.shading);
     obj.cull = o.has("cull") ? o["cull"].boolean() : (up ? up->cull : scene_cull);
     obj.front_ccw = o.has("front_face") ? winding(o["front_face"]) : (up ? up->front_ccw : scene_ccw);
     transform(o, obj);
     geometry(o, obj);
+    per_vertex(o, obj);
     int me = int(scene.objects.size());
     scene.objects.push_back(std::move(obj));
     if (!o.has("children")) return;
@@ -444,7 +520,8 @@ struct Loader {
 
   void load(const Node& top) {
     top.expect_object();
-    top.only_keys({"pipetrace", "image", "camera", "shading", "raster", "depth", "lights", "objects", "cull", "front_face"});
+    top.only_keys({"pipetrace", "image", "camera", "shading", "interpolation", "raster", "depth", "lights", "objects", "cull",
+                   "front_face"});
     if (!top.has("pipetrace")) top.fail("missing \"pipetrace\": 1 (the scene format version)");
     if (!top["pipetrace"].json().is_number() || top["pipetrace"].json() != 1)
       top["pipetrace"].fail("this pipetrace reads scene format 1; found " + top["pipetrace"].brief());

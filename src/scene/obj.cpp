@@ -1,6 +1,8 @@
 #include "scene/obj.h"
 
+#include <array>
 #include <cmath>
+#include <map>
 #include <filesystem>
 #include <cstdlib>
 #include <fstream>
@@ -35,19 +37,55 @@ void load_obj(const std::string& file, const std::string& where, Object& obj) {
     std::ifstream in(file);
     std::string line;
     for (int n = 1; std::getline(in, line); ++n) {
-      if (line.rfind("v ", 0) != 0) continue;
-      std::istringstream words(line.substr(2));
+      const size_t skip = line.rfind("v ", 0) == 0 ? 2 : line.rfind("vn ", 0) == 0 || line.rfind("vt ", 0) == 0 ? 3 : 0;
+      if (skip == 0) continue;
+      std::istringstream words(line.substr(skip));
       for (std::string w; words >> w;) {
         char* end = nullptr;
         const double x = std::strtod(w.c_str(), &end);
         if (*end != '\0' || !std::isfinite(x))
-          fail("line " + std::to_string(n) + ": the vertex coordinate \"" + w + "\" is not a finite number");
+          fail("line " + std::to_string(n) + ": the number \"" + w + "\" is not a finite number");
       }
     }
   }
-  for (size_t i = 0; i < v.size(); i += 3) obj.vertices.push_back({v[i], v[i + 1], v[i + 2]});
-  for (const dvec3& p : obj.vertices)
-    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) fail("a vertex coordinate is not finite");
+  std::vector<dvec3> positions;
+  for (size_t i = 0; i < v.size(); i += 3) positions.push_back({v[i], v[i + 1], v[i + 2]});
+  // A corner is a position with, optionally, a normal (vn) and texture coordinates (vt). Each
+  // distinct combination becomes one vertex; without vn and vt the positions are the vertices.
+  // A file's normals (or texture coordinates) are used only if every corner names one; a file
+  // that gives them for some faces only is read as if it gave none (E23 averages instead).
+  auto every_corner = [&](auto index_of) {
+    for (const auto& shape : reader.GetShapes())
+      for (const tinyobj::index_t& ix : shape.mesh.indices)
+        if (index_of(ix) < 0) return false;
+    return true;
+  };
+  const bool has_vn = !attrib.normals.empty() && every_corner([](const tinyobj::index_t& ix) { return ix.normal_index; });
+  const bool has_vt = !attrib.texcoords.empty() && every_corner([](const tinyobj::index_t& ix) { return ix.texcoord_index; });
+  std::map<std::array<int, 3>, uint32_t> vertex_of;
+  auto vertex = [&](const tinyobj::index_t& ix, size_t face) -> uint32_t {
+    auto bad = [&](const char* what, const char* many, int idx, size_t count) {
+      fail("face " + std::to_string(face) + " names " + what + " " + std::to_string(idx + 1) + ", but the file has " +
+           std::to_string(count) + " " + many);
+    };
+    if (ix.vertex_index < 0 || size_t(ix.vertex_index) >= positions.size()) bad("vertex", "vertices", ix.vertex_index, positions.size());
+    if (!has_vn && !has_vt) return uint32_t(ix.vertex_index);
+    const int vn = has_vn ? ix.normal_index : -1, vt = has_vt ? ix.texcoord_index : -1;
+    if (has_vn && size_t(vn) * 3 >= attrib.normals.size()) bad("normal", "normals", vn, attrib.normals.size() / 3);
+    if (has_vt && size_t(vt) * 2 >= attrib.texcoords.size()) bad("texture coordinate", "texture coordinates", vt, attrib.texcoords.size() / 2);
+    auto [it, fresh] = vertex_of.try_emplace({ix.vertex_index, vn, vt}, uint32_t(obj.vertices.size()));
+    if (fresh) {
+      obj.vertices.push_back(positions[ix.vertex_index]);
+      if (has_vn) {
+        const dvec3 n(attrib.normals[3 * vn], attrib.normals[3 * vn + 1], attrib.normals[3 * vn + 2]);
+        if (glm::length(n) < 1e-12) fail("normal " + std::to_string(vn + 1) + " is the zero vector");
+        obj.normals.push_back(n);
+      }
+      if (has_vt) obj.uv.push_back({attrib.texcoords[2 * vt], attrib.texcoords[2 * vt + 1]});
+    }
+    return it->second;
+  };
+  if (!has_vn && !has_vt) obj.vertices = positions;
   obj.face_offsets.push_back(0);
   size_t face = 0;
   for (const auto& shape : reader.GetShapes()) {
@@ -60,11 +98,8 @@ void load_obj(const std::string& file, const std::string& where, Object& obj) {
     for (unsigned char n : shape.mesh.num_face_vertices) {
       std::vector<dvec3> corners;
       for (unsigned char c = 0; c < n; ++c, ++k) {
-        int idx = shape.mesh.indices[k].vertex_index;
-        if (idx < 0 || size_t(idx) >= obj.vertices.size())
-          fail("face " + std::to_string(face) + " names vertex " + std::to_string(idx + 1) + ", but the file has " +
-               std::to_string(obj.vertices.size()) + " vertices");
-        obj.corners.push_back(uint32_t(idx));
+        const uint32_t idx = vertex(shape.mesh.indices[k], face);
+        obj.corners.push_back(idx);
         corners.push_back(obj.vertices[idx]);
       }
       if (n < 3) fail("face " + std::to_string(face) + " has fewer than 3 corners");

@@ -12,6 +12,10 @@ const char* to_string(Shading s) {
   return "?";
 }
 
+const char* to_string(Interpolation i) { return i == Interpolation::Affine ? "affine" : "perspective"; }
+
+const char* to_string(Sampling s) { return s == Sampling::Nearest ? "nearest" : "bilinear"; }
+
 const char* to_string(Arithmetic a) {
   switch (a) {
     case Arithmetic::Exact: return "exact";
@@ -30,9 +34,20 @@ const char* to_string(DepthFormat f) {
   return "?";
 }
 
-bool Scene::lit() const { return shading != Shading::None && !lights.empty(); }
+bool Scene::lit(const Object& o) const { return o.shading != Shading::None && !lights.empty(); }
+
+bool Scene::lit() const {
+  for (const Object& o : objects)
+    if (o.face_count() && lit(o)) return true;
+  return false;
+}
 
 void Scene::override_knob(const std::string& section, const std::string& key, const std::string& value) {
+  if (section.empty()) {  // a top-level key such as "shading"
+    defaults_applied.erase(key);
+    overrides[key] = value;
+    return;
+  }
   if (defaults_applied.contains(section)) defaults_applied[section].erase(key);
   overrides[section + "." + key] = value;
 }

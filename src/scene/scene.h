@@ -2,6 +2,7 @@
 #pragma once
 #include <cstdint>
 #include <initializer_list>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -12,6 +13,7 @@
 
 namespace pt {
 
+using glm::dvec2;
 using glm::dmat3;
 using glm::dmat4;
 using glm::dvec3;
@@ -23,8 +25,18 @@ struct InputError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// none: the material colour as it is; flat: E24 once per polygon (E25); gouraud: E24 at the
+// vertices, intensities interpolated (E20, E21); phong: normals interpolated, E24 per pixel (E22).
 enum class Shading { None, Flat, Gouraud, Phong };
 const char* to_string(Shading s);
+
+// How colours, normals and texture coordinates are interpolated across a polygon: in screen
+// space as the lecture does (E20-E22), or perspective-correct (E26). Depth is always E18.
+enum class Interpolation { Affine, Perspective };
+const char* to_string(Interpolation i);
+
+enum class Sampling { Nearest, Bilinear };
+const char* to_string(Sampling s);
 
 // The rasterizer's arithmetic (E16, E17). exact: vertices snapped to 1/256 pixel and every
 // decision made in 64-bit integers. float / double: the lecture's incremental form,
@@ -45,9 +57,20 @@ std::optional<E> from_string(const std::string& name, std::initializer_list<E> o
 enum class DepthFormat { Float32, Unorm16, Unorm24 };
 const char* to_string(DepthFormat f);
 
+// An image to map onto polygons, RGB as stored (no gamma), row 0 at the top. Texture
+// coordinates (u, v) = (0, 0) are the image's bottom-left corner and (1, 1) its top-right (as
+// in OBJ files); the image repeats outside [0, 1].
+struct Texture {
+  std::string source;  // the file, or "checker"
+  int width = 0, height = 0;
+  std::vector<float> rgb;
+  Sampling sampling = Sampling::Bilinear;
+};
+
 struct Material {
   dvec3 colour{0.8, 0.8, 0.8};
   double ka = 1.0, kd = 0.8, ks = 0.0, n = 10.0;  // E24
+  std::shared_ptr<const Texture> texture;         // when set, its colour takes C's place in E24
 };
 
 // One step of an object's transform list (E2-E4, or a matrix given row by row).
@@ -66,11 +89,14 @@ struct Object {
   std::vector<TransformStep> transform;
   dmat4 local{1.0};  // E5: Mn ... M2 M1 of its own transform list
   Material material;
+  Shading shading = Shading::Flat;  // the scene's, unless the object (or a parent) says otherwise
   bool cull = true;
   bool front_ccw = false;  // E9: clockwise front faces unless the scene says otherwise
   std::vector<dvec3> vertices;          // model space
   std::vector<uint32_t> corners;        // polygon corners, indices into vertices
   std::vector<uint32_t> face_offsets;   // polygon f is corners[face_offsets[f] .. face_offsets[f+1])
+  std::vector<dvec3> normals;           // model-space vertex normals, if given (else E23)
+  std::vector<dvec2> uv;                // texture coordinates per vertex, if given
   size_t face_count() const { return face_offsets.empty() ? 0 : face_offsets.size() - 1; }
 };
 
@@ -91,7 +117,8 @@ struct Scene {
   int width = 64, height = 48;
   dvec3 background{0, 0, 0};
   Camera camera;
-  Shading shading = Shading::Flat;
+  Shading shading = Shading::Flat;  // the default for objects that do not choose
+  Interpolation interpolation = Interpolation::Affine;
   Arithmetic arithmetic = Arithmetic::Exact;
   DepthFormat depth_format = DepthFormat::Float32;
   std::vector<Light> lights;
@@ -99,7 +126,9 @@ struct Scene {
   ojson defaults_applied = ojson::object();  // JSON path -> value, for every default used
   ojson overrides = ojson::object();         // JSON path -> value, for every command-line override
   ojson source;                              // the scene as written, for the trace
-  bool lit() const;
+  bool lit() const;                      // any object shaded with E24, and a light to do it
+  bool lit(const Object& o) const;       // this object
+
   size_t polygon_count() const;
   // A command-line override of a knob: applied, and written down in place of its default.
   void override_knob(const std::string& section, const std::string& key, const std::string& value);
@@ -107,5 +136,6 @@ struct Scene {
 
 constexpr int kMaxImageSide = 16384;          // refused above this, per side
 constexpr long long kMaxImagePixels = 1LL << 26;  // and above 64 Mpixel in all
+constexpr long long kMaxTexturePixels = 1LL << 24;  // a texture of more than 16 Mpixel is refused
 
 }  // namespace pt

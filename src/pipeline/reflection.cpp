@@ -1,0 +1,64 @@
+#include "pipeline/reflection.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "pipeline/transforms.h"
+
+namespace pt {
+
+Reflection reflect(const Scene& scene, const Material& m, const dvec3& P, const dvec3& N, const dvec3& E, ojson* terms) {
+  // A surface point at the eye (an edge-on polygon) or at a light has no direction to it:
+  // take the normal, rather than normalising a zero vector into NaN.
+  auto unit = [&](const dvec3& v) { return glm::length(v) > 0 ? glm::normalize(v) : N; };
+  const dvec3 V = unit(E - P);
+  dvec3 ambient(0.0);
+  for (const Light& l : scene.lights)
+    if (l.type == Light::Ambient) ambient += l.intensity;
+  Reflection r;
+  r.A = m.ka * ambient;
+  ojson lights = terms ? ojson::array() : ojson();  // no allocation unless traced
+  for (const Light& l : scene.lights) {
+    if (l.type == Light::Ambient) continue;
+    const dvec3 L = l.type == Light::Point ? unit(l.position - P) : -l.direction;
+    const double NL = glm::dot(N, L);
+    const dvec3 R = 2.0 * NL * N - L;
+    const double RV = glm::dot(R, V);
+    const dvec3 diffuse = l.intensity * m.kd * std::max(0.0, NL);
+    // The specular term is 0 where the light is behind the surface (N.L <= 0), and where
+    // R.V <= 0 (pow(0, 0) would otherwise be 1 for n = 0).
+    const dvec3 specular = NL > 0 && RV > 0 ? l.intensity * m.ks * std::pow(RV, m.n) : dvec3(0.0);
+    r.A += diffuse, r.S += specular;
+    if (terms)
+      lights.push_back({{"type", l.type == Light::Point ? "point" : "directional"},
+                        {"L", arr(L)}, {"L_from", l.type == Light::Point ? "light position - P, normalised" : "-(light direction)"},
+                        {"N_dot_L", NL}, {"R", arr(R)}, {"R_from", "2 (N.L) N - L"}, {"R_dot_V", RV},
+                        {"kd_Ii_max0_NL", arr(diffuse)}, {"specular", arr(specular)}});
+  }
+  if (terms)
+    *terms = {{"P", arr(P)}, {"N", arr(N)}, {"V", arr(V)}, {"V_from", "eye - P, normalised"},
+              {"ka_I_amb", arr(m.ka * ambient)}, {"lights", lights}, {"A", arr(r.A)}, {"S", arr(r.S)},
+              {"I_is", "C * A + S (E24)"}};
+  return r;
+}
+
+dvec3 sample(const Texture& t, dvec2 uv) {
+  // (u, v) -> continuous texel coordinates, column from the left and row from the *top*,
+  // since v = 0 is the bottom of the image.
+  const double x = uv.x * t.width, y = (1.0 - uv.y) * t.height;
+  auto wrap = [](long long i, int n) { return int(((i % n) + n) % n); };
+  auto texel = [&](long long c, long long r) {
+    const float* p = &t.rgb[(size_t(wrap(r, t.height)) * t.width + wrap(c, t.width)) * 3];
+    return dvec3(p[0], p[1], p[2]);
+  };
+  if (!std::isfinite(x) || !std::isfinite(y) || std::abs(x) > 1e15 || std::abs(y) > 1e15) return texel(0, 0);
+  if (t.sampling == Sampling::Nearest) return texel((long long)std::floor(x), (long long)std::floor(y));
+  // Texel (c, r) has its centre at (c + 1/2, r + 1/2).
+  const double fx = x - 0.5, fy = y - 0.5;
+  const long long c0 = (long long)std::floor(fx), r0 = (long long)std::floor(fy);
+  const double s = fx - double(c0), q = fy - double(r0);
+  return (1 - s) * (1 - q) * texel(c0, r0) + s * (1 - q) * texel(c0 + 1, r0) + (1 - s) * q * texel(c0, r0 + 1) +
+         s * q * texel(c0 + 1, r0 + 1);
+}
+
+}  // namespace pt
