@@ -50,7 +50,7 @@ class Shader {
     const PolygonShading& ps = polys_[s.polygon];
     if (!ps.per_pixel && !trace) return ps.colour;
     double v[kMax];
-    interpolate(si, i, v);
+    interpolate_at(raster_, si, i, v);
     const dvec2 uv = a_.uv >= 0 ? dvec2(v[a_.uv], v[a_.uv + 1]) : dvec2(0.0);
     const dvec3 C = surface_colour(*ps.material, uv);
     ojson terms;
@@ -123,20 +123,6 @@ class Shader {
     log->add(rec);
   }
 
-  // E21 at the pixel centre xs = i + 1/2: Is = [Ia (xb - xs) + Ib (xs - xa)] / (xb - xa), for
-  // every value; perspective-correct values are then divided by the interpolated 1/w (E26).
-  void interpolate(uint32_t si, int32_t i, double* v) const {
-    const Span& s = raster_.spans[si];
-    const int n = raster_.stride;
-    if (n == 0) return;
-    const double* a = &raster_.attributes[size_t(si) * 2 * n];
-    const double* b = a + n;
-    const double xs = i + 0.5, wa = s.xb - xs, wb = xs - s.xa, d = s.xb - s.xa;
-    for (int c = 0; c < n; ++c) v[c] = (a[c] * wa + b[c] * wb) / d;
-    if (raster_.perspective)
-      for (int c = 0; c < a_.count; ++c) v[c] /= v[a_.count];
-  }
-
   const Scene& scene_;
   const WorldOut& world_;
   const ScreenOut& screen_;
@@ -166,6 +152,20 @@ void trace_window(const Shader& shader, const RasterOut& raster, const ScreenOut
 }
 
 }  // namespace
+
+// E21 at the pixel centre xs = i + 1/2: Is = [Ia (xb - xs) + Ib (xs - xa)] / (xb - xa), for every
+// value; perspective-correct values are then divided by the interpolated 1/w (E26).
+void interpolate_at(const RasterOut& raster, uint32_t si, int32_t i, double* v) {
+  const Span& s = raster.spans[si];
+  const int n = raster.stride;
+  if (n == 0) return;
+  const double* a = &raster.attributes[size_t(si) * 2 * n];
+  const double* b = a + n;
+  const double xs = i + 0.5, wa = s.xb - xs, wb = xs - s.xa, d = s.xb - s.xa;
+  for (int c = 0; c < n; ++c) v[c] = (a[c] * wa + b[c] * wb) / d;
+  if (raster.perspective)
+    for (int c = 0; c < raster.layout.count; ++c) v[c] /= v[raster.layout.count];
+}
 
 Frame shade_stage(const Scene& scene, const Plan& plan, const WorldOut& world, const ScreenOut& screen,
                   const RasterOut& raster, const DepthOut& depth, StageLog* log) {

@@ -21,6 +21,9 @@ ScreenOut screen_stage(const Scene& scene, const ClipOut& clip, StageLog* log); 
 RasterOut raster_stage(const Scene& scene, const ScreenOut& screen, StageLog* log);         // E16, E17
 DepthOut depth_stage(const Scene& scene, const Plan& plan, const ScreenOut& screen, const RasterOut& raster,
                      StageLog* log);                                                        // E18, E19
+// The attributes of span `span` at the centre of pixel column i (E21; E26 when perspective):
+// raster.layout.count values into v (room for raster.stride).
+void interpolate_at(const RasterOut& raster, uint32_t span, int32_t i, double* v);
 Frame shade_stage(const Scene& scene, const Plan& plan, const WorldOut& world, const ScreenOut& screen,
                   const RasterOut& raster, const DepthOut& depth, StageLog* log);           // E24, E25
 
