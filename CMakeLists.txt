@@ -44,7 +44,7 @@ target_compile_options(pipetrace_core PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(pipetrace_core PUBLIC glm::glm nlohmann_json::nlohmann_json
                       tinyobjloader::tinyobjloader_double PkgConfig::OIIO)
 
-add_executable(pipetrace src/cli/main.cpp src/cli/bench.cpp)
+add_executable(pipetrace src/cli/main.cpp src/cli/bench.cpp src/cli/explain.cpp)
 target_link_libraries(pipetrace PRIVATE pipetrace_core CLI11::CLI11)
 target_compile_options(pipetrace PRIVATE -Wall -Wextra)
 

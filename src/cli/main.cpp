@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli/bench.h"
+#include "cli/explain.h"
 #include "robust/hard_cases.h"
 #include "pipeline/pipeline.h"
 #include "scene/load.h"
@@ -154,10 +155,21 @@ int main(int argc, char** argv) {
     c->add_option("--depth-format", depth_format, "z-buffer format, overriding the scene's")->check(CLI::IsMember({"float32", "unorm16", "unorm24"}));
   }
   auto* hard = app.add_subcommand("hard-cases", "run the hard-case suite in every arithmetic and print which cases break");
+  auto* explain = app.add_subcommand("explain", "the history of one pixel in a trace made with --window: every fragment, its depth test and shading");
+  std::string trace_dir, pixel;
+  bool as_json = false;
+  explain->add_option("trace", trace_dir, "trace folder (written by pipetrace trace -o)")->required();
+  explain->add_option("--pixel", pixel, "the pixel: I,J (column, row; row 0 at the top)")->required();
+  explain->add_flag("--json", as_json, "print JSON instead of text");
 
   CLI11_PARSE(app, argc, argv);
   if (hard->parsed()) return print_hard_cases();
   try {
+    if (explain->parsed()) {
+      const auto ij = split(pixel, ',');
+      if (ij.size() != 2) throw InputError("--pixel: expected I,J, e.g. --pixel 12,7");
+      return explain_pixel(trace_dir, int(parse_int(ij[0], "--pixel")), int(parse_int(ij[1], "--pixel")), as_json);
+    }
     Scene scene = load_scene(scene_path);
     if (!arithmetic.empty()) {  // CLI11 has checked the name
       scene.arithmetic = *from_string(arithmetic, {Arithmetic::Exact, Arithmetic::Float, Arithmetic::Double});

@@ -72,7 +72,8 @@ class Shader {
       }
     }
     if (trace) {
-      *trace = {{"polygon", screen_.ids[s.polygon]}, {"shading", shading_name(ps.model)}, {"eq", model_eq(ps.model)}};
+      const uint32_t id = screen_.ids[s.polygon];
+      *trace = {{"polygon", id}, {"object", world_.topology.object[id]}, {"shading", shading_name(ps.model)}, {"eq", model_eq(ps.model)}};
       if (a_.count) {
         (*trace)["eq_interpolation"] = raster_.perspective ? "E21, then divided by the interpolated 1/w (E26)" : "E21";
         (*trace)["xs"] = i + 0.5, (*trace)["xa"] = s.xa, (*trace)["xb"] = s.xb;

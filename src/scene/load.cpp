@@ -346,8 +346,8 @@ struct Loader {
     Node c = t["checker"];
     c.expect_object();
     c.only_keys({"squares", "size", "colours", "colors"});
-    const int squares = c.has("squares") ? int(c["squares"].integer(1, 4096)) : defaulted(c, "squares", 8);
-    const int size = c.has("size") ? int(c["size"].integer(1, 4096)) : defaulted(c, "size", 64);
+    const int squares = c.has("squares") ? int(c["squares"].integer(1, 1024)) : defaulted(c, "squares", 8);
+    const int size = c.has("size") ? int(c["size"].integer(1, 1024)) : defaulted(c, "size", 64);
     if (size % squares) c.fail("size (" + std::to_string(size) + " texels) must be a multiple of squares (" + std::to_string(squares) + ")");
     dvec3 colours[2] = {dvec3(0.9), dvec3(0.1)};
     if (c.has("colours") || c.has("colors")) {
