@@ -29,69 +29,16 @@
 #include "pipeline/pipeline.h"
 #include "plan/plan.h"
 #include "scene/load.h"
+#include "cli_helpers.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
 
-const std::string kBinary = PIPETRACE_BINARY;
 const std::string kLesson = std::string(PIPETRACE_SOURCE_DIR) + "/lessons/01-pipeline/scene.json";
 const char* const kStageFiles[8] = {"01-world.json", "02-eye.json",    "03-cull.json",  "04-clip.json",
                                     "05-screen.json", "06-raster.json", "07-depth.json", "08-shade.json"};
-
-// A folder of this test's own under the system's temporary folder, removed at the end.
-struct Scratch {
-  fs::path dir;
-  explicit Scratch(const std::string& name) {
-    dir = fs::temp_directory_path() / ("pipetrace-e2e-" + std::to_string(::getpid()) + "-" + name);
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-  }
-  ~Scratch() {
-    std::error_code ec;
-    fs::remove_all(dir, ec);
-  }
-  std::string operator/(const std::string& rel) const { return (dir / rel).string(); }
-};
-
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-struct Run {
-  int code = -1;
-  std::string out, err;
-};
-
-// Runs `pipetrace ARGS`, capturing stdout and stderr into files in `logs`.
-Run pipetrace(const std::string& args, const Scratch& logs) {
-  const std::string out = logs / "stdout.txt", err = logs / "stderr.txt";
-  const std::string cmd = quote(kBinary) + " " + args + " > " + quote(out) + " 2> " + quote(err);
-  const int status = std::system(cmd.c_str());
-  Run r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
-  r.out = slurp(out);
-  r.err = slurp(err);
-  fs::remove(out);
-  fs::remove(err);
-  return r;
-}
-
-json read_json(const std::string& path) {
-  std::ifstream in(path);
-  REQUIRE_MESSAGE(in.good(), path << " cannot be opened");
-  return json::parse(in);
-}
 
 // Every regular file under dir, as paths relative to it.
 std::set<std::string> files_under(const fs::path& dir) {
