@@ -17,6 +17,8 @@ find_package(PkgConfig REQUIRED)
 # Debian's OpenImageIO CMake config names /usr/include/opencv4, which exists only with
 # OpenCV installed; its pkg-config file does not.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+# cpp-httplib ships only pkg-config; `pipetrace view` serves the viewer with it.
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
 add_library(pipetrace_core STATIC
   src/scene/scene.cpp
@@ -44,8 +46,9 @@ target_compile_options(pipetrace_core PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(pipetrace_core PUBLIC glm::glm nlohmann_json::nlohmann_json
                       tinyobjloader::tinyobjloader_double PkgConfig::OIIO)
 
-add_executable(pipetrace src/cli/main.cpp src/cli/bench.cpp src/cli/explain.cpp)
-target_link_libraries(pipetrace PRIVATE pipetrace_core CLI11::CLI11)
+add_executable(pipetrace src/cli/main.cpp src/cli/bench.cpp src/cli/explain.cpp src/cli/view.cpp)
+target_link_libraries(pipetrace PRIVATE pipetrace_core CLI11::CLI11 PkgConfig::HTTPLIB)
+target_compile_definitions(pipetrace PRIVATE PIPETRACE_WEB_DIR="${PROJECT_SOURCE_DIR}/web")
 target_compile_options(pipetrace PRIVATE -Wall -Wextra)
 
 enable_testing()

@@ -8,6 +8,7 @@
 
 #include "cli/bench.h"
 #include "cli/explain.h"
+#include "cli/view.h"
 #include "robust/hard_cases.h"
 #include "pipeline/pipeline.h"
 #include "scene/load.h"
@@ -156,7 +157,11 @@ int main(int argc, char** argv) {
   }
   auto* hard = app.add_subcommand("hard-cases", "run the hard-case suite in every arithmetic and print which cases break");
   auto* explain = app.add_subcommand("explain", "the history of one pixel in a trace made with --window: every fragment, its depth test and shading");
+  auto* view = app.add_subcommand("view", "serve the web viewer and a trace on 127.0.0.1, and print the address to open");
   std::string trace_dir, pixel;
+  int port = 0;
+  view->add_option("trace", trace_dir, "trace folder (written by pipetrace trace -o)")->required();
+  view->add_option("--port", port, "port to listen on (default: a free one)")->check(CLI::Range(1, 65535));
   bool as_json = false;
   explain->add_option("trace", trace_dir, "trace folder (written by pipetrace trace -o)")->required();
   explain->add_option("--pixel", pixel, "the pixel: I,J (column, row; row 0 at the top)")->required();
@@ -165,6 +170,11 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   if (hard->parsed()) return print_hard_cases();
   try {
+    if (view->parsed())
+      return serve_viewer(trace_dir, port, [](const std::string& url) {
+        std::printf("viewer: %s\n(serving the viewer and this trace on 127.0.0.1 only; Ctrl-C stops it)\n", url.c_str());
+        std::fflush(stdout);
+      });
     if (explain->parsed()) {
       const auto ij = split(pixel, ',');
       if (ij.size() != 2) throw InputError("--pixel: expected I,J, e.g. --pixel 12,7");

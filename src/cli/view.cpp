@@ -1,0 +1,102 @@
+// `pipetrace view TRACE_DIR`: serves the web viewer and one trace on 127.0.0.1 only.
+// Exactly two folders are served: the viewer's own files (web/app, and KaTeX from web's npm
+// packages) under /, and the trace folder under /trace/. A request is answered only when its
+// path, resolved, is a regular file inside one of them with an extension on the list below.
+#include "cli/view.h"
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include <httplib.h>
+
+#include "scene/scene.h"
+
+namespace pt {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::map<std::string, std::string> kTypes = {
+    {".html", "text/html; charset=utf-8"}, {".js", "text/javascript; charset=utf-8"}, {".mjs", "text/javascript; charset=utf-8"},
+    {".css", "text/css; charset=utf-8"},   {".json", "application/json"},             {".png", "image/png"},
+    {".exr", "image/x-exr"},               {".woff2", "font/woff2"},                  {".woff", "font/woff"},
+    {".ttf", "font/ttf"},                  {".svg", "image/svg+xml"}};
+
+// The file `rel` inside `root`, or "" if it is not one we serve (outside root, a folder, a
+// link out of it, an extension not on the list).
+std::string inside(const fs::path& root, const std::string& rel) {
+  if (rel.find('\0') != std::string::npos) return "";
+  for (const auto& part : fs::path(rel))
+    if (part == "..") return "";
+  std::error_code ec;
+  const fs::path file = fs::weakly_canonical(root / fs::path(rel).relative_path(), ec);
+  if (ec) return "";
+  const std::string r = root.string(), f = file.string();
+  if (f.size() <= r.size() || f.compare(0, r.size(), r) != 0 || f[r.size()] != '/') return "";
+  if (!fs::is_regular_file(file, ec) || !kTypes.count(file.extension().string())) return "";
+  return f;
+}
+
+bool send_file(const std::string& path, httplib::Response& res) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return false;
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  res.set_content(ss.str(), kTypes.at(fs::path(path).extension().string()).c_str());
+  return true;
+}
+
+fs::path canonical_dir(const std::string& dir, const std::string& what) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw InputError(dir + ": " + what);
+  return fs::canonical(dir);
+}
+
+}  // namespace
+
+std::string web_dir() {
+  if (const char* env = std::getenv("PIPETRACE_WEB")) return env;
+  return PIPETRACE_WEB_DIR;
+}
+
+int serve_viewer(const std::string& trace_dir, int port, const std::function<void(const std::string&)>& ready) {
+  const fs::path trace = canonical_dir(trace_dir, "no such trace folder; give the folder written by pipetrace trace -o");
+  std::error_code ec;
+  if (!fs::is_regular_file(trace / "trace.json", ec))
+    throw InputError(trace_dir + ": has no trace.json, so it is not a finished trace; run pipetrace trace SCENE -o " + trace_dir);
+  const fs::path app = canonical_dir(web_dir() + "/app", "the viewer's files are missing (web/app); set PIPETRACE_WEB to pipetrace's web folder");
+  const fs::path katex_dir = web_dir() + "/node_modules/katex/dist";
+  if (!fs::is_directory(katex_dir, ec))
+    throw InputError(katex_dir.string() + ": KaTeX is not installed; run tools/setup (it runs npm ci in web/)");
+  const fs::path katex = fs::canonical(katex_dir);
+
+  httplib::Server server;
+  server.set_default_headers({{"X-Content-Type-Options", "nosniff"},
+                              {"Cache-Control", "no-store"},
+                              // No inline or foreign scripts: a trace string can never run.
+                              {"Content-Security-Policy",
+                               "default-src 'self'; script-src 'self'; style-src 'self' 'unsafe-inline'; img-src 'self' blob: data:; "
+                               "font-src 'self'; connect-src 'self'; object-src 'none'; base-uri 'none'; frame-ancestors 'none'"}});
+  server.Get(R"(/(.*))", [&](const httplib::Request& req, httplib::Response& res) {
+    const std::string path = req.matches[1];
+    std::string file;
+    if (path.empty()) file = inside(app, "index.html");
+    else if (path.rfind("trace/", 0) == 0) file = inside(trace, path.substr(6));
+    else if (path.rfind("vendor/katex/", 0) == 0) file = inside(katex, path.substr(13));
+    else file = inside(app, path);
+    if (file.empty() || !send_file(file, res)) {
+      res.status = 404;
+      res.set_content("not found: pipetrace view serves the viewer and the trace folder only\n", "text/plain");
+    }
+  });
+  const int bound = port ? (server.bind_to_port("127.0.0.1", port) ? port : -1) : server.bind_to_any_port("127.0.0.1");
+  if (bound <= 0) throw InputError("--port " + std::to_string(port) + ": cannot listen on 127.0.0.1 there (in use?); leave --port out to pick a free one");
+  ready("http://127.0.0.1:" + std::to_string(bound) + "/");
+  return server.listen_after_bind() ? 0 : 3;
+}
+
+}  // namespace pt
