@@ -53,6 +53,7 @@ target_compile_options(pipetrace PRIVATE -Wall -Wextra)
 
 enable_testing()
 add_subdirectory(tests)
+add_subdirectory(web)
 
 # libFuzzer targets (clang only); tools/fuzz configures build-fuzz with this on.
 option(PIPETRACE_FUZZ "build the libFuzzer targets in fuzz/ (needs clang)" OFF)
