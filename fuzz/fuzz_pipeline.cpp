@@ -153,6 +153,21 @@ class Gen {
     if (flag()) o["front_face"] = flag() ? "cw" : "ccw";
     if (flag()) o["material"] = {{"color", colour(1)}, {"ka", range(0, 1)}, {"kd", range(0, 1)},
                                  {"ks", range(0, 1)}, {"n", flag() ? range(0, 100) : positive()}};
+    static const char* kShading[] = {"none", "flat", "gouraud", "phong"};
+    if (flag()) o["shading"] = kShading[pick<int>(0, 3)];
+    if (flag()) {  // a checkerboard, and texture coordinates of any size
+      ojson uv = ojson::array();
+      for (size_t i = 0; i < v.size(); ++i) uv.push_back({number(), number()});
+      o["uv"] = uv;
+      if (!o.contains("material")) o["material"] = ojson::object();
+      o["material"]["texture"] = {{"checker", {{"squares", 1 << pick<int>(0, 2)}, {"size", 4 * pick<int>(1, 4)}}},
+                                  {"sampling", flag() ? "nearest" : "bilinear"}};
+    }
+    if (flag()) {  // vertex normals of any direction and size (zero ones are refused)
+      ojson normals = ojson::array();
+      for (size_t i = 0; i < v.size(); ++i) normals.push_back(vec());
+      o["normals"] = normals;
+    }
     return o;
   }
 
@@ -161,7 +176,9 @@ class Gen {
     if (flag()) s["image"] = {{"width", 32}, {"height", 24}};
     else s["image"] = {{"width", pick<int>(1, 40)}, {"height", pick<int>(1, 40)}, {"background", colour(1)}};
     s["camera"] = camera();
-    s["shading"] = flag() ? "flat" : "none";
+    static const char* kShading[] = {"none", "flat", "gouraud", "phong"};
+    s["shading"] = kShading[pick<int>(0, 3)];
+    s["interpolation"] = flag() ? "affine" : "perspective";
     static const char* kArith[] = {"exact", "float", "double"};
     static const char* kDepth[] = {"float32", "unorm16", "unorm24"};
     s["raster"] = {{"arithmetic", kArith[pick<int>(0, 2)]}};

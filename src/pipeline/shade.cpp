@@ -64,10 +64,9 @@ class Shader {
         break;
       case Model::Phong: {
         const dvec3 N(v[a_.N], v[a_.N + 1], v[a_.N + 2]), P(v[a_.P], v[a_.P + 1], v[a_.P + 2]);
-        const double len = glm::length(N);
         // E22: the interpolated normal is shorter than 1 between the vertices: normalise it.
-        I = reflect(scene_, *ps.material, P, len > 0 ? N / len : N, scene_.camera.eye, trace ? &terms : nullptr).I(C);
-        if (trace) terms["N_interpolated"] = arr(N), terms["N_length"] = len;
+        I = reflect(scene_, *ps.material, P, unit_or_zero(N), scene_.camera.eye, trace ? &terms : nullptr).I(C);
+        if (trace) terms["N_interpolated"] = arr(N), terms["N_length"] = glm::length(N), terms["N_from"] = "interpolated (E22), normalised";
         break;
       }
     }
@@ -115,6 +114,7 @@ class Shader {
     if (ps.model == Model::Flat) {
       rec["model"] = "E24", rec["at"] = "centroid";
       for (auto it = terms.begin(); it != terms.end(); ++it) rec[it.key()] = it.value();
+      rec["N_from"] = "the polygon's face normal (E9's Newell normal, carried by E7)";
     }
     if (ps.model == Model::Gouraud) rec["why"] = "E24 at each vertex (world stage), I interpolated along edges (E20) and spans (E21)";
     if (ps.model == Model::Phong) rec["why"] = "N and P interpolated (E20, E21 applied to them), N normalised, E24 at each pixel (E22)";

@@ -1,5 +1,6 @@
 #include "pipeline/transforms.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -75,6 +76,12 @@ dmat3 inverse_by_cross_products(const dmat3& m) {
 }
 
 dmat3 normal_matrix(const dmat4& m) { return glm::transpose(inverse_by_cross_products(dmat3(m))); }
+
+dvec3 unit_or_zero(const dvec3& v) {
+  const double m = std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)});
+  if (!(m > 0) || !std::isfinite(m)) return dvec3(0.0);
+  return glm::normalize(v / m);
+}
 
 dvec3 newell_normal(const std::vector<dvec3>& p) {
   dvec3 n(0.0);

@@ -27,6 +27,10 @@ dmat4 perspective(const Camera& cam, double aspect);
 dmat3 inverse_by_cross_products(const dmat3& m);
 dmat3 normal_matrix(const dmat4& m);  // (M3^-1)^T
 
+// v / |v|, computed without overflow or underflow (scaled by its largest component first);
+// the zero vector for a zero or non-finite v.
+dvec3 unit_or_zero(const dvec3& v);
+
 // E9: Newell's normal of a polygon, Σ (Pi - C) x (Pi+1 - C) with C the first corner.
 dvec3 newell_normal(const std::vector<dvec3>& p);
 

@@ -70,9 +70,8 @@ void vertex_normals(const Scene& scene, const std::vector<dmat3>& nm, WorldOut& 
     const Object& obj = scene.objects[o];
     for (size_t v = 0; v < obj.vertices.size(); ++v) {
       dvec3& n = out.vertex_normals[t.first_vertex[o] + v];
-      if (!obj.normals.empty()) n = nm[o] * obj.normals[v];
-      const double len = glm::length(n);
-      n = len > 0 ? n / len : dvec3(0.0);  // a vertex of zero-area polygons only: never lit by it
+      if (!obj.normals.empty()) n = nm[o] * unit_or_zero(obj.normals[v]);
+      n = unit_or_zero(n);  // zero for a vertex of zero-area polygons only: never lit by it
       if (from)
         (*from)[t.first_vertex[o] + v] = obj.normals.empty()
             ? ojson{{"eq", "E23"}, {"polygons", around[t.first_vertex[o] + v]}}
@@ -103,6 +102,7 @@ void vertex_attributes(const Scene& scene, const Plan& plan, WorldOut& out, std:
         if (textured) put(a.A, r.A), put(a.S, r.S);
         else put(a.I, r.I(obj.material.colour));
         if (light) {
+          terms["N_from"] = obj.normals.empty() ? "the vertex normal (E23)" : "the scene's vertex normal (E7)";
           terms["C"] = textured ? ojson("the texel colour, per pixel") : arr(obj.material.colour);
           if (!textured) terms["I"] = arr(r.I(obj.material.colour));
           (*light)[id] = terms;
@@ -126,9 +126,8 @@ void face_normals(const Scene& scene, const std::vector<dmat3>& nm, WorldOut& ou
       corners.push_back(obj.vertices[t.corners[k] - t.first_vertex[t.object[p]]]);
       centroid += out.positions[t.corners[k]];
     }
-    dvec3 n = nm[t.object[p]] * newell_normal(corners) * (obj.front_ccw ? -1.0 : 1.0);
-    double len = glm::length(n);
-    out.face_normals.push_back(len > 0 ? n / len : dvec3(0.0));
+    const dvec3 n = nm[t.object[p]] * unit_or_zero(newell_normal(corners)) * (obj.front_ccw ? -1.0 : 1.0);
+    out.face_normals.push_back(unit_or_zero(n));
     out.centroids.push_back(centroid / double(corners.size()));
   }
 }
