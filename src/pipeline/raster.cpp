@@ -181,7 +181,7 @@ class Rasterizer {
       v_.push_back({Mode::coord(guard(s.x, scene_.width)), Mode::coord(guard(s.y, scene_.height)), s.z,
                     uint32_t(v_.size())});
       // E26: interpolate a/w and 1/w in screen space, divide per pixel; affine: a itself.
-      const double* a = &screen.attributes[size_t(i) * screen.layout.count];
+      const double* a = screen.attributes.data() + size_t(i) * screen.layout.count;  // none when count is 0
       const double scale = out_.perspective ? s.inv_w : 1.0;
       for (int c = 0; c < screen.layout.count; ++c) values_.push_back(a[c] * scale);
       if (out_.perspective) values_.push_back(s.inv_w);
