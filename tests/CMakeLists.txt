@@ -19,6 +19,27 @@ set_tests_properties(trace.default_scene.write PROPERTIES FIXTURES_SETUP schema_
 add_test(NAME trace.default_scene.schema
          COMMAND ${NODE} ${PROJECT_SOURCE_DIR}/web/tests/validate-trace.mjs ${trace_dir})
 set_tests_properties(trace.default_scene.schema PROPERTIES FIXTURES_REQUIRED schema_trace)
+
+# The shading lessons' traces must validate too: they carry the fields of Gouraud (vertex
+# normals, E24 at the vertices), Phong (normals and positions per pixel), textures (uv) and
+# perspective-correct interpolation (a/w and 1/w). Each is a write fixture, then ajv.
+#   09: flat and Gouraud spheres, with a window across both (the shade stage's fragments);
+#       one z-buffer snapshot only, to keep it fast.
+#   10: a Phong tile, with a window on it (E24 at each pixel, in every fragment).
+#   11: a textured, unlit floor, perspective-correct (E26), with a window on the floor.
+function(pipetrace_schema_trace name scene)
+  set(dir ${CMAKE_CURRENT_BINARY_DIR}/schema-trace-${name})
+  add_test(NAME trace.${name}.write
+           COMMAND pipetrace trace ${PROJECT_SOURCE_DIR}/lessons/${scene} -o ${dir} ${ARGN})
+  set_tests_properties(trace.${name}.write PROPERTIES FIXTURES_SETUP schema_trace_${name})
+  add_test(NAME trace.${name}.schema
+           COMMAND ${NODE} ${PROJECT_SOURCE_DIR}/web/tests/validate-trace.mjs ${dir})
+  set_tests_properties(trace.${name}.schema PROPERTIES FIXTURES_REQUIRED schema_trace_${name})
+endfunction()
+pipetrace_schema_trace(gouraud_window 09-gouraud/scene.json --window 85,55,155,60 --snapshot-every 0)
+pipetrace_schema_trace(phong_window 10-phong/scene.json --window 70,60,90,64)
+pipetrace_schema_trace(perspective_window 11-perspective/scene.json --interpolation perspective --window 40,80,120,84)
+
 # The schema's own tests: documents it must accept and mutated ones it must refuse.
 add_test(NAME trace.schema.self_test
          COMMAND ${NODE} --test ${PROJECT_SOURCE_DIR}/web/tests/schema.test.mjs)

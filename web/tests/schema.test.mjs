@@ -119,12 +119,131 @@ const worldFile = {
   records: [{ vertex: 0, object: 0, index: 0, eq: "E1", model: [1, 0, 0], world: [0, 0, 3] }],
 };
 
+const SPACE = "world: P, N, L, V and R are world-space vectors; the eye is the camera's position";
+const COLOUR = "I = C * A + S per channel (E24); C is the material colour, or the texel colour where there is a texture";
+
 const shadeUnlit = {
   pipetrace_trace: 1,
   stage: "shade",
   eq: [],
   shading: "unlit",
-  records: [{ polygon: 0, colour: [0.8, 0.8, 0.8], why: "unlit: the material colour as it is" }],
+  interpolation: "affine",
+  space: SPACE,
+  colour: COLOUR,
+  records: [
+    { polygon: 0, shading: "unlit", eq: "none", why: "unlit: the material (or texel) colour as it is", C: [0.8, 0.8, 0.8], I: [0.8, 0.8, 0.8] },
+    { polygon: 1, shading: "unlit", eq: "none", why: "unlit: the material (or texel) colour as it is", C: "the texel colour at each pixel (nearest)" },
+  ],
+};
+
+// --- Gouraud, Phong, textures, perspective-correct interpolation -----------------------------
+
+// E24's terms, as the world stage (Gouraud, at a vertex) and the shade stage (flat, Phong) write them.
+const pointLight = {
+  type: "point", L: [0.127, 0.635, 0.762], L_from: "light position - P, normalised", N_dot_L: 0.635,
+  R: [-0.127, 0.635, -0.762], R_from: "2 (N.L) N - L", R_dot_V: -0.633, kd_Ii_max0_NL: [0.4445, 0.4445, 0.4445], specular: [0, 0, 0],
+};
+const backLight = {
+  type: "directional", L: [0, -0.7071, -0.7071], L_from: "-(light direction)", N_dot_L: -0.7071,
+  R: [0, -0.7071, 0.7071], R_from: "2 (N.L) N - L", R_dot_V: 0.3, kd_Ii_max0_NL: [0, 0, 0], specular: [0, 0, 0],
+};
+const e24 = {
+  P: [-4, -1, -10], N: [0, 1, 0], V: [0.6235, 0.0623, 0.7793], V_from: "eye - P, normalised", ka_I_amb: [0.25, 0.25, 0.25],
+  lights: [pointLight, backLight], A: [0.6945, 0.6945, 0.6945], S: [0, 0, 0], I_is: "C * A + S (E24)",
+};
+
+const worldLit = {
+  pipetrace_trace: 1,
+  stage: "world",
+  eq: ["E1", "E2", "E3", "E4", "E5", "E7", "E8", "E23", "E24"],
+  objects: [{
+    ...worldFile.objects[0],
+    normal_matrix: { eq: "E7", via: "E8", matrix: [[1, 0, 0], [0, 1, 0], [0, 0, 1]], glm_inverse_transpose: [[1, -0, 0], [-0, 1, -0], [0, -0, 1]], max_difference: 0 },
+  }],
+  face_normals: [{ polygon: 0, eq: "E7", normal: [0, 1, 0], centroid: [0, -1, 0] }],
+  records: [
+    // Gouraud, untextured: E23's normal and E24 at the vertex, with its intensity I.
+    { vertex: 0, object: 0, index: 0, eq: "E1", model: [-4, -1, -10], world: [-4, -1, -10], normal: [0, 1, 0],
+      normal_from: { eq: "E23", polygons: [0, 1] }, eq_light: "E24",
+      light: { ...e24, N_from: "the vertex normal (E23)", C: [0.35, 0.6, 0.35], I: [0.243, 0.4167, 0.243] } },
+    // Gouraud, textured: no I, the texel takes C's place per pixel.
+    { vertex: 1, object: 0, index: 1, eq: "E1", model: [-4, -1, 10], world: [-4, -1, 10], normal: [0, 1, 0],
+      normal_from: { eq: "E23", polygons: [0] }, eq_light: "E24", light: { ...e24, N_from: "the vertex normal (E23)", C: "the texel colour, per pixel" }, uv: [0, 1] },
+    // Phong, with the mesh's own normal (E7).
+    { vertex: 2, object: 0, index: 2, eq: "E1", model: [1, 1, 0], world: [1, 1, 0], normal: [0, 0, -1],
+      normal_from: { eq: "E7", from: "the scene's normal, by the normal matrix", model: [0, 0, -2] } },
+  ],
+};
+
+const screenFile = {
+  pipetrace_trace: 1,
+  stage: "screen",
+  eq: ["E14", "E15"],
+  viewport: { width: 40, height: 30 },
+  records: [{
+    polygon: 1, eq: "E14", eq_viewport: "E15",
+    vertices: [
+      { clip: [-3, -0.287, 2.564, 3], ndc: [-1, -0.0957, 0.8547], pixel: [0, 16.44], inv_w: 0.3333, attributes: { N: [0, 1, 0], P: [-4, 0, -1], uv: [0, 0.187] } },
+      { clip: [-1.5, 0.832, 3.572, 3.994], ndc: [-0.3756, 0.2083, 0.8945], pixel: [12.49, 11.87], inv_w: 0.2504, attributes: { N: [0, 1, 0], P: [-4, 0, 20], uv: [0, 1] } },
+      { clip: [1.5, 0.832, 3.572, 3.994], ndc: [0.3756, 0.2083, 0.8945], pixel: [27.51, 11.87], inv_w: 0.2504, attributes: { N: [0, 1, 0], P: [0, 0, 20], uv: [1, 1] } },
+    ],
+  }],
+};
+
+const SLOTS = [{ name: "N", offset: 0, size: 3 }, { name: "P", offset: 3, size: 3 }, { name: "uv", offset: 6, size: 2 }];
+
+const rasterAffine = {
+  ...rasterFile,
+  attributes: { slots: SLOTS, interpolation: "affine", eq: ["E20"], along_edges: "E20" },
+  records: [{
+    ...span,
+    eq_attributes: "E20",
+    at_xstart: { N: [0, 1, 0], P: [-1.96, 0, 2], uv: [0.02, 0.97] },
+    at_xend: { N: [0, 1, 0], P: [1.96, 0, 2], uv: [0.98, 0.97] },
+  }],
+};
+
+const rasterPerspective = {
+  ...rasterFile,
+  attributes: { slots: SLOTS, interpolation: "perspective", eq: ["E20", "E26"], along_edges: "E20 applied to each value divided by w, and to 1/w" },
+  records: [{
+    ...span,
+    eq_attributes: "E20 on a/w and 1/w (E26)",
+    at_xstart: { "N/w": [0, 0.2504, 0], "P/w": [-0.5008, 0, 0.5008], "uv/w": [0.005, 0.243], "1/w": 0.2504 },
+    at_xend: { "N/w": [0, 0.2504, 0], "P/w": [0.5008, 0, 0.5008], "uv/w": [0.245, 0.243], "1/w": 0.2504 },
+  }],
+};
+
+const phongFragment = {
+  polygon: 2, object: 1, shading: "phong", eq: "E22", eq_interpolation: "E21, then divided by the interpolated 1/w (E26)",
+  xs: 20.5, xa: 20, xb: 22.9, values: { N: [0.0035, 0.9997, 0], P: [0.0709, 0, 1.1655], uv: [0.0177, 0.1031] },
+  texel: [0.9, 0.9, 0.9], uv: [0.0177, 0.1031],
+  reflection: { ...e24, P: [0.0709, 0, 1.1655], N: [0.0035, 1, 0], N_interpolated: [0.0035, 0.9997, 0], N_length: 0.9997, N_from: "interpolated (E22), normalised" },
+  colour: [1.38, 1.38, 1.38], pixel: [20, 18], visible: true,
+};
+
+const FLAT_N = "the polygon's face normal (E9's Newell normal, carried by E7)";
+
+const shadeLit = {
+  pipetrace_trace: 1,
+  stage: "shade",
+  eq: ["E24", "E25", "E21", "E22", "E26"],
+  shading: "gouraud",
+  interpolation: "perspective",
+  space: SPACE,
+  colour: COLOUR,
+  records: [
+    { polygon: 0, shading: "flat", eq: "E25", model: "E24", at: "centroid", ...e24, N_from: FLAT_N, C: [0.9, 0.45, 0.2], I: [0.625, 0.3125, 0.139] },
+    { polygon: 1, shading: "flat", eq: "E25", model: "E24", at: "centroid", ...e24, N_from: FLAT_N, C: "the texel colour at each pixel (bilinear)" },
+    { polygon: 2, shading: "gouraud", eq: "E21", why: "E24 at each vertex (world stage), I interpolated along edges (E20) and spans (E21)", C: [0.9, 0.45, 0.2] },
+    { polygon: 3, shading: "phong", eq: "E22", why: "N and P interpolated (E20, E21 applied to them), N normalised, E24 at each pixel (E22)", C: "the texel colour at each pixel (nearest)" },
+    { polygon: 4, shading: "unlit", eq: "none", why: "unlit: the material (or texel) colour as it is", C: [0.8, 0.8, 0.8], I: [0.8, 0.8, 0.8] },
+  ],
+  window_fragments: [
+    phongFragment,
+    { polygon: 0, object: 0, shading: "flat", eq: "E25", eq_interpolation: "E21, then divided by the interpolated 1/w (E26)",
+      xs: 6.5, xa: 6.1, xb: 9.7, values: { N: [0, 0, 0], P: [0, 0, 0], uv: [0, 0] }, colour: [0.625, 0.3125, 0.139], pixel: [6, 5], visible: false },
+  ],
 };
 
 function manifest(traced = STAGES) {
@@ -140,7 +259,10 @@ function manifest(traced = STAGES) {
     plan: {
       full: false,
       stages: STAGES.map((stage) => ({ stage, run: true, why: "needed" })),
-      effects: ["depth_test", "lighting", "normals"].map((effect) => ({ effect, on: true, why: "needed" })),
+      effects: [
+        ...["depth_test", "lighting", "normals", "vertex_normals", "vertex_lighting"].map((effect) => ({ effect, on: true, why: "needed" })),
+        { effect: "interpolated_attributes", on: true, why: ["I: Gouraud interpolates the vertex intensities (E20, E21)"], slots: [{ name: "I", offset: 0, size: 3 }] },
+      ],
       objects: [{ object: 0, clip: "accept", why: "trivial accept (E12)" }],
     },
     trace_filter: { stages: traced, polygons: "all", window: "all", snapshot_every: 1 },
@@ -175,12 +297,21 @@ function refuses(validate, doc, where, what) {
 // --- documents that must pass ----------------------------------------------------------------
 
 test("hand-written valid documents pass, through the stage and top-level schemas", () => {
-  for (const doc of [cullFile, clipFile, rasterFile, worldFile, shadeUnlit]) {
+  for (const doc of [cullFile, clipFile, rasterFile, worldFile, shadeUnlit, worldLit, screenFile, rasterAffine, rasterPerspective, shadeLit]) {
     accepts(v.stage, doc);
     accepts(v.any, doc);
   }
   accepts(v.manifest, manifest());
   accepts(v.any, manifest(["cull", "clip"]));
+  // Nothing interpolated: the effect is off, with no slots and one reason.
+  accepts(v.manifest, mutate(manifest(), (d) => (d.plan.effects[5] = { effect: "interpolated_attributes", on: false, why: "flat or unlit, untextured: a polygon's colour is one value", slots: [] })));
+  accepts(v.manifest, mutate(manifest(), (d) => (d.overrides = { "raster.arithmetic": "float", shading: "phong (every object)", interpolation: "perspective" })));
+  // A clipped corner carries its attributes, interpolated with the same t (E13).
+  accepts(v.stage, mutate(clipFile, (d) => (d.records[4].planes[0].crossings[0].attributes = [0, 1, 0, -4, 0, -1, 0, 0.19])));
+  // A scene whose top-level shading is "none" but one object is flat and lit.
+  accepts(v.stage, mutate(shadeLit, (d) => (d.shading = "none")));
+  // An unlit textured scene interpolated perspective-correct: E26 alone.
+  accepts(v.stage, mutate(shadeUnlit, (d) => { d.eq = ["E26"]; d.interpolation = "perspective"; }));
 });
 
 test("a cull record with verdict kept (culling off) carries no eq, and that alone is allowed", () => {
@@ -262,9 +393,98 @@ test("the manifest lists the eight stages in order, with a file exactly when tra
   refuses(v.any, mutate(cullFile, (d) => (d.stage = "culling")), "/stage", "allowedValues");
 });
 
-test("an unlit shade file has unlit records and no equations; a lit one needs E24 and E25", () => {
-  refuses(v.stage, mutate(shadeUnlit, (d) => (d.eq = ["E25"])), "/eq", "more than 0");
-  refuses(v.stage, mutate(shadeUnlit, (d) => (d.shading = "flat")), "/records/0", "eq");
+test("an unlit shade file has unlit records and no E24; a lit one needs E24", () => {
+  refuses(v.stage, mutate(shadeUnlit, (d) => (d.eq = ["E24"])), "/eq/0", "allowedValues");
+  refuses(v.stage, mutate(shadeUnlit, (d) => (d.eq = ["E21"])), "/eq/0", "allowedValues");
+  refuses(v.stage, mutate(shadeUnlit, (d) => (d.shading = "flat")), "/eq", "contain");
+  refuses(v.stage, mutate(shadeLit, (d) => (d.shading = "unlit")), "/records/0/shading", "unlit");
+  // E26 only where values are interpolated perspective-correct.
+  refuses(v.stage, mutate(shadeUnlit, (d) => (d.eq = ["E26"])), "/eq/0", "allowedValues");
+  refuses(v.stage, mutate(shadeLit, (d) => { d.interpolation = "affine"; d.window_fragments = []; }), "/eq/4", "allowedValues");
+});
+
+// --- Gouraud, Phong, textures, perspective: what must be refused -----------------------------
+
+test("an unknown shading name fails, in a shade record, a fragment and the file", () => {
+  refuses(v.stage, mutate(shadeLit, (d) => (d.records[2].shading = "smooth")), "/records/2/shading", "allowedValues");
+  refuses(v.stage, mutate(shadeLit, (d) => (d.window_fragments[0].shading = "Phong")), "/window_fragments/0/shading", "allowedValues");
+  refuses(v.stage, mutate(shadeLit, (d) => (d.shading = "lit")), "/shading", "allowedValues");
+  refuses(v.stage, mutate(shadeLit, (d) => (d.interpolation = "linear")), "/interpolation", "allowedValues");
+  refuses(v.manifest, mutate(manifest(), (d) => (d.overrides = { shading: "smooth (every object)" })), "/overrides/shading", "pattern");
+  refuses(v.manifest, mutate(manifest(), (d) => (d.overrides = { interpolation: "linear" })), "/overrides/interpolation", "allowedValues");
+  refuses(v.manifest, mutate(manifest(), (d) => (d.overrides = { shadng: "flat (every object)" })), "/overrides", '"additionalProperty":"shadng"');
+});
+
+test("a shading model cites its own equation", () => {
+  refuses(v.stage, mutate(shadeLit, (d) => (d.records[2].eq = "E22")), "/records/2/eq", "E21");
+  refuses(v.stage, mutate(shadeLit, (d) => (d.records[3].eq = "E21")), "/records/3/eq", "E22");
+  refuses(v.stage, mutate(shadeLit, (d) => (d.window_fragments[1].eq = "E24")), "/window_fragments/1/eq", "E25");
+  refuses(v.stage, mutate(shadeUnlit, (d) => (d.records[0].eq = "E25")), "/records/0/eq", "none");
+});
+
+test("an unknown attribute slot name fails, wherever attributes are named", () => {
+  refuses(v.stage, mutate(rasterAffine, (d) => (d.records[0].at_xstart.Q = [0, 0, 0])), "/records/0/at_xstart", '"additionalProperty":"Q"');
+  refuses(v.stage, mutate(screenFile, (d) => (d.records[0].vertices[1].attributes.n = [0, 1, 0])), "/records/0/vertices/1/attributes", '"additionalProperty":"n"');
+  refuses(v.stage, mutate(shadeLit, (d) => (d.window_fragments[0].values.UV = [0, 0])), "/window_fragments/0/values", '"additionalProperty":"UV"');
+  refuses(v.stage, mutate(rasterAffine, (d) => (d.attributes.slots[2].name = "st")), "/attributes/slots/2/name", "allowedValues");
+  refuses(v.manifest, mutate(manifest(), (d) => (d.plan.effects[5].slots[0].name = "colour")), "/plan/effects/5/slots/0/name", "allowedValues");
+  refuses(v.manifest, mutate(manifest(), (d) => (d.plan.effects[5].slots[0].size = 2)), "/plan/effects/5/slots/0/size", "const");
+});
+
+test("span ends are named as their interpolation holds them: a/w and 1/w only for E26", () => {
+  refuses(v.stage, mutate(rasterAffine, (d) => (d.records[0].at_xend["uv/w"] = [0, 0])), "/records/0/at_xend", '"additionalProperty":"uv/w"');
+  refuses(v.stage, mutate(rasterPerspective, (d) => delete d.records[0].at_xstart["1/w"]), "/records/0/at_xstart", '"missingProperty":"1/w"');
+  refuses(v.stage, mutate(rasterPerspective, (d) => (d.records[0].at_xstart.uv = [0, 0])), "/records/0/at_xstart", '"additionalProperty":"uv"');
+  refuses(v.stage, mutate(rasterPerspective, (d) => (d.records[0].eq_attributes = "E20")), "/records/0/eq_attributes", "E26");
+  refuses(v.stage, mutate(rasterAffine, (d) => (d.attributes.eq = ["E20", "E26"])), "/attributes/eq", "const");
+  // Attributes in the header, so on every span; none in the header, none on a span.
+  refuses(v.stage, mutate(rasterAffine, (d) => delete d.records[0].at_xend), "/records/0", '"missingProperty":"at_xend"');
+  refuses(v.stage, mutate(rasterFile, (d) => (d.records[0].eq_attributes = "E20")), "/records/0/eq_attributes", "boolean schema");
+});
+
+test("a new field that is always written is required", () => {
+  refuses(v.stage, mutate(screenFile, (d) => delete d.records[0].vertices[0].inv_w), "/records/0/vertices/0", '"missingProperty":"inv_w"');
+  refuses(v.stage, mutate(worldLit, (d) => delete d.objects[0].normal_matrix.max_difference), "/objects/0/normal_matrix", '"missingProperty":"max_difference"');
+  refuses(v.stage, mutate(shadeLit, (d) => delete d.records[0].lights), "/records/0", '"missingProperty":"lights"');
+  refuses(v.stage, mutate(shadeLit, (d) => delete d.records[2].C), "/records/2", '"missingProperty":"C"');
+  refuses(v.stage, mutate(shadeLit, (d) => delete d.interpolation), "", '"missingProperty":"interpolation"');
+  refuses(v.stage, mutate(shadeLit, (d) => delete d.window_fragments[0].reflection), "/window_fragments/0", '"missingProperty":"reflection"');
+  refuses(v.stage, mutate(worldLit, (d) => delete d.records[0].light.lights[0].L_from), "/records/0/light/lights/0", '"missingProperty":"L_from"');
+  refuses(v.manifest, mutate(manifest(), (d) => d.plan.effects.pop()), "/plan/effects", "fewer than 6");
+  refuses(v.manifest, mutate(manifest(), (d) => delete d.plan.effects[5].slots), "/plan/effects/5", '"missingProperty":"slots"');
+});
+
+test("fields that come in pairs come together: normal and normal_from, eq_light and light", () => {
+  refuses(v.stage, mutate(worldLit, (d) => delete d.records[0].normal_from), "/records/0", '"missingProperty":"normal_from"');
+  refuses(v.stage, mutate(worldLit, (d) => delete d.records[0].eq_light), "/records/0", '"missingProperty":"eq_light"');
+  refuses(v.stage, mutate(worldLit, (d) => (d.records[0].eq_light = "E25")), "/records/0/eq_light", "E24");
+  // E23's record lists polygons; E7's names the model-space normal; not a mixture.
+  refuses(v.stage, mutate(worldLit, (d) => (d.records[2].normal_from.polygons = [0])), "/records/2/normal_from", '"additionalProperty":"polygons"');
+  refuses(v.stage, mutate(worldLit, (d) => (d.records[0].normal_from.polygons = [])), "/records/0/normal_from/polygons", "fewer than 1");
+  // A vertex normal or E24 at a vertex means the stage lists E23 or E24.
+  refuses(v.stage, mutate(worldLit, (d) => (d.eq = ["E1", "E2", "E3", "E4", "E5", "E7", "E8", "E24"])), "/eq", "contain");
+});
+
+test("E24's terms agree: a colour I only beside a colour C, nothing from a light behind the surface", () => {
+  // Textured: C is words and the colour is per pixel, so there is no single I.
+  refuses(v.stage, mutate(shadeLit, (d) => (d.records[1].I = [1, 1, 1])), "/records/1/I", "boolean schema");
+  refuses(v.stage, mutate(worldLit, (d) => (d.records[1].light.I = [1, 1, 1])), "/records/1/light/I", "boolean schema");
+  refuses(v.stage, mutate(worldLit, (d) => delete d.records[0].light.I), "/records/0/light", '"missingProperty":"I"');
+  refuses(v.stage, mutate(shadeLit, (d) => (d.records[2].C = "the texel colour at each pixel (trilinear)")), "/records/2/C", "anyOf");
+  // N.L <= 0: no diffuse and no specular; R.V <= 0: no specular.
+  refuses(v.stage, mutate(shadeLit, (d) => (d.records[0].lights[1].specular = [0.1, 0.1, 0.1])), "/records/0/lights/1/specular", "const");
+  refuses(v.stage, mutate(shadeLit, (d) => (d.records[0].lights[1].kd_Ii_max0_NL = [0.1, 0.1, 0.1])), "/records/0/lights/1/kd_Ii_max0_NL", "const");
+  refuses(v.stage, mutate(worldLit, (d) => (d.records[0].light.lights[0].specular = [0.1, 0.1, 0.1])), "/records/0/light/lights/0/specular", "const");
+  refuses(v.stage, mutate(shadeLit, (d) => (d.records[0].lights[0].type = "spot")), "/records/0/lights/0/type", "allowedValues");
+  refuses(v.stage, mutate(shadeLit, (d) => (d.records[0].lights[0].L_from = "-(light direction)")), "/records/0/lights/0/L_from", "const");
+  refuses(v.stage, mutate(shadeLit, (d) => (d.window_fragments[0].reflection.N_length = -1)), "/window_fragments/0/reflection/N_length", "minimum");
+});
+
+test("a fragment has Phong's reflection only when Phong, and its interpolation says E26 only when perspective", () => {
+  refuses(v.stage, mutate(shadeLit, (d) => (d.window_fragments[1].reflection = d.window_fragments[0].reflection)), "/window_fragments/1/reflection", "boolean schema");
+  refuses(v.stage, mutate(shadeLit, (d) => (d.interpolation = "affine")), "/window_fragments/0/eq_interpolation", "const");
+  refuses(v.stage, mutate(shadeLit, (d) => delete d.window_fragments[0].xs), "/window_fragments/0", '"missingProperty":"xs"');
+  refuses(v.stage, mutate(shadeLit, (d) => delete d.window_fragments[0].texel), "/window_fragments/0", '"missingProperty":"texel"');
 });
 
 // --- the command line, on a small hand-made trace folder -------------------------------------
