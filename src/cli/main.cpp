@@ -8,6 +8,7 @@
 
 #include "cli/bench.h"
 #include "cli/explain.h"
+#include "cli/frames.h"
 #include "cli/view.h"
 #include "robust/hard_cases.h"
 #include "pipeline/pipeline.h"
@@ -22,6 +23,12 @@ namespace {
 bool ours(const fs::path& entry) {
   const std::string name = entry.filename().string();
   if (name == "trace.json" || name == "colour.png" || name == "depth.exr" || name == "depth.png") return true;
+  if (name == "animation.json" || name == "animation.gif" || name == "frames.json") return true;
+  if (name.rfind("frame-", 0) == 0) {  // frame-NNNN (a frame's trace) or frame-NNNN.png
+    std::string number = name.substr(6);
+    if (number.size() > 4 && number.compare(number.size() - 4, 4, ".png") == 0) number.resize(number.size() - 4);
+    if (!number.empty() && number.find_first_not_of("0123456789") == std::string::npos) return true;
+  }
   for (int s = 0; s < kStageCount; ++s) {
     char prefix[8];
     std::snprintf(prefix, sizeof prefix, "%02d-", s + 1);
@@ -141,7 +148,11 @@ int main(int argc, char** argv) {
     c->add_option("scene", scene_path, "scene file (.json)")->required();
     c->add_flag("--full-plan", full, "run every stage on everything, skipping nothing the planner could skip");
   }
-  for (auto* c : {render, trace}) c->add_option("-o,--out", out_dir, "output folder")->required();
+  std::string frames;
+  for (auto* c : {render, trace}) {
+    c->add_option("-o,--out", out_dir, "output folder")->required();
+    c->add_option("--frames", frames, "an animated scene's frames A:B (both included), or all: one image (render) or trace per frame");
+  }
   trace->add_option("--stages", stages, "only these stages, e.g. cull,clip");
   trace->add_option("--polygons", polygons, "only these polygon ids, e.g. 3,7");
   trace->add_option("--window", window, "only pixels x0 <= i < x1, y0 <= j < y1: x0,y0,x1,y1");
@@ -201,6 +212,15 @@ int main(int argc, char** argv) {
     Plan plan = make_plan(scene, PlanOptions{full});
     if (bench->parsed()) return run_bench(scene, plan, runs);
     TraceFilter filter = make_filter(stages, polygons, window, every);
+    if (!frames.empty()) {
+      const FrameRange range = parse_frames(frames, scene, render->parsed() ? 10000 : 1000);
+      prepare_output(out_dir);
+      if (render->parsed()) render_frames(scene, PlanOptions{full}, range, out_dir);
+      else trace_frames(scene, PlanOptions{full}, range, out_dir, filter);
+      std::cout << (render->parsed() ? "frames: " + out_dir + "/frame-NNNN.png, " + out_dir + "/animation.gif\n"
+                                     : "traces: " + out_dir + "/frame-NNNN/, listed in " + out_dir + "/animation.json\n");
+      return 0;
+    }
     prepare_output(out_dir);
     if (render->parsed()) {
       Recorder off;

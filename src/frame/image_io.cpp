@@ -21,10 +21,33 @@ void write(const std::string& path, const OIIO::ImageSpec& spec, const void* dat
 
 }  // namespace
 
-void write_rgb_png(const std::string& path, int w, int h, const std::vector<float>& rgb) {
+
+namespace {
+std::vector<unsigned char> to_8bit(const std::vector<float>& rgb) {
   std::vector<unsigned char> px(rgb.size());
   for (size_t i = 0; i < rgb.size(); ++i) px[i] = (unsigned char)std::lround(std::clamp(rgb[i], 0.0f, 1.0f) * 255.0f);
-  write(path, OIIO::ImageSpec(w, h, 3, OIIO::TypeDesc::UINT8), px.data());
+  return px;
+}
+}  // namespace
+
+void write_rgb_png(const std::string& path, int w, int h, const std::vector<float>& rgb) {
+  write(path, OIIO::ImageSpec(w, h, 3, OIIO::TypeDesc::UINT8), to_8bit(rgb).data());
+}
+
+void write_rgb_gif(const std::string& path, int w, int h, const std::vector<std::vector<float>>& frames, double fps) {
+  auto out = OIIO::ImageOutput::create(path);
+  if (!out) throw std::runtime_error(path + ": cannot create a GIF writer: " + OIIO::geterror());
+  OIIO::ImageSpec spec(w, h, 3, OIIO::TypeDesc::UINT8);
+  const int rate[2] = {int(std::lround(fps * 1000)), 1000};  // frames per second, as a fraction
+  spec.attribute("FramesPerSecond", OIIO::TypeRational, rate);
+  spec.attribute("gif:LoopCount", 0);  // loop for ever
+  std::vector<OIIO::ImageSpec> specs(frames.size(), spec);
+  if (!out->open(path, int(specs.size()), specs.data())) throw std::runtime_error(path + ": cannot open for writing: " + out->geterror());
+  for (size_t f = 0; f < frames.size(); ++f) {
+    if (f && !out->open(path, specs[f], OIIO::ImageOutput::AppendSubimage)) throw std::runtime_error(path + ": " + out->geterror());
+    if (!out->write_image(OIIO::TypeDesc::UINT8, to_8bit(frames[f]).data())) throw std::runtime_error(path + ": write failed: " + out->geterror());
+  }
+  if (!out->close()) throw std::runtime_error(path + ": close failed: " + out->geterror());
 }
 
 void write_depth_exr(const std::string& path, int w, int h, const std::vector<float>& z) {

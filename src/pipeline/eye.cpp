@@ -13,6 +13,8 @@ EyeOut eye_stage(const Scene& scene, const WorldOut& world, StageLog* log) {
     log->set("eq", ojson::array({"E6"}));
     log->set("camera", {{"C", arr(view.C)}, {"U", arr(view.U)}, {"V", arr(view.V)}, {"N", arr(view.N)},
                         {"M_view", rows(view.matrix)}});
+    if (const auto& st = scene.camera.state)  // an animated camera: where its keys put it now
+      log->set("animation", {{"frame", st->frame}, {"t", st->t}, {"tracks", st->tracks}});
     const std::vector<bool> wanted = traced_vertices(world.topology, *log);
     for (size_t v = 0; v < out.positions.size(); ++v)
       if (wanted[v]) log->add({{"vertex", v}, {"eq", "E6"}, {"world", arr(world.positions[v])}, {"eye", arr(out.positions[v])}});

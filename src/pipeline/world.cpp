@@ -41,6 +41,11 @@ ojson object_json(const Object& obj, size_t index, const dmat4& world, bool norm
   ojson rec = {{"object", index}, {"name", obj.name}, {"path", obj.path}, {"parent", obj.parent},
                {"transform", steps}, {"eq", "E5"}, {"M_local", rows(obj.local)}, {"M_world", rows(world)},
                {"det", glm::determinant(dmat3(world))}};
+  if (obj.state) {  // E5's time-varying transformation, at this frame
+    const AnimationState& st = *obj.state;
+    rec["animation"] = {{"frame", st.frame}, {"t", st.t}, {"M_anim", rows(st.matrix)}, {"is", "M_anim = T(t) R(t) S(t); M_local = M_anim * M_still"},
+                        {"M_still", rows(obj.still)}, {"tracks", st.tracks}};
+  }
   if (normals) {
     // E8's cross products against GLM's general inverse: a second method, in the trace.
     const dmat3 by_e8 = normal_matrix(world), by_glm = glm::transpose(glm::inverse(dmat3(world)));

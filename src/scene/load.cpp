@@ -12,6 +12,7 @@
 
 #include "frame/image_io.h"
 #include "pipeline/transforms.h"
+#include "scene/animation.h"
 #include "scene/obj.h"
 
 namespace pt {
@@ -187,7 +188,7 @@ struct Loader {
     }
     Node cam = top["camera"];
     cam.expect_object();
-    cam.only_keys({"eye", "target", "up", "D", "F", "h"});
+    cam.only_keys({"eye", "target", "up", "D", "F", "h", "animate"});
     auto v3 = [&](const char* k, dvec3 def) {
       return cam.has(k) ? cam[k].vec3() : (defaulted(cam, k, std::vector<double>{def.x, def.y, def.z}), def);
     };
@@ -212,6 +213,79 @@ struct Loader {
     if (!std::isfinite(p22) || !std::isfinite(c.h * c.F)) cam.fail("D, F and h are so extreme that the perspective matrix (E10) overflows");
     if (glm::length(glm::cross(c.up, glm::normalize(n))) < 1e-9)
       cam.fail("up is parallel to the view direction (target - eye); choose an up that is not");
+    if (cam.has("animate")) {
+      Node a = cam["animate"];
+      a.expect_object();
+      a.only_keys({"eye", "target", "interpolation"});
+      if (a.has("eye")) c.animation.eye = vec_keys(a["eye"], false);
+      if (a.has("target")) c.animation.target = vec_keys(a["target"], false);
+      c.animation.easing = choice(a, "interpolation", {Easing::Linear, Easing::Smooth}, Easing::Linear);
+    }
+  }
+
+  // Keys [{ "t": seconds, "value": [x, y, z] }, ...] in increasing time; scale keys may give
+  // one number. Every value is checked here; the frames in between are checked when drawn.
+  std::vector<VecKey> vec_keys(const Node& list, bool scale) {
+    list.expect_array();
+    if (list.json().empty()) list.fail("give at least one key: [{ \"t\": 0, \"value\": [x, y, z] }]");
+    std::vector<VecKey> keys;
+    for (size_t i = 0; i < list.json().size(); ++i) {
+      Node k = list.at(i);
+      k.expect_object();
+      k.only_keys({"t", "value"});
+      if (!k.has("t") || !k.has("value")) k.fail("a key needs \"t\" (seconds) and \"value\"");
+      const double t = k["t"].number();
+      if (!keys.empty() && !(t > keys.back().t)) k["t"].fail("keys must be in increasing time; this one is not after the previous");
+      const dvec3 v = scale && k["value"].json().is_number() ? dvec3(k["value"].number()) : k["value"].vec3();
+      if (scale && (v.x == 0 || v.y == 0 || v.z == 0)) k["value"].fail("a scale of 0 flattens the object; every factor must be non-zero");
+      keys.push_back({t, v});
+    }
+    return keys;
+  }
+
+  std::vector<RotKey> rot_keys(const Node& list) {
+    list.expect_array();
+    if (list.json().empty()) list.fail("give at least one key: [{ \"t\": 0, \"axis\": [0, 1, 0], \"degrees\": 0 }]");
+    std::vector<RotKey> keys;
+    for (size_t i = 0; i < list.json().size(); ++i) {
+      Node k = list.at(i);
+      k.expect_object();
+      k.only_keys({"t", "axis", "degrees"});
+      if (!k.has("t") || !k.has("axis") || !k.has("degrees")) k.fail("a rotation key needs \"t\", \"axis\" and \"degrees\"");
+      const double t = k["t"].number();
+      if (!keys.empty() && !(t > keys.back().t)) k["t"].fail("keys must be in increasing time; this one is not after the previous");
+      const dvec3 axis = k["axis"].vec3();
+      if (!(glm::length(axis) > 1e-12) || !std::isfinite(glm::length(axis))) k["axis"].fail("the axis must be a non-zero vector");
+      keys.push_back({t, glm::normalize(axis), k["degrees"].number()});
+    }
+    return keys;
+  }
+
+  void animate(const Node& o, Object& obj) {
+    if (!o.has("animate")) return;
+    Node a = o["animate"];
+    a.expect_object();
+    a.only_keys({"translate", "rotate", "scale", "interpolation"});
+    if (a.has("translate")) obj.animation.translate = vec_keys(a["translate"], false);
+    if (a.has("scale")) obj.animation.scale = vec_keys(a["scale"], true);
+    if (a.has("rotate")) obj.animation.rotate = rot_keys(a["rotate"]);
+    obj.animation.easing = choice(a, "interpolation", {Easing::Linear, Easing::Smooth}, Easing::Linear);
+  }
+
+  void animation(const Node& top) {
+    if (!top.has("animation")) return;
+    Node a = top["animation"];
+    a.expect_object();
+    a.only_keys({"fps", "frames"});
+    scene.fps = a.has("fps") ? a["fps"].number_in(1e-3, 1e4, "frames per second must lie between 0.001 and 10000") : defaulted(a, "fps", 24.0);
+    if (a.has("frames")) {
+      Node f = a["frames"];
+      if (!f.json().is_array() || f.json().size() != 2) f.fail("expected [first, last], e.g. [0, 47]");
+      scene.first_frame = int(f.at(0).integer(0, 1000000));
+      scene.last_frame = int(f.at(1).integer(scene.first_frame, 1000000));
+    } else {
+      defaulted(a, "frames", std::vector<int>{0, 0});
+    }
   }
 
   Shading shading_of(const Node& n) {
@@ -480,8 +554,8 @@ struct Loader {
 
   void object(const Node& o, int parent, const Object* up) {
     o.expect_object();
-    o.only_keys({"name", "vertices", "faces", "normals", "uv", "mesh", "transform", "material", "shading", "children",
-                 "cull", "front_face"});
+    o.only_keys({"name", "vertices", "faces", "normals", "uv", "mesh", "transform", "animate", "material", "shading",
+                 "children", "cull", "front_face"});
     Object obj;
     obj.path = o.path();
     obj.parent = parent;
@@ -491,6 +565,8 @@ struct Loader {
     obj.cull = o.has("cull") ? o["cull"].boolean() : (up ? up->cull : scene_cull);
     obj.front_ccw = o.has("front_face") ? winding(o["front_face"]) : (up ? up->front_ccw : scene_ccw);
     transform(o, obj);
+    obj.still = obj.local;
+    animate(o, obj);
     geometry(o, obj);
     per_vertex(o, obj);
     int me = int(scene.objects.size());
@@ -521,11 +597,12 @@ struct Loader {
   void load(const Node& top) {
     top.expect_object();
     top.only_keys({"pipetrace", "image", "camera", "shading", "interpolation", "raster", "depth", "lights", "objects", "cull",
-                   "front_face"});
+                   "front_face", "animation"});
     if (!top.has("pipetrace")) top.fail("missing \"pipetrace\": 1 (the scene format version)");
     if (!top["pipetrace"].json().is_number() || top["pipetrace"].json() != 1)
       top["pipetrace"].fail("this pipetrace reads scene format 1; found " + top["pipetrace"].brief());
     image(top);
+    animation(top);
     camera(top);
     shading(top);
     knobs(top);
@@ -601,6 +678,9 @@ std::string overflowing_number(const std::string& text) {
   return tracker.path() + ": the number " + tracker.token() + " ";
 }
 
+
+}  // namespace
+
 // Finite numbers can still overflow when multiplied (scale 1e300 twice): refuse a scene whose
 // matrices or world positions are not finite, before any stage sees a NaN.
 void check_world_finite(const Scene& scene) {
@@ -623,7 +703,6 @@ void check_world_finite(const Scene& scene) {
   }
 }
 
-}  // namespace
 
 std::string polygon_problem(const std::vector<dvec3>& corners) {
   const size_t n = corners.size();
@@ -686,6 +765,7 @@ Scene parse_scene(const std::string& text, const std::string& file, const std::s
   Loader loader{scene, base_dir};
   loader.load(Node(j, "", file));
   check_world_finite(scene);
+  if (scene.animated()) scene = scene_at_frame(scene, scene.first_frame);  // a still render shows the first frame
   scene.source = j;
   if (scene.polygon_count() == 0) throw InputError(file + ": objects: the scene has no polygons to draw");
   return scene;

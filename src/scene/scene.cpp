@@ -16,6 +16,15 @@ const char* to_string(Interpolation i) { return i == Interpolation::Affine ? "af
 
 const char* to_string(Sampling s) { return s == Sampling::Nearest ? "nearest" : "bilinear"; }
 
+const char* to_string(Easing e) { return e == Easing::Linear ? "linear" : "smooth"; }
+
+bool Scene::animated() const {
+  if (!camera.animation.empty()) return true;
+  for (const Object& o : objects)
+    if (!o.animation.empty()) return true;
+  return false;
+}
+
 const char* to_string(Arithmetic a) {
   switch (a) {
     case Arithmetic::Exact: return "exact";

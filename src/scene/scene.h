@@ -80,6 +80,40 @@ struct TransformStep {
   dmat4 matrix{1.0};
 };
 
+// Keyframes (E5: "the animation provides a time-varying transformation"). Times in seconds.
+// linear: straight between keys (rotations by slerp, never the long way round); smooth:
+// Catmull-Rom through the keys for translate and scale, and slerp eased in and out for rotate.
+enum class Easing { Linear, Smooth };
+const char* to_string(Easing e);
+struct VecKey {
+  double t;
+  dvec3 value;
+};
+struct RotKey {
+  double t;
+  dvec3 axis;  // unit
+  double degrees;
+};
+struct Animation {
+  std::vector<VecKey> translate, scale;
+  std::vector<RotKey> rotate;
+  Easing easing = Easing::Linear;
+  bool empty() const { return translate.empty() && scale.empty() && rotate.empty(); }
+};
+struct CameraAnimation {
+  std::vector<VecKey> eye, target;
+  Easing easing = Easing::Linear;
+  bool empty() const { return eye.empty() && target.empty(); }
+};
+
+// Where in its keys an animated object (or the camera) is at one frame, for the trace.
+struct AnimationState {
+  int frame = 0;
+  double t = 0;
+  dmat4 matrix{1.0};  // M_anim(t) = T(t) R(t) S(t), applied after the transform list
+  ojson tracks = ojson::object();  // per track: the two keys, the fraction u between them, the value
+};
+
 // One object with its own polygons, after the hierarchy has been flattened: `parent` is the
 // index of the parent object (-1 for a root); parents always come before their children.
 struct Object {
@@ -87,7 +121,10 @@ struct Object {
   std::string path;  // JSON path in the scene file, e.g. "objects[0].children[1]"
   int parent = -1;
   std::vector<TransformStep> transform;
-  dmat4 local{1.0};  // E5: Mn ... M2 M1 of its own transform list
+  dmat4 local{1.0};  // E5: Mn ... M2 M1 of its own transform list (times M_anim(t) if animated)
+  dmat4 still{1.0};  // Mn ... M1 alone, before any animation
+  Animation animation;
+  std::optional<AnimationState> state;  // set for an animated object once a frame is chosen
   Material material;
   Shading shading = Shading::Flat;  // the scene's, unless the object (or a parent) says otherwise
   bool cull = true;
@@ -103,6 +140,8 @@ struct Object {
 struct Camera {
   dvec3 eye{0, 0, 0}, target{0, 0, 1}, up{0, 1, 0};  // E6
   double D = 1.0, F = 100.0, h = 1.0;                // E10: view plane, far plane, half-height
+  CameraAnimation animation;
+  std::optional<AnimationState> state;
 };
 
 struct Light {
@@ -123,6 +162,9 @@ struct Scene {
   DepthFormat depth_format = DepthFormat::Float32;
   std::vector<Light> lights;
   std::vector<Object> objects;  // parents before children, in file order (E5 draw order)
+  double fps = 24;              // frame f is at time f / fps
+  int first_frame = 0, last_frame = 0;
+  bool animated() const;
   ojson defaults_applied = ojson::object();  // JSON path -> value, for every default used
   ojson overrides = ojson::object();         // JSON path -> value, for every command-line override
   ojson source;                              // the scene as written, for the trace
