@@ -12,26 +12,14 @@
 #include <doctest/doctest.h>
 #include <nlohmann/json.hpp>
 
+#include "scratch.h"
+
 namespace fs = std::filesystem;
 
 namespace {
 
 const std::string kBinary = PIPETRACE_BINARY;
 
-// A folder of this test's own under the system's temporary folder, removed at the end.
-struct Scratch {
-  fs::path dir;
-  explicit Scratch(const std::string& name) {
-    dir = fs::temp_directory_path() / ("pipetrace-e2e-" + std::to_string(::getpid()) + "-" + name);
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-  }
-  ~Scratch() {
-    std::error_code ec;
-    fs::remove_all(dir, ec);
-  }
-  std::string operator/(const std::string& rel) const { return (dir / rel).string(); }
-};
 
 std::string quote(const std::string& s) {
   std::string q = "'";

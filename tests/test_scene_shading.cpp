@@ -23,6 +23,7 @@
 
 #include <OpenImageIO/imageio.h>
 
+#include "scratch.h"
 #include "pipeline/reflection.h"
 #include "scene/load.h"
 #include "scene/scene.h"
@@ -115,21 +116,6 @@ void expect_error(const std::string& text, const std::vector<std::string>& parts
   for (const std::string& p : parts) CHECK_MESSAGE(has(msg, p), "the message lacks \"" << p << "\"");
 }
 
-// A scratch folder of our own for files made at test time, removed at the end.
-struct Scratch {
-  fs::path dir;
-  explicit Scratch(const std::string& name) {
-    dir = fs::temp_directory_path() / ("pipetrace-scene-shading-" + std::to_string(::getpid()) + "-" + name);
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-  }
-  ~Scratch() {
-    std::error_code ec;
-    fs::remove_all(dir, ec);
-  }
-  std::string operator/(const std::string& rel) const { return (dir / rel).string(); }
-  std::string str() const { return dir.string(); }
-};
 
 // Writes an 8-bit (or 16-bit) image with OpenImageIO; row 0 of `px` is the top row.
 template <class T>
@@ -549,8 +535,7 @@ TEST_CASE("scene shading: bad checkers and texture objects are refused, naming t
   }
 }
 
-TEST_CASE("scene shading: a checker given both \"colours\" and \"colors\" is refused, as a material's colour is" *
-          doctest::may_fail()) {
+TEST_CASE("scene shading: a checker given both \"colours\" and \"colors\" is refused, as a material's colour is") {
   // A material with both "color" and "colour" is refused ("give one, not both"); a checker with
   // both spellings silently uses "colours" and ignores "colors": the user's value is dropped.
   expect_error(with([](ojson& j) {
@@ -888,7 +873,7 @@ TEST_CASE("scene shading: OBJ normal and texture-coordinate indices past the end
   }
 }
 
-TEST_CASE("scene shading: OBJ faces naming normals or texture coordinates a file does not have are refused" * doctest::may_fail()) {
+TEST_CASE("scene shading: OBJ faces naming normals or texture coordinates a file does not have are refused") {
   // Every corner names vn 1 (or vt 1..4), but there is no vn (vt) line at all: as out of range as
   // normal 2 of 1 above. obj.cpp only uses (and so only checks) the indices when the file has
   // at least one vn (vt) line, so these files load as if the faces were plain "f 1 4 3 2".
@@ -904,7 +889,7 @@ TEST_CASE("scene shading: an OBJ \"vn nan 0 0\" is refused naming the line") {
   expect_error(with_mesh("vn_nan.obj"), {"vn_nan.obj", "objects[0].mesh", "line 7", "nan", "not a finite number"});
 }
 
-TEST_CASE("scene shading: a NaN in a vn or vt line laid out with a tab or indented is refused too" * doctest::may_fail()) {
+TEST_CASE("scene shading: a NaN in a vn or vt line laid out with a tab or indented is refused too") {
   // OBJ separates with spaces or tabs, and tinyobjloader skips leading blanks; it reads "nan"
   // as 0. The NaN check in obj.cpp only looks at lines starting "v ", "vn " or "vt ".
   SUBCASE("vn<TAB>nan 0 0 on line 7") {
@@ -915,7 +900,7 @@ TEST_CASE("scene shading: a NaN in a vn or vt line laid out with a tab or indent
   }
 }
 
-TEST_CASE("scene shading: a textured mesh whose OBJ has no vt is refused with a fix that can be made" * doctest::may_fail()) {
+TEST_CASE("scene shading: a textured mesh whose OBJ has no vt is refused with a fix that can be made") {
   // "uv" beside "mesh" is refused ("give them there": vt lines), so the message for a textured
   // mesh without texture coordinates must point at the OBJ's vt lines, not at "uv".
   const std::string text = with_mesh("no_vt.obj", [](ojson& j) {

@@ -73,6 +73,7 @@ void write_depth_png(const std::string& path, int w, int h, const std::vector<fl
 
 std::string read_rgb_image(const std::string& path, long long max_pixels, int& w, int& h, std::vector<float>& rgb) {
   std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) return "is a folder, not an image file";
   if (!std::filesystem::is_regular_file(path, ec)) return "no such image file; the path is relative to the scene file";
   OIIO::ImageSpec config;
   config.attribute("oiio:UnassociatedAlpha", 1);  // PNG colours as stored, not divided by alpha
@@ -88,7 +89,7 @@ std::string read_rgb_image(const std::string& path, long long max_pixels, int& w
   const int channels = spec.nchannels >= 3 ? 3 : 1;  // RGB(A), or grey (with alpha): alpha is not colour
   std::vector<float> px(size_t(w) * h * channels);
   if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, px.data()))
-    return "could not be read whole (truncated?): " + in->geterror();
+    return "could not be read whole (damaged or cut short?): " + in->geterror();
   rgb.resize(size_t(w) * h * 3);
   for (size_t p = 0; p < size_t(w) * h; ++p)
     for (int c = 0; c < 3; ++c) {

@@ -23,14 +23,15 @@ RunResult run_pipeline(const Scene& scene, const Plan& plan, Recorder& rec) {
   RunResult r;
   auto& t = r.seconds;
   auto S = [&](Stage s) { return rec.stage(s); };
-  const WorldOut world = timed(t[0], [&] { return world_stage(scene, plan, S(Stage::World)); });
-  const EyeOut eye = timed(t[1], [&] { return eye_stage(scene, world, S(Stage::Eye)); });
-  const CullOut cull = timed(t[2], [&] { return cull_stage(scene, world, eye, S(Stage::Cull)); });
-  const ClipOut clip = timed(t[3], [&] { return clip_stage(scene, plan, world, eye, cull, S(Stage::Clip)); });
-  const ScreenOut screen = timed(t[4], [&] { return screen_stage(scene, clip, S(Stage::Screen)); });
-  const RasterOut raster = timed(t[5], [&] { return raster_stage(scene, screen, S(Stage::Raster)); });
-  const DepthOut depth = timed(t[6], [&] { return depth_stage(scene, plan, screen, raster, S(Stage::Depth)); });
-  r.frame = timed(t[7], [&] { return shade_stage(scene, plan, world, screen, raster, depth, S(Stage::Shade)); });
+  StageOutputs& o = r.stages;
+  o.world = timed(t[0], [&] { return world_stage(scene, plan, S(Stage::World)); });
+  o.eye = timed(t[1], [&] { return eye_stage(scene, o.world, S(Stage::Eye)); });
+  o.cull = timed(t[2], [&] { return cull_stage(scene, o.world, o.eye, S(Stage::Cull)); });
+  o.clip = timed(t[3], [&] { return clip_stage(scene, plan, o.world, o.eye, o.cull, S(Stage::Clip)); });
+  o.screen = timed(t[4], [&] { return screen_stage(scene, o.clip, S(Stage::Screen)); });
+  o.raster = timed(t[5], [&] { return raster_stage(scene, o.screen, S(Stage::Raster)); });
+  o.depth = timed(t[6], [&] { return depth_stage(scene, plan, o.screen, o.raster, S(Stage::Depth)); });
+  r.frame = timed(t[7], [&] { return shade_stage(scene, plan, o.world, o.screen, o.raster, o.depth, S(Stage::Shade)); });
   r.ran = plan.run;
   return r;
 }

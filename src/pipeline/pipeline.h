@@ -9,7 +9,19 @@
 
 namespace pt {
 
+// Every stage's output of one run, kept for the pictures of a trace and for tests.
+struct StageOutputs {
+  WorldOut world;
+  EyeOut eye;
+  CullOut cull;
+  ClipOut clip;
+  ScreenOut screen;
+  RasterOut raster;
+  DepthOut depth;
+};
+
 struct RunResult {
+  StageOutputs stages;
   Frame frame;
   std::array<double, kStageCount> seconds{};  // wall time per stage
   std::array<bool, kStageCount> ran{};

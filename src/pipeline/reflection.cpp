@@ -52,7 +52,10 @@ dvec3 sample(const Texture& t, dvec2 uv) {
     return dvec3(p[0], p[1], p[2]);
   };
   if (!std::isfinite(x) || !std::isfinite(y) || std::abs(x) > 1e15 || std::abs(y) > 1e15) return texel(0, 0);
-  if (t.sampling == Sampling::Nearest) return texel((long long)std::floor(x), (long long)std::floor(y));
+  // Nearest: the texel whose square holds (u, v), a boundary belonging to the texel above it
+  // in u and in v alike (u = 0 is the first column, v = 0 the bottom row).
+  if (t.sampling == Sampling::Nearest)
+    return texel((long long)std::floor(x), t.height - 1 - (long long)std::floor(uv.y * t.height));
   // Texel (c, r) has its centre at (c + 1/2, r + 1/2).
   const double fx = x - 0.5, fy = y - 0.5;
   const long long c0 = (long long)std::floor(fx), r0 = (long long)std::floor(fy);

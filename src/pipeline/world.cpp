@@ -1,5 +1,6 @@
 // Step 1 of the lecture: polygons leave the database and are placed in world space.
 #include <cmath>
+#include <stdexcept>
 
 #include "pipeline/reflection.h"
 #include "pipeline/stages.h"
@@ -92,12 +93,15 @@ void vertex_attributes(const Scene& scene, const Plan& plan, WorldOut& out, std:
   const Topology& t = out.topology;
   out.attributes.assign(t.vertices * a.count, 0.0);
   for (size_t o = 0; o < scene.objects.size(); ++o) {
+    // The plan made slots for the objects it draws; a rejected object needs none.
+    if (plan.object_clip[o] == ObjectClip::Reject) continue;
     const Object& obj = scene.objects[o];
     const bool lit = scene.lit(obj), textured = obj.material.texture != nullptr;
     for (size_t v = 0; v < obj.vertices.size(); ++v) {
       const size_t id = t.first_vertex[o] + v;
       double* at = &out.attributes[id * a.count];
       auto put = [&](int slot, const auto& value) {
+        if (slot < 0) throw std::logic_error("world stage: an attribute the plan gave no slot; this is a bug in pipetrace");
         for (int c = 0; c < value.length(); ++c) at[slot + c] = value[c];
       };
       if (lit && obj.shading == Shading::Gouraud) {

@@ -19,6 +19,7 @@
 #include <random>
 #include <stdexcept>
 
+#include "pipeline/pipeline.h"
 #include "pipeline/stages.h"
 #include "plan/plan.h"
 #include "scene/load.h"
@@ -227,27 +228,15 @@ void add_polygon(Scene& s, const std::vector<dvec3>& corners) {
   s.objects.push_back(std::move(o));
 }
 
-struct Stages {
+struct Stages : StageOutputs {
   Plan plan;
-  WorldOut world;
-  EyeOut eye;
-  CullOut cull;
-  ClipOut clip;
-  ScreenOut screen;
-  RasterOut raster;
-  DepthOut depth;
 };
 
 Stages run_stages(const Scene& scene) {
   Stages s;
   s.plan = make_plan(scene);
-  s.world = world_stage(scene, s.plan, nullptr);
-  s.eye = eye_stage(scene, s.world, nullptr);
-  s.cull = cull_stage(scene, s.world, s.eye, nullptr);
-  s.clip = clip_stage(scene, s.plan, s.world, s.eye, s.cull, nullptr);
-  s.screen = screen_stage(scene, s.clip, nullptr);
-  s.raster = raster_stage(scene, s.screen, nullptr);
-  s.depth = depth_stage(scene, s.plan, s.screen, s.raster, nullptr);
+  Recorder off;
+  static_cast<StageOutputs&>(s) = run_pipeline(scene, s.plan, off).stages;
   return s;
 }
 

@@ -424,6 +424,7 @@ struct Loader {
     const int size = c.has("size") ? int(c["size"].integer(1, 1024)) : defaulted(c, "size", 64);
     if (size % squares) c.fail("size (" + std::to_string(size) + " texels) must be a multiple of squares (" + std::to_string(squares) + ")");
     dvec3 colours[2] = {dvec3(0.9), dvec3(0.1)};
+    if (c.has("colours") && c.has("colors")) c.fail("give \"colours\" or \"colors\", not both");
     if (c.has("colours") || c.has("colors")) {
       Node cs = c[c.has("colours") ? "colours" : "colors"];
       if (!cs.json().is_array() || cs.json().size() != 2) cs.fail("expected two colours [[r, g, b], [r, g, b]]");
@@ -542,7 +543,8 @@ struct Loader {
       }
     }
     if (obj.material.texture && obj.face_count() && obj.uv.empty())
-      o.fail("its material has a texture, but it has no texture coordinates: add \"uv\": [[u, v], ...], one per vertex");
+      o.fail(o.has("mesh") ? "its material has a texture, but its mesh file gives no texture coordinates on every corner: add \"vt u v\" lines and name them in every face (f v/vt ...)"
+                           : "its material has a texture, but it has no texture coordinates: add \"uv\": [[u, v], ...], one per vertex");
   }
 
   void check_polygon(const Object& obj, size_t f, const Node& face) {

@@ -32,14 +32,16 @@ void load_obj(const std::string& file, const std::string& where, Object& obj) {
   const auto& attrib = reader.GetAttrib();
   const auto& v = attrib.vertices;
   if (v.empty()) fail("has no vertices (\"v x y z\" lines); is it an OBJ file?");
-  // tinyobjloader reads "nan" and "inf" as 0, so read each vertex line's numbers ourselves.
+  // tinyobjloader reads "nan" and "inf" as 0, so read each v, vn and vt line's numbers
+  // ourselves, split at any blank as tinyobjloader splits them (tabs, leading blanks).
   {
     std::ifstream in(file);
     std::string line;
     for (int n = 1; std::getline(in, line); ++n) {
-      const size_t skip = line.rfind("v ", 0) == 0 ? 2 : line.rfind("vn ", 0) == 0 || line.rfind("vt ", 0) == 0 ? 3 : 0;
-      if (skip == 0) continue;
-      std::istringstream words(line.substr(skip));
+      std::istringstream words(line);
+      std::string keyword;
+      words >> keyword;
+      if (keyword != "v" && keyword != "vn" && keyword != "vt") continue;
       for (std::string w; words >> w;) {
         char* end = nullptr;
         const double x = std::strtod(w.c_str(), &end);
@@ -65,14 +67,17 @@ void load_obj(const std::string& file, const std::string& where, Object& obj) {
   std::map<std::array<int, 3>, uint32_t> vertex_of;
   auto vertex = [&](const tinyobj::index_t& ix, size_t face) -> uint32_t {
     auto bad = [&](const char* what, const char* many, int idx, size_t count) {
-      fail("face " + std::to_string(face) + " names " + what + " " + std::to_string(idx + 1) + ", but the file has " +
-           std::to_string(count) + " " + many);
+      fail("face " + std::to_string(face) + " (counting faces from 0) names " + what + " " + std::to_string(idx + 1) +
+           ", but the file has " + (count == 0 ? "no " : "only " + std::to_string(count) + " ") + many);
     };
     if (ix.vertex_index < 0 || size_t(ix.vertex_index) >= positions.size()) bad("vertex", "vertices", ix.vertex_index, positions.size());
+    // A corner naming a normal or texture coordinate the file does not have at all.
+    if (ix.normal_index >= 0 && attrib.normals.empty()) bad("normal", "normals (\"vn\" lines)", ix.normal_index, 0);
+    if (ix.texcoord_index >= 0 && attrib.texcoords.empty()) bad("texture coordinate", "texture coordinates (\"vt\" lines)", ix.texcoord_index, 0);
     if (!has_vn && !has_vt) return uint32_t(ix.vertex_index);
     const int vn = has_vn ? ix.normal_index : -1, vt = has_vt ? ix.texcoord_index : -1;
-    if (has_vn && size_t(vn) * 3 >= attrib.normals.size()) bad("normal", "normals", vn, attrib.normals.size() / 3);
-    if (has_vt && size_t(vt) * 2 >= attrib.texcoords.size()) bad("texture coordinate", "texture coordinates", vt, attrib.texcoords.size() / 2);
+    if (has_vn && size_t(vn) * 3 >= attrib.normals.size()) bad("normal", "normals (\"vn\" lines)", vn, attrib.normals.size() / 3);
+    if (has_vt && size_t(vt) * 2 >= attrib.texcoords.size()) bad("texture coordinate", "texture coordinates (\"vt\" lines)", vt, attrib.texcoords.size() / 2);
     auto [it, fresh] = vertex_of.try_emplace({ix.vertex_index, vn, vt}, uint32_t(obj.vertices.size()));
     if (fresh) {
       obj.vertices.push_back(positions[ix.vertex_index]);
