@@ -46,7 +46,8 @@ void onto_plane(int plane, dvec4& p) {
 }
 
 // E13 against one plane: keep vertices with b >= 0, add one where an edge strictly crosses.
-void clip_plane(int plane, int stride, const std::vector<Corner>& in, std::vector<Corner>& out, ojson* crossings) {
+void clip_plane(int plane, const Attributes& layout, const std::vector<Corner>& in, std::vector<Corner>& out, ojson* crossings) {
+  const int stride = layout.count;
   out.clear();
   const size_t n = in.size();
   for (size_t i = 0; i < n; ++i) {
@@ -68,7 +69,7 @@ void clip_plane(int plane, int stride, const std::vector<Corner>& in, std::vecto
       if (crossings) {
         const size_t fi = forward ? i : (i + 1) % n, ti = forward ? (i + 1) % n : i;
         crossings->push_back({{"edge", {fi, ti}}, {"b0", bf}, {"b1", bt}, {"t", t}, {"vertex", arr(v.p)}});
-        if (stride) crossings->back()["attributes"] = std::vector<double>(v.a.begin(), v.a.begin() + stride);
+        if (stride) crossings->back()["attributes"] = layout.named(v.a.data());
       }
     }
   }
@@ -149,7 +150,7 @@ ClipOut clip_stage(const Scene& scene, const Plan& plan, const WorldOut& world, 
       for (int plane = 0; plane < 6 && poly.size() >= 3; ++plane) {
         if (!(any_out >> plane & 1)) continue;  // no vertex was ever outside this plane
         ojson crossings = traced ? ojson::array() : ojson();
-        clip_plane(plane, stride, poly, next, traced ? &crossings : nullptr);
+        clip_plane(plane, plan.attributes, poly, next, traced ? &crossings : nullptr);
         poly.swap(next);
         if (traced) planes.push_back({{"plane", kPlaneNames[plane]}, {"eq", "E13"}, {"crossings", crossings}, {"after", vertex_rows(poly)}});
       }

@@ -157,7 +157,7 @@ void spans(std::vector<Edge>& edges, uint32_t k, uint32_t id, int W, int H, Rast
                    {"first", s.first}, {"last", s.last}, {"fill", "E17"}, {"z", {s.za, s.zb}}, {"eq_z", "E18"}};
       if (n) {
         const double* ends = &out.attributes[out.attributes.size() - 2 * n];
-        rec["eq_attributes"] = out.perspective ? "E20 on a/w and 1/w (E26)" : "E20";
+        rec["eq_attributes"] = out.perspective ? ojson::array({"E20", "E26"}) : ojson::array({"E20"});  // E26: on a/w and 1/w
         rec["at_xstart"] = out.layout.named(ends, out.perspective);
         rec["at_xend"] = out.layout.named(ends + n, out.perspective);
       }

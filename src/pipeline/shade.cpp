@@ -16,14 +16,30 @@ namespace {
 
 enum class Model { Unlit, Flat, Gouraud, Phong };
 
-const char* model_eq(Model m) {
+const char* model_eq(Model m) {  // the equation a model applies at a pixel (none when unlit)
   switch (m) {
-    case Model::Unlit: return "none";
+    case Model::Unlit: return nullptr;
     case Model::Flat: return "E25";
     case Model::Gouraud: return "E21";
     case Model::Phong: return "E22";
   }
-  return "?";
+  return nullptr;
+}
+
+ojson record(uint32_t id, Model m, const char* name) {
+  ojson r = {{"polygon", id}, {"shading", name}};
+  if (model_eq(m)) r["eq"] = model_eq(m);
+  return r;
+}
+
+// The slots a model reads (the plan may carry others for other objects): only these are shown.
+Attributes used_by(const Attributes& a, Model m, bool textured) {
+  Attributes u = a;
+  if (m != Model::Gouraud || textured) u.I = -1;
+  if (m != Model::Gouraud || !textured) u.A = u.S = -1;
+  if (m != Model::Phong) u.N = u.P = -1;
+  if (!textured) u.uv = -1;
+  return u;
 }
 
 // What a drawn polygon needs at every pixel.
@@ -72,17 +88,42 @@ class Shader {
     }
     if (trace) {
       const uint32_t id = screen_.ids[s.polygon];
-      *trace = {{"polygon", id}, {"object", world_.topology.object[id]}, {"shading", shading_name(ps.model)}, {"eq", model_eq(ps.model)}};
-      if (a_.count) {
-        (*trace)["eq_interpolation"] = raster_.perspective ? "E21, then divided by the interpolated 1/w (E26)" : "E21";
+      *trace = record(id, ps.model, shading_name(ps.model));
+      (*trace)["object"] = world_.topology.object[id];
+      const Attributes used = used_by(a_, ps.model, ps.material->texture != nullptr);
+      if (used.I >= 0 || used.A >= 0 || used.N >= 0 || used.uv >= 0) {
+        // E21 on each value; perspective-correct: on a/w and 1/w, then divided (E26).
+        (*trace)["eq_interpolation"] = raster_.perspective ? ojson::array({"E21", "E26"}) : ojson::array({"E21"});
         (*trace)["xs"] = i + 0.5, (*trace)["xa"] = s.xa, (*trace)["xb"] = s.xb;
-        (*trace)["values"] = a_.named(v);
+        (*trace)["values"] = used.named(v);
       }
       if (ps.material->texture) (*trace)["texel"] = arr(C), (*trace)["uv"] = {uv.x, uv.y};
       if (!terms.is_null()) (*trace)["reflection"] = terms;
       (*trace)["colour"] = arr(I);
     }
     return I;
+  }
+
+ // The equations and the shading models of the polygons drawn, for the stage's header.
+  ojson equations(bool perspective) const {
+    bool any[4] = {}, values = false;
+    for (const PolygonShading& p : polys_) any[int(p.model)] = true, values |= p.per_pixel && p.model != Model::Flat;
+    for (const PolygonShading& p : polys_) values |= p.material->texture != nullptr;
+    ojson eqs = ojson::array();
+    if (any[1] || any[2] || any[3]) eqs.push_back("E24");
+    if (values) eqs.push_back("E21");  // intensities, normals or texture coordinates along spans
+    if (any[3]) eqs.push_back("E22");
+    if (any[1]) eqs.push_back("E25");
+    if (values && perspective) eqs.push_back("E26");
+    return eqs;
+  }
+  ojson models() const {
+    bool any[4] = {};
+    for (const PolygonShading& p : polys_) any[int(p.model)] = true;
+    ojson m = ojson::array();
+    for (Model k : {Model::Unlit, Model::Flat, Model::Gouraud, Model::Phong})
+      if (any[int(k)]) m.push_back(shading_name(k));
+    return m;
   }
 
  private:
@@ -109,7 +150,7 @@ class Shader {
       ps.flat = reflect(scene_, obj.material, world_.centroids[id], world_.face_normals[id], scene_.camera.eye, traced ? &terms : nullptr);
     if (!ps.per_pixel) ps.colour = ps.model == Model::Flat ? ps.flat.I(obj.material.colour) : obj.material.colour;
     if (!traced) return;
-    ojson rec = {{"polygon", id}, {"shading", shading_name(ps.model)}, {"eq", model_eq(ps.model)}};
+    ojson rec = record(id, ps.model, shading_name(ps.model));
     if (ps.model == Model::Unlit) rec["why"] = "unlit: the material (or texel) colour as it is";
     if (ps.model == Model::Flat) {
       rec["model"] = "E24", rec["at"] = "centroid";
@@ -118,7 +159,7 @@ class Shader {
     }
     if (ps.model == Model::Gouraud) rec["why"] = "E24 at each vertex (world stage), I interpolated along edges (E20) and spans (E21)";
     if (ps.model == Model::Phong) rec["why"] = "N and P interpolated (E20, E21 applied to them), N normalised, E24 at each pixel (E22)";
-    if (obj.material.texture) rec["C"] = std::string("the texel colour at each pixel (") + to_string(obj.material.texture->sampling) + ")";
+    if (obj.material.texture) rec["C"] = std::string("the texel colour, per pixel (") + to_string(obj.material.texture->sampling) + " sampling)";
     else rec["C"] = arr(obj.material.colour);
     if (!ps.per_pixel) rec["I"] = arr(ps.colour);
     log->add(rec);
@@ -181,14 +222,8 @@ Frame shade_stage(const Scene& scene, const Plan& plan, const WorldOut& world, c
   }
   f.depth = depth.z;
   if (log) {
-    ojson eqs = ojson::array();
-    if (plan.lighting) eqs.push_back("E24");
-    for (Shading m : {Shading::Flat, Shading::Gouraud, Shading::Phong})
-      if (std::any_of(scene.objects.begin(), scene.objects.end(), [&](const Object& o) { return scene.lit(o) && o.shading == m; }))
-        eqs.push_back(m == Shading::Flat ? "E25" : m == Shading::Gouraud ? "E21" : "E22");
-    if (raster.perspective) eqs.push_back("E26");
-    log->set("eq", eqs);
-    log->set("shading", plan.lighting ? to_string(scene.shading) : "unlit");
+    log->set("eq", shader.equations(raster.perspective));
+    log->set("shading", shader.models());
     log->set("interpolation", to_string(scene.interpolation));
     log->set("space", "world: P, N, L, V and R are world-space vectors; the eye is the camera's position");
     log->set("colour", "I = C * A + S per channel (E24); C is the material colour, or the texel colour where there is a texture");

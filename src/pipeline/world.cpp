@@ -111,7 +111,9 @@ void vertex_attributes(const Scene& scene, const Plan& plan, WorldOut& out, std:
         if (textured) put(a.A, r.A), put(a.S, r.S);
         else put(a.I, r.I(obj.material.colour));
         if (light) {
-          terms["N_from"] = obj.normals.empty() ? "the vertex normal (E23)" : "the scene's vertex normal (E7)";
+          terms["N_from"] = glm::length(out.vertex_normals[id]) == 0 ? "none: no polygon with an area uses this vertex, so N = 0"
+                            : obj.normals.empty()                    ? "the vertex normal (E23)"
+                                                                     : "the scene's vertex normal (E7)";
           terms["C"] = textured ? ojson("the texel colour, per pixel") : arr(obj.material.colour);
           if (!textured) terms["I"] = arr(r.I(obj.material.colour));
           (*light)[id] = terms;

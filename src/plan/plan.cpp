@@ -188,6 +188,14 @@ Plan make_plan(const Scene& scene, const PlanOptions& options) {
   return plan;
 }
 
+namespace {
+std::string joined(const std::vector<std::string>& parts) {
+  std::string s;
+  for (const std::string& p : parts) s += (s.empty() ? "" : "; ") + p;
+  return s;
+}
+}  // namespace
+
 ojson Plan::to_json() const {
   ojson stages = ojson::array();
   for (int i = 0; i < kStageCount; ++i) stages.push_back({{"stage", stage_name(Stage(i))}, {"run", run[i]}, {"why", why[i]}});
@@ -201,7 +209,7 @@ ojson Plan::to_json() const {
   effects.push_back({{"effect", "vertex_lighting"}, {"on", vertex_lighting},
                      {"why", vertex_lighting ? "a Gouraud object is lit: E24 at each vertex (E20)" : "no lit Gouraud object"}});
   effects.push_back({{"effect", "interpolated_attributes"}, {"on", attributes.count > 0},
-                     {"why", attribute_why.empty() ? "flat or unlit, untextured: a polygon's colour is one value" : ojson(attribute_why)},
+                     {"why", attribute_why.empty() ? std::string("flat or unlit, untextured: a polygon's colour is one value") : joined(attribute_why)},
                      {"slots", attributes.to_json()}});
   ojson objects = ojson::array();
   const char* names[] = {"accept", "reject", "clip"};
