@@ -104,7 +104,7 @@ class Shader {
     return I;
   }
 
- // The equations and the shading models of the polygons drawn, for the stage's header.
+  // The equations and the shading models of the polygons drawn, for the stage's header.
   ojson equations(bool perspective) const {
     bool any[4] = {}, values = false;
     for (const PolygonShading& p : polys_) any[int(p.model)] = true, values |= p.per_pixel && p.model != Model::Flat;
