@@ -1,1 +1,15 @@
 # The web viewer's tests (Node, Playwright driving Debian's chromium), registered with CTest.
+find_program(NODE node REQUIRED)
+
+# web.viewer: a real trace served by `pipetrace view`, clicked through in chromium
+# (web/tests/viewer.test.mjs). Screenshots are kept in the build folder.
+set(viewer_artefacts ${CMAKE_CURRENT_BINARY_DIR}/viewer-artefacts)
+add_test(NAME web.viewer COMMAND ${NODE} --test ${PROJECT_SOURCE_DIR}/web/tests/viewer.test.mjs)
+set_tests_properties(web.viewer PROPERTIES
+  ENVIRONMENT "PIPETRACE_BIN=$<TARGET_FILE:pipetrace>;PIPETRACE_ARTEFACTS=${viewer_artefacts}"
+  TIMEOUT 120)
+
+# web.lint: ESLint (web/eslint.config.js) on the viewer and the web tests.
+add_test(NAME web.lint
+         COMMAND ${NODE} ${PROJECT_SOURCE_DIR}/web/node_modules/eslint/bin/eslint.js --max-warnings 0 app tests eslint.config.js
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/web)

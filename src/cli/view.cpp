@@ -81,6 +81,14 @@ int serve_viewer(const std::string& trace_dir, int port, const std::function<voi
                               {"Content-Security-Policy",
                                "default-src 'self'; script-src 'self'; style-src 'self' 'unsafe-inline'; img-src 'self' blob: data:; "
                                "font-src 'self'; connect-src 'self'; object-src 'none'; base-uri 'none'; frame-ancestors 'none'"}});
+  // Debian's cpp-httplib is built with Brotli and compresses every text response at its
+  // highest level, which takes a second per file here. On 127.0.0.1 compression buys nothing:
+  // drop the request's Accept-Encoding before routing. (The Request is the server's own,
+  // non-const object, handed to handlers as const.)
+  server.set_pre_routing_handler([](const httplib::Request& req, httplib::Response&) {
+    const_cast<httplib::Request&>(req).headers.erase("Accept-Encoding");
+    return httplib::Server::HandlerResponse::Unhandled;
+  });
   server.Get(R"(/(.*))", [&](const httplib::Request& req, httplib::Response& res) {
     const std::string path = req.matches[1];
     std::string file;

@@ -117,7 +117,11 @@ ClipOut clip_stage(const Scene& scene, const Plan& plan, const WorldOut& world, 
     }
     ojson rec;
     if (traced) {
-      rec = {{"polygon", id}, {"eq", "E11"}, {"clip", vertex_rows(poly)}, {"boundaries", boundary_rows(poly)}};
+      ojson ids = ojson::array(), eye_rows = ojson::array();  // E10's inputs: (xe, ye, ze, 1) per corner
+      for (uint32_t k = topo.offsets[id]; k < topo.offsets[id + 1]; ++k)
+        ids.push_back(topo.corners[k]), eye_rows.push_back(arr(eye.positions[topo.corners[k]]));
+      rec = {{"polygon", id}, {"eq", "E11"}, {"vertices", ids}, {"eye", eye_rows}, {"eq_clip", "E10"}, {"clip", vertex_rows(poly)},
+             {"boundaries", boundary_rows(poly)}};
     }
     if (decision == ObjectClip::Accept) {
       if (traced) rec["verdict"] = "accept", rec["by"] = "object", log->add(rec);
