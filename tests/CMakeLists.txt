@@ -40,6 +40,35 @@ pipetrace_schema_trace(gouraud_window 09-gouraud/scene.json --window 85,55,155,6
 pipetrace_schema_trace(phong_window 10-phong/scene.json --window 70,60,90,64)
 pipetrace_schema_trace(perspective_window 11-perspective/scene.json --interpolation perspective --window 40,80,120,84)
 
+# Animation (lesson 12): a still trace of an animated scene is its first frame, with M(t) in
+# 01-world.json; `trace --frames all` writes animation.json and a trace per frame (the folder is
+# validated as a whole: animation.json, every frame's trace, and that they agree), and frames 0
+# and 6 (the sail cut by the near plane) are validated again on their own, as single traces.
+pipetrace_schema_trace(animation_still 12-animation/scene.json)
+pipetrace_schema_trace(animation 12-animation/scene.json --frames all)
+foreach(frame 0000 0006)
+  add_test(NAME trace.animation.frame_${frame}.schema
+           COMMAND ${NODE} ${PROJECT_SOURCE_DIR}/web/tests/validate-trace.mjs ${CMAKE_CURRENT_BINARY_DIR}/schema-trace-animation/frame-${frame})
+  set_tests_properties(trace.animation.frame_${frame}.schema PROPERTIES FIXTURES_REQUIRED schema_trace_animation)
+endforeach()
+# An animated camera (eye and target keys, smooth) and an animated parent and child: the eye
+# stage's "animation" header and every track kind, frame by frame.
+set(camera_dir ${CMAKE_CURRENT_BINARY_DIR}/schema-trace-animation_camera)
+add_test(NAME trace.animation_camera.write
+         COMMAND pipetrace trace ${CMAKE_CURRENT_SOURCE_DIR}/scenes/animation_camera.json -o ${camera_dir} --frames all)
+set_tests_properties(trace.animation_camera.write PROPERTIES FIXTURES_SETUP schema_trace_animation_camera)
+add_test(NAME trace.animation_camera.schema
+         COMMAND ${NODE} ${PROJECT_SOURCE_DIR}/web/tests/validate-trace.mjs ${camera_dir})
+set_tests_properties(trace.animation_camera.schema PROPERTIES FIXTURES_REQUIRED schema_trace_animation_camera)
+# `render --frames`: frames.json against the schema, and the PNGs and GIF it names.
+set(render_dir ${CMAKE_CURRENT_BINARY_DIR}/schema-render-animation)
+add_test(NAME trace.animation_render.write
+         COMMAND pipetrace render ${PROJECT_SOURCE_DIR}/lessons/12-animation/scene.json -o ${render_dir} --frames 0:3)
+set_tests_properties(trace.animation_render.write PROPERTIES FIXTURES_SETUP schema_render_animation)
+add_test(NAME trace.animation_render.schema
+         COMMAND ${NODE} ${PROJECT_SOURCE_DIR}/web/tests/validate-trace.mjs ${render_dir})
+set_tests_properties(trace.animation_render.schema PROPERTIES FIXTURES_REQUIRED schema_render_animation)
+
 # The schema's own tests: documents it must accept and mutated ones it must refuse.
 add_test(NAME trace.schema.self_test
          COMMAND ${NODE} --test ${PROJECT_SOURCE_DIR}/web/tests/schema.test.mjs)

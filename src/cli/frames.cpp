@@ -38,8 +38,9 @@ FrameRange parse_frames(const std::string& text, const Scene& scene, int most) {
     r = {whole(text.substr(0, colon), text), whole(text.substr(colon + 1), text)};
   }
   if (r.last < r.first) throw InputError("--frames " + text + ": the last frame comes before the first");
-  if (r.last - r.first + 1 > most)
-    throw InputError("--frames " + text + ": " + std::to_string(r.last - r.first + 1) + " frames is more than " + std::to_string(most) +
+  const long long count = (long long)r.last - r.first + 1;  // no overflow for 0:2147483647
+  if (count > most)
+    throw InputError("--frames " + text + ": " + std::to_string(count) + " frames is more than " + std::to_string(most) +
                      " at once; draw fewer");
   if (!scene.animated()) throw InputError(scene.file + ": --frames: the scene has nothing animated (no \"animate\" keys); render it without --frames");
   return r;

@@ -9,6 +9,7 @@
 #include "cli/bench.h"
 #include "cli/explain.h"
 #include "cli/frames.h"
+#include "cli/output.h"
 #include "cli/view.h"
 #include "robust/hard_cases.h"
 #include "pipeline/pipeline.h"
@@ -18,40 +19,6 @@ namespace fs = std::filesystem;
 using namespace pt;
 
 namespace {
-
-// A name pipetrace itself writes into an output folder.
-bool ours(const fs::path& entry) {
-  const std::string name = entry.filename().string();
-  if (name == "trace.json" || name == "colour.png" || name == "depth.exr" || name == "depth.png") return true;
-  if (name == "animation.json" || name == "animation.gif" || name == "frames.json") return true;
-  if (name.rfind("frame-", 0) == 0) {  // frame-NNNN (a frame's trace) or frame-NNNN.png
-    std::string number = name.substr(6);
-    if (number.size() > 4 && number.compare(number.size() - 4, 4, ".png") == 0) number.resize(number.size() - 4);
-    if (!number.empty() && number.find_first_not_of("0123456789") == std::string::npos) return true;
-  }
-  for (int s = 0; s < kStageCount; ++s) {
-    char prefix[8];
-    std::snprintf(prefix, sizeof prefix, "%02d-", s + 1);
-    if (name == std::string(prefix) + stage_name(Stage(s)) + ".json" || name == std::string(prefix) + stage_name(Stage(s))) return true;
-  }
-  return false;
-}
-
-// An output folder is ours to fill if it is new, empty, or holds only what pipetrace writes
-// (an earlier trace or render): then those files are replaced. Anything else is left alone.
-void prepare_output(const std::string& dir) {
-  std::error_code ec;
-  if (fs::exists(dir, ec)) {
-    if (!fs::is_directory(dir, ec)) throw InputError(dir + ": exists and is not a folder; choose another -o");
-    for (const auto& entry : fs::directory_iterator(dir))
-      if (!ours(entry.path()))
-        throw InputError(dir + ": holds " + entry.path().filename().string() +
-                         ", which pipetrace did not write; choose an empty or new folder");
-    for (const auto& entry : fs::directory_iterator(dir)) fs::remove_all(entry.path());
-  }
-  fs::create_directories(dir, ec);
-  if (ec) throw InputError(dir + ": cannot create the folder: " + ec.message());
-}
 
 std::vector<std::string> split(const std::string& s, char sep) {
   std::vector<std::string> out;

@@ -685,6 +685,16 @@ std::string overflowing_number(const std::string& text) {
 
 // Finite numbers can still overflow when multiplied (scale 1e300 twice): refuse a scene whose
 // matrices or world positions are not finite, before any stage sees a NaN.
+namespace {
+// Which keys made an object's matrix: its transform list, or its keys at this frame too. Only
+// a scale can make the determinant 0, so a shrinking animated object is blamed on its scale.
+std::string where(const Object& obj, bool shrink) {
+  if (!obj.state) return ".transform: the transforms";
+  if (shrink && !obj.animation.scale.empty()) return ".animate.scale: the animated scale (with the transforms)";
+  return ".animate: the animated keys at this frame, with the transforms,";
+}
+}  // namespace
+
 void check_world_finite(const Scene& scene) {
   const std::vector<dmat4> world = world_matrices(scene);
   for (size_t o = 0; o < scene.objects.size(); ++o) {
@@ -692,10 +702,11 @@ void check_world_finite(const Scene& scene) {
     for (int c = 0; c < 4; ++c)
       for (int r = 0; r < 4; ++r)
         if (!std::isfinite(world[o][c][r]))
-          throw InputError(scene.file + ": " + obj.path + ".transform: the transforms multiply to a matrix with entries beyond 1e308; use smaller factors");
+          throw InputError(scene.file + ": " + obj.path + where(obj, false) + " multiply to a matrix with entries beyond 1e308; use smaller factors");
     // E8 divides by the determinant: a product that underflows to 0 has no normal matrix.
     if (std::abs(glm::determinant(dmat3(world[o]))) < 1e-200)
-      throw InputError(scene.file + ": " + obj.path + ".transform: the transforms shrink the object to nothing (determinant below 1e-200); use larger factors");
+      throw InputError(scene.file + ": " + obj.path + where(obj, true) + " shrink the object to nothing (determinant below 1e-200); use larger factors" +
+                       (obj.state ? " (an animated scale must not pass through 0 between its keys)" : ""));
     for (size_t v = 0; v < obj.vertices.size(); ++v) {
       const dvec4 p = world[o] * dvec4(obj.vertices[v], 1.0);
       if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))

@@ -35,6 +35,9 @@ const cullFile = {
 const clippedRecord = {
   polygon: 4,
   eq: "E11",
+  vertices: [7, 8, 9],
+  eye: [[-3, -1.85, -2.44], [-3, -0.43, 7.53], [3, -0.43, 7.53]],
+  eq_clip: "E10",
   clip: [[-3, -1.85, -3.09, -2.44], [-3, -0.43, 7.4, 7.53], [3, -0.43, 7.4, 7.53]],
   boundaries: [
     [-5.44, 0.56, -4.29, -0.59, -3.09, 0.65],
@@ -55,6 +58,8 @@ const clippedRecord = {
   ],
 };
 
+const E10_INPUTS = { vertices: clippedRecord.vertices, eye: clippedRecord.eye, eq_clip: "E10" };
+
 const clipFile = {
   pipetrace_trace: 1,
   stage: "clip",
@@ -63,9 +68,9 @@ const clipFile = {
   planes: ["left: w+x", "right: w-x", "bottom: w+y", "top: w-y", "near: z", "far: w-z"],
   records: [
     { polygon: 0, eq: "E12", verdict: "reject", by: "object", why: "trivial reject (E12): its bounding box lies outside the near plane" },
-    { polygon: 1, eq: "E11", clip: clippedRecord.clip, boundaries: clippedRecord.boundaries, verdict: "accept", by: "object" },
-    { polygon: 2, eq: "E11", clip: clippedRecord.clip, boundaries: clippedRecord.boundaries, verdict: "reject", eq_verdict: "E12", outside: ["left"] },
-    { polygon: 3, eq: "E11", clip: clippedRecord.clip, boundaries: clippedRecord.boundaries, verdict: "accept", eq_verdict: "E12" },
+    { ...E10_INPUTS, polygon: 1, eq: "E11", clip: clippedRecord.clip, boundaries: clippedRecord.boundaries, verdict: "accept", by: "object" },
+    { ...E10_INPUTS, polygon: 2, eq: "E11", clip: clippedRecord.clip, boundaries: clippedRecord.boundaries, verdict: "reject", eq_verdict: "E12", outside: ["left"] },
+    { ...E10_INPUTS, polygon: 3, eq: "E11", clip: clippedRecord.clip, boundaries: clippedRecord.boundaries, verdict: "accept", eq_verdict: "E12" },
     clippedRecord,
     { ...clippedRecord, polygon: 5, verdict: "clipped away", planes: [{ ...clippedRecord.planes[0], after: [] }] },
   ],
@@ -126,13 +131,13 @@ const shadeUnlit = {
   pipetrace_trace: 1,
   stage: "shade",
   eq: [],
-  shading: "unlit",
+  shading: ["unlit"],
   interpolation: "affine",
   space: SPACE,
   colour: COLOUR,
   records: [
-    { polygon: 0, shading: "unlit", eq: "none", why: "unlit: the material (or texel) colour as it is", C: [0.8, 0.8, 0.8], I: [0.8, 0.8, 0.8] },
-    { polygon: 1, shading: "unlit", eq: "none", why: "unlit: the material (or texel) colour as it is", C: "the texel colour at each pixel (nearest)" },
+    { polygon: 0, shading: "unlit", why: "unlit: the material (or texel) colour as it is", C: [0.8, 0.8, 0.8], I: [0.8, 0.8, 0.8] },
+    { polygon: 1, shading: "unlit", why: "unlit: the material (or texel) colour as it is", C: "the texel colour, per pixel (nearest sampling)" },
   ],
 };
 
@@ -140,15 +145,16 @@ const shadeUnlit = {
 
 // E24's terms, as the world stage (Gouraud, at a vertex) and the shade stage (flat, Phong) write them.
 const pointLight = {
-  type: "point", L: [0.127, 0.635, 0.762], L_from: "light position - P, normalised", N_dot_L: 0.635,
+  type: "point", Ii: [0.7, 0.7, 0.7], L: [0.127, 0.635, 0.762], L_from: "light position - P, normalised", N_dot_L: 0.635,
   R: [-0.127, 0.635, -0.762], R_from: "2 (N.L) N - L", R_dot_V: -0.633, kd_Ii_max0_NL: [0.4445, 0.4445, 0.4445], specular: [0, 0, 0],
 };
 const backLight = {
-  type: "directional", L: [0, -0.7071, -0.7071], L_from: "-(light direction)", N_dot_L: -0.7071,
+  type: "directional", Ii: [0.5, 0.5, 0.5], L: [0, -0.7071, -0.7071], L_from: "-(light direction)", N_dot_L: -0.7071,
   R: [0, -0.7071, 0.7071], R_from: "2 (N.L) N - L", R_dot_V: 0.3, kd_Ii_max0_NL: [0, 0, 0], specular: [0, 0, 0],
 };
 const e24 = {
-  P: [-4, -1, -10], N: [0, 1, 0], V: [0.6235, 0.0623, 0.7793], V_from: "eye - P, normalised", ka_I_amb: [0.25, 0.25, 0.25],
+  P: [-4, -1, -10], N: [0, 1, 0], V: [0.6235, 0.0623, 0.7793], V_from: "eye - P, normalised",
+  material: { ka: 1, kd: 0.8, ks: 0, n: 10 }, I_amb: [0.25, 0.25, 0.25], ka_I_amb: [0.25, 0.25, 0.25],
   lights: [pointLight, backLight], A: [0.6945, 0.6945, 0.6945], S: [0, 0, 0], I_is: "C * A + S (E24)",
 };
 
@@ -197,7 +203,7 @@ const rasterAffine = {
   attributes: { slots: SLOTS, interpolation: "affine", eq: ["E20"], along_edges: "E20" },
   records: [{
     ...span,
-    eq_attributes: "E20",
+    eq_attributes: ["E20"],
     at_xstart: { N: [0, 1, 0], P: [-1.96, 0, 2], uv: [0.02, 0.97] },
     at_xend: { N: [0, 1, 0], P: [1.96, 0, 2], uv: [0.98, 0.97] },
   }],
@@ -208,14 +214,14 @@ const rasterPerspective = {
   attributes: { slots: SLOTS, interpolation: "perspective", eq: ["E20", "E26"], along_edges: "E20 applied to each value divided by w, and to 1/w" },
   records: [{
     ...span,
-    eq_attributes: "E20 on a/w and 1/w (E26)",
+    eq_attributes: ["E20", "E26"],
     at_xstart: { "N/w": [0, 0.2504, 0], "P/w": [-0.5008, 0, 0.5008], "uv/w": [0.005, 0.243], "1/w": 0.2504 },
     at_xend: { "N/w": [0, 0.2504, 0], "P/w": [0.5008, 0, 0.5008], "uv/w": [0.245, 0.243], "1/w": 0.2504 },
   }],
 };
 
 const phongFragment = {
-  polygon: 2, object: 1, shading: "phong", eq: "E22", eq_interpolation: "E21, then divided by the interpolated 1/w (E26)",
+  polygon: 2, object: 1, shading: "phong", eq: "E22", eq_interpolation: ["E21", "E26"],
   xs: 20.5, xa: 20, xb: 22.9, values: { N: [0.0035, 0.9997, 0], P: [0.0709, 0, 1.1655], uv: [0.0177, 0.1031] },
   texel: [0.9, 0.9, 0.9], uv: [0.0177, 0.1031],
   reflection: { ...e24, P: [0.0709, 0, 1.1655], N: [0.0035, 1, 0], N_interpolated: [0.0035, 0.9997, 0], N_length: 0.9997, N_from: "interpolated (E22), normalised" },
@@ -228,21 +234,26 @@ const shadeLit = {
   pipetrace_trace: 1,
   stage: "shade",
   eq: ["E24", "E25", "E21", "E22", "E26"],
-  shading: "gouraud",
+  shading: ["unlit", "flat", "gouraud", "phong"],
   interpolation: "perspective",
   space: SPACE,
   colour: COLOUR,
   records: [
     { polygon: 0, shading: "flat", eq: "E25", model: "E24", at: "centroid", ...e24, N_from: FLAT_N, C: [0.9, 0.45, 0.2], I: [0.625, 0.3125, 0.139] },
-    { polygon: 1, shading: "flat", eq: "E25", model: "E24", at: "centroid", ...e24, N_from: FLAT_N, C: "the texel colour at each pixel (bilinear)" },
+    { polygon: 1, shading: "flat", eq: "E25", model: "E24", at: "centroid", ...e24, N_from: FLAT_N, C: "the texel colour, per pixel (bilinear sampling)" },
     { polygon: 2, shading: "gouraud", eq: "E21", why: "E24 at each vertex (world stage), I interpolated along edges (E20) and spans (E21)", C: [0.9, 0.45, 0.2] },
-    { polygon: 3, shading: "phong", eq: "E22", why: "N and P interpolated (E20, E21 applied to them), N normalised, E24 at each pixel (E22)", C: "the texel colour at each pixel (nearest)" },
-    { polygon: 4, shading: "unlit", eq: "none", why: "unlit: the material (or texel) colour as it is", C: [0.8, 0.8, 0.8], I: [0.8, 0.8, 0.8] },
+    { polygon: 3, shading: "phong", eq: "E22", why: "N and P interpolated (E20, E21 applied to them), N normalised, E24 at each pixel (E22)", C: "the texel colour, per pixel (nearest sampling)" },
+    { polygon: 4, shading: "unlit", why: "unlit: the material (or texel) colour as it is", C: [0.8, 0.8, 0.8], I: [0.8, 0.8, 0.8] },
   ],
   window_fragments: [
     phongFragment,
-    { polygon: 0, object: 0, shading: "flat", eq: "E25", eq_interpolation: "E21, then divided by the interpolated 1/w (E26)",
-      xs: 6.5, xa: 6.1, xb: 9.7, values: { N: [0, 0, 0], P: [0, 0, 0], uv: [0, 0] }, colour: [0.625, 0.3125, 0.139], pixel: [6, 5], visible: false },
+    // Flat and untextured: one colour for the polygon, nothing interpolated.
+    { polygon: 0, object: 0, shading: "flat", eq: "E25", colour: [0.625, 0.3125, 0.139], pixel: [6, 5], visible: false },
+    // Flat and textured: only uv is interpolated; E24's A and S are the polygon's.
+    { polygon: 1, object: 0, shading: "flat", eq: "E25", eq_interpolation: ["E21", "E26"], xs: 7.5, xa: 6.1, xb: 9.7,
+      values: { uv: [0.25, 0.5] }, texel: [0.9, 0.9, 0.9], uv: [0.25, 0.5], colour: [0.625, 0.625, 0.625], pixel: [7, 5], visible: true },
+    // Unlit: no equation gives the colour, so no eq.
+    { polygon: 4, object: 2, shading: "unlit", colour: [0.8, 0.8, 0.8], pixel: [8, 5], visible: true },
   ],
 };
 
@@ -261,7 +272,7 @@ function manifest(traced = STAGES) {
       stages: STAGES.map((stage) => ({ stage, run: true, why: "needed" })),
       effects: [
         ...["depth_test", "lighting", "normals", "vertex_normals", "vertex_lighting"].map((effect) => ({ effect, on: true, why: "needed" })),
-        { effect: "interpolated_attributes", on: true, why: ["I: Gouraud interpolates the vertex intensities (E20, E21)"], slots: [{ name: "I", offset: 0, size: 3 }] },
+        { effect: "interpolated_attributes", on: true, why: "I: Gouraud interpolates the vertex intensities (E20, E21)", slots: [{ name: "I", offset: 0, size: 3 }] },
       ],
       objects: [{ object: 0, clip: "accept", why: "trivial accept (E12)" }],
     },
@@ -306,12 +317,12 @@ test("hand-written valid documents pass, through the stage and top-level schemas
   // Nothing interpolated: the effect is off, with no slots and one reason.
   accepts(v.manifest, mutate(manifest(), (d) => (d.plan.effects[5] = { effect: "interpolated_attributes", on: false, why: "flat or unlit, untextured: a polygon's colour is one value", slots: [] })));
   accepts(v.manifest, mutate(manifest(), (d) => (d.overrides = { "raster.arithmetic": "float", shading: "phong (every object)", interpolation: "perspective" })));
-  // A clipped corner carries its attributes, interpolated with the same t (E13).
-  accepts(v.stage, mutate(clipFile, (d) => (d.records[4].planes[0].crossings[0].attributes = [0, 1, 0, -4, 0, -1, 0, 0.19])));
-  // A scene whose top-level shading is "none" but one object is flat and lit.
-  accepts(v.stage, mutate(shadeLit, (d) => (d.shading = "none")));
-  // An unlit textured scene interpolated perspective-correct: E26 alone.
-  accepts(v.stage, mutate(shadeUnlit, (d) => { d.eq = ["E26"]; d.interpolation = "perspective"; }));
+  // A clipped corner carries its attributes by name, interpolated with the same t (E13).
+  accepts(v.stage, mutate(clipFile, (d) => (d.records[4].planes[0].crossings[0].attributes = { N: [0, 1, 0], P: [-4, 0, -1], uv: [0, 0.19] })));
+  // Only flat polygons drawn: E24 and E25.
+  accepts(v.stage, mutate(shadeLit, (d) => { d.shading = ["flat"]; d.eq = ["E24", "E25"]; d.records = [d.records[0]]; d.window_fragments = [d.window_fragments[1]]; }));
+  // An unlit textured scene interpolated perspective-correct: uv by E21, perspective-correct (E26).
+  accepts(v.stage, mutate(shadeUnlit, (d) => { d.eq = ["E21", "E26"]; d.interpolation = "perspective"; }));
 });
 
 test("a cull record with verdict kept (culling off) carries no eq, and that alone is allowed", () => {
@@ -394,10 +405,16 @@ test("the manifest lists the eight stages in order, with a file exactly when tra
 });
 
 test("an unlit shade file has unlit records and no E24; a lit one needs E24", () => {
-  refuses(v.stage, mutate(shadeUnlit, (d) => (d.eq = ["E24"])), "/eq/0", "allowedValues");
-  refuses(v.stage, mutate(shadeUnlit, (d) => (d.eq = ["E21"])), "/eq/0", "allowedValues");
-  refuses(v.stage, mutate(shadeUnlit, (d) => (d.shading = "flat")), "/eq", "contain");
-  refuses(v.stage, mutate(shadeLit, (d) => (d.shading = "unlit")), "/records/0/shading", "unlit");
+  refuses(v.stage, mutate(shadeUnlit, (d) => (d.eq = ["E24"])), "/eq", '"keyword":"not"');
+  refuses(v.stage, mutate(shadeUnlit, (d) => (d.eq = ["E25"])), "/eq", '"keyword":"not"');
+  refuses(v.stage, mutate(shadeUnlit, (d) => (d.shading = ["flat"])), "/eq", "contain");
+  refuses(v.stage, mutate(shadeUnlit, (d) => (d.shading = ["flat"])), "/records/0/shading", '"keyword":"not"');
+  refuses(v.stage, mutate(shadeLit, (d) => (d.shading = ["unlit"])), "/records/0/shading", '"keyword":"not"');
+  // Every model drawn is in the header, and its equation with it.
+  refuses(v.stage, mutate(shadeLit, (d) => (d.shading = ["flat", "gouraud", "phong"])), "/records/4/shading", '"keyword":"not"');
+  refuses(v.stage, mutate(shadeLit, (d) => (d.eq = ["E24", "E21", "E22", "E26"])), "/eq", "contain");
+  refuses(v.stage, mutate(shadeLit, (d) => (d.eq = ["E24", "E25", "E22", "E26"])), "/eq", "contain");
+  refuses(v.stage, mutate(shadeLit, (d) => (d.shading = ["unlit", "unlit"])), "/shading", "duplicate");
   // E26 only where values are interpolated perspective-correct.
   refuses(v.stage, mutate(shadeUnlit, (d) => (d.eq = ["E26"])), "/eq/0", "allowedValues");
   refuses(v.stage, mutate(shadeLit, (d) => { d.interpolation = "affine"; d.window_fragments = []; }), "/eq/4", "allowedValues");
@@ -408,7 +425,8 @@ test("an unlit shade file has unlit records and no E24; a lit one needs E24", ()
 test("an unknown shading name fails, in a shade record, a fragment and the file", () => {
   refuses(v.stage, mutate(shadeLit, (d) => (d.records[2].shading = "smooth")), "/records/2/shading", "allowedValues");
   refuses(v.stage, mutate(shadeLit, (d) => (d.window_fragments[0].shading = "Phong")), "/window_fragments/0/shading", "allowedValues");
-  refuses(v.stage, mutate(shadeLit, (d) => (d.shading = "lit")), "/shading", "allowedValues");
+  refuses(v.stage, mutate(shadeLit, (d) => (d.shading = ["lit"])), "/shading/0", "allowedValues");
+  refuses(v.stage, mutate(shadeLit, (d) => (d.shading = "flat")), "/shading", "array");
   refuses(v.stage, mutate(shadeLit, (d) => (d.interpolation = "linear")), "/interpolation", "allowedValues");
   refuses(v.manifest, mutate(manifest(), (d) => (d.overrides = { shading: "smooth (every object)" })), "/overrides/shading", "pattern");
   refuses(v.manifest, mutate(manifest(), (d) => (d.overrides = { interpolation: "linear" })), "/overrides/interpolation", "allowedValues");
@@ -418,8 +436,11 @@ test("an unknown shading name fails, in a shade record, a fragment and the file"
 test("a shading model cites its own equation", () => {
   refuses(v.stage, mutate(shadeLit, (d) => (d.records[2].eq = "E22")), "/records/2/eq", "E21");
   refuses(v.stage, mutate(shadeLit, (d) => (d.records[3].eq = "E21")), "/records/3/eq", "E22");
-  refuses(v.stage, mutate(shadeLit, (d) => (d.window_fragments[1].eq = "E24")), "/window_fragments/1/eq", "E25");
-  refuses(v.stage, mutate(shadeUnlit, (d) => (d.records[0].eq = "E25")), "/records/0/eq", "none");
+  refuses(v.stage, mutate(shadeLit, (d) => (d.window_fragments[1].eq = "E22")), "/window_fragments/1/eq", "E25");
+  // Unlit: no equation, so no eq, in a record or a fragment; every other model names its own.
+  refuses(v.stage, mutate(shadeUnlit, (d) => (d.records[0].eq = "E25")), "/records/0", '"additionalProperty":"eq"');
+  refuses(v.stage, mutate(shadeLit, (d) => (d.window_fragments[3].eq = "E25")), "/window_fragments/3/eq", "boolean schema");
+  refuses(v.stage, mutate(shadeLit, (d) => delete d.window_fragments[1].eq), "/window_fragments/1", '"missingProperty":"eq"');
 });
 
 test("an unknown attribute slot name fails, wherever attributes are named", () => {
@@ -435,14 +456,19 @@ test("span ends are named as their interpolation holds them: a/w and 1/w only fo
   refuses(v.stage, mutate(rasterAffine, (d) => (d.records[0].at_xend["uv/w"] = [0, 0])), "/records/0/at_xend", '"additionalProperty":"uv/w"');
   refuses(v.stage, mutate(rasterPerspective, (d) => delete d.records[0].at_xstart["1/w"]), "/records/0/at_xstart", '"missingProperty":"1/w"');
   refuses(v.stage, mutate(rasterPerspective, (d) => (d.records[0].at_xstart.uv = [0, 0])), "/records/0/at_xstart", '"additionalProperty":"uv"');
-  refuses(v.stage, mutate(rasterPerspective, (d) => (d.records[0].eq_attributes = "E20")), "/records/0/eq_attributes", "E26");
+  refuses(v.stage, mutate(rasterPerspective, (d) => (d.records[0].eq_attributes = ["E20"])), "/records/0/eq_attributes", "E26");
+  refuses(v.stage, mutate(rasterPerspective, (d) => (d.records[0].eq_attributes = "E20 on a/w and 1/w (E26)")), "/records/0/eq_attributes", "allowedValues");
   refuses(v.stage, mutate(rasterAffine, (d) => (d.attributes.eq = ["E20", "E26"])), "/attributes/eq", "const");
   // Attributes in the header, so on every span; none in the header, none on a span.
   refuses(v.stage, mutate(rasterAffine, (d) => delete d.records[0].at_xend), "/records/0", '"missingProperty":"at_xend"');
-  refuses(v.stage, mutate(rasterFile, (d) => (d.records[0].eq_attributes = "E20")), "/records/0/eq_attributes", "boolean schema");
+  refuses(v.stage, mutate(rasterFile, (d) => (d.records[0].eq_attributes = ["E20"])), "/records/0/eq_attributes", "boolean schema");
 });
 
 test("a new field that is always written is required", () => {
+  refuses(v.stage, mutate(clipFile, (d) => delete d.records[4].eye), "/records/4", '"missingProperty":"eye"');
+  refuses(v.stage, mutate(clipFile, (d) => (d.records[1].eq_clip = "E11")), "/records/1/eq_clip", "E10");
+  refuses(v.stage, mutate(shadeLit, (d) => delete d.records[0].material), "/records/0", '"missingProperty":"material"');
+  refuses(v.stage, mutate(shadeLit, (d) => delete d.records[0].lights[0].Ii), "/records/0/lights/0", '"missingProperty":"Ii"');
   refuses(v.stage, mutate(screenFile, (d) => delete d.records[0].vertices[0].inv_w), "/records/0/vertices/0", '"missingProperty":"inv_w"');
   refuses(v.stage, mutate(worldLit, (d) => delete d.objects[0].normal_matrix.max_difference), "/objects/0/normal_matrix", '"missingProperty":"max_difference"');
   refuses(v.stage, mutate(shadeLit, (d) => delete d.records[0].lights), "/records/0", '"missingProperty":"lights"');
@@ -485,6 +511,165 @@ test("a fragment has Phong's reflection only when Phong, and its interpolation s
   refuses(v.stage, mutate(shadeLit, (d) => (d.interpolation = "affine")), "/window_fragments/0/eq_interpolation", "const");
   refuses(v.stage, mutate(shadeLit, (d) => delete d.window_fragments[0].xs), "/window_fragments/0", '"missingProperty":"xs"');
   refuses(v.stage, mutate(shadeLit, (d) => delete d.window_fragments[0].texel), "/window_fragments/0", '"missingProperty":"texel"');
+  // A fragment shows only the values its shading reads.
+  refuses(v.stage, mutate(shadeLit, (d) => (d.window_fragments[0].values.I = [1, 1, 1])), "/window_fragments/0/values/I", "boolean schema");
+  refuses(v.stage, mutate(shadeLit, (d) => (d.window_fragments[2].values.N = [0, 1, 0])), "/window_fragments/2/values/N", "boolean schema");
+  refuses(v.stage, mutate(shadeLit, (d) => delete d.window_fragments[0].values.P), "/window_fragments/0/values", '"missingProperty":"P"');
+});
+
+// --- animation: M(t) in 01-world.json and 02-eye.json, animation.json, frames.json -----------
+
+// An object animated at frame 6 of 4 fps (t = 1.5 s): translate between keys 0 and 1 (u = 0.75),
+// a smooth rotation about y, a scale held after its last key; M_anim = T R S.
+const RY90 = [[0, 0, 1, 0], [0, 1, 0, 0], [-1, 0, 0, 0], [0, 0, 0, 1]];
+const objectAnimation = {
+  frame: 6, t: 1.5, M_anim: RY90, is: "M_anim = T(t) R(t) S(t); M_local = M_anim * M_still", M_still: I4,
+  tracks: {
+    translate: { keys: [0, 1], t: [0, 2], u: 0.75, value: [0.4, 0, -3.75] },
+    rotate: { keys: [0, 1], t: [0, 2], u: 0.75, quaternion: [0.7071, 0, 0.7071, 0], eased: true },
+    scale: { held: "after the last key", key: 1, value: [2, 2, 2] },
+  },
+};
+const worldAnimated = mutate(worldFile, (d) => (d.objects[0].animation = objectAnimation));
+const eyeAnimated = {
+  pipetrace_trace: 1,
+  stage: "eye",
+  eq: ["E6"],
+  camera: { C: [2, 0, -2], U: [0.7071, 0, 0.7071], V: [0, 1, 0], N: [-0.7071, 0, 0.7071], M_view: I4 },
+  animation: {
+    frame: 2, t: 0.5,
+    tracks: {
+      eye: { keys: [0, 1], t: [0, 1], u: 0.5, value: [2, 0, -2] },
+      target: { held: "before the first key", key: 0, value: [0, 0, 0] },
+    },
+  },
+  records: [{ vertex: 0, eq: "E6", world: [0, 0, 0], eye: [0, 0, 2.83] }],
+};
+const animationIndex = {
+  pipetrace_animation: 1,
+  scene_file: "scene.json",
+  fps: 4,
+  frames: [
+    { frame: 5, t: 1.25, trace: "frame-0005", objects: ["accept", "clip"] },
+    { frame: 6, t: 1.5, trace: "frame-0006", objects: ["accept", "clip"] },
+    { frame: 8, t: 2, trace: "frame-0008", objects: ["accept", "reject"] },
+  ],
+};
+const framesIndex = {
+  pipetrace_frames: 1,
+  fps: 4,
+  frames: [{ frame: 0, t: 0, image: "frame-0000.png" }, { frame: 1, t: 0.25, image: "frame-0001.png" }],
+  animation: "animation.gif",
+};
+
+test("animation: M(t) in the world and eye stages, animation.json and frames.json pass", () => {
+  accepts(v.stage, worldAnimated);
+  accepts(v.any, worldAnimated);
+  accepts(v.stage, eyeAnimated);
+  accepts(v.animation, animationIndex);
+  accepts(v.any, animationIndex);
+  accepts(v.frames, framesIndex);
+  accepts(v.any, framesIndex);
+  // One track is enough; a held rotation still says whether it is eased.
+  accepts(v.stage, mutate(worldAnimated, (d) => (d.objects[0].animation.tracks = { rotate: { held: "before the first key", key: 0, quaternion: [1, 0, 0, 0], eased: false } })));
+  // A still (unanimated) camera has no animation in 02-eye.json.
+  accepts(v.stage, mutate(eyeAnimated, (d) => delete d.animation));
+});
+
+test("animation: bad animation fields are refused", () => {
+  const at = "/objects/0/animation";
+  refuses(v.stage, mutate(worldAnimated, (d) => delete d.objects[0].animation.M_still), at, '"missingProperty":"M_still"');
+  refuses(v.stage, mutate(worldAnimated, (d) => (d.objects[0].animation.M_anim = I4.slice(0, 3))), `${at}/M_anim`, "fewer than 4");
+  refuses(v.stage, mutate(worldAnimated, (d) => (d.objects[0].animation.frame = -1)), `${at}/frame`, "minimum");
+  refuses(v.stage, mutate(worldAnimated, (d) => (d.objects[0].animation.is = "M_anim = S R T")), `${at}/is`, "const");
+  refuses(v.stage, mutate(worldAnimated, (d) => (d.objects[0].animation.tracks = {})), `${at}/tracks`, "fewer than 1");
+  refuses(v.stage, mutate(worldAnimated, (d) => (d.objects[0].animation.tracks.shear = d.objects[0].animation.tracks.scale)), `${at}/tracks`, '"additionalProperty":"shear"');
+  // A track is held at an end key or between two keys, never both; held before the first is key 0.
+  refuses(v.stage, mutate(worldAnimated, (d) => (d.objects[0].animation.tracks.scale.u = 0.5)), `${at}/tracks/scale`, "oneOf");
+  refuses(v.stage, mutate(worldAnimated, (d) => delete d.objects[0].animation.tracks.translate.u), `${at}/tracks/translate`, "oneOf");
+  refuses(v.stage, mutate(worldAnimated, (d) => (d.objects[0].animation.tracks.scale = { held: "before the first key", key: 2, value: [1, 1, 1] })), `${at}/tracks/scale/key`, "const");
+  refuses(v.stage, mutate(worldAnimated, (d) => (d.objects[0].animation.tracks.scale.held = "after the end")), `${at}/tracks/scale/held`, "allowedValues");
+  refuses(v.stage, mutate(worldAnimated, (d) => (d.objects[0].animation.tracks.translate.u = 1.5)), `${at}/tracks/translate/u`, "maximum");
+  // A vector track has a value, a rotation a quaternion and eased: not each other's.
+  refuses(v.stage, mutate(worldAnimated, (d) => (d.objects[0].animation.tracks.translate.quaternion = [1, 0, 0, 0])), `${at}/tracks/translate`, "unevaluated");
+  refuses(v.stage, mutate(worldAnimated, (d) => delete d.objects[0].animation.tracks.rotate.eased), `${at}/tracks/rotate`, '"missingProperty":"eased"');
+  refuses(v.stage, mutate(worldAnimated, (d) => (d.objects[0].animation.tracks.rotate.value = [0, 90, 0])), `${at}/tracks/rotate`, "unevaluated");
+  refuses(v.stage, mutate(worldAnimated, (d) => (d.objects[0].animation.tracks.rotate.quaternion = [1, 0, 0])), `${at}/tracks/rotate/quaternion`, "fewer than 4");
+  // The camera animates its eye and target only.
+  refuses(v.stage, mutate(eyeAnimated, (d) => (d.animation.tracks.up = d.animation.tracks.eye)), "/animation/tracks", '"additionalProperty":"up"');
+  refuses(v.stage, mutate(eyeAnimated, (d) => delete d.animation.t), "/animation", '"missingProperty":"t"');
+});
+
+test("animation: animation.json and frames.json are strict", () => {
+  refuses(v.animation, mutate(animationIndex, (d) => (d.pipetrace_animation = 2)), "/pipetrace_animation", "const");
+  refuses(v.any, mutate(animationIndex, (d) => (d.frames[0].trace = "frame-5")), "/frames/0/trace", "pattern");
+  refuses(v.animation, mutate(animationIndex, (d) => (d.frames[1].objects = ["accept", "clipped"])), "/frames/1/objects/1", "allowedValues");
+  refuses(v.animation, mutate(animationIndex, (d) => delete d.frames[2].objects), "/frames/2", '"missingProperty":"objects"');
+  refuses(v.animation, mutate(animationIndex, (d) => (d.frames = [])), "/frames", "fewer than 1");
+  refuses(v.animation, mutate(animationIndex, (d) => (d.fps = 0)), "/fps", "exclusiveMinimum");
+  refuses(v.any, mutate(framesIndex, (d) => (d.frames[1].image = "frame-0001.jpg")), "/frames/1/image", "pattern");
+  refuses(v.frames, mutate(framesIndex, (d) => (d.animation = "movie.gif")), "/animation", "const");
+  refuses(v.frames, mutate(framesIndex, (d) => (d.frames[0].fram = 0)), "/frames/0", '"additionalProperty":"fram"');
+});
+
+test("validate-trace.mjs checks an animation folder: animation.json, every frame's trace, and that they agree", () => {
+  const dir = fs.mkdtempSync(path.join(os.tmpdir(), "pipetrace-schema-anim-"));
+  const run = () => {
+    try {
+      return { code: 0, out: execFileSync(process.execPath, [CLI, dir], { cwd: os.tmpdir(), encoding: "utf8" }) };
+    } catch (e) {
+      return { code: e.status, out: e.stdout };
+    }
+  };
+  try {
+    // Frames 3 and 4 at 4 fps, each a small complete trace (the cull and raster stages only).
+    const index = { pipetrace_animation: 1, scene_file: "scene.json", fps: 4, frames: [] };
+    for (const f of [3, 4]) {
+      const name = `frame-000${f}`;
+      const sub = path.join(dir, name);
+      fs.mkdirSync(sub);
+      const m = manifest(["cull", "raster"]);
+      m.stages[2].records = cullFile.records.length;
+      m.stages[5].records = rasterFile.records.length;
+      fs.writeFileSync(path.join(sub, "trace.json"), JSON.stringify(m));
+      fs.writeFileSync(path.join(sub, "03-cull.json"), JSON.stringify(cullFile));
+      fs.writeFileSync(path.join(sub, "06-raster.json"), JSON.stringify(rasterFile));
+      for (const img of ["colour.png", "depth.exr", "depth.png"]) fs.writeFileSync(path.join(sub, img), "x");
+      index.frames.push({ frame: f, t: f / 4, trace: name, objects: ["accept"] });
+    }
+    const write = (doc) => fs.writeFileSync(path.join(dir, "animation.json"), JSON.stringify(doc));
+    write(index);
+    let r = run();
+    assert.equal(r.code, 0, r.out);
+    for (const line of ["ok animation.json", "ok frame-0003/trace.json", "ok frame-0004/06-raster.json"])
+      assert.ok(r.out.split("\n").includes(line), `no line "${line}" in:\n${r.out}`);
+
+    // t must be frame / fps.
+    write(mutate(index, (d) => (d.frames[1].t = 1.2)));
+    r = run();
+    assert.equal(r.code, 1);
+    assert.match(r.out, /^not ok animation\.json$/m);
+    assert.match(r.out, /\/frames\/1\/t: is 1\.2 but frame 4 at 4 fps is at t = 1/);
+    // The planner's decisions must be the frame's own.
+    write(mutate(index, (d) => (d.frames[0].objects = ["reject"])));
+    r = run();
+    assert.equal(r.code, 1);
+    assert.match(r.out, /\/frames\/0\/objects: is \["reject"\] but frame-0003\/trace\.json plan\.objects says \["accept"\]/);
+    // A frame's trace that is broken is named with its folder.
+    write(index);
+    fs.writeFileSync(path.join(dir, "frame-0004", "03-cull.json"), JSON.stringify(mutate(cullFile, (d) => delete d.records[1].eq)));
+    r = run();
+    assert.equal(r.code, 1);
+    assert.match(r.out, /^not ok frame-0004\/03-cull\.json$/m);
+    fs.writeFileSync(path.join(dir, "frame-0004", "03-cull.json"), JSON.stringify(cullFile));
+    // A frame folder animation.json does not list is left over from something else.
+    fs.mkdirSync(path.join(dir, "frame-0009"));
+    r = run();
+    assert.equal(r.code, 1);
+    assert.match(r.out, /frame-0009: in the folder, but animation\.json does not list it/);
+  } finally {
+    fs.rmSync(dir, { recursive: true, force: true });
+  }
 });
 
 // --- the command line, on a small hand-made trace folder -------------------------------------
