@@ -804,8 +804,11 @@ TEST_CASE("shading: E13 gives a new vertex the attributes at the same t as its p
     CHECK(x["edge"][0] == from);
     CHECK(x["edge"][1] == to);
     CHECK(x["t"].get<double>() == doctest::Approx(t).epsilon(1e-15));
-    REQUIRE(x["attributes"].size() == a.size());
-    for (size_t k = 0; k < a.size(); ++k) CHECK(x["attributes"][k].get<double>() == doctest::Approx(a[k]).epsilon(1e-12));
+    // Named as the plan's slots: I (r, g, b) then uv (u, v).
+    REQUIRE(x["attributes"]["I"].size() == 3);
+    REQUIRE(x["attributes"]["uv"].size() == 2);
+    for (size_t k = 0; k < 3; ++k) CHECK(x["attributes"]["I"][k].get<double>() == doctest::Approx(a[k]).epsilon(1e-12));
+    for (size_t k = 0; k < 2; ++k) CHECK(x["attributes"]["uv"][k].get<double>() == doctest::Approx(a[3 + k]).epsilon(1e-12));
   };
 
   SUBCASE("the near plane") {
