@@ -103,20 +103,18 @@ TEST_CASE("explain: clear errors, never a crash") {
     CHECK(r.code == 1);
     for (const char* p : parts) CHECK(r.err.find(p) != std::string::npos);
   };
-  SUBCASE("a trace without a window says how to make one") {
-    fails_with(quote(s / "nowindow") + " --pixel 10,10", {"no pixel window", "--window 10,10,11,11"});
-  }
-  SUBCASE("a pixel outside the window") { fails_with(quote(s / "w") + " --pixel 1,1", {"outside the trace's window", "--window 1,1,2,2"}); }
-  SUBCASE("a pixel outside the image") { fails_with(quote(s / "w") + " --pixel 20,3", {"outside the 20 x 20 image"}); }
-  SUBCASE("a missing folder") { fails_with(quote(s / "nope") + " --pixel 1,1", {"nope", "no such trace folder"}); }
-  SUBCASE("a malformed pixel") { fails_with(quote(s / "w") + " --pixel 1", {"--pixel", "I,J"}); }
-  SUBCASE("a trace file of the wrong shape") {
-    // A hostile or broken trace: scanline as a string, records not objects.
-    write_file(s / "w/06-raster.json", R"({"records": [{"scanline": "ten", "first": 0, "last": 30}, 7]})");
-    fails_with(quote(s / "w") + " --pixel 10,10", {"w", "does not have the shape", "trace the scene again"});
-  }
-  SUBCASE("a manifest that is not JSON") {
-    write_file(s / "w/trace.json", "{ not json");
-    fails_with(quote(s / "w") + " --pixel 10,10", {"trace.json", "not valid JSON"});
-  }
+  // One case, not SUBCASEs: doctest would re-run the two traces above for every subcase.
+  // a trace without a window says how to make one
+  fails_with(quote(s / "nowindow") + " --pixel 10,10", {"no pixel window", "--window 10,10,11,11"});
+  // a pixel outside the window, outside the image, a missing folder, a malformed pixel
+  fails_with(quote(s / "w") + " --pixel 1,1", {"outside the trace's window", "--window 1,1,2,2"});
+  fails_with(quote(s / "w") + " --pixel 20,3", {"outside the 20 x 20 image"});
+  fails_with(quote(s / "nope") + " --pixel 1,1", {"nope", "no such trace folder"});
+  fails_with(quote(s / "w") + " --pixel 1", {"--pixel", "I,J"});
+  // a trace file of the wrong shape (hostile or broken): scanline as a string, a record not an object
+  write_file(s / "w/06-raster.json", R"({"records": [{"scanline": "ten", "first": 0, "last": 30}, 7]})");
+  fails_with(quote(s / "w") + " --pixel 10,10", {"w", "does not have the shape", "trace the scene again"});
+  // a manifest that is not JSON
+  write_file(s / "w/trace.json", "{ not json");
+  fails_with(quote(s / "w") + " --pixel 10,10", {"trace.json", "not valid JSON"});
 }
