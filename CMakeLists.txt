@@ -39,6 +39,7 @@ add_library(pipetrace_core STATIC
   src/pipeline/shade.cpp
   src/pipeline/pipeline.cpp
   src/trace/recorder.cpp
+  src/trace/pictures.cpp
   src/frame/image_io.cpp
   src/robust/hard_cases.cpp
 )

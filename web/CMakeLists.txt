@@ -9,6 +9,13 @@ set_tests_properties(web.viewer PROPERTIES
   ENVIRONMENT "PIPETRACE_BIN=$<TARGET_FILE:pipetrace>;PIPETRACE_ARTEFACTS=${viewer_artefacts}"
   TIMEOUT 120)
 
+# web.viewer.frames: an animation (lesson 12, trace --frames all) served by `pipetrace view`, its
+# frames stepped in chromium (web/tests/viewer-frames.test.mjs). Same screenshots folder.
+add_test(NAME web.viewer.frames COMMAND ${NODE} --test ${PROJECT_SOURCE_DIR}/web/tests/viewer-frames.test.mjs)
+set_tests_properties(web.viewer.frames PROPERTIES
+  ENVIRONMENT "PIPETRACE_BIN=$<TARGET_FILE:pipetrace>;PIPETRACE_ARTEFACTS=${viewer_artefacts}"
+  TIMEOUT 120)
+
 # web.lint: ESLint (web/eslint.config.js) on the viewer and the web tests.
 add_test(NAME web.lint
          COMMAND ${NODE} ${PROJECT_SOURCE_DIR}/web/node_modules/eslint/bin/eslint.js --max-warnings 0 app tests eslint.config.js

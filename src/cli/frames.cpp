@@ -62,7 +62,8 @@ void render_frames(const Scene& scene, const PlanOptions& options, FrameRange ra
   write_json(dir + "/frames.json", {{"pipetrace_frames", 1}, {"fps", scene.fps}, {"frames", list}, {"animation", "animation.gif"}}, true);
 }
 
-void trace_frames(const Scene& scene, const PlanOptions& options, FrameRange range, const std::string& dir, const TraceFilter& filter) {
+void trace_frames(const Scene& scene, const PlanOptions& options, FrameRange range, const std::string& dir, const TraceFilter& filter,
+                  bool pictures) {
   ojson list = ojson::array();
   for (int f = range.first; f <= range.last; ++f) {
     const Scene at = scene_at_frame(scene, f);
@@ -71,7 +72,7 @@ void trace_frames(const Scene& scene, const PlanOptions& options, FrameRange ran
     std::filesystem::create_directories(dir + "/" + sub);
     Recorder rec(dir + "/" + sub, filter);
     const RunResult r = run_pipeline(at, plan, rec);
-    write_trace(at, plan, r, rec);
+    write_trace(at, plan, r, rec, pictures);
     ojson clipped = ojson::array();
     for (size_t o = 0; o < plan.object_clip.size(); ++o)
       clipped.push_back(plan.object_clip[o] == ObjectClip::Accept ? "accept" : plan.object_clip[o] == ObjectClip::Reject ? "reject" : "clip");

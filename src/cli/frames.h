@@ -18,6 +18,7 @@ FrameRange parse_frames(const std::string& text, const Scene& scene, int most);
 // trace: a full trace per frame in DIR/frame-NNNN/, listed by DIR/animation.json. The planner
 // decides afresh for every frame.
 void render_frames(const Scene& scene, const PlanOptions& options, FrameRange range, const std::string& dir);
-void trace_frames(const Scene& scene, const PlanOptions& options, FrameRange range, const std::string& dir, const TraceFilter& filter);
+void trace_frames(const Scene& scene, const PlanOptions& options, FrameRange range, const std::string& dir, const TraceFilter& filter,
+                  bool pictures);
 
 }  // namespace pt

@@ -124,6 +124,8 @@ int main(int argc, char** argv) {
   trace->add_option("--polygons", polygons, "only these polygon ids, e.g. 3,7");
   trace->add_option("--window", window, "only pixels x0 <= i < x1, y0 <= j < y1: x0,y0,x1,y1");
   trace->add_option("--snapshot-every", every, "z-buffer snapshot every K polygons (0: only the final one)");
+  bool pictures = true;
+  trace->add_flag("--pictures,!--no-pictures", pictures, "draw each traced stage's state as PNG pictures beside its JSON (default: on)");
   bench->add_option("--runs", runs, "runs per measurement (the median is shown)")->check(CLI::Range(1, 1000));
   std::string arithmetic, depth_format, shading, interpolation;
   for (auto* c : {render, trace, bench}) {
@@ -183,7 +185,7 @@ int main(int argc, char** argv) {
       const FrameRange range = parse_frames(frames, scene, render->parsed() ? 10000 : 1000);
       prepare_output(out_dir);
       if (render->parsed()) render_frames(scene, PlanOptions{full}, range, out_dir);
-      else trace_frames(scene, PlanOptions{full}, range, out_dir, filter);
+      else trace_frames(scene, PlanOptions{full}, range, out_dir, filter, pictures);
       std::cout << (render->parsed() ? "frames: " + out_dir + "/frame-NNNN.png, " + out_dir + "/animation.gif\n"
                                      : "traces: " + out_dir + "/frame-NNNN/, listed in " + out_dir + "/animation.json\n");
       return 0;
@@ -197,7 +199,7 @@ int main(int argc, char** argv) {
     } else {
       Recorder rec(out_dir, filter);
       RunResult r = run_pipeline(scene, plan, rec);
-      write_trace(scene, plan, r, rec);
+      write_trace(scene, plan, r, rec, pictures);
       std::cout << "image: " << out_dir << "/colour.png\ntrace: " << out_dir << "/trace.json\n";
     }
     return 0;

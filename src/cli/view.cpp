@@ -66,8 +66,10 @@ std::string web_dir() {
 int serve_viewer(const std::string& trace_dir, int port, const std::function<void(const std::string&)>& ready) {
   const fs::path trace = canonical_dir(trace_dir, "no such trace folder; give the folder written by pipetrace trace -o");
   std::error_code ec;
-  if (!fs::is_regular_file(trace / "trace.json", ec))
-    throw InputError(trace_dir + ": has no trace.json, so it is not a finished trace; run pipetrace trace SCENE -o " + trace_dir);
+  // A trace folder (trace.json) or an animation's (animation.json, one trace per frame-NNNN/).
+  if (!fs::is_regular_file(trace / "trace.json", ec) && !fs::is_regular_file(trace / "animation.json", ec))
+    throw InputError(trace_dir + ": has neither trace.json nor animation.json, so it is not a finished trace; run pipetrace trace SCENE -o " +
+                     trace_dir + " (add --frames all for an animated scene)");
   const fs::path app = canonical_dir(web_dir() + "/app", "the viewer's files are missing (web/app); set PIPETRACE_WEB to pipetrace's web folder");
   const fs::path katex_dir = web_dir() + "/node_modules/katex/dist";
   if (!fs::is_directory(katex_dir, ec))

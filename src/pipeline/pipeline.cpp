@@ -5,6 +5,7 @@
 
 #include "frame/image_io.h"
 #include "pipeline/stages.h"
+#include "trace/pictures.h"
 
 namespace pt {
 namespace {
@@ -64,8 +65,9 @@ ojson write_frame(const Frame& f, const std::string& dir) {
   return {{"colour", "colour.png"}, {"depth", "depth.exr"}, {"depth_picture", "depth.png"}};
 }
 
-void write_trace(const Scene& scene, const Plan& plan, const RunResult& result, Recorder& rec) {
+void write_trace(const Scene& scene, const Plan& plan, const RunResult& result, Recorder& rec, bool pictures) {
   const std::string& dir = rec.dir();
+  if (pictures) draw_pictures(scene, plan, result, rec);  // before the stage files: their headers name the pictures
   ojson stages = rec.write_stages(result.ran);
   ojson frame = write_frame(result.frame, dir);
   ojson m;

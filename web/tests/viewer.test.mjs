@@ -6,19 +6,14 @@
 // Screenshots go to $PIPETRACE_ARTEFACTS (default: <tmp>/pipetrace-viewer-artefacts).
 import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
-import { spawn, execFileSync } from "node:child_process";
+import { execFileSync } from "node:child_process";
 import fs from "node:fs";
 import os from "node:os";
 import path from "node:path";
-import { fileURLToPath, pathToFileURL } from "node:url";
+import { pathToFileURL } from "node:url";
 import { chromium } from "playwright-core";
+import { ARTEFACTS, BIN, CHROMIUM_ARGS, ROOT, shot, startServer } from "./browser.mjs";
 
-const here = path.dirname(fileURLToPath(import.meta.url));
-const ROOT = path.resolve(here, "../..");
-const BIN = process.env.PIPETRACE_BIN || path.join(ROOT, "build/pipetrace");
-const ARTEFACTS = process.env.PIPETRACE_ARTEFACTS || path.join(os.tmpdir(), "pipetrace-viewer-artefacts");
-const CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking", "--disable-component-update",
-  "--disable-sync", "--no-first-run"];
 const WINDOW = [20, 12, 44, 30]; // x0, y0, x1, y1: the cube's front faces and the sail in front of them
 
 let tmp, traceDir, server, baseURL, browser, page;
@@ -50,24 +45,6 @@ function twoFragmentPixel() {
     if (h.fragments.length >= 2 && h.spans.length >= 2) return { pixel: [i, j], history: h };
   }
   throw new Error("no pixel of the window is reached by two polygons");
-}
-
-function startServer(dir) {
-  return new Promise((resolve, reject) => {
-    const child = spawn(BIN, ["view", dir], { stdio: ["ignore", "pipe", "pipe"] });
-    let out = "";
-    child.stdout.on("data", (d) => {
-      out += d;
-      const m = /viewer: (http:\/\/127\.0\.0\.1:\d+\/)/.exec(out);
-      if (m) resolve({ child, url: m[1] });
-    });
-    child.stderr.on("data", (d) => (out += d));
-    child.on("exit", (code) => reject(new Error(`pipetrace view exited (${code}): ${out}`)));
-  });
-}
-
-async function shot(p, name) {
-  await p.screenshot({ path: path.join(ARTEFACTS, `${name}.png`) });
 }
 
 async function open(p, hash) {

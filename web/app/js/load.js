@@ -47,7 +47,9 @@ export async function getJSON(base, name) {
   try {
     text = await getText(new URL(name, base));
   } catch (e) {
-    throw new TraceError(`${name}: missing or unreadable (${e.message}); is ${base.href} a finished trace, written by pipetrace trace?`);
+    const err = new TraceError(`${name}: missing or unreadable (${e.message}); is ${base.href} a finished trace, written by pipetrace trace?`);
+    err.missing = true;
+    throw err;
   }
   try {
     return JSON.parse(text);
@@ -70,8 +72,8 @@ function checkManifest(m) {
 
 // Everything the viewer shows: the manifest and each traced stage file. A stage file that is
 // missing or broken is reported on its own stage; a broken manifest stops everything.
-export async function loadTrace(base) {
-  const manifest = await getJSON(base, "trace.json");
+export async function loadTrace(base, manifestRead) {
+  const manifest = manifestRead === undefined ? await getJSON(base, "trace.json") : manifestRead;
   checkManifest(manifest);
   const files = {};
   const errors = {};
@@ -90,4 +92,81 @@ export async function loadTrace(base) {
     }
   }));
   return { base, manifest, files, errors, W: manifest.image.width, H: manifest.image.height };
+}
+
+// --- an animation: animation.json and one trace folder per frame (pipetrace trace --frames) ---
+
+const FRAME_DIR = /^frame-[0-9]{4,}$/;
+const DECISIONS = ["accept", "reject", "clip"];
+const MOST_FRAMES = 10000;
+const MOST_OBJECTS = 10000;
+
+// A value from the file, short and as text, for a message.
+const quote = (v) => {
+  let s;
+  try {
+    s = JSON.stringify(v);
+  } catch {
+    s = String(v);
+  }
+  s = s === undefined ? String(v) : s;
+  return s.length > 80 ? `${s.slice(0, 77)}…` : s;
+};
+
+// animation.json, checked as untrusted: every field the viewer uses has the type pipetrace
+// writes, every frame folder is named frame-NNNN after its own frame number, frames go up.
+// Anything else refuses the whole file, so no folder it names is ever read.
+export function checkAnimation(a) {
+  const where = "animation.json";
+  need(isObj(a), `${where}: not a JSON object`);
+  need(own(a, "pipetrace_animation") === 1, `${where}: not a pipetrace animation of format version 1 (pipetrace_animation is not 1)`);
+  const fps = own(a, "fps");
+  need(typeof fps === "number" && Number.isFinite(fps) && fps > 0, `${where}: fps must be a positive number`);
+  const frames = own(a, "frames");
+  need(Array.isArray(frames) && frames.length > 0, `${where}: frames must be a list of at least one frame`);
+  need(frames.length <= MOST_FRAMES, `${where}: ${frames.length} frames is more than pipetrace writes`);
+  const out = [];
+  frames.forEach((e, k) => {
+    const at = `${where}: frames[${k}]`;
+    need(isObj(e), `${at} is not an object`);
+    const frame = own(e, "frame"), t = own(e, "t"), dir = own(e, "trace"), objects = own(e, "objects");
+    need(isInt(frame) && frame >= 0, `${at}.frame must be a whole number, 0 or more (it is ${quote(frame)})`);
+    need(typeof t === "number" && Number.isFinite(t) && t >= 0, `${at}.t must be a number, 0 or more (it is ${quote(t)})`);
+    need(isStr(dir) && FRAME_DIR.test(dir), `${at}.trace must be a frame folder named frame-NNNN (it is ${quote(dir)}); the viewer reads no other folder`);
+    need(dir === `frame-${String(frame).padStart(4, "0")}`, `${at}.trace is ${quote(dir)}, which is not frame ${frame}'s folder`);
+    need(!out.length || frame > out.at(-1).frame, `${at}.frame is ${frame}: the frames must be listed in order, each once`);
+    need(Array.isArray(objects) && objects.length <= MOST_OBJECTS && objects.every((d) => DECISIONS.includes(d)),
+      `${at}.objects must be a list of accept, reject or clip (one per object)`);
+    out.push({ frame, t, trace: dir, objects: [...objects] });
+  });
+  const scene = own(a, "scene_file");
+  return { fps, sceneFile: isStr(scene) ? scene : "", frames: out };
+}
+
+// The folder given: a trace (trace.json) or an animation (animation.json, tried when there is
+// no trace.json). { trace } or { animation: { base, fps, sceneFile, frames } }.
+export async function loadLocation(base) {
+  let manifest;
+  try {
+    manifest = await getJSON(base, "trace.json");
+  } catch (e) {
+    if (!(e instanceof TraceError) || !e.missing) throw e;
+    let index;
+    try {
+      index = await getJSON(base, "animation.json");
+    } catch (e2) {
+      if (!(e2 instanceof TraceError) || !e2.missing) throw e2;
+      throw new TraceError(`neither trace.json nor animation.json could be read at ${base.href} (${e.message.replace(/;.*$/, "")}); ` +
+        "give the folder written by pipetrace trace SCENE -o DIR (with --frames for an animation)");
+    }
+    return { animation: { base, ...checkAnimation(index) } };
+  }
+  return { trace: await loadTrace(base, manifest) };
+}
+
+// The trace folder of one frame the animation lists (never a name from anywhere else).
+export function frameBase(animation, frame) {
+  const entry = animation.frames.find((f) => f.frame === frame);
+  if (!entry || !FRAME_DIR.test(entry.trace)) return null;
+  return new URL(`${entry.trace}/`, animation.base);
 }

@@ -1,9 +1,9 @@
-// The viewer: loads the trace, keeps the view's state (in the address's hash), and puts the
-// stage strip, the stage's tables, its picture, the equation panel and the pixel history on
-// the page.
+// The viewer: loads the trace (or an animation's frames, one trace each), keeps the view's state
+// (in the address's hash), and puts the stage strip, the frame strip, the stage's tables, its
+// picture, the equation panel and the pixel history on the page.
 import { el, clear, note, code } from "./dom.js";
 import { TraceError, arr, isObj, str, own } from "./check.js";
-import { STAGES, stageFile, loadTrace, traceBase } from "./load.js";
+import { STAGES, stageFile, loadTrace, loadLocation, frameBase, traceBase } from "./load.js";
 import { readHash, writeHash } from "./hash.js";
 import { loadKatex } from "./katex.js";
 import { renderStrip, stageInfo, STAGE_TITLES } from "./strip.js";
@@ -12,6 +12,8 @@ import { equation } from "./equations.js";
 import { createInspector } from "./inspector.js";
 import { aboutTrace } from "./about.js";
 import { VIEWS, PICTURES } from "./registry.js";
+import { createFrameBar } from "./frames.js";
+import { fmt } from "./format.js";
 
 const $ = (id) => document.getElementById(id);
 
@@ -20,8 +22,14 @@ let state = {};
 let view = null;
 let picture = null;
 let inspector = null;
+// An animation (animation.json): its checked index, the frame strip, and the frames read so far.
+let animation = null;
+let frameBar = null;
+let frameToken = 0;
+const frameCache = new Map();
+const CACHED_FRAMES = 8;
 
-// The keys that belong to one stage's selection; the rest (pixel, trace, zoom) stay.
+// The keys that belong to one stage's selection; the rest (pixel, trace, frame, zoom) stay.
 const STAGE_KEYS = ["polygon", "vertex", "object", "scanline", "plane", "crossing", "corner", "snap", "table"];
 
 function select(patch) {
@@ -40,6 +48,76 @@ function showError(message) {
   $("main").hidden = true;
   $("message").hidden = false;
   clear($("message")).append(el("strong", {}, "This trace cannot be shown. "), message);
+}
+
+// The trace to show: its objects' names, the pixel inspector on its final image, a stage.
+function adopt(t) {
+  trace = t;
+  trace.names = arr(own(trace.files.world, "objects")).map((o) => (isObj(o) ? str(o.name) : ""));
+  if (!trace.names.length) trace.names = arr(own(trace.manifest.scene, "objects")).map((o) => (isObj(o) ? str(o.name) : ""));
+  const size = `${trace.W} × ${trace.H} pixels`;
+  const entry = animation && animation.frames.find((f) => f.frame === state.frame);
+  $("trace-info").textContent = entry
+    ? `${animation.sceneFile || str(trace.manifest.scene_file) || "scene"} · animation, frame ${entry.frame} (t = ${fmt(entry.t)} s) · ${size} · ${trace.base.href}`
+    : `${str(trace.manifest.scene_file) || "scene"} · ${size} · ${trace.base.href}`;
+  inspector = createInspector({ trace, select });
+  clear($("pixel")).append(inspector.node);
+  if (!STAGES.includes(state.stage)) state.stage = STAGES.find((s) => trace.files[s]) || "world";
+}
+
+// --- an animation: one trace per frame, the stage and the selection kept from frame to frame ---
+
+function frameListed(frame) {
+  return Boolean(animation) && animation.frames.some((f) => f.frame === frame);
+}
+
+async function readFrame(frame) {
+  if (frameCache.has(frame)) return frameCache.get(frame);
+  const base = frameBase(animation, frame);
+  if (!base) throw new TraceError(`frame ${frame} is not listed in animation.json`);
+  const t = await loadTrace(base);
+  frameCache.set(frame, t);
+  if (frameCache.size > CACHED_FRAMES) frameCache.delete(frameCache.keys().next().value);
+  return t;
+}
+
+// Shows a frame animation.json lists (callers check): reads its trace, keeps state.stage and
+// the selection, and redraws. A later call wins over one still reading.
+async function showFrame(frame) {
+  const token = ++frameToken;
+  state.frame = frame;
+  writeHash(state);
+  frameBar.update(frame, trace ? trace.names : [], true);
+  document.body.dataset.loading = "true";
+  let t;
+  try {
+    t = await readFrame(frame);
+  } catch (e) {
+    if (token !== frameToken) return;
+    delete document.body.dataset.loading;
+    frameBar.update(frame, trace ? trace.names : [], false);
+    $("main").hidden = true;
+    $("message").hidden = false;
+    clear($("message")).append(el("strong", {}, `Frame ${frame} cannot be shown. `),
+      e instanceof TraceError ? e.message : `its trace could not be read (${e.message})`, " Step to another frame.");
+    document.body.dataset.frame = String(frame);
+    return;
+  }
+  if (token !== frameToken) return;
+  $("main").hidden = false;
+  $("message").hidden = true;
+  clear($("message"));
+  adopt(t);
+  frameBar.update(frame, trace.names, false);
+  showStage();
+  delete document.body.dataset.loading;
+  document.body.dataset.frame = String(frame);
+}
+
+function goFrame(frame) {
+  if (!frameListed(frame)) return;
+  frameBar.warn(null);
+  if (frame !== state.frame || document.body.dataset.frame !== String(frame)) showFrame(frame);
 }
 
 function stageHeader(stage) {
@@ -120,11 +198,20 @@ function update() {
   }
 }
 
-// Left and right arrows step through the stages; up and down move between a table's rows.
+// Left and right arrows step through the stages; up and down move between a table's rows;
+// in an animation [ and ] (or Page Up and Page Down) step through the frames.
 function onKey(e) {
   if (e.altKey || e.ctrlKey || e.metaKey) return;
   const t = e.target;
-  if (t && (t.tagName === "INPUT" || t.tagName === "TEXTAREA" || t.tagName === "SELECT")) return;
+  const range = Boolean(t && t.tagName === "INPUT" && t.type === "range");
+  if (t && (t.tagName === "TEXTAREA" || t.tagName === "SELECT" || (t.tagName === "INPUT" && !range))) return;
+  // A slider keeps its own Page Up and Page Down; [ and ] mean frames everywhere.
+  if (frameBar && (e.key === "[" || e.key === "]" || (!range && (e.key === "PageUp" || e.key === "PageDown")))) {
+    e.preventDefault();
+    frameBar.step(e.key === "]" || e.key === "PageDown" ? 1 : -1);
+    return;
+  }
+  if (range || !trace) return;
   if (e.key === "ArrowLeft" || e.key === "ArrowRight") {
     const k = STAGES.indexOf(state.stage) + (e.key === "ArrowRight" ? 1 : -1);
     if (k >= 0 && k < STAGES.length) {
@@ -145,6 +232,40 @@ function onKey(e) {
   }
 }
 
+function onHashChange() {
+  const next = readHash();
+  if ((next.trace || "") !== (state.trace || "")) {
+    location.reload();
+    return;
+  }
+  const stage = STAGES.includes(next.stage) ? next.stage : state.stage;
+  const stageChanged = stage !== state.stage;
+  const redraw = () => {
+    if (!trace) return;
+    if (stageChanged) showStage();
+    else update();
+  };
+  if (!animation) {
+    delete next.frame;
+    state = { ...next, stage };
+    redraw();
+    return;
+  }
+  if (!frameListed(next.frame)) {
+    // Not a frame animation.json lists: stay on the frame shown, and say so.
+    frameBar.warn(next.frame === undefined ? null : `Frame ${next.frame} is not in this animation; still showing frame ${state.frame}.`);
+    state = { ...next, stage, frame: state.frame };
+    writeHash(state);
+    redraw();
+    return;
+  }
+  const frameChanged = next.frame !== state.frame;
+  state = { ...next, stage };
+  frameBar.warn(null);
+  if (frameChanged) showFrame(next.frame);
+  else redraw();
+}
+
 async function boot() {
   $("boot-hint").remove();
   state = readHash();
@@ -155,31 +276,40 @@ async function boot() {
     showError("Opened as a file without a trace: add #trace=file:///path/to/trace/ to the address (see web/README.md), or run pipetrace view TRACE_DIR.");
     return;
   }
+  let found;
   try {
-    trace = await loadTrace(traceBase(state.trace));
+    found = await loadLocation(traceBase(state.trace));
     await katexReady;
   } catch (e) {
     $("trace-info").textContent = "no trace";
     showError(e instanceof TraceError ? e.message : `the trace could not be read (${e.message})`);
     return;
   }
-  trace.names = arr(own(trace.files.world, "objects")).map((o) => (isObj(o) ? str(o.name) : ""));
-  if (!trace.names.length) trace.names = arr(own(trace.manifest.scene, "objects")).map((o) => (isObj(o) ? str(o.name) : ""));
-  $("trace-info").textContent = `${str(trace.manifest.scene_file) || "scene"} · ${trace.W} × ${trace.H} pixels · ${trace.base.href}`;
-  inspector = createInspector({ trace, select });
-  clear($("pixel")).append(inspector.node);
-  if (!STAGES.includes(state.stage)) state.stage = STAGES.find((s) => trace.files[s]) || "world";
-  window.addEventListener("hashchange", () => {
-    const next = readHash();
-    if ((next.trace || "") !== (state.trace || "")) location.reload();
-    else {
-      const stageChanged = next.stage !== state.stage;
-      state = { ...next, stage: STAGES.includes(next.stage) ? next.stage : state.stage };
-      if (stageChanged) showStage();
-      else update();
+  window.addEventListener("hashchange", onHashChange);
+  if (found.trace) {
+    // A single trace: there are no frames to keep in the address.
+    if (state.frame !== undefined) {
+      delete state.frame;
+      writeHash(state);
     }
-  });
-  showStage();
+    adopt(found.trace);
+    showStage();
+    document.body.dataset.ready = "true";
+    return;
+  }
+  animation = found.animation;
+  frameBar = createFrameBar({ animation, onPick: goFrame });
+  const bar = $("frames");
+  clear(bar).append(frameBar.node);
+  bar.hidden = false;
+  let frame = state.frame;
+  if (!frameListed(frame)) {
+    const first = animation.frames[0].frame, last = animation.frames.at(-1).frame;
+    if (frame !== undefined) frameBar.warn(`Frame ${frame} is not in this animation (it has frames ${first} to ${last}); showing frame ${first}.`);
+    frame = first;
+  }
+  $("trace-info").textContent = `${animation.sceneFile || "scene"} · animation of ${animation.frames.length} frames`;
+  await showFrame(frame);
   document.body.dataset.ready = "true";
 }
 

@@ -24,15 +24,30 @@ export function worldVertex(rec, object) {
 
 const STEP_NAME = { translate: "T", scale: "S", rotate_x: "R_x", rotate_y: "R_y", rotate_z: "R_z", matrix: "M" };
 
+const TRACK_FACTOR = [["translate", "T(t)"], ["rotate", "R(t)"], ["scale", "S(t)"]];
+
 export function worldObject(o) {
   const steps = arr(own(o, "transform")).filter(isObj);
   const names = steps.map((s) => own(STEP_NAME, s.step) || "M");
   const out = [];
+  const product = names.length ? [...names].reverse().join("\\,") : "I";
+  // An animated object (its record has "animation"): M_local = M_anim(t) M_still, E5 at time t.
+  const anim = own(o, "animation");
+  const animated = isObj(anim) && isMat(own(anim, "M_anim"), 4, 4);
   if (isMat(o.M_local, 4, 4)) {
-    const product = names.length ? [...names].reverse().join("\\,") : "I";
-    out.push(item("E5", [`M_{\\text{local}} = ${product} = ${texMat(o.M_local)}`,
-      isMat(o.M_world, 4, 4) ? `M_{\\text{world}} = ${texMat(o.M_world)}, \\quad \\det M_{\\text{world}} = ${tex(o.det)}` : ""],
-    ["The first step in the list acts first, so it stands rightmost."]));
+    const lines = [];
+    const notes = ["The first step in the list acts first, so it stands rightmost."];
+    if (animated) {
+      const factors = TRACK_FACTOR.filter(([k]) => isObj(own(own(anim, "tracks"), k))).map(([, f]) => f);
+      lines.push(`M_{\\text{local}} = M_{\\text{anim}}(t)\\, M_{\\text{still}} = ${texMat(o.M_local)}`,
+        `t = ${tex(own(anim, "t"))}\\ \\text{s}: \\quad M_{\\text{anim}}(t) = ${factors.length ? factors.join("\\,") : "I"} = ${texMat(anim.M_anim)}`,
+        isMat(own(anim, "M_still"), 4, 4) ? `M_{\\text{still}} = ${product} = ${texMat(anim.M_still)}` : "");
+      notes.push(`Frame ${isInt(own(anim, "frame")) ? anim.frame : "?"}: the animation's keys give T(t), R(t) and S(t) at t (a track the object does not animate is the identity); they act after the transform list.`);
+    } else {
+      lines.push(`M_{\\text{local}} = ${product} = ${texMat(o.M_local)}`);
+    }
+    if (isMat(o.M_world, 4, 4)) lines.push(`M_{\\text{world}} = ${texMat(o.M_world)}, \\quad \\det M_{\\text{world}} = ${tex(o.det)}`);
+    out.push(item("E5", lines, notes));
   }
   for (const [k, s] of steps.entries()) {
     if (!isMat(s.matrix, 4, 4)) continue;

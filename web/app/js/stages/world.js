@@ -1,7 +1,7 @@
 // 01-world.json: each object's transform (E2-E5, E7) and each vertex placed in the world.
 import { el, note } from "../dom.js";
 import { vec, mat, num } from "../format.js";
-import { arr, isObj, isInt, isNum, isVec, own } from "../check.js";
+import { arr, isObj, isInt, isNum, isVec, isStr, own } from "../check.js";
 import { recordTable } from "../table.js";
 import { worldObject, worldVertex, reflection } from "../substitute.js";
 import { equation } from "../equations.js";
@@ -14,10 +14,55 @@ function stepText(s) {
   return `${typeof s.step === "string" ? s.step : "?"} ${shown}`.trim();
 }
 
+// Where t is in a track's keys: held at an end key, or between keys i and i + 1 at fraction u.
+function trackWhere(tr) {
+  const keys = own(tr, "keys"), t = own(tr, "t");
+  if (isStr(own(tr, "held"))) return [`held ${tr.held}`, isInt(own(tr, "key")) ? ` (key ${tr.key})` : ""];
+  if (isVec(keys, 2) && isVec(t, 2)) return [`keys ${keys[0]} → ${keys[1]} (t `, num(t[0]), " → ", num(t[1]), " s), u = ", num(own(tr, "u"))];
+  return ["—"];
+}
+
+const TRACKS = [["translate", "T(t)"], ["rotate", "R(t)"], ["scale", "S(t)"]];
+
+// An animated object's record at this trace's frame: frame, t, M_anim = T(t) R(t) S(t), and each
+// track where t falls in its keys (E5, with M_local = M_anim M_still). In the table a summary;
+// in the selected object's detail row all of it.
+const animOf = (o) => (isObj(own(o, "animation")) ? o.animation : null);
+const tracksOf = (a) => TRACKS.filter(([name]) => isObj(own(own(a, "tracks"), name)));
+const frameText = (a) => [`frame ${isInt(own(a, "frame")) ? a.frame : "—"}, t = `, num(own(a, "t")), " s"];
+
+function animationCell(o) {
+  const a = animOf(o);
+  if (!a) return el("span", { class: "muted" }, "not animated");
+  return el("div", { class: "anim", "data-frame": isInt(own(a, "frame")) ? String(a.frame) : "" },
+    el("div", { class: "anim-t" }, frameText(a)),
+    el("div", { class: "muted" }, tracksOf(a).map(([name, what]) => `${name} ${what}`).join(", ") || "no tracks"));
+}
+
+function animationDetail(o) {
+  const a = animOf(o);
+  if (!a) return null;
+  const rows = tracksOf(a).map(([name, what]) => {
+    const tr = a.tracks[name];
+    const at = name === "rotate"
+      ? [", q = ", vec(own(tr, "quaternion")), own(tr, "eased") === true ? " (slerp by smoothstep(u))" : " (slerp by u)"]
+      : [", value ", vec(own(tr, "value"))];
+    return el("li", { "data-track": name }, el("strong", {}, `${name} ${what}`), ": ", trackWhere(tr), at);
+  });
+  return el("div", { class: "anim-detail" },
+    el("h4", {}, "Animation at this frame: ", frameText(a)),
+    el("div", { class: "anim-m" },
+      el("span", {}, "M_anim = T(t) R(t) S(t) = ", mat(own(a, "M_anim"))),
+      el("span", {}, "M_still = ", mat(own(a, "M_still"))),
+      el("span", {}, "M_local = M_anim M_still = ", mat(own(o, "M_local")))),
+    rows.length ? el("ul", { class: "tracks" }, rows) : note("warn", "No tracks listed."));
+}
+
 export function worldView({ trace, data, select }) {
   const objects = arr(data.objects).filter((o) => isObj(o) && isInt(o.object));
   const vertices = arr(data.records).filter((r) => isObj(r) && isInt(r.vertex));
   const lit = vertices.some((r) => isObj(r.light));
+  const animated = objects.some((o) => isObj(own(o, "animation")));
 
   const objTable = recordTable({
     name: "objects",
@@ -29,10 +74,12 @@ export function worldView({ trace, data, select }) {
       { head: "name", cell: (o) => el("span", { class: "obj-name" }, typeof o.name === "string" ? o.name : "") },
       { head: "parent", cell: (o) => (o.parent === -1 ? "—" : o.parent) },
       { head: "transform (in order)", cell: (o) => el("span", {}, arr(o.transform).map(stepText).join(", ") || "none") },
+      ...(animated ? [{ head: "animation (E5)", cls: "anim-cell", title: "M_local = M_anim(t) M_still; select the object for M_anim", cell: animationCell }] : []),
       { head: "M_world (E5)", cell: (o) => mat(o.M_world) },
       { head: "det", cell: (o) => o.det },
       { head: "normal matrix (E7)", cell: (o) => (isObj(o.normal_matrix) ? mat(o.normal_matrix.matrix) : "—") },
     ],
+    detail: animated ? animationDetail : undefined,
   });
 
   const columns = [
