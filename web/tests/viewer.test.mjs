@@ -76,6 +76,7 @@ function hostileCopy() {
   edit("01-world.json", (d) => { d.objects[0].name = evil; });
   edit("trace.json", (d) => { d.scene.objects[0].name = evil; d.scene_file = evil; d.plan.stages[0].why = "<script>window.__pwned=1</script>"; });
   edit("07-depth.json", (d) => { d.records[0].snapshot.png = "../../etc/passwd"; });
+  edit("03-cull.json", (d) => { d.pictures = [{ file: "../../etc/passwd.png", shows: evil }]; });
   edit("03-cull.json", (d) => {
     d.records[0].verdict = "<script>window.__pwned=1</script>";
     d.records[1].Np_dot_V = "<b>not a number</b>";
@@ -136,6 +137,11 @@ test("every stage shows the numbers of the trace", async () => {
   const e = json("02-eye.json").records[3];
   await page.click(`tr[data-key="vertex-${e.vertex}"] button.rowsel`);
   assert.ok((await panelTex("E6")).includes(`= ${shown(e.eye[2])}`));
+  // The stage's own PNG pictures, as its header names them.
+  const eyePictures = json("02-eye.json").pictures.map((p) => p.file);
+  assert.deepEqual(eyePictures, ["02-eye/top.png", "02-eye/side.png"]);
+  const srcs = await page.locator("#left .stage-files img").evaluateAll((n) => n.map((i) => i.getAttribute("src")));
+  assert.deepEqual(srcs.map((u) => u.slice(u.indexOf("/trace/") + 7)), eyePictures);
   await shot(page, "stage-2-eye");
 
   await stage("cull");
@@ -277,6 +283,8 @@ test("a hostile trace: its strings stay text, a bad snapshot path is refused, no
   assert.ok((await p3.locator('tr[data-key="object-0"]').textContent()).includes(evil));
   await p3.click('#strip button[data-stage="cull"]');
   assert.ok((await p3.locator('tr[data-key="polygon-0"]').textContent()).includes("<script>window.__pwned=1</script>"));
+  assert.ok((await p3.locator("#left .stage-files").textContent()).includes("../../etc/passwd.png"));
+  assert.equal(await p3.locator("#left .stage-files img").count(), 0);
   await p3.click('#strip button[data-stage="depth"]');
   assert.ok((await p3.locator("#left .bad-path").first().textContent()).includes("../../etc/passwd"));
   await p3.locator("#zslider").focus();

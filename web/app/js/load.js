@@ -8,6 +8,7 @@ export const stageFile = (stage) => `${String(STAGES.indexOf(stage) + 1).padStar
 
 const SNAPSHOT = /^07-depth\/[A-Za-z0-9_-]+\.png$/;
 const FRAME = /^[A-Za-z0-9_-]+\.png$/;
+const STAGE_PICTURE = /^0[2-8]-[a-z]+\/[A-Za-z0-9_-]+\.png$/;
 
 // The trace folder: #trace=<url or path relative to this page>, else the server's /trace/.
 export function traceBase(hashTrace) {
@@ -21,7 +22,7 @@ export function traceBase(hashTrace) {
 // A picture the trace names (a z-buffer snapshot or the frame), as a URL inside the trace
 // folder, or null when the name is not one pipetrace writes.
 export function pictureURL(base, name, kind) {
-  const pattern = kind === "snapshot" ? SNAPSHOT : FRAME;
+  const pattern = kind === "snapshot" ? SNAPSHOT : kind === "stage" ? STAGE_PICTURE : FRAME;
   return isStr(name) && pattern.test(name) ? new URL(name, base).href : null;
 }
 

@@ -12,6 +12,7 @@ import { equation } from "./equations.js";
 import { createInspector } from "./inspector.js";
 import { aboutTrace } from "./about.js";
 import { VIEWS, PICTURES } from "./registry.js";
+import { stageFiles } from "./pictures/files.js";
 import { createFrameBar } from "./frames.js";
 import { fmt } from "./format.js";
 
@@ -154,6 +155,8 @@ function showStage() {
     try {
       view = VIEWS[stage]({ trace, data, stage, select });
       left.append(view.node);
+      const files = stageFiles(trace, data);
+      if (files) left.append(files);
     } catch (e) {
       if (!(e instanceof TraceError) && !(e instanceof TypeError)) throw e;
       view = null;
