@@ -25,6 +25,8 @@ add_library(pipetrace_core STATIC
   src/scene/load.cpp
   src/scene/obj.cpp
   src/scene/animation.cpp
+  src/scene/sphere.cpp
+  src/scene/bezier.cpp
   src/pipeline/types.cpp
   src/pipeline/transforms.cpp
   src/pipeline/reflection.cpp

@@ -1,5 +1,6 @@
 // The scene: what the user wrote in scene.json, validated, with every default made explicit.
 #pragma once
+#include <array>
 #include <cstdint>
 #include <initializer_list>
 #include <memory>
@@ -114,6 +115,17 @@ struct AnimationState {
   ojson tracks = ojson::object();  // per track: the two keys, the fraction u between them, the value
 };
 
+// A curved surface an object was tessellated from (its polygons are that tessellation). Kept so
+// the accuracy reference can ray-cast the surface itself, and so a knob can re-tessellate it.
+struct Surface {
+  enum Kind { Sphere, Bezier } kind = Sphere;
+  std::string name;                  // "sphere", "teapot" or "bezier", as written
+  double radius = 1;                 // sphere: centred at the model-space origin
+  std::vector<std::array<dvec3, 16>> patches;  // bezier (and the teapot): model space, see scene/bezier.h
+  int tessellation = 1;              // sphere: icosphere frequency (20 f^2 triangles); patch: f x f quads, 2 triangles each
+  bool exact_normals = false;        // vertex normals from the surface itself, not E23's averages
+};
+
 // One object with its own polygons, after the hierarchy has been flattened: `parent` is the
 // index of the parent object (-1 for a root); parents always come before their children.
 struct Object {
@@ -134,6 +146,7 @@ struct Object {
   std::vector<uint32_t> face_offsets;   // polygon f is corners[face_offsets[f] .. face_offsets[f+1])
   std::vector<dvec3> normals;           // model-space vertex normals, if given (else E23)
   std::vector<dvec2> uv;                // texture coordinates per vertex, if given
+  std::optional<Surface> surface;       // set when the polygons tessellate a curved surface
   size_t face_count() const { return face_offsets.empty() ? 0 : face_offsets.size() - 1; }
 };
 
