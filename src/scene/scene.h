@@ -124,6 +124,7 @@ struct Surface {
   std::vector<std::array<dvec3, 16>> patches;  // bezier (and the teapot): model space, see scene/bezier.h
   int tessellation = 1;              // sphere: icosphere frequency (20 f^2 triangles); patch: f x f quads, 2 triangles each
   bool exact_normals = false;        // vertex normals from the surface itself, not E23's averages
+  std::vector<uint32_t> face_patch;  // bezier: per face of the object, the patch it tessellates
 };
 
 // One object with its own polygons, after the hierarchy has been flattened: `parent` is the
