@@ -26,6 +26,7 @@ add_library(pipetrace_core STATIC
   src/scene/obj.cpp
   src/scene/animation.cpp
   src/scene/sphere.cpp
+  src/frame/resolve.cpp
   src/scene/bezier.cpp
   src/pipeline/types.cpp
   src/pipeline/transforms.cpp

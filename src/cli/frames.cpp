@@ -54,11 +54,12 @@ void render_frames(const Scene& scene, const PlanOptions& options, FrameRange ra
     Recorder off;
     const RunResult r = run_pipeline(at, make_plan(at, options), off);
     const std::string name = frame_name(f) + ".png";
-    write_rgb_png(dir + "/" + name, r.frame.width, r.frame.height, r.frame.rgb);
-    images.push_back(r.frame.rgb);
+    const Frame& image = r.output();
+    write_rgb_png(dir + "/" + name, image.width, image.height, image.rgb);
+    images.push_back(image.rgb);
     list.push_back({{"frame", f}, {"t", f / scene.fps}, {"image", name}});
   }
-  write_rgb_gif(dir + "/animation.gif", scene.width, scene.height, images, scene.fps);
+  write_rgb_gif(dir + "/animation.gif", scene.image_width(), scene.image_height(), images, scene.fps);
   write_json(dir + "/frames.json", {{"pipetrace_frames", 1}, {"fps", scene.fps}, {"frames", list}, {"animation", "animation.gif"}}, true);
 }
 

@@ -128,11 +128,14 @@ int main(int argc, char** argv) {
   trace->add_flag("--pictures,!--no-pictures", pictures, "draw each traced stage's state as PNG pictures beside its JSON (default: on)");
   bench->add_option("--runs", runs, "runs per measurement (the median is shown)")->check(CLI::Range(1, 1000));
   std::string arithmetic, depth_format, shading, interpolation;
+  int samples = 0;
   for (auto* c : {render, trace, bench}) {
     c->add_option("--shading", shading, "shading for every object, overriding the scene's")->check(CLI::IsMember({"none", "flat", "gouraud", "phong"}));
     c->add_option("--interpolation", interpolation, "affine (the lecture's) or perspective (E26), overriding the scene's")
         ->check(CLI::IsMember({"affine", "perspective"}));
     c->add_option("--arithmetic", arithmetic, "rasterizer arithmetic, overriding the scene's")->check(CLI::IsMember({"exact", "float", "double"}));
+    c->add_option("--samples", samples, "samples per pixel: 1, 4 or 16 (an ordered grid; each pixel their mean), overriding the scene's")
+        ->check(CLI::IsMember({1, 4, 16}));
     c->add_option("--depth-format", depth_format, "z-buffer format, overriding the scene's")->check(CLI::IsMember({"float32", "unorm16", "unorm24"}));
   }
   auto* hard = app.add_subcommand("hard-cases", "run the hard-case suite in every arithmetic and print which cases break");
@@ -165,6 +168,10 @@ int main(int argc, char** argv) {
       scene.arithmetic = *from_string(arithmetic, {Arithmetic::Exact, Arithmetic::Float, Arithmetic::Double});
       scene.override_knob("raster", "arithmetic", arithmetic);
     }
+    if (samples) {
+      scene.set_samples(samples);
+      scene.override_knob("raster", "samples", std::to_string(samples));
+    }
     if (!depth_format.empty()) {
       scene.depth_format = *from_string(depth_format, {DepthFormat::Float32, DepthFormat::Unorm16, DepthFormat::Unorm24});
       scene.override_knob("depth", "format", depth_format);
@@ -194,7 +201,7 @@ int main(int argc, char** argv) {
     if (render->parsed()) {
       Recorder off;
       RunResult r = run_pipeline(scene, plan, off);
-      write_frame(r.frame, out_dir);
+      write_frame(r.output(), out_dir);
       std::cout << "image: " << out_dir << "/colour.png\ndepth: " << out_dir << "/depth.exr\n";
     } else {
       Recorder rec(out_dir, filter);

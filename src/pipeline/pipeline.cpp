@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "frame/image_io.h"
+#include "frame/resolve.h"
 #include "pipeline/stages.h"
 #include "trace/pictures.h"
 
@@ -33,6 +34,8 @@ RunResult run_pipeline(const Scene& scene, const Plan& plan, Recorder& rec) {
   o.raster = timed(t[5], [&] { return raster_stage(scene, o.screen, S(Stage::Raster)); });
   o.depth = timed(t[6], [&] { return depth_stage(scene, plan, o.screen, o.raster, S(Stage::Depth)); });
   r.frame = timed(t[7], [&] { return shade_stage(scene, plan, o.world, o.screen, o.raster, o.depth, S(Stage::Shade)); });
+  // Not a lecture step: with several samples per pixel, average them into the image.
+  if (scene.sample_side() > 1) r.image = resolve(r.frame, scene.sample_side());
   r.ran = plan.run;
   return r;
 }
@@ -69,12 +72,21 @@ void write_trace(const Scene& scene, const Plan& plan, const RunResult& result, 
   const std::string& dir = rec.dir();
   if (pictures) draw_pictures(scene, plan, result, rec);  // before the stage files: their headers name the pictures
   ojson stages = rec.write_stages(result.ran);
-  ojson frame = write_frame(result.frame, dir);
+  ojson frame = write_frame(result.frame, dir);  // the sample grid, whose pixels every stage names
+  if (result.image.width) {
+    write_rgb_png(dir + "/resolved.png", result.image.width, result.image.height, result.image.rgb);
+    frame["resolved"] = "resolved.png";
+  }
   ojson m;
   m["pipetrace_trace"] = 1;
   m["scene_file"] = std::filesystem::path(scene.file).filename().string();
   m["scene"] = scene.source;
   m["image"] = {{"width", scene.width}, {"height", scene.height}};
+  if (scene.samples > 1)  // the stages' pixels are samples; the picture is resolved.png
+    m["image"]["samples"] = {{"per_pixel", scene.samples}, {"resolved", {{"width", scene.image_width()}, {"height", scene.image_height()}}},
+                             {"how", "each image pixel is the mean of its sample grid's " + std::to_string(scene.samples) +
+                                         " samples (each clamped to [0, 1]), sample (a, b) of pixel (i, j) being grid pixel (" +
+                                         std::to_string(scene.sample_side()) + " i + a, " + std::to_string(scene.sample_side()) + " j + b)"}};
   m["conventions"] = conventions(scene);
   m["defaults_applied"] = scene.defaults_applied;
   m["overrides"] = scene.overrides;

@@ -22,7 +22,9 @@ struct StageOutputs {
 
 struct RunResult {
   StageOutputs stages;
-  Frame frame;
+  Frame frame;  // on the sample grid (the image itself with one sample per pixel)
+  Frame image;  // with several samples per pixel: the frame resolved to the image's size
+  const Frame& output() const { return image.width ? image : frame; }
   std::array<double, kStageCount> seconds{};  // wall time per stage
   std::array<bool, kStageCount> ran{};
 };

@@ -319,24 +319,43 @@ struct Loader {
   }
 
   void knobs(const Node& top) {
-    auto section = [&](const char* name, const char* key) {
+    auto section = [&](const char* name, std::initializer_list<const char*> keys) {
       if (!top.has(name)) {
         scene.defaults_applied[name] = ojson::object();
         return std::optional<Node>();
       }
       Node n = top[name];
       n.expect_object();
-      n.only_keys({key});
+      n.only_keys(keys);
       return std::optional<Node>(n);
     };
-    if (auto r = section("raster", "arithmetic"))
+    if (auto r = section("raster", {"arithmetic", "samples"})) {
       scene.arithmetic = choice(*r, "arithmetic", {Arithmetic::Exact, Arithmetic::Float, Arithmetic::Double}, Arithmetic::Exact);
-    else
+      samples(*r);
+    } else {
       scene.defaults_applied["raster"]["arithmetic"] = "exact";
-    if (auto d = section("depth", "format"))
+      scene.defaults_applied["raster"]["samples"] = 1;
+    }
+    if (auto d = section("depth", {"format"}))
       scene.depth_format = choice(*d, "format", {DepthFormat::Float32, DepthFormat::Unorm16, DepthFormat::Unorm24}, DepthFormat::Float32);
     else
       scene.defaults_applied["depth"]["format"] = "float32";
+  }
+
+  // Samples per pixel on an ordered grid: the stages draw on an image sample_side() times larger
+  // each way, and every pixel is the mean of its samples.
+  void samples(const Node& r) {
+    if (!r.has("samples")) {
+      defaulted(r, "samples", 1);
+      return;
+    }
+    const long long n = r["samples"].integer(1, 16);
+    if (n != 1 && n != 4 && n != 16) r["samples"].fail("expected 1, 4 or 16 samples per pixel (a 1x1, 2x2 or 4x4 grid); found " + std::to_string(n));
+    try {
+      scene.set_samples(int(n));
+    } catch (const InputError& e) {
+      r["samples"].fail(e.what());
+    }
   }
 
   void lights(const Node& top) {

@@ -61,6 +61,16 @@ void Scene::override_knob(const std::string& section, const std::string& key, co
   overrides[section + "." + key] = value;
 }
 
+void Scene::set_samples(int n) {
+  const int side = n == 16 ? 4 : n == 4 ? 2 : 1;
+  const long long w = (long long)image_width() * side, h = (long long)image_height() * side;
+  if (w > kMaxImageSide || h > kMaxImageSide || w * h > kMaxImagePixels)
+    throw InputError(std::to_string(n) + " samples per pixel make a " + std::to_string(w) + " x " + std::to_string(h) +
+                     " sample grid, past the limit of " + std::to_string(kMaxImageSide) + " per side and " +
+                     std::to_string(kMaxImagePixels) + " in all; use fewer samples or a smaller image");
+  width = int(w), height = int(h), samples = n;
+}
+
 size_t Scene::polygon_count() const {
   size_t n = 0;
   for (const Object& o : objects) n += o.face_count();

@@ -167,7 +167,16 @@ struct Light {
 
 struct Scene {
   std::string file;  // where it was read from, for messages and the trace
+  // The pixel grid every stage draws on: the image's size times sample_side() each way. With one
+  // sample per pixel (the lecture's) it is the image itself.
   int width = 64, height = 48;
+  int samples = 1;  // per pixel: 1, 4 or 16, on an ordered 1x1, 2x2 or 4x4 grid
+  int sample_side() const { return samples == 16 ? 4 : samples == 4 ? 2 : 1; }
+  int image_width() const { return width / sample_side(); }
+  int image_height() const { return height / sample_side(); }
+  // Changes the samples per pixel (1, 4 or 16), keeping the image's size; InputError if the
+  // sample grid would pass the size limits below.
+  void set_samples(int n);
   dvec3 background{0, 0, 0};
   Camera camera;
   Shading shading = Shading::Flat;  // the default for objects that do not choose
