@@ -16,6 +16,14 @@ set_tests_properties(web.viewer.frames PROPERTIES
   ENVIRONMENT "PIPETRACE_BIN=$<TARGET_FILE:pipetrace>;PIPETRACE_ARTEFACTS=${viewer_artefacts}"
   TIMEOUT 120)
 
+# web.viewer.accuracy: the hand-written accuracy study in web/tests/fixtures/accuracy/ (the folder
+# bench --accuracy writes) served by `pipetrace view`, its plot, table and selection checked in
+# chromium (web/tests/accuracy.test.mjs). Same screenshots folder.
+add_test(NAME web.viewer.accuracy COMMAND ${NODE} --test ${PROJECT_SOURCE_DIR}/web/tests/accuracy.test.mjs)
+set_tests_properties(web.viewer.accuracy PROPERTIES
+  ENVIRONMENT "PIPETRACE_BIN=$<TARGET_FILE:pipetrace>;PIPETRACE_ARTEFACTS=${viewer_artefacts}"
+  TIMEOUT 120)
+
 # web.lint: ESLint (web/eslint.config.js) on the viewer and the web tests.
 add_test(NAME web.lint
          COMMAND ${NODE} ${PROJECT_SOURCE_DIR}/web/node_modules/eslint/bin/eslint.js --max-warnings 0 app tests eslint.config.js

@@ -66,10 +66,13 @@ std::string web_dir() {
 int serve_viewer(const std::string& trace_dir, int port, const std::function<void(const std::string&)>& ready) {
   const fs::path trace = canonical_dir(trace_dir, "no such trace folder; give the folder written by pipetrace trace -o");
   std::error_code ec;
-  // A trace folder (trace.json) or an animation's (animation.json, one trace per frame-NNNN/).
-  if (!fs::is_regular_file(trace / "trace.json", ec) && !fs::is_regular_file(trace / "animation.json", ec))
-    throw InputError(trace_dir + ": has neither trace.json nor animation.json, so it is not a finished trace; run pipetrace trace SCENE -o " +
-                     trace_dir + " (add --frames all for an animated scene)");
+  // A trace folder (trace.json), an animation's (animation.json, one trace per frame-NNNN/) or
+  // an accuracy study's (accuracy.json, written by pipetrace bench --accuracy).
+  if (!fs::is_regular_file(trace / "trace.json", ec) && !fs::is_regular_file(trace / "animation.json", ec) &&
+      !fs::is_regular_file(trace / "accuracy.json", ec))
+    throw InputError(trace_dir + ": has neither trace.json nor animation.json nor accuracy.json, so it is not a finished trace; " +
+                     "run pipetrace trace SCENE -o " + trace_dir + " (add --frames all for an animated scene), or pipetrace bench --accuracy SCENE -o " +
+                     trace_dir);
   const fs::path app = canonical_dir(web_dir() + "/app", "the viewer's files are missing (web/app); set PIPETRACE_WEB to pipetrace's web folder");
   const fs::path katex_dir = web_dir() + "/node_modules/katex/dist";
   if (!fs::is_directory(katex_dir, ec))

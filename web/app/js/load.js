@@ -1,6 +1,7 @@
 // Where the trace is and how its files are read. Only names the viewer builds itself, or names
 // from the trace that match a strict pattern, are ever fetched, and only under the trace's folder.
 import { TraceError, isObj, isStr, isInt, arr, own, need } from "./check.js";
+import { checkAccuracy } from "./accuracy-check.js";
 
 export const STAGES = ["world", "eye", "cull", "clip", "screen", "raster", "depth", "shade"];
 
@@ -144,8 +145,9 @@ export function checkAnimation(a) {
   return { fps, sceneFile: isStr(scene) ? scene : "", frames: out };
 }
 
-// The folder given: a trace (trace.json) or an animation (animation.json, tried when there is
-// no trace.json). { trace } or { animation: { base, fps, sceneFile, frames } }.
+// The folder given: a trace (trace.json), an animation (animation.json, tried when there is no
+// trace.json) or an accuracy study (accuracy.json, tried last). { trace },
+// { animation: { base, fps, sceneFile, frames } } or { accuracy: { base, ...checkAccuracy } }.
 export async function loadLocation(base) {
   let manifest;
   try {
@@ -157,8 +159,15 @@ export async function loadLocation(base) {
       index = await getJSON(base, "animation.json");
     } catch (e2) {
       if (!(e2 instanceof TraceError) || !e2.missing) throw e2;
-      throw new TraceError(`neither trace.json nor animation.json could be read at ${base.href} (${e.message.replace(/;.*$/, "")}); ` +
-        "give the folder written by pipetrace trace SCENE -o DIR (with --frames for an animation)");
+      let study;
+      try {
+        study = await getJSON(base, "accuracy.json");
+      } catch (e3) {
+        if (!(e3 instanceof TraceError) || !e3.missing) throw e3;
+        throw new TraceError(`neither trace.json nor animation.json nor accuracy.json could be read at ${base.href} (${e.message.replace(/;.*$/, "")}); ` +
+          "give the folder written by pipetrace trace SCENE -o DIR (with --frames for an animation) or by pipetrace bench --accuracy SCENE -o DIR");
+      }
+      return { accuracy: { base, ...checkAccuracy(study) } };
     }
     return { animation: { base, ...checkAnimation(index) } };
   }

@@ -14,6 +14,7 @@ import { aboutTrace } from "./about.js";
 import { VIEWS, PICTURES } from "./registry.js";
 import { stageFiles } from "./pictures/files.js";
 import { createFrameBar } from "./frames.js";
+import { showAccuracy } from "./accuracy.js";
 import { fmt } from "./format.js";
 
 const $ = (id) => document.getElementById(id);
@@ -286,6 +287,12 @@ async function boot() {
   } catch (e) {
     $("trace-info").textContent = "no trace";
     showError(e instanceof TraceError ? e.message : `the trace could not be read (${e.message})`);
+    return;
+  }
+  if (found.accuracy) {
+    // An accuracy study (bench --accuracy): its own page, its own address and keys.
+    showAccuracy(found.accuracy);
+    document.body.dataset.ready = "true";
     return;
   }
   window.addEventListener("hashchange", onHashChange);
