@@ -28,6 +28,8 @@ add_library(pipetrace_core STATIC
   src/scene/sphere.cpp
   src/frame/resolve.cpp
   src/scene/bezier.cpp
+  src/scene/surfaces.cpp
+  src/scene/teapot.cpp
   src/pipeline/types.cpp
   src/pipeline/transforms.cpp
   src/pipeline/reflection.cpp

@@ -68,6 +68,15 @@ set_tests_properties(trace.animation_render.write PROPERTIES FIXTURES_SETUP sche
 add_test(NAME trace.animation_render.schema
          COMMAND ${NODE} ${PROJECT_SOURCE_DIR}/web/tests/validate-trace.mjs ${render_dir})
 set_tests_properties(trace.animation_render.schema PROPERTIES FIXTURES_REQUIRED schema_render_animation)
+# A curved surface (the teapot, re-tessellated by --tessellation): the world stage's "surfaces"
+# header and the override's entry in trace.json. One z-buffer snapshot, to keep it small.
+set(teapot_dir ${CMAKE_CURRENT_BINARY_DIR}/schema-trace-teapot)
+add_test(NAME trace.teapot.write
+         COMMAND pipetrace trace ${CMAKE_CURRENT_SOURCE_DIR}/scenes/teapot.json -o ${teapot_dir} --tessellation 3 --snapshot-every 0)
+set_tests_properties(trace.teapot.write PROPERTIES FIXTURES_SETUP schema_trace_teapot)
+add_test(NAME trace.teapot.schema
+         COMMAND ${NODE} ${PROJECT_SOURCE_DIR}/web/tests/validate-trace.mjs ${teapot_dir})
+set_tests_properties(trace.teapot.schema PROPERTIES FIXTURES_REQUIRED schema_trace_teapot)
 
 # The schema's own tests: documents it must accept and mutated ones it must refuse.
 add_test(NAME trace.schema.self_test

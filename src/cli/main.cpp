@@ -14,6 +14,7 @@
 #include "robust/hard_cases.h"
 #include "pipeline/pipeline.h"
 #include "scene/load.h"
+#include "scene/surfaces.h"
 
 namespace fs = std::filesystem;
 using namespace pt;
@@ -128,6 +129,7 @@ int main(int argc, char** argv) {
   trace->add_flag("--pictures,!--no-pictures", pictures, "draw each traced stage's state as PNG pictures beside its JSON (default: on)");
   bench->add_option("--runs", runs, "runs per measurement (the median is shown)")->check(CLI::Range(1, 1000));
   std::string arithmetic, depth_format, shading, interpolation;
+  std::optional<int> tessellation;
   int samples = 0;
   for (auto* c : {render, trace, bench}) {
     c->add_option("--shading", shading, "shading for every object, overriding the scene's")->check(CLI::IsMember({"none", "flat", "gouraud", "phong"}));
@@ -137,6 +139,7 @@ int main(int argc, char** argv) {
     c->add_option("--samples", samples, "samples per pixel: 1, 4 or 16 (an ordered grid; each pixel their mean), overriding the scene's")
         ->check(CLI::IsMember({1, 4, 16}));
     c->add_option("--depth-format", depth_format, "z-buffer format, overriding the scene's")->check(CLI::IsMember({"float32", "unorm16", "unorm24"}));
+    c->add_option("--tessellation", tessellation, "re-tessellate every curved surface at this level (sphere: frequency, 20 f^2 triangles; patches: f x f quads each)");
   }
   auto* hard = app.add_subcommand("hard-cases", "run the hard-case suite in every arithmetic and print which cases break");
   auto* explain = app.add_subcommand("explain", "the history of one pixel in a trace made with --window: every fragment, its depth test and shading");
@@ -185,6 +188,7 @@ int main(int argc, char** argv) {
       scene.interpolation = *from_string(interpolation, {Interpolation::Affine, Interpolation::Perspective});
       scene.override_knob("", "interpolation", interpolation);
     }
+    if (tessellation) set_tessellation(scene, *tessellation);  // an override per surface; refused without one
     Plan plan = make_plan(scene, PlanOptions{full});
     if (bench->parsed()) return run_bench(scene, plan, runs);
     TraceFilter filter = make_filter(stages, polygons, window, every);

@@ -5,6 +5,7 @@
 #include "pipeline/reflection.h"
 #include "pipeline/stages.h"
 #include "pipeline/transforms.h"
+#include "scene/surfaces.h"
 
 namespace pt {
 namespace {
@@ -81,7 +82,8 @@ void vertex_normals(const Scene& scene, const std::vector<dmat3>& nm, WorldOut& 
       if (from)
         (*from)[t.first_vertex[o] + v] = obj.normals.empty()
             ? ojson{{"eq", "E23"}, {"polygons", around[t.first_vertex[o] + v]}}
-            : ojson{{"eq", "E7"}, {"from", "the scene's normal, by the normal matrix"}, {"model", arr(obj.normals[v])}};
+            : ojson{{"eq", "E7"}, {"from", obj.surface ? "the surface's exact normal (" + std::string(obj.surface->kind == Surface::Sphere ? "position / radius" : "cross(dS/du, dS/dv)") + "), by the normal matrix"
+                                                    : std::string("the scene's normal, by the normal matrix")}, {"model", arr(obj.normals[v])}};
     }
   }
 }
@@ -179,6 +181,7 @@ WorldOut world_stage(const Scene& scene, const Plan& plan, StageLog* log) {
     ojson objects = ojson::array();
     for (size_t o = 0; o < scene.objects.size(); ++o) objects.push_back(object_json(scene.objects[o], o, out.matrices[o], plan.lighting));
     log->set("objects", objects);
+    if (ojson surfaces = surfaces_json(scene); !surfaces.empty()) log->set("surfaces", surfaces);  // where the normals come from
     const std::vector<bool> wanted = traced_vertices(out.topology, *log);
     for (size_t o = 0; o < scene.objects.size(); ++o)
       for (size_t v = 0; v < scene.objects[o].vertices.size(); ++v) {

@@ -14,6 +14,8 @@
 #include "pipeline/transforms.h"
 #include "scene/animation.h"
 #include "scene/obj.h"
+#include "scene/surfaces.h"
+#include "scene/teapot.h"
 
 namespace pt {
 namespace {
@@ -507,7 +509,89 @@ struct Loader {
     return m;
   }
 
+  // { "surface": { "kind": "sphere" | "teapot" | "bezier", ... } }: a curved surface,
+  // tessellated into triangles here (scene/surfaces.h).
+  void surface(const Node& o, Object& obj) {
+    for (const char* key : {"vertices", "faces", "mesh", "normals", "uv"})
+      if (o.has(key)) o.fail(std::string("give either \"surface\" or \"") + key + "\", not both: a surface makes its own polygons" +
+                             (std::string(key) == "normals" ? " (choose its normals with \"surface\": { \"normals\": \"exact\" })" : ""));
+    Node s = o["surface"];
+    s.expect_object();
+    if (!s.has("kind")) s.fail("missing \"kind\": one of \"sphere\", \"teapot\", \"bezier\"");
+    Surface surf;
+    surf.name = s["kind"].string();
+    if (surf.name == "sphere") {
+      s.only_keys({"kind", "radius", "tessellation", "normals"});
+      surf.kind = Surface::Sphere;
+      surf.radius = s.has("radius") ? s["radius"].number() : defaulted(s, "radius", 1.0);
+      if (!(surf.radius >= 1e-150 && surf.radius <= 1e150))
+        s["radius"].fail("the radius must be > 0 (and between 1e-150 and 1e150); found " + Node::fmt(surf.radius));
+    } else if (surf.name == "teapot") {
+      s.only_keys({"kind", "tessellation", "normals"});
+      surf.kind = Surface::Bezier;
+      surf.patches = teapot_patches();
+    } else if (surf.name == "bezier") {
+      s.only_keys({"kind", "patches", "tessellation", "normals"});
+      surf.kind = Surface::Bezier;
+      surf.patches = patches(s);
+    } else {
+      s["kind"].fail("expected one of \"sphere\", \"teapot\", \"bezier\"; found \"" + surf.name + "\"");
+    }
+    surface_options(s, surf);
+    if (obj.material.texture) refuse_texture(o);
+    obj.surface = std::move(surf);
+    tessellate(obj);
+  }
+
+  // A surface's "tessellation" (checked against the triangle cap) and "normals".
+  void surface_options(const Node& s, Surface& surf) {
+    const bool sphere = surf.kind == Surface::Sphere;
+    if (s.has("tessellation")) {
+      Node t = s["tessellation"];
+      surf.tessellation = int(t.integer(1, sphere ? kMaxSphereTessellation : kMaxPatchTessellation));
+      if (std::string problem = tessellation_problem(surf, surf.tessellation); !problem.empty()) t.fail(problem);
+    } else {
+      surf.tessellation = defaulted(s, "tessellation", sphere ? 8 : 4);
+    }
+    if (!s.has("normals")) {
+      defaulted(s, "normals", std::string("averaged"));
+      return;
+    }
+    const std::string n = s["normals"].string();
+    if (n != "averaged" && n != "exact")
+      s["normals"].fail("expected \"averaged\" (E23, from the polygons around each vertex) or \"exact\" (the surface's own); found \"" + n + "\"");
+    surf.exact_normals = n == "exact";
+  }
+
+  [[noreturn]] void refuse_texture(const Node& o) {
+    const bool own = o.has("material") && o["material"].has("texture");
+    (own ? o["material"] : o)
+        .fail(std::string("a curved surface has no texture coordinates, so it cannot take a texture; ") +
+              (own ? "remove \"texture\" from its material"
+                   : "it inherits its parent's texture (a child cannot take it away): make it a child of an untextured object"));
+  }
+
+  // Bicubic patches: [[16 points [x, y, z]], ...], each row by row (scene/bezier.h).
+  std::vector<Patch> patches(const Node& s) {
+    if (!s.has("patches")) s.fail("a \"bezier\" surface needs \"patches\": [[16 control points [x, y, z]], ...]");
+    Node ps = s["patches"];
+    ps.expect_array();
+    if (ps.json().empty()) ps.fail("give at least one patch of 16 control points");
+    std::vector<Patch> list;
+    for (size_t i = 0; i < ps.json().size(); ++i) {
+      Node p = ps.at(i);
+      p.expect_array();
+      if (p.json().size() != 16)
+        p.fail("a bicubic patch has exactly 16 control points (4 rows of 4), found " + std::to_string(p.json().size()));
+      Patch patch;
+      for (size_t k = 0; k < 16; ++k) patch[k] = p.at(k).vec3();
+      list.push_back(patch);
+    }
+    return list;
+  }
+
   void geometry(const Node& o, Object& obj) {
+    if (o.has("surface")) return surface(o, obj);
     bool inline_mesh = o.has("vertices") || o.has("faces");
     if (inline_mesh && o.has("mesh")) o.fail("give either \"vertices\" and \"faces\" or \"mesh\", not both");
     if (o.has("mesh")) {
@@ -576,7 +660,7 @@ struct Loader {
   void object(const Node& o, int parent, const Object* up) {
     o.expect_object();
     o.only_keys({"name", "vertices", "faces", "normals", "uv", "mesh", "transform", "animate", "material", "shading",
-                 "children", "cull", "front_face"});
+                 "children", "cull", "front_face", "surface"});
     Object obj;
     obj.path = o.path();
     obj.parent = parent;
