@@ -47,6 +47,11 @@ add_library(pipetrace_core STATIC
   src/trace/pictures.cpp
   src/frame/image_io.cpp
   src/robust/hard_cases.cpp
+  src/accuracy/reference.cpp
+  src/accuracy/metrics.cpp
+  src/accuracy/bench.cpp
+  src/accuracy/plot.cpp
+  src/scene/knobs.cpp
 )
 target_include_directories(pipetrace_core PUBLIC src)
 target_compile_options(pipetrace_core PRIVATE -Wall -Wextra -Wpedantic)

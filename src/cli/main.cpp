@@ -2,10 +2,12 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <sstream>
 
 #include <CLI/CLI.hpp>
 
+#include "accuracy/bench.h"
 #include "cli/bench.h"
 #include "cli/explain.h"
 #include "cli/frames.h"
@@ -14,7 +16,7 @@
 #include "robust/hard_cases.h"
 #include "pipeline/pipeline.h"
 #include "scene/load.h"
-#include "scene/surfaces.h"
+#include "scene/knobs.h"
 
 namespace fs = std::filesystem;
 using namespace pt;
@@ -128,19 +130,23 @@ int main(int argc, char** argv) {
   bool pictures = true;
   trace->add_flag("--pictures,!--no-pictures", pictures, "draw each traced stage's state as PNG pictures beside its JSON (default: on)");
   bench->add_option("--runs", runs, "runs per measurement (the median is shown)")->check(CLI::Range(1, 1000));
-  std::string arithmetic, depth_format, shading, interpolation;
-  std::optional<int> tessellation;
-  int samples = 0;
+  // The accuracy knobs (scene/knobs.h), each overriding the scene's own setting.
+  std::map<std::string, std::string> knob;
   for (auto* c : {render, trace, bench}) {
-    c->add_option("--shading", shading, "shading for every object, overriding the scene's")->check(CLI::IsMember({"none", "flat", "gouraud", "phong"}));
-    c->add_option("--interpolation", interpolation, "affine (the lecture's) or perspective (E26), overriding the scene's")
+    c->add_option("--shading", knob["shading"], "shading for every object, overriding the scene's")->check(CLI::IsMember({"none", "flat", "gouraud", "phong"}));
+    c->add_option("--interpolation", knob["interpolation"], "affine (the lecture's) or perspective (E26), overriding the scene's")
         ->check(CLI::IsMember({"affine", "perspective"}));
-    c->add_option("--arithmetic", arithmetic, "rasterizer arithmetic, overriding the scene's")->check(CLI::IsMember({"exact", "float", "double"}));
-    c->add_option("--samples", samples, "samples per pixel: 1, 4 or 16 (an ordered grid; each pixel their mean), overriding the scene's")
-        ->check(CLI::IsMember({1, 4, 16}));
-    c->add_option("--depth-format", depth_format, "z-buffer format, overriding the scene's")->check(CLI::IsMember({"float32", "unorm16", "unorm24"}));
-    c->add_option("--tessellation", tessellation, "re-tessellate every curved surface at this level (sphere: frequency, 20 f^2 triangles; patches: f x f quads each)");
+    c->add_option("--arithmetic", knob["arithmetic"], "rasterizer arithmetic, overriding the scene's")->check(CLI::IsMember({"exact", "float", "double"}));
+    c->add_option("--samples", knob["samples"], "samples per pixel: 1, 4 or 16 (an ordered grid; each pixel their mean), overriding the scene's")
+        ->check(CLI::IsMember({"1", "4", "16"}));
+    c->add_option("--depth-format", knob["depth"], "z-buffer format, overriding the scene's")->check(CLI::IsMember({"float32", "unorm16", "unorm24"}));
+    c->add_option("--tessellation", knob["tessellation"], "re-tessellate every curved surface at this level (sphere: frequency, 20 f^2 triangles; patches: f x f quads each)");
   }
+  bool accuracy = false;
+  int reference_rays = 4;
+  bench->add_flag("--accuracy", accuracy, "every accuracy knob one setting at a time: time and error against a ray-cast reference (needs -o DIR)");
+  bench->add_option("-o,--out", out_dir, "--accuracy: folder for accuracy.json, accuracy.svg and the images");
+  bench->add_option("--reference-rays", reference_rays, "--accuracy: K x K reference rays per pixel (default 4)")->check(CLI::Range(1, 16));
   auto* hard = app.add_subcommand("hard-cases", "run the hard-case suite in every arithmetic and print which cases break");
   auto* explain = app.add_subcommand("explain", "the history of one pixel in a trace made with --window: every fragment, its depth test and shading");
   auto* view = app.add_subcommand("view", "serve the web viewer and a trace on 127.0.0.1, and print the address to open");
@@ -167,28 +173,13 @@ int main(int argc, char** argv) {
       return explain_pixel(trace_dir, int(parse_int(ij[0], "--pixel")), int(parse_int(ij[1], "--pixel")), as_json);
     }
     Scene scene = load_scene(scene_path);
-    if (!arithmetic.empty()) {  // CLI11 has checked the name
-      scene.arithmetic = *from_string(arithmetic, {Arithmetic::Exact, Arithmetic::Float, Arithmetic::Double});
-      scene.override_knob("raster", "arithmetic", arithmetic);
+    for (const std::string& name : knob_names())  // CLI11 has checked the names
+      if (!knob[name].empty()) set_knob(scene, name, knob[name]);
+    if (accuracy) {
+      if (out_dir.empty()) throw InputError("bench --accuracy: give the output folder with -o DIR");
+      prepare_output(out_dir);
+      return run_accuracy_bench(scene, out_dir, AccuracyBenchOptions{runs == 9 ? 5 : runs, reference_rays, full});
     }
-    if (samples) {
-      scene.set_samples(samples);
-      scene.override_knob("raster", "samples", std::to_string(samples));
-    }
-    if (!depth_format.empty()) {
-      scene.depth_format = *from_string(depth_format, {DepthFormat::Float32, DepthFormat::Unorm16, DepthFormat::Unorm24});
-      scene.override_knob("depth", "format", depth_format);
-    }
-    if (!shading.empty()) {
-      scene.shading = *from_string(shading, {Shading::None, Shading::Flat, Shading::Gouraud, Shading::Phong});
-      for (Object& o : scene.objects) o.shading = scene.shading;
-      scene.override_knob("", "shading", shading + " (every object)");
-    }
-    if (!interpolation.empty()) {
-      scene.interpolation = *from_string(interpolation, {Interpolation::Affine, Interpolation::Perspective});
-      scene.override_knob("", "interpolation", interpolation);
-    }
-    if (tessellation) set_tessellation(scene, *tessellation);  // an override per surface; refused without one
     Plan plan = make_plan(scene, PlanOptions{full});
     if (bench->parsed()) return run_bench(scene, plan, runs);
     TraceFilter filter = make_filter(stages, polygons, window, every);

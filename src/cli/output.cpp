@@ -35,10 +35,13 @@ bool ours(const fs::path& entry, bool in_stage_folder) {
     return true;
   }
   if (in_stage_folder) return std::regex_match(name, std::regex("[A-Za-z0-9_-]+\\.(png|exr)"));  // snapshots, pictures
-  static const char* kFiles[] = {"trace.json", "colour.png", "depth.exr", "depth.png", "animation.json", "animation.gif", "frames.json"};
+  static const char* kFiles[] = {"trace.json",    "colour.png",   "depth.exr",    "depth.png",     "resolved.png", "animation.json",
+                                 "animation.gif", "frames.json", "accuracy.json", "accuracy.svg", "reference.png"};
   for (const char* f : kFiles)
     if (name == f) return true;
-  return std::regex_match(name, std::regex("frame-[0-9]+\\.png")) || stage_name_with_number(name, ".json");
+  static const std::regex accuracy_image("(error-)?(baseline|(shading|interpolation|arithmetic|samples|tessellation|depth)-[a-z0-9]+)\\.png");
+  return std::regex_match(name, std::regex("frame-[0-9]+\\.png")) || stage_name_with_number(name, ".json") ||
+         std::regex_match(name, accuracy_image);
 }
 
 }  // namespace

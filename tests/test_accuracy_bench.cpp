@@ -1,0 +1,116 @@
+// `pipetrace bench --accuracy`: the settings it tries, an exact answer where the reference and
+// the pipeline must agree, and the Pareto flags checked against the table by a second method.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <map>
+#include <regex>
+
+#include "cli_helpers.h"
+
+namespace {
+
+void write(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+
+}  // namespace
+
+TEST_CASE("bench --accuracy: an unlit square filling the view has no error in any setting") {
+  Scratch s("accuracy-square");
+  // The square reaches past the frustum on every side (|x|, |y| <= 2 ze h / D = 4 at ze = 2), so
+  // every pixel sees it: colour (0.25, 0.5, 0.75) everywhere in the reference and in each setting.
+  write(s / "square.json", R"({"pipetrace": 1, "image": {"width": 16, "height": 12}, "camera": {"D": 1, "F": 10, "h": 1},
+    "shading": "none", "objects": [{"vertices": [[-9, -9, 2], [-9, 9, 2], [9, 9, 2], [9, -9, 2]], "faces": [[0, 1, 2, 3]],
+    "material": {"color": [0.25, 0.5, 0.75]}}]})");
+  Run r = pipetrace("bench --accuracy " + quote(s / "square.json") + " -o " + quote(s / "out") + " --runs 1 --reference-rays 2", s);
+  REQUIRE_MESSAGE(r.code == 0, r.err);
+  auto j = read_json(s / "out/accuracy.json");
+  // The baseline, then every other value of each knob but tessellation (no curved surface).
+  std::vector<std::string> ids;
+  for (auto& set : j["settings"]) ids.push_back(set["id"]);
+  CHECK(ids == std::vector<std::string>{"baseline", "shading-flat", "shading-gouraud", "shading-phong", "interpolation-perspective",
+                                        "arithmetic-float", "arithmetic-double", "samples-4", "samples-16", "depth-unorm16",
+                                        "depth-unorm24"});
+  CHECK(j["left_out"][0].get<std::string>().find("tessellation") == 0);
+  CHECK(j["reference"]["rays_per_pixel"] == 4);
+  for (auto& set : j["settings"]) {
+    INFO(set["id"]);
+    CHECK(set["error"]["rmse_mean"] == 0.0);
+    CHECK(set["error"]["max_mean"] == 0.0);
+    CHECK(set["error"]["coverage_wrong"] == 0);
+    CHECK(set["error"]["depth_order_wrong"] == 0);
+    CHECK(fs::exists(s / ("out/" + set["image"].get<std::string>())));
+  }
+  CHECK(fs::exists(s / "out/reference.png"));
+  CHECK(slurp(s / "out/accuracy.svg").find("<svg") == 0);
+}
+
+TEST_CASE("bench --accuracy: a lit sphere, its tessellation and the Pareto front") {
+  Scratch s("accuracy-sphere");
+  write(s / "sphere.json", R"({"pipetrace": 1, "image": {"width": 48, "height": 36}, "camera": {"D": 1, "F": 10, "h": 0.5},
+    "shading": "gouraud", "lights": [{"type": "ambient", "intensity": [0.1, 0.1, 0.1]}, {"type": "point", "position": [-2, 3, -1]}],
+    "objects": [{"surface": {"kind": "sphere", "radius": 1, "tessellation": 4}, "transform": [{"translate": [0, 0, 3]}],
+                 "material": {"color": [0.9, 0.5, 0.2], "ks": 0.5, "n": 20}}]})");
+  Run r = pipetrace("bench --accuracy " + quote(s / "sphere.json") + " -o " + quote(s / "out") + " --runs 1 --reference-rays 2", s);
+  REQUIRE_MESSAGE(r.code == 0, r.err);
+  auto j = read_json(s / "out/accuracy.json");
+  std::map<std::string, nlohmann::json> by_id;
+  for (auto& set : j["settings"]) by_id[set["id"]] = set;
+  // A coarse icosphere's silhouette lies inside the true circle: more pixels on the wrong side,
+  // and a larger error, than a fine one. (The baseline is tessellation 4, so 4 is not repeated.)
+  REQUIRE(by_id.count("tessellation-2"));
+  REQUIRE(by_id.count("tessellation-32"));
+  CHECK(!by_id.count("tessellation-4"));
+  CHECK(by_id["tessellation-2"]["error"]["coverage_wrong"] > by_id["tessellation-32"]["error"]["coverage_wrong"]);
+  CHECK(by_id["tessellation-2"]["error"]["rmse_mean"] > by_id["tessellation-32"]["error"]["rmse_mean"]);
+  CHECK(by_id["tessellation-2"]["polygons"] == 80);     // 20 f^2
+  CHECK(by_id["tessellation-32"]["polygons"] == 20480);
+  // Pareto: a setting is on the front iff no other is at most as slow and as wrong, and better
+  // in one; recomputed here from the table.
+  for (auto& a : j["settings"]) {
+    bool beaten = false;
+    for (auto& b : j["settings"]) {
+      if (a["id"] == b["id"]) continue;
+      const double ta = a["time_ms"]["total"], tb = b["time_ms"]["total"], ea = a["error"]["rmse_mean"], eb = b["error"]["rmse_mean"];
+      beaten = beaten || (tb <= ta && eb <= ea && (tb < ta || eb < ea));
+    }
+    INFO(a["id"]);
+    CHECK(a["pareto"] == !beaten);
+  }
+}
+
+TEST_CASE("bench --accuracy: needs an output folder") {
+  Scratch s("accuracy-noout");
+  Run r = pipetrace("bench --accuracy " + quote(std::string(PIPETRACE_SOURCE_DIR) + "/lessons/01-pipeline/scene.json"), s);
+  CHECK(r.code == 1);
+  CHECK(r.err.find("-o DIR") != std::string::npos);
+}
+
+// Lesson 13 quotes numbers from `bench --accuracy` on its scene, each followed by a marker
+// <!-- accuracy: SETTING.path.to.value --> (a leading "-" negates). Every one must equal the
+// bench's value at the precision it is printed with.
+TEST_CASE("lesson 13: every number its README quotes is what bench --accuracy measures") {
+  Scratch s("accuracy-lesson13");
+  const std::string lesson = std::string(PIPETRACE_SOURCE_DIR) + "/lessons/13-accuracy/";
+  Run r = pipetrace("bench --accuracy " + quote(lesson + "scene.json") + " -o " + quote(s / "out") + " --runs 1", s);
+  REQUIRE_MESSAGE(r.code == 0, r.err);
+  auto j = read_json(s / "out/accuracy.json");
+  std::map<std::string, nlohmann::json> by_id;
+  for (auto& set : j["settings"]) by_id[set["id"]] = set;
+  const std::string text = slurp(lesson + "README.md");
+  const std::regex marker(R"(([0-9][0-9.]*)<!-- accuracy: (-?)([a-z0-9-]+)\.([a-z_.]+) -->)");
+  int checked = 0;
+  for (std::sregex_iterator it(text.begin(), text.end(), marker), end; it != end; ++it, ++checked) {
+    const std::string quoted = (*it)[1], id = (*it)[3], path = (*it)[4];
+    INFO("README quotes " << quoted << " for " << id << "." << path);
+    REQUIRE(by_id.count(id));
+    nlohmann::json v = by_id[id];
+    std::stringstream parts(path);
+    for (std::string key; std::getline(parts, key, '.');) v = v.at(key);
+    const double value = ((*it)[2] == "-" ? -1.0 : 1.0) * v.get<double>();
+    // The printed precision: the last quoted digit's place.
+    const size_t dot = quoted.find('.');
+    const double ulp = dot == std::string::npos ? 1.0 : std::pow(10.0, -double(quoted.size() - dot - 1));
+    CHECK(std::abs(value - std::stod(quoted)) <= ulp / 2 + 1e-12);
+  }
+  CHECK(checked >= 15);
+}
