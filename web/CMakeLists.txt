@@ -28,3 +28,12 @@ set_tests_properties(web.viewer.accuracy PROPERTIES
 add_test(NAME web.lint
          COMMAND ${NODE} ${PROJECT_SOURCE_DIR}/web/node_modules/eslint/bin/eslint.js --max-warnings 0 app tests eslint.config.js
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/web)
+
+# The viewer's checks on a real `bench --accuracy` folder (lesson 13's scene, one run per
+# setting): every field the page reads, the Pareto flags, the images it names.
+set(accuracy_dir ${CMAKE_CURRENT_BINARY_DIR}/accuracy-lesson13)
+add_test(NAME web.accuracy.lesson13.write
+         COMMAND pipetrace bench --accuracy ${PROJECT_SOURCE_DIR}/lessons/13-accuracy/scene.json -o ${accuracy_dir} --runs 1)
+set_tests_properties(web.accuracy.lesson13.write PROPERTIES FIXTURES_SETUP accuracy_lesson13)
+add_test(NAME web.accuracy.lesson13.check COMMAND ${NODE} ${PROJECT_SOURCE_DIR}/web/tests/check-accuracy.mjs ${accuracy_dir})
+set_tests_properties(web.accuracy.lesson13.check PROPERTIES FIXTURES_REQUIRED accuracy_lesson13)
