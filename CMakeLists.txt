@@ -63,6 +63,9 @@ target_link_libraries(pipetrace PRIVATE pipetrace_core CLI11::CLI11 PkgConfig::H
 target_compile_definitions(pipetrace PRIVATE PIPETRACE_WEB_DIR="${PROJECT_SOURCE_DIR}/web")
 target_compile_options(pipetrace PRIVATE -Wall -Wextra)
 
+# The grader (issue 5), and pipetrace with a student's stage swapped in (PIPETRACE_STUDENT_STAGE).
+include(src/grade/grade.cmake)
+
 enable_testing()
 add_subdirectory(tests)
 add_subdirectory(web)

@@ -81,3 +81,23 @@ set_tests_properties(trace.teapot.schema PROPERTIES FIXTURES_REQUIRED schema_tra
 # The schema's own tests: documents it must accept and mutated ones it must refuse.
 add_test(NAME trace.schema.self_test
          COMMAND ${NODE} --test ${PROJECT_SOURCE_DIR}/web/tests/schema.test.mjs)
+# The grader (issue 5). Its unit tests (test_grade.cpp) need the grade library.
+target_link_libraries(pipetrace_tests PRIVATE pipetrace_grade)
+# The mutation test: ten planted bugs and four starters, built as submissions (one compile and
+# one link each: see src/grade/grade.cmake), then graded; and the two example bundles, each
+# building sample submissions into its slot. The three build into this build folder, so they
+# take turns (RESOURCE_LOCK), and the build is a test of its own so its time shows apart.
+if(PIPETRACE_MUTANTS)
+  add_test(NAME grade.mutants.build
+           COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target pipetrace_mutants)
+  set_tests_properties(grade.mutants.build PROPERTIES FIXTURES_SETUP grade_mutants RESOURCE_LOCK pipetrace_build_folder)
+  add_test(NAME grade.mutants
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mutants/run.sh $<TARGET_FILE:pipetrace> ${CMAKE_BINARY_DIR})
+  set_tests_properties(grade.mutants PROPERTIES FIXTURES_REQUIRED grade_mutants)
+  foreach(bundle gradescope classroom)
+    add_test(NAME grade.bundle.${bundle}
+             COMMAND ${PROJECT_SOURCE_DIR}/lessons/assignments/${bundle}/test-bundle.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+    set_tests_properties(grade.bundle.${bundle} PROPERTIES RESOURCE_LOCK pipetrace_build_folder)
+  endforeach()
+endif()
+

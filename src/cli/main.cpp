@@ -13,6 +13,7 @@
 #include "cli/frames.h"
 #include "cli/output.h"
 #include "cli/view.h"
+#include "grade/cli.h"
 #include "robust/hard_cases.h"
 #include "pipeline/pipeline.h"
 #include "scene/load.h"
@@ -159,7 +160,9 @@ int main(int argc, char** argv) {
   explain->add_option("--pixel", pixel, "the pixel: I,J (column, row; row 0 at the top)")->required();
   explain->add_flag("--json", as_json, "print JSON instead of text");
 
+  const auto grade_commands = grade::add_commands(app);  // grade and gen (issue 5): their options are in src/grade/cli.cpp
   CLI11_PARSE(app, argc, argv);
+  if (auto code = grade::run_commands(*grade_commands)) return *code;
   if (hard->parsed()) return print_hard_cases();
   try {
     if (view->parsed())

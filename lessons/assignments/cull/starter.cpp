@@ -1,0 +1,52 @@
+// Assignment: backface culling (E9). Replace each TODO; keep the function's signature and the
+// trace record it writes (the grader compares your record with the reference's, field by field).
+// Build with your file swapped in:
+//   cmake -S . -B build-cull -DPIPETRACE_STUDENT_STAGE=cull -DPIPETRACE_STUDENT_FILE=$PWD/cull.cpp
+// See lessons/assignments/cull/README.md for what is graded.
+//
+// As it is, this starter keeps every polygon: back faces are drawn too (visibly wrong wherever a
+// back face is drawn after the front face hiding it, and wherever the z-buffer is not needed).
+#include "pipeline/stages.h"
+#include "pipeline/transforms.h"
+
+namespace pt {
+
+CullOut cull_stage(const Scene& scene, const WorldOut& world, const EyeOut& eye, StageLog* log) {
+  const Topology& t = world.topology;
+  CullOut out;
+  out.visible.reserve(t.polygons());
+  std::vector<dvec3> p;
+  for (uint32_t id = 0; id < t.polygons(); ++id) {
+    const Object& obj = scene.objects[t.object[id]];
+    if (!obj.cull) {
+      out.visible.push_back(id);
+      if (log && log->polygon(id))
+        log->add({{"polygon", id}, {"object", t.object[id]}, {"face", t.face[id]}, {"verdict", "kept"}, {"why", "culling is off for this object"}});
+      continue;
+    }
+    p.clear();  // the polygon's corners in eye space, in order
+    for (uint32_t k = t.offsets[id]; k < t.offsets[id + 1]; ++k) p.push_back(eye.positions[t.corners[k]]);
+    // A mirrored object (det M_world < 0), or one whose front faces run counter-clockwise, turns
+    // Np round so that its outside stays its outside: multiply Np by orient.
+    const double orient = world.orientation[t.object[id]] * (obj.front_ccw ? -1.0 : 1.0);
+    // TODO (E9): Newell's normal, Np = sum over i of (Pi - P0) x (Pi+1 - P0), times orient.
+    dvec3 Np(0.0);
+    // TODO (E9): V = E - P0, with the eye E at the origin of eye space.
+    dvec3 V(0.0);
+    const double d = glm::dot(Np, V);
+    // TODO (E9): visible iff Np . V > 0. The starter keeps everything.
+    const bool visible = true;
+    if (visible) out.visible.push_back(id);
+    if (log && log->polygon(id)) {
+      ojson rec = {{"polygon", id}, {"object", t.object[id]}, {"face", t.face[id]}, {"eq", "E9"},
+                   {"P0", arr(p[0])}, {"Np", arr(Np)}, {"V", arr(V)}, {"Np_dot_V", d},
+                   {"verdict", visible ? "visible" : "culled"}};
+      if (orient < 0) rec["orientation"] = -1;
+      log->add(rec);
+    }
+  }
+  if (log) log->set("eq", ojson::array({"E9"}));
+  return out;
+}
+
+}  // namespace pt

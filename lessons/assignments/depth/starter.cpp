@@ -1,0 +1,101 @@
+// Assignment: the z-buffer (E18, E19). Replace each TODO; keep the function's signature and the
+// trace records it writes (the grader compares your records with the reference's, field by
+// field). Build with your file swapped in:
+//   cmake -S . -B build-depth -DPIPETRACE_STUDENT_STAGE=depth -DPIPETRACE_STUDENT_FILE=$PWD/depth.cpp
+// See lessons/assignments/depth/README.md for what is graded.
+//
+// As it is, this starter gives each span one depth (its left end's) and keeps every fragment,
+// so whatever is drawn last is in front.
+#include <algorithm>
+#include <cstdio>
+
+#include "pipeline/stages.h"
+
+namespace pt {
+namespace {
+
+// TODO (E18): the depth at the pixel centre xc of a span, from the depths za at xa and zb at xb
+// (zs is linear in screen space, so linear interpolation is exact). Rounding can take a value a
+// hair past the ends: keep it between za and zb. The starter gives every pixel the depth za.
+struct SpanDepth {
+  double xa, za, xb, zb;
+  explicit SpanDepth(const Span& s) : xa(s.xa), za(s.za), xb(s.xb), zb(s.zb) {}
+  double at(double xc) const {
+    (void)xc;
+    return za;
+  }
+};
+
+// The value a z-buffer of the scene's format holds for depth z (E19): float32 rounds to the
+// nearest float; unorm16 and unorm24 hold round(z (2^n - 1)), here as the float k / (2^n - 1),
+// which keeps every level distinct and in order.
+struct DepthQuantizer {
+  double levels;  // 2^n - 1, or 0 for float32
+  explicit DepthQuantizer(DepthFormat f)
+      : levels(f == DepthFormat::Unorm16 ? 65535.0 : f == DepthFormat::Unorm24 ? 16777215.0 : 0.0) {}
+  float operator()(double z) const {
+    return levels == 0 ? float(z) : float(std::nearbyint(std::clamp(z, 0.0, 1.0) * levels) / levels);
+  }
+};
+
+}  // namespace
+
+DepthOut depth_stage(const Scene& scene, const Plan& plan, const ScreenOut& screen, const RasterOut& raster,
+                     StageLog* log) {
+  DepthOut d;
+  d.width = scene.width, d.height = scene.height;
+  d.z.assign(size_t(d.width) * d.height, 1.0f);  // E19: start at the far plane (given)
+  d.owner.assign(d.z.size(), -1);
+  const bool test = plan.depth_test;
+  const DepthQuantizer quantize(scene.depth_format);
+  double zlo = 1.0, zhi = 0.0;  // one grey scale for every snapshot, from all spans' ends
+  if (log) {
+    log->set("eq", test ? ojson::array({"E18", "E19"}) : ojson::array({"E18"}));
+    log->set("depth_test", test);
+    log->set("format", to_string(scene.depth_format));
+    for (const Span& s : raster.spans) zlo = std::min({zlo, s.za, s.zb}), zhi = std::max({zhi, s.za, s.zb});
+    log->set("grey_scale", {{"white", zlo}, {"dark", zhi}, {"black", "empty (z = 1)"}});
+  }
+  const int every = log ? log->filter().snapshot_every : 0;
+  for (uint32_t k = 0; k < screen.size(); ++k) {
+    const uint32_t id = screen.ids[k];
+    const bool traced = log && log->polygon(id);
+    uint32_t fragments = 0, kept = 0;
+    const bool window = traced && log->filter().window.has_value();
+    ojson frags;  // null (no allocation) unless a window is traced
+    for (uint32_t si = raster.offsets[k]; si < raster.offsets[k + 1]; ++si) {
+      const Span& s = raster.spans[si];
+      float* Z = &d.z[size_t(s.y) * d.width];
+      int32_t* owner = &d.owner[size_t(s.y) * d.width];
+      const SpanDepth depth(s);
+      for (int32_t i = s.first; i <= s.last; ++i) {
+        const float z = quantize(depth.at(i + 0.5));
+        // TODO (E19): keep the fragment iff z < Z[i] (strictly: on equal depth the polygon drawn
+        // first wins); without the test (the plan's depth_test off), keep it iff z < 1. The
+        // starter keeps every fragment: the polygon drawn last wins (the painter's algorithm).
+        const bool keep = true;
+        (void)test;
+        if (window && log->pixel(i, s.y))
+          frags.push_back({{"pixel", {i, s.y}}, {"z", z}, {"Z_before", Z[i]}, {"kept", keep}});
+        ++fragments;
+        if (keep) Z[i] = z, owner[i] = int32_t(si), ++kept;
+      }
+    }
+    if (!traced) continue;
+    ojson rec = {{"polygon", id}, {"eq", test ? "E19" : "E18"}, {"fragments", fragments}, {"kept", kept}, {"rejected", fragments - kept}};
+    if (window) {
+      log->count(frags.size());
+      rec["window_fragments"] = frags.is_null() ? ojson::array() : frags;
+    }
+    if (every > 0 && (k + 1) % every == 0 && k + 1 < screen.size()) {
+      char name[40];
+      std::snprintf(name, sizeof name, "after-polygon-%04u", id);
+      rec["snapshot"] = log->depth_snapshot(name, d.width, d.height, d.z, zlo, zhi);
+    }
+    log->add(rec);
+  }
+  if (log) log->set("final", log->depth_snapshot("final", d.width, d.height, d.z, zlo, zhi));
+  return d;
+}
+
+}  // namespace pt

@@ -1,0 +1,122 @@
+// Assignment: scanline rasterization and the fill rule (E16, E17, E18, E20). Replace each TODO;
+// keep the function's signature and the trace records it writes (the grader compares your
+// records with the reference's, field by field). Build with your file swapped in:
+//   cmake -S . -B build-raster -DPIPETRACE_STUDENT_STAGE=raster -DPIPETRACE_STUDENT_FILE=$PWD/raster.cpp
+// See lessons/assignments/raster/README.md for what is graded.
+//
+// As it is, this starter fills each polygon's bounding box with the depth and the attributes of
+// its first corner: every polygon shows as a flat rectangle.
+//
+// Only the scene's default arithmetic, "exact", is graded: snap every corner to 1/256 pixel
+// (given below), then decide every pixel in 64-bit integers from the snapped corners.
+#include <algorithm>
+#include <cmath>
+
+#include "pipeline/stages.h"
+
+namespace pt {
+namespace {
+
+constexpr int64_t kSub = 256;   // sub-pixel steps per pixel (8 bits)
+constexpr int64_t kHalf = 128;  // a pixel centre, i + 1/2, in sub-pixel units
+
+// ceil(a / b) for b > 0, in integers.
+int64_t ceil_div(int64_t a, int64_t b) { return a >= 0 ? (a + b - 1) / b : -((-a) / b); }
+
+struct Corner {
+  int64_t x, y;  // snapped, in 1/256 pixel
+  double z;      // zs (E14)
+};
+
+}  // namespace
+
+RasterOut raster_stage(const Scene& scene, const ScreenOut& screen, StageLog* log) {
+  RasterOut out;
+  out.layout = screen.layout;
+  out.perspective = screen.layout.count > 0 && scene.interpolation == Interpolation::Perspective;
+  out.stride = screen.layout.count + (out.perspective ? 1 : 0);  // with E26, the values over w, then 1/w
+  out.offsets.push_back(0);
+  const int n = out.stride;
+  ojson polys = ojson::array();
+  std::vector<Corner> v;
+  std::vector<double> values;  // per corner, n values: the attributes (divided by w and then 1/w for E26)
+  for (uint32_t k = 0; k < screen.size(); ++k) {
+    const uint32_t id = screen.ids[k];
+    v.clear(), values.clear();
+    bool finite = true;
+    for (uint32_t i = screen.offsets[k]; i < screen.offsets[k + 1]; ++i) {
+      const ScreenVertex& s = screen.vertices[i];
+      finite &= std::isfinite(s.x) && std::isfinite(s.y);
+      // E17: snap to the nearest 1/256 pixel, ties to even (clamped near the image: clipping
+      // keeps every corner inside up to rounding).
+      auto snap = [](double p, double hi) { return int64_t(std::nearbyint(std::clamp(p, -1.0, hi + 1.0) * kSub)); };
+      v.push_back({finite ? snap(s.x, scene.width) : 0, finite ? snap(s.y, scene.height) : 0, s.z});
+      const double* a = screen.attributes.data() + size_t(i) * screen.layout.count;
+      const double scale = out.perspective ? s.inv_w : 1.0;  // E26: interpolate a/w and 1/w
+      for (int c = 0; c < screen.layout.count; ++c) values.push_back(a[c] * scale);
+      if (out.perspective) values.push_back(s.inv_w);
+    }
+    if (!finite) {
+      out.offsets.push_back(uint32_t(out.spans.size()));
+      continue;
+    }
+    // Twice the signed area, in 1/256 pixel squared (y down): positive is clockwise on screen.
+    int64_t area2 = 0;
+    for (size_t i = 0; i < v.size(); ++i) area2 += v[i].x * v[(i + 1) % v.size()].y - v[(i + 1) % v.size()].x * v[i].y;
+    const bool traced = log && log->polygon(id);
+    if (traced) {
+      ojson corners = ojson::array();
+      for (const Corner& c : v) corners.push_back({c.x, c.y});
+      polys.push_back({{"polygon", id}, {"eq", "E17"}, {"snapped", corners}, {"area2", area2},
+                       {"winding", area2 > 0 ? "cw" : area2 < 0 ? "ccw" : "zero area"}});
+    }
+    // TODO (E16, E17): the polygon's edges (a horizontal one owns no scanline); on each scanline
+    // j whose centre y = j + 1/2 an edge owns (y1 <= y < y2), its x by E16, exactly as the fraction
+    // x_num / x_den; the span [xstart, xend) from the last left edge to the first right edge, and
+    // its pixels: i with xstart <= i + 1/2 < xend (first .. last), inside the image.
+    // TODO (E18): the depth zs at xstart and xend, interpolated along the two edges.
+    // TODO (E20): the attributes at xstart and xend, interpolated along the two edges.
+    // The starter fills the bounding box, with the first corner's depth and attributes.
+    int64_t x0 = v[0].x, x1 = v[0].x, y0 = v[0].y, y1 = v[0].y;
+    for (const Corner& c : v) x0 = std::min(x0, c.x), x1 = std::max(x1, c.x), y0 = std::min(y0, c.y), y1 = std::max(y1, c.y);
+    const int64_t j0 = std::max<int64_t>(0, ceil_div(y0 - kHalf, kSub)), j1 = std::min<int64_t>(scene.height - 1, ceil_div(y1 - kHalf, kSub) - 1);
+    for (int64_t j = j0; j <= j1; ++j) {
+      const double xstart = double(x0) / kSub, xend = double(x1) / kSub;
+      const int64_t first = std::max<int64_t>(0, ceil_div(x0 - kHalf, kSub)), last = std::min<int64_t>(scene.width - 1, ceil_div(x1 - kHalf, kSub) - 1);
+      if (first > last) continue;
+      const Span s{k, int32_t(j), int32_t(first), int32_t(last), xstart, xend, v[0].z, v[0].z};
+      out.spans.push_back(s);
+      if (n) {  // the values at xstart, then at xend (E20), n of each
+        out.attributes.insert(out.attributes.end(), values.begin(), values.begin() + n);
+        out.attributes.insert(out.attributes.end(), values.begin(), values.begin() + n);
+      }
+      if (traced && log->window_overlaps(s.first, s.last, s.y)) {
+        // Each edge as {"from": [x, y], "to": [x, y] (in pixels), "x": x, "x_num": ..., "x_den": ...}.
+        ojson rec = {{"polygon", id}, {"scanline", j}, {"y", double(j) + 0.5}, {"eq", "E16"}, {"edges", ojson::array()},
+                     {"xstart", s.xa}, {"xend", s.xb}, {"first", s.first}, {"last", s.last}, {"fill", "E17"},
+                     {"z", {s.za, s.zb}}, {"eq_z", "E18"}};
+        if (n) {
+          const double* ends = &out.attributes[out.attributes.size() - 2 * size_t(n)];
+          rec["eq_attributes"] = out.perspective ? ojson::array({"E20", "E26"}) : ojson::array({"E20"});
+          rec["at_xstart"] = out.layout.named(ends, out.perspective);
+          rec["at_xend"] = out.layout.named(ends + n, out.perspective);
+        }
+        log->add(rec);
+      }
+    }
+    out.offsets.push_back(uint32_t(out.spans.size()));
+  }
+  if (log) {
+    log->set("eq", ojson::array({"E16", "E17"}));
+    log->set("arithmetic", {{"mode", "exact"}, {"subpixel_bits", 8}, {"snap", "nearest 1/256 pixel, ties to even"},
+                            {"coverage", "64-bit integers: pixel i in span iff xstart <= i + 1/2 < xend"}});
+    log->set("polygons", polys);
+    if (out.stride)
+      log->set("attributes", {{"slots", out.layout.to_json()}, {"interpolation", to_string(scene.interpolation)},
+                              {"eq", out.perspective ? ojson::array({"E20", "E26"}) : ojson::array({"E20"})},
+                              {"along_edges", out.perspective ? "E20 applied to each value divided by w, and to 1/w" : "E20"}});
+  }
+  return out;
+}
+
+}  // namespace pt

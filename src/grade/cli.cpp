@@ -1,0 +1,176 @@
+#include "grade/cli.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include <CLI/CLI.hpp>
+
+#include "grade/gen.h"
+#include "grade/report.h"
+#include "grade/run.h"
+#include "scene/scene.h"
+
+namespace pt::grade {
+
+namespace fs = std::filesystem;
+
+struct Commands {
+  CLI::App* grade = nullptr;
+  CLI::App* gen = nullptr;
+  // grade
+  std::string reference, submission, scenes, binary, work, keep, stage, format = "text", out;
+  std::string build_log, also_text, also_json, also_gradescope, also_junit;
+  double timeout = 30, min_score = -1;
+  // gen
+  uint64_t seed = 0;
+  std::string difficulty = "medium", gen_out;
+  int count = 0;
+};
+
+void CommandsDeleter::operator()(Commands* c) const { delete c; }
+
+CommandsPtr add_commands(CLI::App& app) {
+  CommandsPtr c(new Commands);
+  auto* g = c->grade = app.add_subcommand(
+      "grade", "compare a submission's trace with the reference's, stage by stage, and report the first divergence and a score");
+  g->add_option("--reference", c->reference, "the reference's trace folder (with --submission)");
+  g->add_option("--submission", c->submission, "the submission's trace folder (with --reference)");
+  g->add_option("--scenes", c->scenes, "a folder of scenes (*.json), or one scene: trace each with the reference here and with --submission-binary");
+  g->add_option("--submission-binary", c->binary, "the submission's pipetrace (built with its stage swapped in), run on every scene");
+  g->add_option("--timeout", c->timeout, "seconds the submission may take per scene (default 30)");
+  g->add_option("--work", c->work, "where the scratch folder goes (default: the system's temporary folder)");
+  g->add_option("--keep", c->keep, "keep both traces of every scene in this folder");
+  g->add_option("--stage", c->stage, "the stage graded: its assignment's points (default: every stage's)")
+      ->check(CLI::IsMember({"cull", "clip", "screen", "raster", "depth", "shade"}));
+  g->add_option("--format", c->format, "text, json, gradescope (results.json) or junit (XML)")->check(CLI::IsMember({"text", "json", "gradescope", "junit"}));
+  g->add_option("-o,--out", c->out, "write the report into this file (default: standard output)");
+  g->add_option("--min-score", c->min_score, "exit with code 2 when the score is below this");
+  g->add_option("--text", c->also_text, "also write the report as text into this file");
+  g->add_option("--json", c->also_json, "also write the report as JSON into this file");
+  g->add_option("--gradescope", c->also_gradescope, "also write Gradescope's results.json into this file");
+  g->add_option("--junit", c->also_junit, "also write JUnit XML into this file");
+  g->add_option("--build-log", c->build_log, "the submission did not build: report that (with --stage), quoting this compiler log");
+  auto* n = c->gen = app.add_subcommand("gen", "make a random scene of a given difficulty (the same for the same seed, on every machine)");
+  n->add_option("--seed", c->seed, "the seed: a whole number")->required();
+  n->add_option("--difficulty", c->difficulty, "easy, medium (default) or hard")->check(CLI::IsMember({"easy", "medium", "hard"}));
+  n->add_option("-o,--out", c->gen_out, "the scene file to write; with --count, a folder")->required();
+  n->add_option("--count", c->count, "make this many scenes, seeds N, N+1, ..., into the folder -o as DIFFICULTY-SEED.json")->check(CLI::Range(1, 10000));
+  return c;
+}
+
+namespace {
+
+void write_text(const std::string& path, const std::string& text) {
+  if (path.empty()) {
+    std::cout << text;
+    return;
+  }
+  std::ofstream o(path, std::ios::binary | std::ios::trunc);
+  o << text;
+  if (!o) throw InputError(path + ": cannot write the report there");
+}
+
+// A submission that did not compile: every part fails, with the compiler's first error and its log.
+SceneResult build_failure(const std::string& log_path) {
+  std::ifstream in(log_path, std::ios::binary);
+  if (!in) throw InputError(log_path + ": cannot read the build log");
+  std::string log(64 * 1024, '\0');
+  in.read(log.data(), std::streamsize(log.size()));
+  log.resize(size_t(in.gcount()));
+  std::string first = "the submission did not build";
+  std::istringstream lines(log);
+  for (std::string line; std::getline(lines, line);)
+    if (line.find("error") != std::string::npos) {
+      first += ": " + (line.size() > 300 ? line.substr(0, 300) + "..." : line);
+      break;
+    }
+  if (log.size() > 8192) log = log.substr(0, 8192) + "\n[... cut]";
+  return failed_scene("build", first, log);
+}
+
+void write_reports(const Commands& c, const Report& r) {
+  auto text = [&]() { return to_text(r); };
+  auto json = [&]() { return to_json(r).dump(2) + "\n"; };
+  auto gs = [&]() { return to_gradescope(r).dump(2) + "\n"; };
+  auto junit = [&]() { return to_junit(r); };
+  if (c.format == "text") write_text(c.out, text());
+  else if (c.format == "json") write_text(c.out, json());
+  else if (c.format == "gradescope") write_text(c.out, gs());
+  else write_text(c.out, junit());
+  if (!c.also_text.empty()) write_text(c.also_text, text());
+  if (!c.also_json.empty()) write_text(c.also_json, json());
+  if (!c.also_gradescope.empty()) write_text(c.also_gradescope, gs());
+  if (!c.also_junit.empty()) write_text(c.also_junit, junit());
+}
+
+int grade(const Commands& c) {
+  const bool folders = !c.reference.empty() || !c.submission.empty();
+  const bool binary = !c.scenes.empty() || !c.binary.empty();
+  if (!c.build_log.empty()) {
+    if (folders || binary || c.stage.empty()) throw InputError("grade --build-log: give --stage, and no traces or scenes");
+    write_reports(c, make_report({build_failure(c.build_log)}, stage_from_name(c.stage)));
+    return c.min_score > 0 ? 2 : 0;
+  }
+  if (folders == binary)
+    throw InputError("grade: give either --reference DIR --submission DIR (two traces) or --scenes DIR --submission-binary PATH (run the submission)");
+  if (folders && (c.reference.empty() || c.submission.empty())) throw InputError("grade: --reference and --submission go together");
+  if (binary && (c.scenes.empty() || c.binary.empty())) throw InputError("grade: --scenes and --submission-binary go together");
+  std::vector<SceneResult> scenes;
+  if (folders) {
+    try {
+      scenes.push_back(grade_folders(c.reference, c.submission, c.work));
+    } catch (const std::runtime_error& e) {
+      if (dynamic_cast<const InputError*>(&e)) throw;
+      throw InputError(std::string("--reference: ") + e.what());
+    }
+  } else {
+    BinaryOptions o;
+    o.scenes = c.scenes, o.binary = c.binary, o.timeout = c.timeout, o.work = c.work, o.keep = c.keep;
+    scenes = grade_binary(o);
+  }
+  std::optional<Stage> stage;
+  if (!c.stage.empty()) stage = stage_from_name(c.stage);
+  const Report r = make_report(std::move(scenes), stage);
+  write_reports(c, r);
+  if (!c.out.empty()) std::printf("grade: %g / %g, written to %s\n", r.score, r.max_score, c.out.c_str());
+  return r.score + 1e-9 < c.min_score ? 2 : 0;
+}
+
+int gen(const Commands& c) {
+  const Difficulty d = *difficulty_from(c.difficulty);
+  if (c.count == 0) {
+    write_text(c.gen_out, scene_text(c.seed, d));
+    std::printf("scene: %s (%s, seed %llu)\n", c.gen_out.c_str(), to_string(d), (unsigned long long)c.seed);
+    return 0;
+  }
+  std::error_code ec;
+  fs::create_directories(c.gen_out, ec);
+  if (!fs::is_directory(c.gen_out, ec)) throw InputError(c.gen_out + ": cannot make this folder for the scenes");
+  for (int k = 0; k < c.count; ++k) {
+    const uint64_t seed = c.seed + uint64_t(k);
+    write_text(c.gen_out + "/" + to_string(d) + "-" + std::to_string(seed) + ".json", scene_text(seed, d));
+  }
+  std::printf("scenes: %s/%s-*.json (%d, seeds %llu to %llu)\n", c.gen_out.c_str(), to_string(d), c.count, (unsigned long long)c.seed,
+              (unsigned long long)(c.seed + uint64_t(c.count) - 1));
+  return 0;
+}
+
+}  // namespace
+
+std::optional<int> run_commands(const Commands& c) {
+  if (!c.grade->parsed() && !c.gen->parsed()) return std::nullopt;
+  try {
+    return c.grade->parsed() ? grade(c) : gen(c);
+  } catch (const InputError& e) {
+    std::cerr << "pipetrace: error: " << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "pipetrace: error: " << e.what() << "\n";
+    return 3;
+  }
+}
+
+}  // namespace pt::grade

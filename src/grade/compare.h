@@ -1,0 +1,69 @@
+// Comparing a submission's trace with the reference's, stage by stage (issue 5's grader).
+//
+// Each stage is checked in parts ("checks"), each tied to the equations it grades. A stage is
+// compared only where its inputs agreed: a polygon that diverged anywhere upstream (culled
+// differently, clipped differently, ...) is left out of every later stage, and so is every
+// pixel such a polygon touched, and every pixel whose depth test diverged. One bug is then
+// reported once, where it starts, and the scene's first divergence is the first one met in
+// pipeline order, then draw order.
+#pragma once
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "grade/folder.h"
+#include "trace/recorder.h"
+
+namespace pt::grade {
+
+struct CheckInfo {
+  const char* id;     // "clip.crossings"
+  Stage stage;
+  const char* title;  // what it compares, with the equation IDs
+};
+// Every check, in pipeline order.
+const std::vector<CheckInfo>& all_checks();
+const CheckInfo* find_check(const std::string& id);
+
+// How close a number must be to the reference's: |got - expected| <= abs + rel * |expected|.
+struct Tolerance {
+  double abs = 0, rel = 0;
+};
+struct NamedTolerance {
+  const char* quantity;
+  Tolerance tol;
+  const char* why;
+};
+// The tolerance of every quantity the grader compares, for the report and the README.
+const std::vector<NamedTolerance>& tolerances();
+
+enum class Status { Pass, Fail, Skipped };
+const char* to_string(Status s);
+
+struct CheckResult {
+  std::string id;
+  Status status = Status::Skipped;
+  std::string message;  // the first divergence (Fail), or why nothing was compared (Skipped)
+  size_t compared = 0;  // items that agreed
+  size_t failed = 0;    // items that diverged
+};
+
+struct SceneResult {
+  std::string name;
+  std::string error;   // no comparison was possible (the submission crashed, the traces differ in scene, ...)
+  std::string output;  // the submission's own output (binary mode), bounded
+  std::vector<CheckResult> checks;  // one per all_checks(), same order
+  std::string first;   // the first divergence, one line; "" when everything compared agreed
+  std::vector<std::string> notes;
+};
+
+// A scene whose every check fails with `error` (a crash, a timeout, a broken trace).
+SceneResult failed_scene(const std::string& name, const std::string& error, const std::string& output = "");
+
+// Compares the submission's trace with the reference's. `scratch` is a folder of the grader's
+// own, for private copies of the images. Throws std::runtime_error when the *reference* trace is
+// unreadable (a grader problem); everything wrong with the submission's is in the result.
+SceneResult compare_traces(const TraceFolder& reference, const TraceFolder& submission, const std::string& name,
+                           const std::string& scratch);
+
+}  // namespace pt::grade

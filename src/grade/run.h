@@ -1,0 +1,55 @@
+// Grading what a submission does, not what it hands in: the reference traces each scene in this
+// process, the submission's pipetrace binary traces it in a child process (with a timeout, its
+// output captured and bounded, the files it may write bounded), and the two traces are compared.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "grade/compare.h"
+
+namespace pt::grade {
+
+// The trace the grader compares: every stage, every polygon, every pixel's fragments (a window
+// over the whole image), the full plan (nothing skipped: every polygon goes through the stage
+// being graded), one final z-buffer snapshot, no pictures.
+void reference_trace(const std::string& scene_path, const std::string& out_dir);
+// The same trace made by another pipetrace binary: its command line.
+std::vector<std::string> submission_command(const std::string& binary, const std::string& scene_path, const std::string& out_dir,
+                                            int width, int height);
+
+struct Outcome {
+  bool started = false, exited = false, timed_out = false;
+  int code = 0, signal = 0;
+  double seconds = 0;
+  std::string output;  // stdout and stderr together, at most max_output bytes
+  bool truncated = false;
+  std::string describe(double timeout) const;  // "crashed with signal 11 (Segmentation fault) after 0.2 s", ...
+};
+// Runs argv[0] with argv in its own process group, stdin from /dev/null, stdout and stderr into
+// `log`, no file larger than max_file_bytes, killed (with its whole group) after `timeout` s.
+Outcome run_bounded(const std::vector<std::string>& argv, double timeout, const std::string& log, uint64_t max_file_bytes,
+                    size_t max_output = 8192);
+
+struct BinaryOptions {
+  std::string scenes;    // a folder of scene files (*.json), or one scene file
+  std::string binary;    // the submission's pipetrace
+  double timeout = 30;   // seconds per scene
+  std::string work;      // where the scratch folder goes ("": the system's temporary folder)
+  std::string keep;      // keep both traces of every scene here ("": remove them)
+};
+std::vector<SceneResult> grade_binary(const BinaryOptions& o);
+
+// Two trace folders already written (`pipetrace trace` made both).
+SceneResult grade_folders(const std::string& reference, const std::string& submission, const std::string& work = "");
+
+// A scratch folder of the grader's own (mode 0700), removed when this goes.
+struct ScratchDir {
+  explicit ScratchDir(const std::string& parent);
+  ~ScratchDir();
+  ScratchDir(const ScratchDir&) = delete;
+  ScratchDir& operator=(const ScratchDir&) = delete;
+  std::string path;
+};
+
+}  // namespace pt::grade

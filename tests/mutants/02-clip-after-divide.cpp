@@ -1,0 +1,179 @@
+// Mutant 02 of the mutation test (issue 5): src/pipeline/clip.cpp with one classic bug planted,
+// clipping after the perspective division: each corner is divided by its w first, so a
+// corner behind the eye (w < 0) is mirrored through it (BUG below).
+// Everything else is the reference stage as it was when this copy was made; the grader must
+// catch the bug at the clip stage with a one-line reason (tests/mutants/run.sh).
+// Step 4: project to clip coordinates (E10) and clip against the view volume in homogeneous
+// coordinates, before any division (E11-E13), so vertices behind the eye come out right.
+#include <algorithm>
+#include <array>
+
+#include "pipeline/stages.h"
+#include "pipeline/transforms.h"
+
+namespace pt {
+namespace {
+
+// A corner being clipped: its position and the attributes that go with it (E13).
+constexpr int kMaxAttributes = 17;  // I 3, A 3, S 3, N 3, P 3, uv 2
+struct Corner {
+  dvec4 p;
+  std::array<double, kMaxAttributes> a;
+};
+static_assert(kMaxAttributes >= 17, "room for every Attributes slot");
+
+ojson boundary_rows(const std::vector<Corner>& poly) {
+  ojson b = ojson::array();
+  for (const Corner& v : poly) {
+    Boundaries bb = boundaries(v.p);
+    b.push_back(ojson(std::vector<double>(bb.b, bb.b + 6)));
+  }
+  return b;
+}
+
+ojson vertex_rows(const std::vector<Corner>& poly) {
+  ojson r = ojson::array();
+  for (const Corner& v : poly) r.push_back(arr(v.p));
+  return r;
+}
+
+// The new vertex lies on the plane; rounding in P0 + t (P1 - P0) can leave it a hair outside
+// (w - z = -7e-15, so zs = 1.0000000000000002). Put it exactly on.
+void onto_plane(int plane, dvec4& p) {
+  switch (plane) {
+    case 0: p.x = -p.w; break;  // left: w + x = 0
+    case 1: p.x = p.w; break;   // right: w - x = 0
+    case 2: p.y = -p.w; break;  // bottom
+    case 3: p.y = p.w; break;   // top
+    case 4: p.z = 0; break;     // near: z = 0
+    case 5: p.z = p.w; break;   // far: w - z = 0
+  }
+}
+
+// E13 against one plane: keep vertices with b >= 0, add one where an edge strictly crosses.
+void clip_plane(int plane, const Attributes& layout, const std::vector<Corner>& in, std::vector<Corner>& out, ojson* crossings) {
+  const int stride = layout.count;
+  out.clear();
+  const size_t n = in.size();
+  for (size_t i = 0; i < n; ++i) {
+    const Corner& a = in[i];
+    const Corner& b = in[(i + 1) % n];
+    double b0 = boundaries(a.p).b[plane], b1 = boundaries(b.p).b[plane];
+    if (b0 >= 0) out.push_back(a);
+    if ((b0 > 0 && b1 < 0) || (b0 < 0 && b1 > 0)) {
+      // Always from the inside end to the outside one: a neighbour that walks this edge the
+      // other way computes the very same vertex, bit for bit, so shared edges stay shared.
+      const bool forward = b0 > 0;
+      const Corner &from = forward ? a : b, &to = forward ? b : a;
+      const double bf = forward ? b0 : b1, bt = forward ? b1 : b0;
+      const double t = bf / (bf - bt);
+      Corner v{from.p + t * (to.p - from.p), {}};
+      for (int k = 0; k < stride; ++k) v.a[k] = from.a[k] + t * (to.a[k] - from.a[k]);  // the same t (E13)
+      onto_plane(plane, v.p);
+      out.push_back(v);
+      if (crossings) {
+        const size_t fi = forward ? i : (i + 1) % n, ti = forward ? (i + 1) % n : i;
+        crossings->push_back({{"edge", {fi, ti}}, {"b0", bf}, {"b1", bt}, {"t", t}, {"vertex", arr(v.p)}});
+        if (stride) crossings->back()["attributes"] = layout.named(v.a.data());
+      }
+    }
+  }
+}
+
+}  // namespace
+
+ClipOut clip_stage(const Scene& scene, const Plan& plan, const WorldOut& world, const EyeOut& eye,
+                   const CullOut& cull, StageLog* log) {
+  const dmat4 P = perspective(scene.camera, double(scene.width) / scene.height);  // E10
+  if (log) {
+    log->set("eq", ojson::array({"E10", "E11", "E12", "E13"}));
+    log->set("P", rows(P));
+    log->set("planes", {"left: w+x", "right: w-x", "bottom: w+y", "top: w-y", "near: z", "far: w-z"});
+  }
+  const Topology& topo = world.topology;
+  ClipOut out;
+  out.layout = plan.attributes;
+  const int stride = plan.attributes.count;
+  const std::vector<double>& attributes = world.attributes;
+  out.vertices.reserve(topo.corners.size());
+  out.ids.reserve(cull.visible.size());
+  out.offsets.reserve(cull.visible.size() + 1);
+  std::vector<Corner> poly, next;
+  auto emit = [&](uint32_t id) {
+    for (const Corner& v : poly) {
+      out.vertices.push_back({v.p});
+      out.attributes.insert(out.attributes.end(), v.a.begin(), v.a.begin() + stride);
+    }
+    out.close(id);
+  };
+  for (uint32_t id : cull.visible) {
+    const uint32_t object = topo.object[id];
+    const ObjectClip decision = plan.object_clip[object];
+    const bool traced = log && log->polygon(id);
+    if (decision == ObjectClip::Reject) {
+      if (traced) log->add({{"polygon", id}, {"eq", "E12"}, {"verdict", "reject"}, {"by", "object"}, {"why", plan.object_why[object]}});
+      continue;
+    }
+    poly.clear();
+    for (uint32_t k = topo.offsets[id]; k < topo.offsets[id + 1]; ++k) {
+      const uint32_t v = topo.corners[k];
+      const dvec4 c = P * dvec4(eye.positions[v], 1.0);
+      poly.push_back({c / c.w, {}});  // BUG: divided before clipping (the reference keeps c, E10)
+      std::copy_n(attributes.begin() + size_t(v) * stride, stride, poly.back().a.begin());
+    }
+    ojson rec;
+    if (traced) {
+      ojson ids = ojson::array(), eye_rows = ojson::array();  // E10's inputs: (xe, ye, ze, 1) per corner
+      for (uint32_t k = topo.offsets[id]; k < topo.offsets[id + 1]; ++k)
+        ids.push_back(topo.corners[k]), eye_rows.push_back(arr(eye.positions[topo.corners[k]]));
+      rec = {{"polygon", id}, {"eq", "E11"}, {"vertices", ids}, {"eye", eye_rows}, {"eq_clip", "E10"}, {"clip", vertex_rows(poly)},
+             {"boundaries", boundary_rows(poly)}};
+    }
+    if (decision == ObjectClip::Accept) {
+      if (traced) rec["verdict"] = "accept", rec["by"] = "object", log->add(rec);
+      emit(id);
+      continue;
+    }
+    // E12 for this polygon: which planes have every vertex outside, and which have any.
+    int all_out = 0, any_out = 0;
+    for (int plane = 0; plane < 6; ++plane) {
+      bool all = true, any = false;
+      for (const Corner& v : poly) {
+        bool outside = boundaries(v.p).b[plane] < 0;
+        all &= outside, any |= outside;
+      }
+      all_out |= all << plane, any_out |= any << plane;
+    }
+    if (all_out) {
+      if (traced) {
+        ojson planes = ojson::array();
+        for (int plane = 0; plane < 6; ++plane)
+          if (all_out >> plane & 1) planes.push_back(kPlaneNames[plane]);
+        rec["verdict"] = "reject", rec["eq_verdict"] = "E12", rec["outside"] = planes, log->add(rec);
+      }
+      continue;
+    }
+    if (!any_out) {
+      if (traced) rec["verdict"] = "accept", rec["eq_verdict"] = "E12", log->add(rec);
+    } else {
+      ojson planes = traced ? ojson::array() : ojson();  // no allocation unless traced
+      for (int plane = 0; plane < 6 && poly.size() >= 3; ++plane) {
+        if (!(any_out >> plane & 1)) continue;  // no vertex was ever outside this plane
+        ojson crossings = traced ? ojson::array() : ojson();
+        clip_plane(plane, plan.attributes, poly, next, traced ? &crossings : nullptr);
+        poly.swap(next);
+        if (traced) planes.push_back({{"plane", kPlaneNames[plane]}, {"eq", "E13"}, {"crossings", crossings}, {"after", vertex_rows(poly)}});
+      }
+      if (traced) {
+        rec["verdict"] = poly.size() >= 3 ? "clipped" : "clipped away";
+        rec["planes"] = planes;
+        log->add(rec);
+      }
+      if (poly.size() < 3) continue;
+    }
+    emit(id);
+  }
+  return out;
+}
+
+}  // namespace pt

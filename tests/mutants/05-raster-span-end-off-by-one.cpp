@@ -1,0 +1,266 @@
+// Mutant 05 of the mutation test (issue 5): src/pipeline/raster.cpp with one classic bug planted,
+// an off-by-one span end: the span ends at the first pixel whose centre is at or right of
+// xend, instead of the last one strictly left of it, so every span gets one pixel too many (BUG below).
+// Everything else is the reference stage as it was when this copy was made; the grader must
+// catch the bug at the raster stage with a one-line reason (tests/mutants/run.sh).
+// Step 6: scan conversion into x-spans (E16, E17), in the scene's arithmetic.
+//
+// exact (the default): every vertex is first snapped to 1/256 of a pixel (E17, ties to even),
+// and every coverage decision is then made exactly in 64-bit integers. An edge's x on a
+// scanline is the fraction N / (256 dy) computed afresh for each scanline, never by adding
+// increments, so two polygons that share an edge see exactly the same x and the top-left rule
+// decides every tie the same way for both: a shared edge is drawn exactly once.
+//
+// float, double: the lecture's incremental form on the unsnapped vertices: x starts at the
+// edge's first scanline and x += dx/dy on each next one, in that precision. Rounding builds up
+// along long edges, and ties on pixel centres fall either way: the hard cases show where.
+#include <algorithm>
+#include <cmath>
+
+#include "pipeline/stages.h"
+
+namespace pt {
+namespace {
+
+constexpr int64_t kSub = 256;   // sub-pixel steps per pixel (8 bits)
+constexpr int64_t kHalf = 128;  // a pixel centre, i + 1/2, in sub-pixel units
+
+int64_t ceil_div(int64_t a, int64_t b) {  // b > 0
+  return a >= 0 ? (a + b - 1) / b : -((-a) / b);
+}
+
+// A polygon's edges, ready to give each scanline its span. Both kinds of arithmetic share the
+// scanline loop below and differ only in how an edge finds its x.
+struct ExactEdge {
+  int64_t tx, ty, bx, by;  // top and bottom, in 1/256 pixel
+  double tz, bz;
+  bool left;  // the span starts at a left edge and ends at a right edge
+  int64_t j0, j1;  // the scanlines it owns: centres ty <= 256 j + 128 < by
+  int64_t num = 0;  // x at the current scanline is num / den (E16), in 1/256 pixel
+  const double *ta = nullptr, *ba = nullptr;  // the attributes at top and bottom
+  int64_t den() const { return by - ty; }
+
+  void at(int64_t j) { num = tx * den() + (j * kSub + kHalf - ty) * (bx - tx); }
+  // The first pixel whose centre is at or right of x, 256 i + 128 >= num / den (E17).
+  int64_t first_pixel_at_or_right() const { return ceil_div(num - kHalf * den(), kSub * den()); }
+  double x() const { return double(num) / double(den() * kSub); }
+  double z(int64_t j) const { return tz + double(j * kSub + kHalf - ty) / double(den()) * (bz - tz); }
+  // E20 as the lecture writes it, Ia = [I1 (ys - y2) + I2 (y1 - ys)] / (y1 - y2), 1 the top.
+  void values(int64_t j, int n, double* out) const {
+    const double ys = double(j * kSub + kHalf), y1 = double(ty), y2 = double(by);
+    for (int k = 0; k < n; ++k) out[k] = (ta[k] * (ys - y2) + ba[k] * (y1 - ys)) / (y1 - y2);
+  }
+  ojson json() const {
+    return {{"from", {double(tx) / kSub, double(ty) / kSub}}, {"to", {double(bx) / kSub, double(by) / kSub}},
+            {"x", x()}, {"x_num", num}, {"x_den", den() * kSub}};
+  }
+};
+
+template <class T>
+struct StepEdge {
+  T tx, ty, bx, by, tz, bz;
+  bool left;
+  int64_t j0, j1;
+  T dxdy, dzdy, xj, zj;  // the running x and z (E16 by increments)
+  const double *ta = nullptr, *ba = nullptr;
+
+  void at(int64_t j) {
+    if (j == j0) {
+      xj = tx + (T(j) + T(0.5) - ty) * dxdy;
+      zj = tz + (T(j) + T(0.5) - ty) * dzdy;
+    } else {
+      xj += dxdy, zj += dzdy;
+    }
+  }
+  int64_t first_pixel_at_or_right() const { return int64_t(std::ceil(xj - T(0.5))); }
+  double x() const { return double(xj); }
+  double z(int64_t) const { return double(zj); }
+  void values(int64_t j, int n, double* out) const {  // E20, in double whatever T is
+    const double ys = double(j) + 0.5, y1 = double(ty), y2 = double(by);
+    for (int k = 0; k < n; ++k) out[k] = (ta[k] * (ys - y2) + ba[k] * (y1 - ys)) / (y1 - y2);
+  }
+  ojson json() const { return {{"from", {double(tx), double(ty)}}, {"to", {double(bx), double(by)}}, {"x", x()}}; }
+};
+
+template <class N>
+struct Corner {
+  N x, y;
+  double z;
+  uint32_t i;  // which corner of the polygon: its attributes are values[i * stride ...]
+};
+
+// Twice the signed area in pixel coordinates (y down): positive means clockwise on screen.
+template <class N>
+N area2(const std::vector<Corner<N>>& v) {
+  N a = 0;
+  for (size_t i = 0; i < v.size(); ++i) a += v[i].x * v[(i + 1) % v.size()].y - v[(i + 1) % v.size()].x * v[i].y;
+  return a;
+}
+
+const char* winding(double a2) { return a2 > 0 ? "cw" : a2 < 0 ? "ccw" : "zero area"; }
+
+// Clipping keeps 0 <= x <= W, 0 <= y <= H up to rounding; the clamp only guards it.
+double guard(double v, double hi) { return std::clamp(v, -1.0, hi + 1.0); }
+
+// The two arithmetics: how a pixel coordinate becomes a number, and how an edge is made.
+struct ExactMode {
+  using N = int64_t;
+  using Edge = ExactEdge;
+  static N coord(double p) { return int64_t(std::nearbyint(p * kSub)); }  // ties to even
+  static ojson corner_json(const Corner<N>& c) { return {c.x, c.y}; }
+  static constexpr const char* corners_key = "snapped";
+  static Edge edge(const Corner<N>& t, const Corner<N>& u, bool left) {
+    return {t.x, t.y, u.x, u.y, t.z, u.z, left, ceil_div(t.y - kHalf, kSub), ceil_div(u.y - kHalf, kSub) - 1};
+  }
+};
+
+template <class T>
+struct StepMode {
+  using N = T;
+  using Edge = StepEdge<T>;
+  static N coord(double p) { return T(p); }
+  static ojson corner_json(const Corner<N>& c) { return {double(c.x), double(c.y)}; }
+  static constexpr const char* corners_key = "vertices";
+  static Edge edge(const Corner<N>& t, const Corner<N>& u, bool left) {
+    const T dy = u.y - t.y;
+    return {t.x, t.y, u.x, u.y, T(t.z), T(u.z), left, int64_t(std::ceil(t.y - T(0.5))),
+            int64_t(std::ceil(u.y - T(0.5))) - 1, (u.x - t.x) / dy, (T(u.z) - T(t.z)) / dy, 0, 0, nullptr, nullptr};
+  }
+};
+
+// The scanline loop (E16, E17): on each row, the last left edge and the first right edge.
+template <class Edge>
+void spans(std::vector<Edge>& edges, uint32_t k, uint32_t id, int W, int H, RasterOut& out, StageLog* log) {
+  if (edges.empty()) return;
+  int64_t j0 = INT64_MAX, j1 = INT64_MIN;
+  for (const Edge& e : edges) j0 = std::min(j0, e.j0), j1 = std::max(j1, e.j1);
+  const bool traced = log && log->polygon(id);
+  for (int64_t j = j0; j <= j1; ++j) {
+    int64_t first = INT64_MIN, last = INT64_MAX;
+    const Edge *le = nullptr, *re = nullptr;
+    for (Edge& e : edges) {
+      if (j < e.j0 || j > e.j1) continue;
+      e.at(j);
+      const int64_t i = e.first_pixel_at_or_right();
+      if (e.left && i > first) first = i, le = &e;
+      if (!e.left && i < last) last = i, re = &e;  // BUG: one pixel too many (the reference: i - 1, centres strictly left of x)
+    }
+    if (!le || !re || j < 0 || j >= H) continue;
+    first = std::max<int64_t>(first, 0), last = std::min<int64_t>(last, W - 1);
+    if (first > last) continue;
+    Span s{k, int32_t(j), int32_t(first), int32_t(last), le->x(), re->x(), le->z(j), re->z(j)};
+    out.spans.push_back(s);
+    const int n = out.stride;
+    if (n) {
+      out.attributes.resize(out.attributes.size() + 2 * n);
+      double* ends = &out.attributes[out.attributes.size() - 2 * n];
+      le->values(j, n, ends), re->values(j, n, ends + n);
+    }
+    if (traced && log->window_overlaps(s.first, s.last, s.y)) {
+      ojson rec = {{"polygon", id}, {"scanline", j}, {"y", double(j) + 0.5}, {"eq", "E16"},
+                   {"edges", {le->json(), re->json()}}, {"xstart", s.xa}, {"xend", s.xb},
+                   {"first", s.first}, {"last", s.last}, {"fill", "E17"}, {"z", {s.za, s.zb}}, {"eq_z", "E18"}};
+      if (n) {
+        const double* ends = &out.attributes[out.attributes.size() - 2 * n];
+        rec["eq_attributes"] = out.perspective ? ojson::array({"E20", "E26"}) : ojson::array({"E20"});  // E26: on a/w and 1/w
+        rec["at_xstart"] = out.layout.named(ends, out.perspective);
+        rec["at_xend"] = out.layout.named(ends + n, out.perspective);
+      }
+      log->add(rec);
+    }
+  }
+}
+
+// Rasterizes polygon after polygon, reusing its buffers (no allocation per polygon or span).
+template <class Mode>
+class Rasterizer {
+ public:
+  Rasterizer(const Scene& scene, RasterOut& out, StageLog* log) : scene_(scene), out_(out), log_(log) {}
+
+  void polygon(const ScreenOut& screen, uint32_t k, ojson* polys) {
+    v_.clear();
+    values_.clear();
+    for (uint32_t i = screen.offsets[k]; i < screen.offsets[k + 1]; ++i) {
+      const ScreenVertex& s = screen.vertices[i];
+      if (!std::isfinite(s.x) || !std::isfinite(s.y)) return;  // the loader refuses overflow; never convert NaN
+      v_.push_back({Mode::coord(guard(s.x, scene_.width)), Mode::coord(guard(s.y, scene_.height)), s.z,
+                    uint32_t(v_.size())});
+      // E26: interpolate a/w and 1/w in screen space, divide per pixel; affine: a itself.
+      const double* a = screen.attributes.data() + size_t(i) * screen.layout.count;  // none when count is 0
+      const double scale = out_.perspective ? s.inv_w : 1.0;
+      for (int c = 0; c < screen.layout.count; ++c) values_.push_back(a[c] * scale);
+      if (out_.perspective) values_.push_back(s.inv_w);
+    }
+    const typename Mode::N a2 = area2(v_);
+    if (polys) {
+      ojson corners = ojson::array();
+      for (const auto& c : v_) corners.push_back(Mode::corner_json(c));
+      polys->push_back({{"polygon", screen.ids[k]}, {"eq", "E17"}, {Mode::corners_key, corners}, {"area2", a2},
+                        {"winding", winding(double(a2))}});
+    }
+    edges_.clear();
+    for (size_t i = 0; i < v_.size() && a2 != 0; ++i) {
+      const auto &a = v_[i], &b = v_[(i + 1) % v_.size()];
+      if (a.y == b.y) continue;  // a horizontal edge owns no scanline
+      const bool down = b.y > a.y;
+      // Clockwise on screen, edges going down bound the span on the right.
+      edges_.push_back(Mode::edge(down ? a : b, down ? b : a, down != (a2 > 0)));
+      if (out_.stride) {
+        edges_.back().ta = &values_[(down ? a : b).i * out_.stride];
+        edges_.back().ba = &values_[(down ? b : a).i * out_.stride];
+      }
+    }
+    spans(edges_, k, screen.ids[k], scene_.width, scene_.height, out_, log_);
+  }
+
+ private:
+  const Scene& scene_;
+  RasterOut& out_;
+  StageLog* log_;
+  std::vector<Corner<typename Mode::N>> v_;
+  std::vector<typename Mode::Edge> edges_;
+  std::vector<double> values_;  // per corner, out_.stride values
+};
+
+template <class Mode>
+void raster_all(const Scene& scene, const ScreenOut& screen, RasterOut& out, StageLog* log, ojson& polys) {
+  Rasterizer<Mode> r(scene, out, log);
+  for (uint32_t k = 0; k < screen.size(); ++k) {
+    r.polygon(screen, k, log && log->polygon(screen.ids[k]) ? &polys : nullptr);
+    out.offsets.push_back(uint32_t(out.spans.size()));
+  }
+}
+
+}  // namespace
+
+RasterOut raster_stage(const Scene& scene, const ScreenOut& screen, StageLog* log) {
+  RasterOut out;
+  out.layout = screen.layout;
+  out.perspective = screen.layout.count > 0 && scene.interpolation == Interpolation::Perspective;
+  out.stride = screen.layout.count + (out.perspective ? 1 : 0);
+  out.offsets.reserve(screen.size() + 1);
+  out.offsets.push_back(0);
+  ojson polys = ojson::array();
+  switch (scene.arithmetic) {
+    case Arithmetic::Exact: raster_all<ExactMode>(scene, screen, out, log, polys); break;
+    case Arithmetic::Float: raster_all<StepMode<float>>(scene, screen, out, log, polys); break;
+    case Arithmetic::Double: raster_all<StepMode<double>>(scene, screen, out, log, polys); break;
+  }
+  if (log) {
+    log->set("eq", ojson::array({"E16", "E17"}));
+    if (scene.arithmetic == Arithmetic::Exact)
+      log->set("arithmetic", {{"mode", "exact"}, {"subpixel_bits", 8}, {"snap", "nearest 1/256 pixel, ties to even"},
+                              {"coverage", "64-bit integers: pixel i in span iff xstart <= i + 1/2 < xend"}});
+    else
+      log->set("arithmetic", {{"mode", to_string(scene.arithmetic)}, {"snap", "none"},
+                              {"coverage", "incremental: x += dx/dy per scanline, pixel i in span iff xstart <= i + 1/2 < xend"}});
+    log->set("polygons", polys);
+    if (out.stride)
+      log->set("attributes", {{"slots", out.layout.to_json()}, {"interpolation", to_string(scene.interpolation)},
+                              {"eq", out.perspective ? ojson::array({"E20", "E26"}) : ojson::array({"E20"})},
+                              {"along_edges", out.perspective ? "E20 applied to each value divided by w, and to 1/w" : "E20"}});
+  }
+  return out;
+}
+
+}  // namespace pt
