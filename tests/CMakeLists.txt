@@ -81,6 +81,7 @@ set_tests_properties(trace.teapot.schema PROPERTIES FIXTURES_REQUIRED schema_tra
 # The schema's own tests: documents it must accept and mutated ones it must refuse.
 add_test(NAME trace.schema.self_test
          COMMAND ${NODE} --test ${PROJECT_SOURCE_DIR}/web/tests/schema.test.mjs)
+
 # The grader (issue 5). Its unit tests (test_grade.cpp) need the grade library.
 target_link_libraries(pipetrace_tests PRIVATE pipetrace_grade)
 # The mutation test: ten planted bugs and four starters, built as submissions (one compile and
@@ -101,3 +102,20 @@ if(PIPETRACE_MUTANTS)
   endforeach()
 endif()
 
+# The lessons' gallery of wrong pictures (lessons/gallery): the wrong stages it needs that are
+# not mutants (lessons/gallery/wrong/STAGE-what.cpp), one pipetrace variant each, and the
+# marker checker (tests/lessons/markers.h) that tools/gallery runs on the gallery's README with
+# the wrong builds. Neither is part of `all`: tools/gallery builds them. The lessons' own test
+# is test_lessons.cpp, in pipetrace_tests.
+if(COMMAND pipetrace_variant)
+  file(GLOB _gallery_wrong CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/lessons/gallery/wrong/*.cpp)
+  foreach(file IN LISTS _gallery_wrong)
+    get_filename_component(wrong ${file} NAME_WE)
+    string(REGEX MATCH "^([a-z]+)-" _ ${wrong})
+    pipetrace_variant(pipetrace-gallery-${wrong} "${CMAKE_MATCH_1}" ${file})
+    set_target_properties(pipetrace-gallery-${wrong} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+  endforeach()
+endif()
+add_executable(pipetrace_lesson_check EXCLUDE_FROM_ALL lessons/lesson_check.cpp)
+target_link_libraries(pipetrace_lesson_check PRIVATE nlohmann_json::nlohmann_json)
+set_target_properties(pipetrace_lesson_check PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -226,7 +226,7 @@ TEST_CASE("accuracy reference: rows shared among threads give the same image as 
   CHECK(one.t == two.t);
 }
 
-TEST_CASE("accuracy reference: a flat Bezier patch on z = 4 is hit where the plane is; its back is culled") {
+TEST_CASE("accuracy reference: a flat Bezier patch on z = 4 is hit where the plane is, and its back is culled") {
   // Control points evenly spaced give the linear patch S(u, v) = (-1 + 2v, -1 + 2u, 4) (the
   // Bernstein polynomials reproduce linear functions); du x dv = (0, 2, 0) x (2, 0, 0) = (0, 0, -4),
   // towards the eye: the front.

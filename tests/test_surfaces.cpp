@@ -302,7 +302,7 @@ TEST_CASE("teapot: exact normals at the lid's knob, the bottom's centre and a se
   for (const dvec3& N : o.normals) CHECK(std::abs(glm::length(N) - 1) < 1e-12);
 }
 
-TEST_CASE("sphere: 20 f^2 triangles; exact normals are position / radius; E23's averages close to them") {
+TEST_CASE("sphere: 20 f^2 triangles, exact normals are position / radius, E23's averages close to them") {
   Scene s = scene_of(R"({ "surface": { "kind": "sphere", "radius": 2.5, "tessellation": 16, "normals": "exact" } },
                         { "surface": { "kind": "sphere", "radius": 2.5, "tessellation": 16 } },
                         { "surface": { "kind": "sphere", "radius": 2.5, "tessellation": 32 } })",
