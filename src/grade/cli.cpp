@@ -68,9 +68,11 @@ void write_text(const std::string& path, const std::string& text) {
     std::cout << text;
     return;
   }
+  std::error_code ec;  // a new folder for the file is made, as -o folders are elsewhere
+  if (const auto dir = std::filesystem::path(path).parent_path(); !dir.empty()) std::filesystem::create_directories(dir, ec);
   std::ofstream o(path, std::ios::binary | std::ios::trunc);
   o << text;
-  if (!o) throw InputError(path + ": cannot write the report there");
+  if (!o) throw InputError(path + ": cannot write this file" + (ec ? ": " + ec.message() : std::string()) + "; choose another path with -o");
 }
 
 // A submission that did not compile: every part fails, with the compiler's first error and its log.
