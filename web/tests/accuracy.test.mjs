@@ -215,7 +215,15 @@ async function expectSelected(p, id) {
   assert.equal(new URL(await p.locator("#acc-image-reference").getAttribute("src")).pathname, `/trace/${study.reference.image}`);
   assert.equal(new URL(await p.locator("#acc-image-error").getAttribute("src")).pathname, `/trace/${s.error_image}`);
   // The pictures are there: each one decoded at the study's size.
-  await p.waitForFunction('["setting", "reference", "error"].every((k) => document.getElementById(`acc-image-${k}`).complete)');
+  // Polled with evaluate: waitForFunction's in-page polling evaluates a string, which the
+  // viewer's Content-Security-Policy (no unsafe-eval) rightly refuses.
+  for (let tries = 0; ; tries++) {
+    const complete = await Promise.all(["setting", "reference", "error"].map((k) => p.locator(`#acc-image-${k}`).evaluate((img) => img.complete)));
+    const done = complete.every(Boolean);
+    if (done) break;
+    assert.ok(tries < 400, "the three pictures never finished loading");
+    await new Promise((resolve) => setTimeout(resolve, 50));
+  }
   for (const k of ["setting", "reference", "error"])
     assert.equal(await p.locator(`#acc-image-${k}`).evaluate((img) => img.naturalWidth), study.image.width, k);
   assert.equal(await p.locator("#acc-selected-title").textContent(), s.baseline ? "baseline" : `${s.knob} = ${s.value}`);
