@@ -120,7 +120,9 @@ dmat4 local_by_hand(const json& object) {
   dmat4 m(1.0);
   if (!object.contains("transform")) return m;
   for (const json& step : object["transform"]) {
-    const auto& [kind, v] = *step.items().begin();
+    // One key per step; copied out, since the items() proxy is a temporary.
+    const std::string kind = step.begin().key();
+    const json v = step.begin().value();
     dmat4 s(1.0);
     if (kind == "translate") s = translation(v3(v));
     else if (kind == "scale") s = v.is_number() ? scaling(dvec3(v.get<double>())) : scaling(v3(v));
