@@ -13,6 +13,7 @@ find_package(nlohmann_json 3.11 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(tinyobjloader REQUIRED)
 find_package(doctest REQUIRED)
+find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 # Debian's OpenImageIO CMake config names /usr/include/opencv4, which exists only with
 # OpenCV installed; its pkg-config file does not.
@@ -32,6 +33,7 @@ add_library(pipetrace_core STATIC
   src/scene/teapot.cpp
   src/pipeline/types.cpp
   src/pipeline/transforms.cpp
+  src/pipeline/parallel.cpp
   src/pipeline/reflection.cpp
   src/plan/plan.cpp
   src/pipeline/world.cpp
@@ -54,9 +56,12 @@ add_library(pipetrace_core STATIC
   src/scene/knobs.cpp
 )
 target_include_directories(pipetrace_core PUBLIC src)
+# OFF only to measure what being traceable costs an untraced run (tools/bench-tracing-overhead).
+option(PIPETRACE_TRACING "compile the tracer's calls in (OFF: pipetrace cannot trace)" ON)
+target_compile_definitions(pipetrace_core PUBLIC PIPETRACE_TRACING=$<BOOL:${PIPETRACE_TRACING}>)
 target_compile_options(pipetrace_core PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(pipetrace_core PUBLIC glm::glm nlohmann_json::nlohmann_json
-                      tinyobjloader::tinyobjloader_double PkgConfig::OIIO)
+                      tinyobjloader::tinyobjloader_double PkgConfig::OIIO Threads::Threads)
 
 add_executable(pipetrace src/cli/main.cpp src/cli/bench.cpp src/cli/explain.cpp src/cli/view.cpp src/cli/frames.cpp src/cli/output.cpp)
 target_link_libraries(pipetrace PRIVATE pipetrace_core CLI11::CLI11 PkgConfig::HTTPLIB)

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 
+#include "pipeline/parallel.h"
 #include "pipeline/stages.h"
 #include "pipeline/transforms.h"
 
@@ -16,15 +17,6 @@ struct Corner {
   std::array<double, kMaxAttributes> a;
 };
 static_assert(kMaxAttributes >= 17, "room for every Attributes slot");
-
-ojson boundary_rows(const std::vector<Corner>& poly) {
-  ojson b = ojson::array();
-  for (const Corner& v : poly) {
-    Boundaries bb = boundaries(v.p);
-    b.push_back(ojson(std::vector<double>(bb.b, bb.b + 6)));
-  }
-  return b;
-}
 
 ojson vertex_rows(const std::vector<Corner>& poly) {
   ojson r = ojson::array();
@@ -75,98 +67,175 @@ void clip_plane(int plane, const Attributes& layout, const std::vector<Corner>& 
   }
 }
 
-}  // namespace
-
-ClipOut clip_stage(const Scene& scene, const Plan& plan, const WorldOut& world, const EyeOut& eye,
-                   const CullOut& cull, StageLog* log) {
-  const dmat4 P = perspective(scene.camera, double(scene.width) / scene.height);  // E10
-  if (log) {
-    log->set("eq", ojson::array({"E10", "E11", "E12", "E13"}));
-    log->set("P", rows(P));
-    log->set("planes", {"left: w+x", "right: w-x", "bottom: w+y", "top: w-y", "near: z", "far: w-z"});
-  }
+// E10 once per vertex, not once per polygon corner: every polygon that shares a vertex sees
+// the same clip coordinates, and E11's signs (one bit per plane, set where b < 0).
+void project_vertices(const Plan& plan, const dmat4& P, const WorldOut& world, const EyeOut& eye, bool serial,
+                      std::vector<dvec4>& clip, std::vector<uint8_t>& outside) {
   const Topology& topo = world.topology;
-  ClipOut out;
-  out.layout = plan.attributes;
-  const int stride = plan.attributes.count;
-  const std::vector<double>& attributes = world.attributes;
-  out.vertices.reserve(topo.corners.size());
-  out.ids.reserve(cull.visible.size());
-  out.offsets.reserve(cull.visible.size() + 1);
-  std::vector<Corner> poly, next;
-  auto emit = [&](uint32_t id) {
-    for (const Corner& v : poly) {
-      out.vertices.push_back({v.p});
-      out.attributes.insert(out.attributes.end(), v.a.begin(), v.a.begin() + stride);
-    }
-    out.close(id);
-  };
-  for (uint32_t id : cull.visible) {
-    const uint32_t object = topo.object[id];
-    const ObjectClip decision = plan.object_clip[object];
-    const bool traced = log && log->polygon(id);
-    if (decision == ObjectClip::Reject) {
-      if (traced) log->add({{"polygon", id}, {"eq", "E12"}, {"verdict", "reject"}, {"by", "object"}, {"why", plan.object_why[object]}});
-      continue;
-    }
-    poly.clear();
-    for (uint32_t k = topo.offsets[id]; k < topo.offsets[id + 1]; ++k) {
-      const uint32_t v = topo.corners[k];
-      poly.push_back({P * dvec4(eye.positions[v], 1.0), {}});
-      std::copy_n(attributes.begin() + size_t(v) * stride, stride, poly.back().a.begin());
-    }
-    ojson rec;
-    if (traced) {
-      ojson ids = ojson::array(), eye_rows = ojson::array();  // E10's inputs: (xe, ye, ze, 1) per corner
-      for (uint32_t k = topo.offsets[id]; k < topo.offsets[id + 1]; ++k)
-        ids.push_back(topo.corners[k]), eye_rows.push_back(arr(eye.positions[topo.corners[k]]));
-      rec = {{"polygon", id}, {"eq", "E11"}, {"vertices", ids}, {"eye", eye_rows}, {"eq_clip", "E10"}, {"clip", vertex_rows(poly)},
-             {"boundaries", boundary_rows(poly)}};
-    }
-    if (decision == ObjectClip::Accept) {
-      if (traced) rec["verdict"] = "accept", rec["by"] = "object", log->add(rec);
-      emit(id);
-      continue;
-    }
-    // E12 for this polygon: which planes have every vertex outside, and which have any.
-    int all_out = 0, any_out = 0;
-    for (int plane = 0; plane < 6; ++plane) {
-      bool all = true, any = false;
-      for (const Corner& v : poly) {
-        bool outside = boundaries(v.p).b[plane] < 0;
-        all &= outside, any |= outside;
+  const size_t n = eye.positions.size();  // every vertex of every object (topo.vertices)
+  clip.resize(n);
+  outside.resize(n);
+  for (size_t o = 0; o < topo.first_vertex.size(); ++o) {
+    if (plan.object_clip[o] == ObjectClip::Reject) continue;  // none of its polygons is drawn
+    const size_t first = topo.first_vertex[o], end = o + 1 < topo.first_vertex.size() ? topo.first_vertex[o + 1] : n;
+    parallel_for(end - first, 8192, serial, [&](size_t b, size_t e) {
+      for (size_t v = first + b; v < first + e; ++v) {
+        clip[v] = P * dvec4(eye.positions[v], 1.0);
+        const Boundaries bb = boundaries(clip[v]);
+        uint8_t bits = 0;
+        for (int plane = 0; plane < 6; ++plane) bits |= uint8_t(bb.b[plane] < 0) << plane;
+        outside[v] = bits;
       }
-      all_out |= all << plane, any_out |= any << plane;
+    });
+  }
+}
+
+// Clips polygon after polygon into a ClipOut, reusing its corner buffers; one per thread.
+class Clipper {
+ public:
+  Clipper(const Plan& plan, const WorldOut& world, const EyeOut& eye, const ClipOut& projection, StageLog* log)
+      : plan_(plan), topo_(world.topology), attributes_(world.attributes), eye_(eye), clip_(projection.projected),
+        outside_(projection.outside), stride_(plan.attributes.count), log_(log) {}
+
+  // E11-E13 for polygon id: appended to `out` unless rejected or clipped away.
+  void polygon(uint32_t id, ClipOut& out) {
+    const uint32_t object = topo_.object[id];
+    const ObjectClip decision = plan_.object_clip[object];
+    const bool traced = log_ && log_->polygon(id);
+    if (decision == ObjectClip::Reject) {
+      if (traced) log_->add({{"polygon", id}, {"eq", "E12"}, {"verdict", "reject"}, {"by", "object"}, {"why", plan_.object_why[object]}});
+      return;
+    }
+    // E12 for this polygon: the planes that have every vertex outside, and those that have any.
+    int all_out = 0x3f, any_out = 0;
+    for (uint32_t k = topo_.offsets[id]; k < topo_.offsets[id + 1]; ++k)
+      all_out &= outside_[topo_.corners[k]], any_out |= outside_[topo_.corners[k]];
+    ojson rec = traced ? record(id) : ojson();
+    if (decision == ObjectClip::Accept || !any_out) {
+      if (traced) {
+        rec["verdict"] = "accept";
+        if (decision == ObjectClip::Accept) rec["by"] = "object";
+        else rec["eq_verdict"] = "E12";  // trivial accept
+        log_->add(rec);
+      }
+      return emit_unclipped(id, out);
     }
     if (all_out) {
       if (traced) {
         ojson planes = ojson::array();
         for (int plane = 0; plane < 6; ++plane)
           if (all_out >> plane & 1) planes.push_back(kPlaneNames[plane]);
-        rec["verdict"] = "reject", rec["eq_verdict"] = "E12", rec["outside"] = planes, log->add(rec);
+        rec["verdict"] = "reject", rec["eq_verdict"] = "E12", rec["outside"] = planes, log_->add(rec);
       }
-      continue;
+      return;
     }
-    if (!any_out) {
-      if (traced) rec["verdict"] = "accept", rec["eq_verdict"] = "E12", log->add(rec);
-    } else {
-      ojson planes = traced ? ojson::array() : ojson();  // no allocation unless traced
-      for (int plane = 0; plane < 6 && poly.size() >= 3; ++plane) {
-        if (!(any_out >> plane & 1)) continue;  // no vertex was ever outside this plane
-        ojson crossings = traced ? ojson::array() : ojson();
-        clip_plane(plane, plan.attributes, poly, next, traced ? &crossings : nullptr);
-        poly.swap(next);
-        if (traced) planes.push_back({{"plane", kPlaneNames[plane]}, {"eq", "E13"}, {"crossings", crossings}, {"after", vertex_rows(poly)}});
-      }
-      if (traced) {
-        rec["verdict"] = poly.size() >= 3 ? "clipped" : "clipped away";
-        rec["planes"] = planes;
-        log->add(rec);
-      }
-      if (poly.size() < 3) continue;
-    }
-    emit(id);
+    clip(id, any_out, traced ? &rec : nullptr);
+    if (poly_.size() >= 3) emit(id, out);
   }
+
+ private:
+  // The record's start: E10's inputs, (xe, ye, ze, 1) per corner, its outputs and E11's values.
+  ojson record(uint32_t id) const {
+    ojson ids = ojson::array(), eye_rows = ojson::array(), clip_rows = ojson::array(), b = ojson::array();
+    for (uint32_t k = topo_.offsets[id]; k < topo_.offsets[id + 1]; ++k) {
+      const uint32_t v = topo_.corners[k];
+      const Boundaries bb = boundaries(clip_[v]);
+      ids.push_back(v), eye_rows.push_back(arr(eye_.positions[v])), clip_rows.push_back(arr(clip_[v]));
+      b.push_back(ojson(std::vector<double>(bb.b, bb.b + 6)));
+    }
+    return {{"polygon", id}, {"eq", "E11"}, {"vertices", ids}, {"eye", eye_rows}, {"eq_clip", "E10"}, {"clip", clip_rows}, {"boundaries", b}};
+  }
+
+  // E13 against each plane some vertex is outside of; the result is left in poly_.
+  void clip(uint32_t id, int any_out, ojson* rec) {
+    poly_.clear();
+    for (uint32_t k = topo_.offsets[id]; k < topo_.offsets[id + 1]; ++k) {
+      const uint32_t v = topo_.corners[k];
+      poly_.push_back({clip_[v], {}});
+      std::copy_n(attributes_.begin() + size_t(v) * stride_, stride_, poly_.back().a.begin());
+    }
+    ojson planes = rec ? ojson::array() : ojson();  // no allocation unless traced
+    for (int plane = 0; plane < 6 && poly_.size() >= 3; ++plane) {
+      if (!(any_out >> plane & 1)) continue;  // no vertex was ever outside this plane
+      ojson crossings = rec ? ojson::array() : ojson();
+      clip_plane(plane, plan_.attributes, poly_, next_, rec ? &crossings : nullptr);
+      poly_.swap(next_);
+      if (rec) planes.push_back({{"plane", kPlaneNames[plane]}, {"eq", "E13"}, {"crossings", crossings}, {"after", vertex_rows(poly_)}});
+    }
+    if (rec) {
+      (*rec)["verdict"] = poly_.size() >= 3 ? "clipped" : "clipped away";
+      (*rec)["planes"] = planes;
+      log_->add(*rec);
+    }
+  }
+
+  // A polygon inside every plane goes out as it came in: its vertices' clip coordinates and
+  // attributes, with no copy through the clipper's corners.
+  void emit_unclipped(uint32_t id, ClipOut& out) const {
+    for (uint32_t k = topo_.offsets[id]; k < topo_.offsets[id + 1]; ++k) {
+      const uint32_t v = topo_.corners[k];
+      out.vertices.push_back({clip_[v]});
+      out.attributes.insert(out.attributes.end(), attributes_.begin() + size_t(v) * stride_, attributes_.begin() + size_t(v + 1) * stride_);
+    }
+    out.close(id);
+  }
+
+  void emit(uint32_t id, ClipOut& out) const {
+    for (const Corner& v : poly_) {
+      out.vertices.push_back({v.p});
+      out.attributes.insert(out.attributes.end(), v.a.begin(), v.a.begin() + stride_);
+    }
+    out.close(id);
+  }
+
+  const Plan& plan_;
+  const Topology& topo_;
+  const std::vector<double>& attributes_;
+  const EyeOut& eye_;
+  const std::vector<dvec4>& clip_;
+  const std::vector<uint8_t>& outside_;
+  const int stride_;
+  StageLog* log_;
+  std::vector<Corner> poly_, next_;
+};
+
+// Appends `piece` (the polygons after those of `out`) to `out`.
+void append(ClipOut& out, const ClipOut& piece) {
+  const uint32_t base = uint32_t(out.vertices.size());
+  out.vertices.insert(out.vertices.end(), piece.vertices.begin(), piece.vertices.end());
+  out.attributes.insert(out.attributes.end(), piece.attributes.begin(), piece.attributes.end());
+  out.ids.insert(out.ids.end(), piece.ids.begin(), piece.ids.end());
+  for (size_t k = 1; k < piece.offsets.size(); ++k) out.offsets.push_back(base + piece.offsets[k]);
+}
+
+}  // namespace
+
+ClipOut clip_stage(const Scene& scene, const Plan& plan, const WorldOut& world, const EyeOut& eye,
+                   const CullOut& cull, StageLog* log, ClipOut out) {
+  if constexpr (!kTracing) log = nullptr;  // tracing compiled out: the traced branches below go too
+  const dmat4 P = perspective(scene.camera, double(scene.width) / scene.height);  // E10
+  if (log) {
+    log->set("eq", ojson::array({"E10", "E11", "E12", "E13"}));
+    log->set("P", rows(P));
+    log->set("planes", {"left: w+x", "right: w-x", "bottom: w+y", "top: w-y", "near: z", "far: w-z"});
+  }
+  out.clear();
+  out.layout = plan.attributes;
+  project_vertices(plan, P, world, eye, log != nullptr, out.projected, out.outside);
+  // Each polygon is clipped on its own: split the visible list into ranges, one per thread
+  // (the first clipped straight into `out`, the others into out.pieces), then append the
+  // pieces in order, so the polygons come out as one thread would have made them.
+  const Split parts = split(cull.visible.size(), 4096, log != nullptr);
+  out.pieces.resize(parts.parts - 1);
+  run_parts(parts, [&](int k, size_t b, size_t e) {
+    ClipOut& into = k == 0 ? out : out.pieces[k - 1];
+    if (k > 0) into.clear();
+    into.vertices.reserve(3 * (e - b)), into.attributes.reserve(3 * (e - b) * plan.attributes.count);
+    into.ids.reserve(e - b), into.offsets.reserve(e - b + 1);
+    Clipper clipper(plan, world, eye, out, log);
+    for (size_t i = b; i < e; ++i) clipper.polygon(cull.visible[i], into);
+  });
+  for (const ClipOut& piece : out.pieces) append(out, piece);
   return out;
 }
 

@@ -1,41 +1,75 @@
 // Step 3: backface elimination in eye space (E9).
+#include <array>
+
+#include "pipeline/parallel.h"
 #include "pipeline/stages.h"
 #include "pipeline/transforms.h"
 
 namespace pt {
+namespace {
 
-CullOut cull_stage(const Scene& scene, const WorldOut& world, const EyeOut& eye, StageLog* log) {
+// E9 for one polygon: Np . V, with Np its Newell normal and V = E - P0.
+struct Facing {
+  dvec3 P0, Np, V;
+  double d;       // Np . V: the polygon faces the viewer iff d > 0
+  double orient;  // -1 where Np was turned around
+};
+
+// `p` is room for the corners of a polygon with more than kCorners (polygon after polygon).
+constexpr size_t kCorners = 8;
+Facing facing(const Scene& scene, const WorldOut& world, const EyeOut& eye, uint32_t id, std::vector<dvec3>& p) {
   const Topology& t = world.topology;
-  CullOut out;
-  out.visible.reserve(t.polygons());
-  std::vector<dvec3> p;
-  for (uint32_t id = 0; id < t.polygons(); ++id) {
-    const Object& obj = scene.objects[t.object[id]];
-    if (!obj.cull) {
-      out.visible.push_back(id);
-      if (log && log->polygon(id))
-        log->add({{"polygon", id}, {"object", t.object[id]}, {"face", t.face[id]}, {"verdict", "kept"}, {"why", "culling is off for this object"}});
-      continue;
-    }
-    p.clear();
-    for (uint32_t k = t.offsets[id]; k < t.offsets[id + 1]; ++k) p.push_back(eye.positions[t.corners[k]]);
-    // A mirrored object, or one whose front faces run counter-clockwise, turns Np around so
-    // that its outside stays its outside.
-    double orient = world.orientation[t.object[id]] * (obj.front_ccw ? -1.0 : 1.0);
-    dvec3 Np = newell_normal(p) * orient;
-    dvec3 V = -p[0];  // E - P0 with the eye at the origin
-    double d = glm::dot(Np, V);
-    bool visible = d > 0;
-    if (visible) out.visible.push_back(id);
-    if (log && log->polygon(id)) {
-      ojson rec = {{"polygon", id}, {"object", t.object[id]}, {"face", t.face[id]}, {"eq", "E9"},
-                   {"P0", arr(p[0])}, {"Np", arr(Np)}, {"V", arr(V)}, {"Np_dot_V", d},
-                   {"verdict", visible ? "visible" : "culled"}};
-      if (orient < 0) rec["orientation"] = -1;
-      log->add(rec);
-    }
+  const Object& obj = scene.objects[t.object[id]];
+  const uint32_t first = t.offsets[id], n = t.offsets[id + 1] - first;
+  std::array<dvec3, kCorners> few;  // most polygons: no vector to fill
+  if (n > kCorners) p.resize(n);
+  dvec3* corner = n > kCorners ? p.data() : few.data();
+  for (uint32_t k = 0; k < n; ++k) corner[k] = eye.positions[t.corners[first + k]];
+  // A mirrored object, or one whose front faces run counter-clockwise, turns Np around so
+  // that its outside stays its outside.
+  const double orient = world.orientation[t.object[id]] * (obj.front_ccw ? -1.0 : 1.0);
+  const dvec3 Np = newell_normal(corner, n) * orient;
+  const dvec3 V = -corner[0];  // E - P0 with the eye at the origin
+  return {corner[0], Np, V, glm::dot(Np, V), orient};
+}
+
+void record(const Scene& scene, const WorldOut& world, const EyeOut& eye, uint32_t id, bool kept, StageLog& log) {
+  const Topology& t = world.topology;
+  if (!scene.objects[t.object[id]].cull) {
+    log.add({{"polygon", id}, {"object", t.object[id]}, {"face", t.face[id]}, {"verdict", "kept"}, {"why", "culling is off for this object"}});
+    return;
   }
-  if (log) log->set("eq", ojson::array({"E9"}));
+  std::vector<dvec3> p;
+  const Facing f = facing(scene, world, eye, id, p);
+  ojson rec = {{"polygon", id}, {"object", t.object[id]}, {"face", t.face[id]}, {"eq", "E9"},
+               {"P0", arr(f.P0)}, {"Np", arr(f.Np)}, {"V", arr(f.V)}, {"Np_dot_V", f.d},
+               {"verdict", kept ? "visible" : "culled"}};
+  if (f.orient < 0) rec["orientation"] = -1;
+  log.add(rec);
+}
+
+}  // namespace
+
+CullOut cull_stage(const Scene& scene, const WorldOut& world, const EyeOut& eye, StageLog* log, CullOut out) {
+  if constexpr (!kTracing) log = nullptr;  // tracing compiled out: the traced branches below go too
+  const Topology& t = world.topology;
+  // One polygon's verdict does not depend on another's: find them on every thread, then list
+  // the visible polygons in draw order.
+  std::vector<uint8_t> kept(t.polygons());
+  parallel_for(t.polygons(), 8192, log != nullptr, [&](size_t b, size_t e) {
+    std::vector<dvec3> p;
+    for (size_t id = b; id < e; ++id)
+      kept[id] = !scene.objects[t.object[id]].cull || facing(scene, world, eye, uint32_t(id), p).d > 0;
+  });
+  out.clear();
+  out.visible.reserve(t.polygons());
+  for (uint32_t id = 0; id < t.polygons(); ++id)
+    if (kept[id]) out.visible.push_back(id);
+  if (log) {
+    for (uint32_t id = 0; id < t.polygons(); ++id)
+      if (log->polygon(id)) record(scene, world, eye, id, kept[id], *log);
+    log->set("eq", ojson::array({"E9"}));
+  }
   return out;
 }
 

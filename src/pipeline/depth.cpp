@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "pipeline/parallel.h"
 #include "pipeline/stages.h"
 
 namespace pt {
@@ -28,46 +29,71 @@ struct DepthQuantizer {
   }
 };
 
+// E19 along span si: each pixel's fragment against the z-buffer. With `frags`, the fragments
+// inside the trace's window are listed there. Returns how many fragments were kept.
+uint32_t test_span(const Span& s, uint32_t si, bool test, const DepthQuantizer& quantize, DepthOut& d,
+                   const StageLog* window, ojson* frags) {
+  float* Z = &d.z[size_t(s.y) * d.width];
+  int32_t* owner = &d.owner[size_t(s.y) * d.width];
+  const SpanDepth depth(s);
+  uint32_t kept = 0;
+  for (int32_t i = s.first; i <= s.last; ++i) {
+    const float z = quantize(depth.at(i + 0.5));
+    // E19: strictly nearer wins, ties keep the first. Without the test, z < 1 still holds
+    // back a polygon on the far plane, as the cleared buffer would.
+    const bool keep = z < (test ? Z[i] : 1.0f);
+    if (frags && window->pixel(i, s.y)) frags->push_back({{"pixel", {i, s.y}}, {"z", z}, {"Z_before", Z[i]}, {"kept", keep}});
+    if (keep) Z[i] = z, owner[i] = int32_t(si), ++kept;
+  }
+  return kept;
+}
+
+// Untraced: each thread clears its own rows (E19: to the far plane) and tests the spans on
+// them, in draw order, so every pixel sees the same fragments in the same order as on one thread.
+void test_all(const RasterOut& raster, bool test, const DepthQuantizer& quantize, DepthOut& d) {
+  for_row_bands(d.height, false, [&](RowBand band) {
+    for (int y = 0; y < d.height; ++y)
+      if (band.owns(y)) {
+        std::fill_n(&d.z[size_t(y) * d.width], d.width, 1.0f);
+        std::fill_n(&d.owner[size_t(y) * d.width], d.width, -1);
+      }
+    for (uint32_t si = 0; si < raster.spans.size(); ++si)
+      if (band.owns(raster.spans[si].y)) test_span(raster.spans[si], si, test, quantize, d, nullptr, nullptr);
+  });
+}
+
 }  // namespace
 
 DepthOut depth_stage(const Scene& scene, const Plan& plan, const ScreenOut& screen, const RasterOut& raster,
-                     StageLog* log) {
-  DepthOut d;
+                     StageLog* log, DepthOut d) {
+  if constexpr (!kTracing) log = nullptr;  // tracing compiled out: the traced branches below go too
   d.width = scene.width, d.height = scene.height;
-  d.z.assign(size_t(d.width) * d.height, 1.0f);  // E19: start at the far plane
-  d.owner.assign(d.z.size(), -1);
   const bool test = plan.depth_test;
   const DepthQuantizer quantize(scene.depth_format);
-  double zlo = 1.0, zhi = 0.0;  // one grey scale for every snapshot, from all spans' ends
-  if (log) {
-    log->set("eq", test ? ojson::array({"E18", "E19"}) : ojson::array({"E18"}));
-    log->set("depth_test", test);
-    log->set("format", to_string(scene.depth_format));
-    for (const Span& s : raster.spans) zlo = std::min({zlo, s.za, s.zb}), zhi = std::max({zhi, s.za, s.zb});
-    log->set("grey_scale", {{"white", zlo}, {"dark", zhi}, {"black", "empty (z = 1)"}});
+  if (!log) {
+    d.z.resize(size_t(d.width) * d.height), d.owner.resize(d.z.size());
+    test_all(raster, test, quantize, d);
+    return d;
   }
-  const int every = log ? log->filter().snapshot_every : 0;
+  d.z.assign(size_t(d.width) * d.height, 1.0f);  // E19: start at the far plane
+  d.owner.assign(d.z.size(), -1);
+  double zlo = 1.0, zhi = 0.0;  // one grey scale for every snapshot, from all spans' ends
+  log->set("eq", test ? ojson::array({"E18", "E19"}) : ojson::array({"E18"}));
+  log->set("depth_test", test);
+  log->set("format", to_string(scene.depth_format));
+  for (const Span& s : raster.spans) zlo = std::min({zlo, s.za, s.zb}), zhi = std::max({zhi, s.za, s.zb});
+  log->set("grey_scale", {{"white", zlo}, {"dark", zhi}, {"black", "empty (z = 1)"}});
+  const int every = log->filter().snapshot_every;
   for (uint32_t k = 0; k < screen.size(); ++k) {
     const uint32_t id = screen.ids[k];
-    const bool traced = log && log->polygon(id);
+    const bool traced = log->polygon(id);
     uint32_t fragments = 0, kept = 0;
     const bool window = traced && log->filter().window.has_value();
     ojson frags;  // null (no allocation) unless a window is traced
     for (uint32_t si = raster.offsets[k]; si < raster.offsets[k + 1]; ++si) {
       const Span& s = raster.spans[si];
-      float* Z = &d.z[size_t(s.y) * d.width];
-      int32_t* owner = &d.owner[size_t(s.y) * d.width];
-      const SpanDepth depth(s);
-      for (int32_t i = s.first; i <= s.last; ++i) {
-        const float z = quantize(depth.at(i + 0.5));
-        // E19: strictly nearer wins, ties keep the first. Without the test, z < 1 still holds
-        // back a polygon on the far plane, as the cleared buffer would.
-        const bool keep = z < (test ? Z[i] : 1.0f);
-        if (window && log->pixel(i, s.y))
-          frags.push_back({{"pixel", {i, s.y}}, {"z", z}, {"Z_before", Z[i]}, {"kept", keep}});
-        ++fragments;
-        if (keep) Z[i] = z, owner[i] = int32_t(si), ++kept;
-      }
+      fragments += uint32_t(s.last - s.first + 1);
+      kept += test_span(s, si, test, quantize, d, log, window ? &frags : nullptr);
     }
     if (!traced) continue;
     ojson rec = {{"polygon", id}, {"eq", test ? "E19" : "E18"}, {"fragments", fragments}, {"kept", kept}, {"rejected", fragments - kept}};
@@ -82,7 +108,7 @@ DepthOut depth_stage(const Scene& scene, const Plan& plan, const ScreenOut& scre
     }
     log->add(rec);
   }
-  if (log) log->set("final", log->depth_snapshot("final", d.width, d.height, d.z, zlo, zhi));
+  log->set("final", log->depth_snapshot("final", d.width, d.height, d.z, zlo, zhi));
   return d;
 }
 

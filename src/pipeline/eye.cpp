@@ -1,14 +1,18 @@
 // Step 2: the scene is seen from the camera, in the lecture's left-handed eye space.
+#include "pipeline/parallel.h"
 #include "pipeline/stages.h"
 #include "pipeline/transforms.h"
 
 namespace pt {
 
-EyeOut eye_stage(const Scene& scene, const WorldOut& world, StageLog* log) {
+EyeOut eye_stage(const Scene& scene, const WorldOut& world, StageLog* log, EyeOut out) {
+  if constexpr (!kTracing) log = nullptr;  // tracing compiled out: the traced branches below go too
   const ViewFrame view = view_matrix(scene.camera);  // E6
-  EyeOut out;
-  out.positions.reserve(world.positions.size());
-  for (const dvec3& p : world.positions) out.positions.push_back(dvec3(view.matrix * dvec4(p, 1.0)));
+  out.clear();
+  out.positions.resize(world.positions.size());
+  parallel_for(out.positions.size(), 8192, log != nullptr, [&](size_t b, size_t e) {
+    for (size_t v = b; v < e; ++v) out.positions[v] = dvec3(view.matrix * dvec4(world.positions[v], 1.0));
+  });
   if (log) {
     log->set("eq", ojson::array({"E6"}));
     log->set("camera", {{"C", arr(view.C)}, {"U", arr(view.U)}, {"V", arr(view.V)}, {"N", arr(view.N)},

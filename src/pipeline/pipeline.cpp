@@ -23,21 +23,27 @@ auto timed(double& seconds, F&& f) {
 
 RunResult run_pipeline(const Scene& scene, const Plan& plan, Recorder& rec) {
   RunResult r;
+  run_pipeline(scene, plan, rec, r);
+  return r;
+}
+
+// Each stage is handed its output of the last run (moved in, refilled, moved back).
+void run_pipeline(const Scene& scene, const Plan& plan, Recorder& rec, RunResult& r) {
   auto& t = r.seconds;
   auto S = [&](Stage s) { return rec.stage(s); };
   StageOutputs& o = r.stages;
-  o.world = timed(t[0], [&] { return world_stage(scene, plan, S(Stage::World)); });
-  o.eye = timed(t[1], [&] { return eye_stage(scene, o.world, S(Stage::Eye)); });
-  o.cull = timed(t[2], [&] { return cull_stage(scene, o.world, o.eye, S(Stage::Cull)); });
-  o.clip = timed(t[3], [&] { return clip_stage(scene, plan, o.world, o.eye, o.cull, S(Stage::Clip)); });
-  o.screen = timed(t[4], [&] { return screen_stage(scene, o.clip, S(Stage::Screen)); });
-  o.raster = timed(t[5], [&] { return raster_stage(scene, o.screen, S(Stage::Raster)); });
-  o.depth = timed(t[6], [&] { return depth_stage(scene, plan, o.screen, o.raster, S(Stage::Depth)); });
-  r.frame = timed(t[7], [&] { return shade_stage(scene, plan, o.world, o.screen, o.raster, o.depth, S(Stage::Shade)); });
+  o.world = timed(t[0], [&] { return world_stage(scene, plan, S(Stage::World), std::move(o.world)); });
+  o.eye = timed(t[1], [&] { return eye_stage(scene, o.world, S(Stage::Eye), std::move(o.eye)); });
+  o.cull = timed(t[2], [&] { return cull_stage(scene, o.world, o.eye, S(Stage::Cull), std::move(o.cull)); });
+  o.clip = timed(t[3], [&] { return clip_stage(scene, plan, o.world, o.eye, o.cull, S(Stage::Clip), std::move(o.clip)); });
+  o.screen = timed(t[4], [&] { return screen_stage(scene, o.clip, S(Stage::Screen), std::move(o.screen)); });
+  o.raster = timed(t[5], [&] { return raster_stage(scene, o.screen, S(Stage::Raster), std::move(o.raster)); });
+  o.depth = timed(t[6], [&] { return depth_stage(scene, plan, o.screen, o.raster, S(Stage::Depth), std::move(o.depth)); });
+  r.frame = timed(t[7], [&] { return shade_stage(scene, plan, o.world, o.screen, o.raster, o.depth, S(Stage::Shade), std::move(r.frame)); });
   // Not a lecture step: with several samples per pixel, average them into the image.
   if (scene.sample_side() > 1) r.image = resolve(r.frame, scene.sample_side());
+  else r.image = Frame{};
   r.ran = plan.run;
-  return r;
 }
 
 ojson conventions(const Scene& scene) {

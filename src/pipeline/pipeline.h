@@ -30,6 +30,9 @@ struct RunResult {
 };
 
 RunResult run_pipeline(const Scene& scene, const Plan& plan, Recorder& recorder);
+// The same into `result`, whose buffers (the last run's outputs) are refilled: rendering
+// frame after frame, the second and later runs allocate no frame-size memory.
+void run_pipeline(const Scene& scene, const Plan& plan, Recorder& recorder, RunResult& result);
 
 // The manifest's fixed facts: the conventions every number in the trace follows.
 ojson conventions(const Scene& scene);

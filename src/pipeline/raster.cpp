@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "pipeline/parallel.h"
 #include "pipeline/stages.h"
 
 namespace pt {
@@ -19,6 +20,7 @@ namespace {
 
 constexpr int64_t kSub = 256;   // sub-pixel steps per pixel (8 bits)
 constexpr int64_t kHalf = 128;  // a pixel centre, i + 1/2, in sub-pixel units
+constexpr int kMaxStride = 18;  // values per span end: every Attributes slot (17), and 1/w
 
 int64_t ceil_div(int64_t a, int64_t b) {  // b > 0
   return a >= 0 ? (a + b - 1) / b : -((-a) / b);
@@ -88,7 +90,10 @@ struct Corner {
 template <class N>
 N area2(const std::vector<Corner<N>>& v) {
   N a = 0;
-  for (size_t i = 0; i < v.size(); ++i) a += v[i].x * v[(i + 1) % v.size()].y - v[(i + 1) % v.size()].x * v[i].y;
+  for (size_t i = 0; i < v.size(); ++i) {
+    const size_t next = i + 1 < v.size() ? i + 1 : 0;
+    a += v[i].x * v[next].y - v[next].x * v[i].y;
+  }
   return a;
 }
 
@@ -147,9 +152,9 @@ void spans(std::vector<Edge>& edges, uint32_t k, uint32_t id, int W, int H, Rast
     out.spans.push_back(s);
     const int n = out.stride;
     if (n) {
-      out.attributes.resize(out.attributes.size() + 2 * n);
-      double* ends = &out.attributes[out.attributes.size() - 2 * n];
+      double ends[2 * kMaxStride];
       le->values(j, n, ends), re->values(j, n, ends + n);
+      out.attributes.insert(out.attributes.end(), ends, ends + 2 * n);
     }
     if (traced && log->window_overlaps(s.first, s.last, s.y)) {
       ojson rec = {{"polygon", id}, {"scanline", j}, {"y", double(j) + 0.5}, {"eq", "E16"},
@@ -195,7 +200,7 @@ class Rasterizer {
     }
     edges_.clear();
     for (size_t i = 0; i < v_.size() && a2 != 0; ++i) {
-      const auto &a = v_[i], &b = v_[(i + 1) % v_.size()];
+      const auto &a = v_[i], &b = v_[i + 1 < v_.size() ? i + 1 : 0];
       if (a.y == b.y) continue;  // a horizontal edge owns no scanline
       const bool down = b.y > a.y;
       // Clockwise on screen, edges going down bound the span on the right.
@@ -217,29 +222,57 @@ class Rasterizer {
   std::vector<double> values_;  // per corner, out_.stride values
 };
 
+// Polygons [b, e) of the screen list, their spans appended to `out`; out.offsets gets the end
+// of each polygon's spans.
 template <class Mode>
-void raster_all(const Scene& scene, const ScreenOut& screen, RasterOut& out, StageLog* log, ojson& polys) {
+void raster_range(const Scene& scene, const ScreenOut& screen, size_t b, size_t e, RasterOut& out, StageLog* log, ojson* polys) {
   Rasterizer<Mode> r(scene, out, log);
-  for (uint32_t k = 0; k < screen.size(); ++k) {
-    r.polygon(screen, k, log && log->polygon(screen.ids[k]) ? &polys : nullptr);
+  for (uint32_t k = uint32_t(b); k < e; ++k) {
+    r.polygon(screen, k, log && log->polygon(screen.ids[k]) ? polys : nullptr);
     out.offsets.push_back(uint32_t(out.spans.size()));
+  }
+}
+
+// An empty output, laid out for this screen list's attributes.
+void start(const Scene& scene, const ScreenOut& screen, RasterOut& out) {
+  out.clear();
+  out.layout = screen.layout;
+  out.perspective = screen.layout.count > 0 && scene.interpolation == Interpolation::Perspective;
+  out.stride = screen.layout.count + (out.perspective ? 1 : 0);
+}
+
+// Polygons are independent until the z-buffer: split the list into ranges, rasterize each on
+// its own thread (the first straight into `out`, the others into out.pieces), then append the
+// pieces in order, so the spans come out exactly as one thread would have made them.
+template <class Mode>
+void raster_all(const Scene& scene, const ScreenOut& screen, RasterOut& out, StageLog* log, ojson* polys) {
+  const Split parts = split(screen.size(), 2048, log != nullptr);
+  out.pieces.resize(parts.parts - 1);
+  run_parts(parts, [&](int k, size_t b, size_t e) {
+    RasterOut& into = k == 0 ? out : out.pieces[k - 1];
+    if (k > 0) start(scene, screen, into);
+    raster_range<Mode>(scene, screen, b, e, into, log, polys);
+  });
+  for (const RasterOut& piece : out.pieces) {
+    const uint32_t base = uint32_t(out.spans.size());
+    out.spans.insert(out.spans.end(), piece.spans.begin(), piece.spans.end());
+    out.attributes.insert(out.attributes.end(), piece.attributes.begin(), piece.attributes.end());
+    for (uint32_t end : piece.offsets) out.offsets.push_back(base + end);
   }
 }
 
 }  // namespace
 
-RasterOut raster_stage(const Scene& scene, const ScreenOut& screen, StageLog* log) {
-  RasterOut out;
-  out.layout = screen.layout;
-  out.perspective = screen.layout.count > 0 && scene.interpolation == Interpolation::Perspective;
-  out.stride = screen.layout.count + (out.perspective ? 1 : 0);
+RasterOut raster_stage(const Scene& scene, const ScreenOut& screen, StageLog* log, RasterOut out) {
+  if constexpr (!kTracing) log = nullptr;  // tracing compiled out: the traced branches below go too
+  start(scene, screen, out);
   out.offsets.reserve(screen.size() + 1);
   out.offsets.push_back(0);
-  ojson polys = ojson::array();
+  ojson polys = log ? ojson::array() : ojson();  // no allocation unless traced
   switch (scene.arithmetic) {
-    case Arithmetic::Exact: raster_all<ExactMode>(scene, screen, out, log, polys); break;
-    case Arithmetic::Float: raster_all<StepMode<float>>(scene, screen, out, log, polys); break;
-    case Arithmetic::Double: raster_all<StepMode<double>>(scene, screen, out, log, polys); break;
+    case Arithmetic::Exact: raster_all<ExactMode>(scene, screen, out, log, &polys); break;
+    case Arithmetic::Float: raster_all<StepMode<float>>(scene, screen, out, log, &polys); break;
+    case Arithmetic::Double: raster_all<StepMode<double>>(scene, screen, out, log, &polys); break;
   }
   if (log) {
     log->set("eq", ojson::array({"E16", "E17"}));

@@ -17,7 +17,10 @@ Reflection reflect(const Scene& scene, const Material& m, const dvec3& P, const 
     if (l.type == Light::Ambient) ambient += l.intensity;
   Reflection r;
   r.A = m.ka * ambient;
-  ojson lights = terms ? ojson::array() : ojson();  // no allocation unless traced
+  if (terms)  // the lights' terms go in as they are summed; A and S after them
+    *terms = {{"P", arr(P)}, {"N", arr(N)}, {"V", arr(V)}, {"V_from", "eye - P, normalised"},
+              {"material", {{"ka", m.ka}, {"kd", m.kd}, {"ks", m.ks}, {"n", m.n}}}, {"I_amb", arr(ambient)},
+              {"ka_I_amb", arr(m.ka * ambient)}, {"lights", ojson::array()}};
   for (const Light& l : scene.lights) {
     if (l.type == Light::Ambient) continue;
     const dvec3 L = l.type == Light::Point ? unit(l.position - P) : -l.direction;
@@ -30,16 +33,12 @@ Reflection reflect(const Scene& scene, const Material& m, const dvec3& P, const 
     const dvec3 specular = NL > 0 && RV > 0 ? l.intensity * m.ks * std::pow(RV, m.n) : dvec3(0.0);
     r.A += diffuse, r.S += specular;
     if (terms)
-      lights.push_back({{"type", l.type == Light::Point ? "point" : "directional"}, {"Ii", arr(l.intensity)},
+      (*terms)["lights"].push_back({{"type", l.type == Light::Point ? "point" : "directional"}, {"Ii", arr(l.intensity)},
                         {"L", arr(L)}, {"L_from", l.type == Light::Point ? "light position - P, normalised" : "-(light direction)"},
                         {"N_dot_L", NL}, {"R", arr(R)}, {"R_from", "2 (N.L) N - L"}, {"R_dot_V", RV},
                         {"kd_Ii_max0_NL", arr(diffuse)}, {"specular", arr(specular)}});
   }
-  if (terms)
-    *terms = {{"P", arr(P)}, {"N", arr(N)}, {"V", arr(V)}, {"V_from", "eye - P, normalised"},
-              {"material", {{"ka", m.ka}, {"kd", m.kd}, {"ks", m.ks}, {"n", m.n}}}, {"I_amb", arr(ambient)},
-              {"ka_I_amb", arr(m.ka * ambient)}, {"lights", lights}, {"A", arr(r.A)}, {"S", arr(r.S)},
-              {"I_is", "C * A + S (E24)"}};
+  if (terms) (*terms)["A"] = arr(r.A), (*terms)["S"] = arr(r.S), (*terms)["I_is"] = "C * A + S (E24)";
   return r;
 }
 

@@ -1,22 +1,27 @@
 // Step 5: perspective division (E14) and the viewport (E15).
+#include "pipeline/parallel.h"
 #include "pipeline/stages.h"
 #include "pipeline/transforms.h"
 
 namespace pt {
 
-ScreenOut screen_stage(const Scene& scene, const ClipOut& clip, StageLog* log) {
+ScreenOut screen_stage(const Scene& scene, const ClipOut& clip, StageLog* log, ScreenOut out) {
+  if constexpr (!kTracing) log = nullptr;  // tracing compiled out: the traced branches below go too
   const double W = scene.width, H = scene.height;
-  ScreenOut out;
-  out.vertices.reserve(clip.vertices.size());
-  out.offsets = clip.offsets;
+  out.clear();
+  out.offsets = clip.offsets;  // copies into the buffers kept from the last run
   out.ids = clip.ids;
   out.attributes = clip.attributes;  // unchanged: E26 divides them by w only where they are interpolated
   out.layout = clip.layout;
-  for (const ClipVertex& v : clip.vertices) {
-    const double inv_w = 1.0 / v.p.w;  // w >= h > 0 after the near plane
-    const double xs = v.p.x * inv_w, ys = v.p.y * inv_w, zs = v.p.z * inv_w;  // E14
-    out.vertices.push_back({(xs + 1) / 2 * W, (1 - ys) / 2 * H, zs, inv_w});   // E15
-  }
+  out.vertices.resize(clip.vertices.size());
+  parallel_for(clip.vertices.size(), 8192, log != nullptr, [&](size_t b, size_t e) {
+    for (size_t i = b; i < e; ++i) {
+      const dvec4& p = clip.vertices[i].p;
+      const double inv_w = 1.0 / p.w;  // w >= h > 0 after the near plane
+      const double xs = p.x * inv_w, ys = p.y * inv_w, zs = p.z * inv_w;  // E14
+      out.vertices[i] = {(xs + 1) / 2 * W, (1 - ys) / 2 * H, zs, inv_w};   // E15
+    }
+  });
   if (log) {
     log->set("eq", ojson::array({"E14", "E15"}));
     log->set("viewport", {{"width", scene.width}, {"height", scene.height}});

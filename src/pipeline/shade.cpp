@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "pipeline/parallel.h"
 #include "pipeline/reflection.h"
 #include "pipeline/stages.h"
 #include "pipeline/transforms.h"
@@ -42,13 +43,18 @@ Attributes used_by(const Attributes& a, Model m, bool textured) {
   return u;
 }
 
-// What a drawn polygon needs at every pixel.
-struct PolygonShading {
+// How an object's polygons are shaded.
+struct ObjectShading {
   Model model = Model::Unlit;
   const Material* material = nullptr;
-  Reflection flat;          // E25: A and S at the centroid
-  bool per_pixel = false;   // false: one colour for the whole polygon
-  dvec3 colour{0.0};        // when !per_pixel
+  bool per_pixel = false;  // false: one colour for the whole polygon
+};
+
+// What a drawn polygon needs at every pixel.
+struct PolygonShading {
+  ObjectShading how;
+  Reflection flat;    // E25: A and S at the centroid
+  dvec3 colour{0.0};  // when !how.per_pixel
 };
 
 class Shader {
@@ -56,48 +62,63 @@ class Shader {
   Shader(const Scene& scene, const Plan& plan, const WorldOut& world, const ScreenOut& screen, const RasterOut& raster,
          StageLog* log)
       : scene_(scene), world_(world), screen_(screen), raster_(raster), a_(raster.layout) {
-    polys_.resize(screen.size());
-    for (uint32_t k = 0; k < screen.size(); ++k) setup(k, plan, log);
+    for (const Object& obj : scene.objects) objects_.push_back(object_shading(obj, plan));
+    if (log)
+      for (uint32_t k = 0; k < screen.size(); ++k)
+        if (log->polygon(screen.ids[k])) record_polygon(k, *log);
   }
 
-  // The colour of span si's fragment at pixel column i; with `trace`, everything that went in.
-  dvec3 colour(uint32_t si, int32_t i, ojson* trace) const {
+  // What polygon k of the screen stage's list needs at every pixel; with `terms`, E25's terms.
+  // Made afresh when asked (E25 for a flat one), the same every time.
+  PolygonShading polygon(uint32_t k, ojson* terms = nullptr) const {
+    const uint32_t id = screen_.ids[k];
+    const Object& obj = scene_.objects[world_.topology.object[id]];
+    PolygonShading ps{objects_[world_.topology.object[id]], {}, {}};
+    if (ps.how.model == Model::Flat)
+      ps.flat = reflect(scene_, obj.material, world_.centroids[id], world_.face_normals[id], scene_.camera.eye, terms);
+    if (!ps.how.per_pixel) ps.colour = ps.how.model == Model::Flat ? ps.flat.I(obj.material.colour) : obj.material.colour;
+    return ps;
+  }
+
+  // The colour of span si's fragment at pixel column i, ps being its polygon's; with `trace`,
+  // everything that went in.
+  dvec3 colour(const PolygonShading& ps, uint32_t si, int32_t i, ojson* trace) const {
+    if (!ps.how.per_pixel && !trace) return ps.colour;
     const Span& s = raster_.spans[si];
-    const PolygonShading& ps = polys_[s.polygon];
-    if (!ps.per_pixel && !trace) return ps.colour;
+    const Material& material = *ps.how.material;
     double v[kMax];
     interpolate_at(raster_, si, i, v);
     const dvec2 uv = a_.uv >= 0 ? dvec2(v[a_.uv], v[a_.uv + 1]) : dvec2(0.0);
-    const dvec3 C = surface_colour(*ps.material, uv);
+    const dvec3 C = surface_colour(material, uv);
     ojson terms;
     dvec3 I;
-    switch (ps.model) {
+    switch (ps.how.model) {
       case Model::Unlit: I = C; break;
       case Model::Flat: I = ps.flat.I(C); break;
       case Model::Gouraud:
-        I = a_.I >= 0 && !ps.material->texture ? dvec3(v[a_.I], v[a_.I + 1], v[a_.I + 2])
-                                               : C * dvec3(v[a_.A], v[a_.A + 1], v[a_.A + 2]) + dvec3(v[a_.S], v[a_.S + 1], v[a_.S + 2]);
+        I = a_.I >= 0 && !material.texture ? dvec3(v[a_.I], v[a_.I + 1], v[a_.I + 2])
+                                           : C * dvec3(v[a_.A], v[a_.A + 1], v[a_.A + 2]) + dvec3(v[a_.S], v[a_.S + 1], v[a_.S + 2]);
         break;
       case Model::Phong: {
         const dvec3 N(v[a_.N], v[a_.N + 1], v[a_.N + 2]), P(v[a_.P], v[a_.P + 1], v[a_.P + 2]);
         // E22: the interpolated normal is shorter than 1 between the vertices: normalise it.
-        I = reflect(scene_, *ps.material, P, unit_or_zero(N), scene_.camera.eye, trace ? &terms : nullptr).I(C);
+        I = reflect(scene_, material, P, unit_or_zero(N), scene_.camera.eye, trace ? &terms : nullptr).I(C);
         if (trace) terms["N_interpolated"] = arr(N), terms["N_length"] = glm::length(N), terms["N_from"] = "interpolated (E22), normalised";
         break;
       }
     }
     if (trace) {
       const uint32_t id = screen_.ids[s.polygon];
-      *trace = record(id, ps.model, shading_name(ps.model));
+      *trace = record(id, ps.how.model, shading_name(ps.how.model));
       (*trace)["object"] = world_.topology.object[id];
-      const Attributes used = used_by(a_, ps.model, ps.material->texture != nullptr);
+      const Attributes used = used_by(a_, ps.how.model, material.texture != nullptr);
       if (used.I >= 0 || used.A >= 0 || used.N >= 0 || used.uv >= 0) {
         // E21 on each value; perspective-correct: on a/w and 1/w, then divided (E26).
         (*trace)["eq_interpolation"] = raster_.perspective ? ojson::array({"E21", "E26"}) : ojson::array({"E21"});
         (*trace)["xs"] = i + 0.5, (*trace)["xa"] = s.xa, (*trace)["xb"] = s.xb;
         (*trace)["values"] = used.named(v);
       }
-      if (ps.material->texture) (*trace)["texel"] = arr(C), (*trace)["uv"] = {uv.x, uv.y};
+      if (material.texture) (*trace)["texel"] = arr(C), (*trace)["uv"] = {uv.x, uv.y};
       if (!terms.is_null()) (*trace)["reflection"] = terms;
       (*trace)["colour"] = arr(I);
     }
@@ -107,8 +128,10 @@ class Shader {
   // The equations and the shading models of the polygons drawn, for the stage's header.
   ojson equations(bool perspective) const {
     bool any[4] = {}, values = false;
-    for (const PolygonShading& p : polys_) any[int(p.model)] = true, values |= p.per_pixel && p.model != Model::Flat;
-    for (const PolygonShading& p : polys_) values |= p.material->texture != nullptr;
+    for (const ObjectShading& o : drawn()) {
+      any[int(o.model)] = true;
+      values |= (o.per_pixel && o.model != Model::Flat) || o.material->texture != nullptr;
+    }
     ojson eqs = ojson::array();
     if (any[1] || any[2] || any[3]) eqs.push_back("E24");
     if (values) eqs.push_back("E21");  // intensities, normals or texture coordinates along spans
@@ -119,7 +142,7 @@ class Shader {
   }
   ojson models() const {
     bool any[4] = {};
-    for (const PolygonShading& p : polys_) any[int(p.model)] = true;
+    for (const ObjectShading& o : drawn()) any[int(o.model)] = true;
     ojson m = ojson::array();
     for (Model k : {Model::Unlit, Model::Flat, Model::Gouraud, Model::Phong})
       if (any[int(k)]) m.push_back(shading_name(k));
@@ -134,35 +157,46 @@ class Shader {
     return names[int(m)];
   }
 
-  void setup(uint32_t k, const Plan& plan, StageLog* log) {
+  ObjectShading object_shading(const Object& obj, const Plan& plan) const {
+    ObjectShading o;
+    o.material = &obj.material;
+    o.model = !plan.lighting || !scene_.lit(obj) ? Model::Unlit
+              : obj.shading == Shading::Gouraud  ? Model::Gouraud
+              : obj.shading == Shading::Phong    ? Model::Phong
+                                                 : Model::Flat;
+    o.per_pixel = obj.material.texture || o.model == Model::Gouraud || o.model == Model::Phong;
+    return o;
+  }
+
+  // The shading of each object with a polygon on the screen.
+  std::vector<ObjectShading> drawn() const {
+    std::vector<bool> seen(objects_.size());
+    std::vector<ObjectShading> out;
+    for (uint32_t id : screen_.ids) {
+      const uint32_t o = world_.topology.object[id];
+      if (!seen[o]) seen[o] = true, out.push_back(objects_[o]);
+    }
+    return out;
+  }
+
+  void record_polygon(uint32_t k, StageLog& log) const {
     const uint32_t id = screen_.ids[k];
     const Object& obj = scene_.objects[world_.topology.object[id]];
-    PolygonShading& ps = polys_[k];
-    ps.material = &obj.material;
-    ps.model = !plan.lighting || !scene_.lit(obj) ? Model::Unlit
-               : obj.shading == Shading::Gouraud  ? Model::Gouraud
-               : obj.shading == Shading::Phong    ? Model::Phong
-                                                  : Model::Flat;
-    ps.per_pixel = obj.material.texture || ps.model == Model::Gouraud || ps.model == Model::Phong;
-    const bool traced = log && log->polygon(id);
     ojson terms;
-    if (ps.model == Model::Flat)
-      ps.flat = reflect(scene_, obj.material, world_.centroids[id], world_.face_normals[id], scene_.camera.eye, traced ? &terms : nullptr);
-    if (!ps.per_pixel) ps.colour = ps.model == Model::Flat ? ps.flat.I(obj.material.colour) : obj.material.colour;
-    if (!traced) return;
-    ojson rec = record(id, ps.model, shading_name(ps.model));
-    if (ps.model == Model::Unlit) rec["why"] = "unlit: the material (or texel) colour as it is";
-    if (ps.model == Model::Flat) {
+    const PolygonShading ps = polygon(k, &terms);
+    ojson rec = record(id, ps.how.model, shading_name(ps.how.model));
+    if (ps.how.model == Model::Unlit) rec["why"] = "unlit: the material (or texel) colour as it is";
+    if (ps.how.model == Model::Flat) {
       rec["model"] = "E24", rec["at"] = "centroid";
       for (auto it = terms.begin(); it != terms.end(); ++it) rec[it.key()] = it.value();
       rec["N_from"] = "the polygon's face normal (E9's Newell normal, carried by E7)";
     }
-    if (ps.model == Model::Gouraud) rec["why"] = "E24 at each vertex (world stage), I interpolated along edges (E20) and spans (E21)";
-    if (ps.model == Model::Phong) rec["why"] = "N and P interpolated (E20, E21 applied to them), N normalised, E24 at each pixel (E22)";
+    if (ps.how.model == Model::Gouraud) rec["why"] = "E24 at each vertex (world stage), I interpolated along edges (E20) and spans (E21)";
+    if (ps.how.model == Model::Phong) rec["why"] = "N and P interpolated (E20, E21 applied to them), N normalised, E24 at each pixel (E22)";
     if (obj.material.texture) rec["C"] = std::string("the texel colour, per pixel (") + to_string(obj.material.texture->sampling) + " sampling)";
     else rec["C"] = arr(obj.material.colour);
-    if (!ps.per_pixel) rec["I"] = arr(ps.colour);
-    log->add(rec);
+    if (!ps.how.per_pixel) rec["I"] = arr(ps.colour);
+    log.add(rec);
   }
 
   const Scene& scene_;
@@ -170,7 +204,7 @@ class Shader {
   const ScreenOut& screen_;
   const RasterOut& raster_;
   const Attributes& a_;
-  std::vector<PolygonShading> polys_;
+  std::vector<ObjectShading> objects_;  // per object of the scene
 };
 
 // For the trace's pixel window: every fragment that reached each pixel, shaded as it would be
@@ -183,7 +217,7 @@ void trace_window(const Shader& shader, const RasterOut& raster, const ScreenOut
     for (int32_t i = s.first; i <= s.last; ++i) {
       if (!log.pixel(i, s.y)) continue;
       ojson rec;
-      shader.colour(si, i, &rec);
+      shader.colour(shader.polygon(s.polygon), si, i, &rec);
       rec["pixel"] = {i, s.y};
       rec["visible"] = depth.owner[size_t(s.y) * depth.width + i] == int32_t(si);
       fragments.push_back(rec);
@@ -191,6 +225,52 @@ void trace_window(const Shader& shader, const RasterOut& raster, const ScreenOut
   }
   log.count(fragments.size());
   log.set("window_fragments", fragments);
+}
+
+// The pixels of span si that it won (E19), into the frame. Gouraud's intensity, the common
+// case, is E21 written out here with the very operations interpolate_at does, on I alone.
+void shade_span(const Shader& shader, const PolygonShading& ps, const RasterOut& raster, uint32_t si, const int32_t* owner,
+                float* rgb) {
+  const Span& s = raster.spans[si];
+  const bool gouraud = ps.how.model == Model::Gouraud && !ps.how.material->texture && !raster.perspective;
+  const double* a = gouraud ? &raster.attributes[size_t(si) * 2 * raster.stride] + raster.layout.I : nullptr;
+  const double* b = gouraud ? a + raster.stride : nullptr;
+  for (int32_t i = s.first; i <= s.last; ++i) {
+    if (owner[i] != int32_t(si)) continue;  // a nearer fragment won this pixel
+    dvec3 c;
+    if (gouraud) {
+      const double xs = i + 0.5, wa = s.xb - xs, wb = xs - s.xa, d = s.xb - s.xa;
+      c = dvec3((a[0] * wa + b[0] * wb) / d, (a[1] * wa + b[1] * wb) / d, (a[2] * wa + b[2] * wb) / d);
+    } else {
+      c = shader.colour(ps, si, i, nullptr);
+    }
+    rgb[3 * i] = float(c.r), rgb[3 * i + 1] = float(c.g), rgb[3 * i + 2] = float(c.b);
+  }
+}
+
+// The rows of one band: the background where no fragment won, then each span's pixels that
+// it won, span by span in draw order.
+void shade_rows(const Shader& shader, const dvec3& background, const RasterOut& raster, const DepthOut& depth, RowBand band,
+                Frame& f) {
+  const float bg[3] = {float(background.r), float(background.g), float(background.b)};
+  for (int y = 0; y < f.height; ++y) {
+    if (!band.owns(y)) continue;
+    const size_t row = size_t(y) * f.width;
+    const int32_t* owner = &depth.owner[row];
+    float* rgb = &f.rgb[3 * row];
+    for (int32_t i = 0; i < f.width; ++i)
+      if (owner[i] < 0) rgb[3 * i] = bg[0], rgb[3 * i + 1] = bg[1], rgb[3 * i + 2] = bg[2];
+    std::copy_n(&depth.z[row], f.width, &f.depth[row]);
+  }
+  uint32_t current = UINT32_MAX;  // the polygon `ps` is for: spans come polygon by polygon
+  PolygonShading ps;
+  for (uint32_t si = 0; si < raster.spans.size(); ++si) {
+    const Span& s = raster.spans[si];
+    if (!band.owns(s.y)) continue;
+    if (s.polygon != current) ps = shader.polygon(s.polygon), current = s.polygon;
+    const size_t row = size_t(s.y) * f.width;
+    shade_span(shader, ps, raster, si, &depth.owner[row], &f.rgb[3 * row]);
+  }
 }
 
 }  // namespace
@@ -210,17 +290,14 @@ void interpolate_at(const RasterOut& raster, uint32_t si, int32_t i, double* v) 
 }
 
 Frame shade_stage(const Scene& scene, const Plan& plan, const WorldOut& world, const ScreenOut& screen,
-                  const RasterOut& raster, const DepthOut& depth, StageLog* log) {
+                  const RasterOut& raster, const DepthOut& depth, StageLog* log, Frame f) {
+  if constexpr (!kTracing) log = nullptr;  // tracing compiled out: the traced branches below go too
   const Shader shader(scene, plan, world, screen, raster, log);
-  Frame f;
   f.width = depth.width, f.height = depth.height;
   f.rgb.resize(size_t(f.width) * f.height * 3);
-  for (size_t p = 0; p < depth.owner.size(); ++p) {
-    const int32_t si = depth.owner[p];
-    const dvec3 c = si < 0 ? scene.background : shader.colour(uint32_t(si), int32_t(p % f.width), nullptr);
-    f.rgb[3 * p] = float(c.r), f.rgb[3 * p + 1] = float(c.g), f.rgb[3 * p + 2] = float(c.b);
-  }
-  f.depth = depth.z;
+  f.depth.resize(depth.z.size());
+  // Each pixel's colour depends on that pixel alone: the rows may be shared out.
+  for_row_bands(f.height, log != nullptr, [&](RowBand band) { shade_rows(shader, scene.background, raster, depth, band, f); });
   if (log) {
     log->set("eq", shader.equations(raster.perspective));
     log->set("shading", shader.models());

@@ -1,6 +1,8 @@
 // The lecture's pipeline, one function per step, each in the file named after it:
 //   out = stage(in, ..., recorder log or nullptr)
-// A null log means the stage is not traced and records nothing.
+// A null log means the stage is not traced and records nothing. `reuse` is the stage's output
+// of the previous run, if any: it is refilled in place, so its buffers need no new memory
+// (see types.h). Untraced, a stage may share its work out to several threads (parallel.h).
 #pragma once
 #include "pipeline/types.h"
 #include "plan/plan.h"
@@ -12,19 +14,20 @@ namespace pt {
 std::vector<bool> traced_vertices(const Topology& topology, const StageLog& log);
 
 
-WorldOut world_stage(const Scene& scene, const Plan& plan, StageLog* log);                  // E1-E5, E7, E8
-EyeOut eye_stage(const Scene& scene, const WorldOut& world, StageLog* log);                 // E6
-CullOut cull_stage(const Scene& scene, const WorldOut& world, const EyeOut& eye, StageLog* log);  // E9
+WorldOut world_stage(const Scene& scene, const Plan& plan, StageLog* log, WorldOut reuse = {});  // E1-E5, E7, E8
+EyeOut eye_stage(const Scene& scene, const WorldOut& world, StageLog* log, EyeOut reuse = {});     // E6
+CullOut cull_stage(const Scene& scene, const WorldOut& world, const EyeOut& eye, StageLog* log,
+                   CullOut reuse = {});                                                             // E9
 ClipOut clip_stage(const Scene& scene, const Plan& plan, const WorldOut& world, const EyeOut& eye,
-                   const CullOut& cull, StageLog* log);                                     // E10-E13
-ScreenOut screen_stage(const Scene& scene, const ClipOut& clip, StageLog* log);             // E14, E15
-RasterOut raster_stage(const Scene& scene, const ScreenOut& screen, StageLog* log);         // E16, E17
+                   const CullOut& cull, StageLog* log, ClipOut reuse = {});                         // E10-E13
+ScreenOut screen_stage(const Scene& scene, const ClipOut& clip, StageLog* log, ScreenOut reuse = {});  // E14, E15
+RasterOut raster_stage(const Scene& scene, const ScreenOut& screen, StageLog* log, RasterOut reuse = {});  // E16, E17
 DepthOut depth_stage(const Scene& scene, const Plan& plan, const ScreenOut& screen, const RasterOut& raster,
-                     StageLog* log);                                                        // E18, E19
+                     StageLog* log, DepthOut reuse = {});                                           // E18, E19
 // The attributes of span `span` at the centre of pixel column i (E21; E26 when perspective):
 // raster.layout.count values into v (room for raster.stride).
 void interpolate_at(const RasterOut& raster, uint32_t span, int32_t i, double* v);
 Frame shade_stage(const Scene& scene, const Plan& plan, const WorldOut& world, const ScreenOut& screen,
-                  const RasterOut& raster, const DepthOut& depth, StageLog* log);           // E24, E25
+                  const RasterOut& raster, const DepthOut& depth, StageLog* log, Frame reuse = {});  // E24, E25
 
 }  // namespace pt

@@ -83,10 +83,12 @@ dvec3 unit_or_zero(const dvec3& v) {
   return glm::normalize(v / m);
 }
 
-dvec3 newell_normal(const std::vector<dvec3>& p) {
+dvec3 newell_normal(const std::vector<dvec3>& p) { return newell_normal(p.data(), p.size()); }
+
+dvec3 newell_normal(const dvec3* p, size_t count) {
   dvec3 n(0.0);
   const dvec3 c = p[0];
-  for (size_t i = 1; i + 1 < p.size(); ++i) n += glm::cross(p[i] - c, p[i + 1] - c);
+  for (size_t i = 1; i + 1 < count; ++i) n += glm::cross(p[i] - c, p[i + 1] - c);
   return n;
 }
 

@@ -33,6 +33,7 @@ dvec3 unit_or_zero(const dvec3& v);
 
 // E9: Newell's normal of a polygon, Σ (Pi - C) x (Pi+1 - C) with C the first corner.
 dvec3 newell_normal(const std::vector<dvec3>& p);
+dvec3 newell_normal(const dvec3* p, size_t n);  // the same on n corners in a plain array
 
 // E11: the six boundary values, in the lecture's order (left, right, bottom, top, near, far).
 struct Boundaries {

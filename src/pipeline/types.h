@@ -1,6 +1,11 @@
 // The plain values handed from one stage to the next. A stage reads its inputs and returns
 // its output; it never reaches into another stage. Polygons are known everywhere by their id:
 // their index in draw order (objects in file order, parents before children, faces in order).
+//
+// A stage may be handed the output it made in the previous run, to refill: each output's
+// clear() empties it but keeps its buffers, so that a frame after the first allocates nothing
+// and touches no fresh pages (run_pipeline with a RunResult to reuse). clear() names every
+// vector of its struct: a new field must be added there too.
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -20,6 +25,7 @@ struct Topology {
   std::vector<uint32_t> first_vertex;  // per object: where its vertices start
   size_t vertices = 0;                 // all objects' vertices together
   size_t polygons() const { return object.size(); }
+  void clear() { corners.clear(), offsets.clear(), object.clear(), face.clear(), first_vertex.clear(), vertices = 0; }
 };
 
 // The values each vertex carries through clipping (E13) and rasterization (E20-E22, E26),
@@ -43,20 +49,28 @@ struct WorldOut {
   std::vector<dvec3> positions;     // world space, one per model vertex
   std::vector<dmat4> matrices;      // per object, M_world
   std::vector<double> orientation;  // per object: +1, or -1 where det(M_world) < 0 (a mirror)
-  std::vector<dvec3> face_normals;  // per polygon, unit, world space; empty when unlit
-  std::vector<dvec3> centroids;     // per polygon, world space; empty when unlit (E25)
+  // Per polygon, world space: the unit normal and the centroid (E25). Empty when unlit, and in
+  // an untraced run when no drawn object needs them (all Gouraud or Phong with the mesh's normals).
+  std::vector<dvec3> face_normals;
+  std::vector<dvec3> centroids;
   std::vector<dvec3> vertex_normals;  // per vertex, unit, world space (E23 or the mesh's, E7); empty unless needed
   std::vector<double> attributes;     // per vertex, the plan's Attributes slots one after another
+  void clear() {
+    topology.clear(), positions.clear(), matrices.clear(), orientation.clear(), face_normals.clear(), centroids.clear();
+    vertex_normals.clear(), attributes.clear();
+  }
 };
 
 // eye: world -> eye (E6). Same vertices, same topology.
 struct EyeOut {
   std::vector<dvec3> positions;
+  void clear() { positions.clear(); }
 };
 
 // cull: the polygons that face the viewer (E9), in draw order.
 struct CullOut {
   std::vector<uint32_t> visible;
+  void clear() { visible.clear(); }
 };
 
 // Polygons whose corners are stored one after another (clipping makes new vertices).
@@ -72,6 +86,7 @@ struct PolygonList {
     ids.push_back(id);
     offsets.push_back(uint32_t(vertices.size()));
   }
+  void clear() { vertices.clear(), attributes.clear(), layout = {}, offsets.assign(1, 0), ids.clear(); }
 };
 
 // clip: homogeneous clip coordinates (E10) after Sutherland-Hodgman (E11-E13); a new vertex's
@@ -79,7 +94,17 @@ struct PolygonList {
 struct ClipVertex {
   dvec4 p;
 };
-using ClipOut = PolygonList<ClipVertex>;
+struct ClipOut : PolygonList<ClipVertex> {
+  // Per vertex of the world stage, E10 and E11 done once for all the polygons that share it:
+  // its clip coordinates, and one bit per plane (left, right, bottom, top, near, far: bit 0 to
+  // 5) set where its boundary value is negative. Not filled for an object the plan rejects.
+  std::vector<dvec4> projected;
+  std::vector<uint8_t> outside;
+  // Untraced, with several threads: the polygons of the later ranges of the visible list, made
+  // on other threads and then appended to these. Kept only so that their buffers are reused.
+  std::vector<ClipOut> pieces;
+  void clear() { PolygonList<ClipVertex>::clear(), projected.clear(), outside.clear(); }
+};
 
 // screen: after the divide (E14) and the viewport (E15): pixel x, y and depth zs.
 struct ScreenVertex {
@@ -104,6 +129,10 @@ struct RasterOut {
   bool perspective = false;
   int stride = 0;  // layout.count, + 1 for 1/w when perspective
   std::vector<uint32_t> offsets;  // ScreenOut polygon k: spans[offsets[k] .. offsets[k+1])
+  // Untraced, with several threads: the spans of the later polygon ranges, made on other
+  // threads and then appended to these. Kept only so that their buffers are reused.
+  std::vector<RasterOut> pieces;
+  void clear() { spans.clear(), attributes.clear(), layout = {}, perspective = false, stride = 0, offsets.clear(); }
 };
 
 // depth: the z-buffer (E19), and which span last wrote each pixel (-1: background).

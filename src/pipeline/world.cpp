@@ -2,6 +2,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "pipeline/parallel.h"
 #include "pipeline/reflection.h"
 #include "pipeline/stages.h"
 #include "pipeline/transforms.h"
@@ -17,23 +18,42 @@ const char* step_eq(const std::string& kind) {
   return "E4";
 }
 
-Topology build_topology(const Scene& scene) {
-  Topology t;
+// Vertices and polygons per thread below which one thread does it all (pipeline/parallel.h).
+constexpr size_t kGrain = 4096;
+
+// The objects' faces one after another. An object's faces are consecutive runs of its corner
+// list, so its corners are copied in one go, shifted to the shared vertex numbering.
+void build_topology(const Scene& scene, Topology& t) {
+  t.clear();
   uint32_t base = 0;
   t.offsets.push_back(0);
   for (uint32_t o = 0; o < scene.objects.size(); ++o) {
     const Object& obj = scene.objects[o];
     t.first_vertex.push_back(base);
-    for (uint32_t f = 0; f < obj.face_count(); ++f) {
-      for (uint32_t k = obj.face_offsets[f]; k < obj.face_offsets[f + 1]; ++k) t.corners.push_back(base + obj.corners[k]);
-      t.offsets.push_back(uint32_t(t.corners.size()));
-      t.object.push_back(o);
-      t.face.push_back(f);
+    const uint32_t faces = uint32_t(obj.face_count());
+    if (faces) {
+      const uint32_t first = obj.face_offsets[0], start = uint32_t(t.corners.size());
+      for (uint32_t k = first; k < obj.face_offsets[faces]; ++k) t.corners.push_back(base + obj.corners[k]);
+      for (uint32_t f = 0; f < faces; ++f) t.offsets.push_back(start + obj.face_offsets[f + 1] - first);
+      t.object.insert(t.object.end(), faces, o);
+      for (uint32_t f = 0; f < faces; ++f) t.face.push_back(f);
     }
     base += uint32_t(obj.vertices.size());
   }
   t.vertices = base;
-  return t;
+}
+
+// E1 for every vertex of every object.
+void world_positions(const Scene& scene, WorldOut& out, bool serial) {
+  out.positions.resize(out.topology.vertices);
+  for (size_t o = 0; o < scene.objects.size(); ++o) {
+    const dmat4& m = out.matrices[o];
+    const std::vector<dvec3>& model = scene.objects[o].vertices;
+    dvec3* world = out.positions.data() + out.topology.first_vertex[o];
+    parallel_for(model.size(), kGrain, serial, [&](size_t b, size_t e) {
+      for (size_t v = b; v < e; ++v) world[v] = dvec3(m * dvec4(model[v], 1.0));
+    });
+  }
 }
 
 ojson object_json(const Object& obj, size_t index, const dmat4& world, bool normals) {
@@ -63,6 +83,8 @@ ojson object_json(const Object& obj, size_t index, const dmat4& world, bool norm
 // E23: a vertex's normal is the normalised sum of the unit normals of the polygons around it;
 // a mesh's own normals are carried to the world by the normal matrix instead (E7).
 void vertex_normals(const Scene& scene, const std::vector<dmat3>& nm, WorldOut& out, std::vector<ojson>* from) {
+  // The sums run polygon by polygon in draw order on one thread (a sum's rounding depends on
+  // its order); normalising is per vertex, so it may be split.
   const Topology& t = out.topology;
   out.vertex_normals.assign(t.vertices, dvec3(0.0));
   std::vector<std::vector<uint32_t>> around(from ? t.vertices : 0);
@@ -75,7 +97,8 @@ void vertex_normals(const Scene& scene, const std::vector<dmat3>& nm, WorldOut& 
   }
   for (size_t o = 0; o < scene.objects.size(); ++o) {
     const Object& obj = scene.objects[o];
-    for (size_t v = 0; v < obj.vertices.size(); ++v) {
+    parallel_for(obj.vertices.size(), kGrain, from != nullptr, [&](size_t b, size_t e) {
+    for (size_t v = b; v < e; ++v) {
       dvec3& n = out.vertex_normals[t.first_vertex[o] + v];
       if (!obj.normals.empty()) n = nm[o] * unit_or_zero(obj.normals[v]);
       n = unit_or_zero(n);  // zero for a vertex of zero-area polygons only: never lit by it
@@ -85,6 +108,7 @@ void vertex_normals(const Scene& scene, const std::vector<dmat3>& nm, WorldOut& 
             : ojson{{"eq", "E7"}, {"from", obj.surface ? "the surface's exact normal (" + std::string(obj.surface->kind == Surface::Sphere ? "position / radius" : "cross(dS/du, dS/dv)") + "), by the normal matrix"
                                                     : std::string("the scene's normal, by the normal matrix")}, {"model", arr(obj.normals[v])}};
     }
+    });
   }
 }
 
@@ -99,7 +123,7 @@ void vertex_attributes(const Scene& scene, const Plan& plan, WorldOut& out, std:
     if (plan.object_clip[o] == ObjectClip::Reject) continue;
     const Object& obj = scene.objects[o];
     const bool lit = scene.lit(obj), textured = obj.material.texture != nullptr;
-    for (size_t v = 0; v < obj.vertices.size(); ++v) {
+    auto vertex = [&](size_t v, ojson& terms) {
       const size_t id = t.first_vertex[o] + v;
       double* at = &out.attributes[id * a.count];
       auto put = [&](int slot, const auto& value) {
@@ -107,7 +131,6 @@ void vertex_attributes(const Scene& scene, const Plan& plan, WorldOut& out, std:
         for (int c = 0; c < value.length(); ++c) at[slot + c] = value[c];
       };
       if (lit && obj.shading == Shading::Gouraud) {
-        ojson terms;
         const Reflection r = reflect(scene, obj.material, out.positions[id], out.vertex_normals[id], scene.camera.eye,
                                      light ? &terms : nullptr);
         if (textured) put(a.A, r.A), put(a.S, r.S);
@@ -123,26 +146,45 @@ void vertex_attributes(const Scene& scene, const Plan& plan, WorldOut& out, std:
       }
       if (lit && obj.shading == Shading::Phong) put(a.N, out.vertex_normals[id]), put(a.P, out.positions[id]);
       if (textured) put(a.uv, obj.uv[v]);
-    }
+    };
+    parallel_for(obj.vertices.size(), kGrain, light != nullptr, [&](size_t b, size_t e) {
+      ojson terms;  // E24's terms when traced (reflect() overwrites them), made once, not per vertex
+      for (size_t v = b; v < e; ++v) vertex(v, terms);
+    });
   }
 }
 
 // E7: the model-space face normal carried by (M3^-1)^T stays perpendicular to the face.
-void face_normals(const Scene& scene, const std::vector<dmat3>& nm, WorldOut& out) {
+void face_normals(const Scene& scene, const std::vector<dmat3>& nm, WorldOut& out, bool serial) {
   const Topology& t = out.topology;
-  std::vector<dvec3> corners;
-  for (size_t p = 0; p < t.polygons(); ++p) {
-    const Object& obj = scene.objects[t.object[p]];
-    corners.clear();
-    dvec3 centroid(0.0);
-    for (uint32_t k = t.offsets[p]; k < t.offsets[p + 1]; ++k) {
-      corners.push_back(obj.vertices[t.corners[k] - t.first_vertex[t.object[p]]]);
-      centroid += out.positions[t.corners[k]];
+  out.face_normals.resize(t.polygons());
+  out.centroids.resize(t.polygons());
+  parallel_for(t.polygons(), kGrain, serial, [&](size_t b, size_t e) {
+    std::vector<dvec3> corners;  // one per thread, reused polygon after polygon
+    for (size_t p = b; p < e; ++p) {
+      const Object& obj = scene.objects[t.object[p]];
+      corners.clear();
+      dvec3 centroid(0.0);
+      for (uint32_t k = t.offsets[p]; k < t.offsets[p + 1]; ++k) {
+        corners.push_back(obj.vertices[t.corners[k] - t.first_vertex[t.object[p]]]);
+        centroid += out.positions[t.corners[k]];
+      }
+      const dvec3 n = nm[t.object[p]] * unit_or_zero(newell_normal(corners)) * (obj.front_ccw ? -1.0 : 1.0);
+      out.face_normals[p] = unit_or_zero(n);
+      out.centroids[p] = centroid / double(corners.size());
     }
-    const dvec3 n = nm[t.object[p]] * unit_or_zero(newell_normal(corners)) * (obj.front_ccw ? -1.0 : 1.0);
-    out.face_normals.push_back(unit_or_zero(n));
-    out.centroids.push_back(centroid / double(corners.size()));
+  });
+}
+
+// Face normals serve flat shading (E25) and E23's sums; a Gouraud or Phong object that brings
+// its own vertex normals needs none. An untraced run makes them only if a drawn object does.
+bool face_normals_needed(const Scene& scene, const Plan& plan) {
+  for (size_t o = 0; o < scene.objects.size(); ++o) {
+    const Object& obj = scene.objects[o];
+    if (plan.object_clip[o] == ObjectClip::Reject || !scene.lit(obj)) continue;
+    if (obj.shading == Shading::Flat || obj.normals.empty()) return true;
   }
+  return false;
 }
 
 }  // namespace
@@ -156,18 +198,16 @@ std::vector<bool> traced_vertices(const Topology& t, const StageLog& log) {
   return wanted;
 }
 
-WorldOut world_stage(const Scene& scene, const Plan& plan, StageLog* log) {
-  WorldOut out;
-  out.topology = build_topology(scene);
+WorldOut world_stage(const Scene& scene, const Plan& plan, StageLog* log, WorldOut out) {
+  if constexpr (!kTracing) log = nullptr;  // tracing compiled out: the traced branches below go too
+  out.clear();
+  build_topology(scene, out.topology);
   out.matrices = world_matrices(scene);  // E5
-  for (size_t o = 0; o < scene.objects.size(); ++o) {
-    const dmat4& m = out.matrices[o];
-    out.orientation.push_back(glm::determinant(dmat3(m)) < 0 ? -1.0 : 1.0);
-    for (const dvec3& v : scene.objects[o].vertices) out.positions.push_back(dvec3(m * dvec4(v, 1.0)));  // E1
-  }
+  for (const dmat4& m : out.matrices) out.orientation.push_back(glm::determinant(dmat3(m)) < 0 ? -1.0 : 1.0);
+  world_positions(scene, out, log != nullptr);  // E1
   std::vector<dmat3> nm;
   for (const dmat4& m : out.matrices) nm.push_back(normal_matrix(m));
-  if (plan.lighting) face_normals(scene, nm, out);
+  if (plan.lighting && (log || face_normals_needed(scene, plan))) face_normals(scene, nm, out, log != nullptr);
   std::vector<ojson> normal_from, light;
   if (log) normal_from.resize(plan.vertex_normals ? out.topology.vertices : 0), light.resize(out.topology.vertices);
   if (plan.vertex_normals) vertex_normals(scene, nm, out, log ? &normal_from : nullptr);

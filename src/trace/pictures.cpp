@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <stdexcept>
 
@@ -13,6 +14,7 @@
 #include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/imageio.h>
 
+#include "pipeline/parallel.h"
 #include "pipeline/reflection.h"
 #include "pipeline/stages.h"
 #include "pipeline/transforms.h"
@@ -1072,12 +1074,16 @@ void draw_pictures(const Scene& scene, const Plan& plan, const RunResult& result
   if (!any) return;
   const Context c{scene, plan, result.stages, result.frame, any->filter(), rec.dir(),
                   perspective(scene.camera, double(scene.width) / scene.height)};
-  auto stage = [&](Stage s, auto&& draw) {
-    StageLog* log = rec.stage(s);
-    if (!log) return;
-    const std::string folder = log->json_name();
-    std::filesystem::create_directories(rec.dir() + "/" + folder);
-    log->set("pictures", draw(folder));
+  // Each stage's pictures are drawn from the stage outputs alone, into files of their own: they
+  // are drawn on as many threads as there are, and named in their stage's header in order.
+  struct Task {
+    Stage stage;
+    std::function<ojson(const std::string&)> draw;
+    ojson pictures;
+  };
+  std::vector<Task> tasks;
+  auto stage = [&](Stage s, std::function<ojson(const std::string&)> draw) {
+    if (rec.stage(s)) tasks.push_back({s, std::move(draw), {}});
   };
   stage(Stage::Eye, [&](const std::string& f) { return ojson::array({eye_picture(c, f, EyeAxis::Top), eye_picture(c, f, EyeAxis::Side)}); });
   stage(Stage::Cull, [&](const std::string& f) { return ojson::array({cull_picture(c, f)}); });
@@ -1093,6 +1099,9 @@ void draw_pictures(const Scene& scene, const Plan& plan, const RunResult& result
   });
   stage(Stage::Depth, [&](const std::string& f) { return ojson::array({depth_picture(c, f)}); });
   stage(Stage::Shade, [&](const std::string& f) { return ojson::array({shade_picture(c, f)}); });
+  for (const Task& t : tasks) std::filesystem::create_directories(rec.dir() + "/" + rec.stage(t.stage)->json_name());
+  for_each_task(tasks.size(), false, [&](size_t i) { tasks[i].pictures = tasks[i].draw(rec.stage(tasks[i].stage)->json_name()); });
+  for (Task& t : tasks) rec.stage(t.stage)->set("pictures", std::move(t.pictures));
 }
 
 }  // namespace pt

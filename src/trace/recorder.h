@@ -3,6 +3,7 @@
 #pragma once
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <set>
 #include <string>
@@ -13,6 +14,14 @@
 namespace pt {
 
 using ojson = nlohmann::ordered_json;
+
+// Tracing can be compiled out (cmake -DPIPETRACE_TRACING=OFF), only to measure what an untraced
+// run pays for being traceable: each stage starts with `if constexpr (!kTracing) log = nullptr;`,
+// so the compiler drops every traced branch (tools/bench-tracing-overhead compares the two).
+#ifndef PIPETRACE_TRACING
+#define PIPETRACE_TRACING 1
+#endif
+inline constexpr bool kTracing = PIPETRACE_TRACING;
 
 enum class Stage : int { World, Eye, Cull, Clip, Screen, Raster, Depth, Shade };
 constexpr int kStageCount = 8;
@@ -31,9 +40,13 @@ constexpr size_t kMaxTraceRecords = 2'000'000;
 constexpr size_t kMaxSnapshots = 2000;
 constexpr size_t kMaxSnapshotPixels = size_t(1) << 30;  // about 4 GiB of float depths
 
+class SnapshotWriter;  // recorder.cpp: writes z-buffer snapshots on other threads
+
 class StageLog {
  public:
-  StageLog(Stage s, const TraceFilter& f, std::string dir) : stage_(s), filter_(f), dir_(std::move(dir)) {}
+  // `writer`: where snapshots go to be written (none: written at once, on this thread).
+  StageLog(Stage s, const TraceFilter& f, std::string dir, SnapshotWriter* writer = nullptr)
+      : stage_(s), filter_(f), dir_(std::move(dir)), writer_(writer) {}
   bool polygon(uint32_t id) const { return !filter_.polygons || filter_.polygons->count(id); }
   bool pixel(int i, int j) const;
   bool window_overlaps(int x0, int x1, int j) const;  // does [x0, x1] on row j meet the window
@@ -44,6 +57,8 @@ class StageLog {
   void count(size_t n);  // n more entries nested in a record (e.g. fragments): they count too
   // A picture of the z-buffer beside this stage's JSON, as EXR (raw depths) and PNG (grey:
   // zlo white, zhi dark, empty black); returns the two paths relative to the trace folder.
+  // The files are written from a copy of z, perhaps on another thread, by the time
+  // Recorder::write_stages returns.
   ojson depth_snapshot(const std::string& name, int w, int h, const std::vector<float>& z, double zlo, double zhi);
 
   Stage stage() const { return stage_; }
@@ -55,6 +70,7 @@ class StageLog {
   Stage stage_;
   const TraceFilter& filter_;
   std::string dir_;
+  SnapshotWriter* writer_;
   ojson header_ = ojson::object();
   ojson records_ = ojson::array();
   std::vector<std::string> files_;
@@ -63,20 +79,23 @@ class StageLog {
 
 class Recorder {
  public:
-  Recorder() = default;  // records nothing: the untraced render
+  Recorder();  // records nothing: the untraced render
   Recorder(std::string dir, TraceFilter filter);
+  ~Recorder();
   Recorder(const Recorder&) = delete;  // each StageLog refers to this recorder's filter
   Recorder& operator=(const Recorder&) = delete;
   bool on() const { return !dir_.empty(); }
   StageLog* stage(Stage s);
   const std::string& dir() const { return dir_; }
   ojson filter_json() const;  // what this trace was narrowed to, for the manifest
-  // Writes every stage's JSON; the manifest (trace.json) is written last by the caller.
+  // Finishes writing the snapshots, then writes every stage's JSON; the manifest (trace.json)
+  // is written last by the caller.
   ojson write_stages(const std::array<bool, kStageCount>& ran);
 
  private:
   std::string dir_;
   TraceFilter filter_;
+  std::unique_ptr<SnapshotWriter> snapshots_;
   std::vector<StageLog> logs_;
 };
 

@@ -9,7 +9,7 @@
 
 namespace pt {
 
-CullOut cull_stage(const Scene& scene, const WorldOut& world, const EyeOut& eye, StageLog* log) {
+CullOut cull_stage(const Scene& scene, const WorldOut& world, const EyeOut& eye, StageLog* log, CullOut /*reuse*/) {
   const Topology& t = world.topology;
   CullOut out;
   out.visible.reserve(t.polygons());

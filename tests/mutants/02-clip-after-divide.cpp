@@ -83,7 +83,7 @@ void clip_plane(int plane, const Attributes& layout, const std::vector<Corner>& 
 }  // namespace
 
 ClipOut clip_stage(const Scene& scene, const Plan& plan, const WorldOut& world, const EyeOut& eye,
-                   const CullOut& cull, StageLog* log) {
+                   const CullOut& cull, StageLog* log, ClipOut /*reuse*/) {
   const dmat4 P = perspective(scene.camera, double(scene.width) / scene.height);  // E10
   if (log) {
     log->set("eq", ojson::array({"E10", "E11", "E12", "E13"}));

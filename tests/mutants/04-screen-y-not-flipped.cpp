@@ -9,7 +9,7 @@
 
 namespace pt {
 
-ScreenOut screen_stage(const Scene& scene, const ClipOut& clip, StageLog* log) {
+ScreenOut screen_stage(const Scene& scene, const ClipOut& clip, StageLog* log, ScreenOut /*reuse*/) {
   const double W = scene.width, H = scene.height;
   ScreenOut out;
   out.vertices.reserve(clip.vertices.size());

@@ -233,7 +233,7 @@ void raster_all(const Scene& scene, const ScreenOut& screen, RasterOut& out, Sta
 
 }  // namespace
 
-RasterOut raster_stage(const Scene& scene, const ScreenOut& screen, StageLog* log) {
+RasterOut raster_stage(const Scene& scene, const ScreenOut& screen, StageLog* log, RasterOut /*reuse*/) {
   RasterOut out;
   out.layout = screen.layout;
   out.perspective = screen.layout.count > 0 && scene.interpolation == Interpolation::Perspective;

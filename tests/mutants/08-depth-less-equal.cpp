@@ -36,7 +36,7 @@ struct DepthQuantizer {
 }  // namespace
 
 DepthOut depth_stage(const Scene& scene, const Plan& plan, const ScreenOut& screen, const RasterOut& raster,
-                     StageLog* log) {
+                     StageLog* log, DepthOut /*reuse*/) {
   DepthOut d;
   d.width = scene.width, d.height = scene.height;
   d.z.assign(size_t(d.width) * d.height, 1.0f);  // E19: start at the far plane

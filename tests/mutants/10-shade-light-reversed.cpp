@@ -253,7 +253,7 @@ void interpolate_at(const RasterOut& raster, uint32_t si, int32_t i, double* v) 
 }
 
 Frame shade_stage(const Scene& scene, const Plan& plan, const WorldOut& world, const ScreenOut& screen,
-                  const RasterOut& raster, const DepthOut& depth, StageLog* log) {
+                  const RasterOut& raster, const DepthOut& depth, StageLog* log, Frame /*reuse*/) {
   const Shader shader(scene, plan, world, screen, raster, log);
   Frame f;
   f.width = depth.width, f.height = depth.height;

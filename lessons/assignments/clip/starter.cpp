@@ -72,8 +72,10 @@ void clip_plane(int plane, const Attributes& layout, const std::vector<Corner>& 
 
 }  // namespace
 
+// The last argument is this stage's output of the previous run, handed back so that its buffers
+// can be refilled (the reference does, to save allocating them anew each frame). You may ignore it.
 ClipOut clip_stage(const Scene& scene, const Plan& plan, const WorldOut& world, const EyeOut& eye,
-                   const CullOut& cull, StageLog* log) {
+                   const CullOut& cull, StageLog* log, ClipOut /*reuse*/) {
   const dmat4 P = perspective(scene.camera, double(scene.width) / scene.height);  // E10
   if (log) {
     log->set("eq", ojson::array({"E10", "E11", "E12", "E13"}));

@@ -11,7 +11,9 @@
 
 namespace pt {
 
-CullOut cull_stage(const Scene& scene, const WorldOut& world, const EyeOut& eye, StageLog* log) {
+// The last argument is this stage's output of the previous run, handed back so that its buffers
+// can be refilled (the reference does, to save allocating them anew each frame). You may ignore it.
+CullOut cull_stage(const Scene& scene, const WorldOut& world, const EyeOut& eye, StageLog* log, CullOut /*reuse*/) {
   const Topology& t = world.topology;
   CullOut out;
   out.visible.reserve(t.polygons());

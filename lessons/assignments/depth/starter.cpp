@@ -40,8 +40,10 @@ struct DepthQuantizer {
 
 }  // namespace
 
+// The last argument is this stage's output of the previous run, handed back so that its buffers
+// can be refilled (the reference does, to save allocating them anew each frame). You may ignore it.
 DepthOut depth_stage(const Scene& scene, const Plan& plan, const ScreenOut& screen, const RasterOut& raster,
-                     StageLog* log) {
+                     StageLog* log, DepthOut /*reuse*/) {
   DepthOut d;
   d.width = scene.width, d.height = scene.height;
   d.z.assign(size_t(d.width) * d.height, 1.0f);  // E19: start at the far plane (given)

@@ -30,7 +30,9 @@ struct Corner {
 
 }  // namespace
 
-RasterOut raster_stage(const Scene& scene, const ScreenOut& screen, StageLog* log) {
+// The last argument is this stage's output of the previous run, handed back so that its buffers
+// can be refilled (the reference does, to save allocating them anew each frame). You may ignore it.
+RasterOut raster_stage(const Scene& scene, const ScreenOut& screen, StageLog* log, RasterOut /*reuse*/) {
   RasterOut out;
   out.layout = screen.layout;
   out.perspective = screen.layout.count > 0 && scene.interpolation == Interpolation::Perspective;

@@ -11,7 +11,9 @@
 
 namespace pt {
 
-ScreenOut screen_stage(const Scene& scene, const ClipOut& clip, StageLog* log) {
+// The last argument is this stage's output of the previous run, handed back so that its buffers
+// can be refilled (the reference does, to save allocating them anew each frame). You may ignore it.
+ScreenOut screen_stage(const Scene& scene, const ClipOut& clip, StageLog* log, ScreenOut /*reuse*/) {
   const double W = scene.width, H = scene.height;
   ScreenOut out;
   out.vertices.reserve(clip.vertices.size());

@@ -241,8 +241,10 @@ void interpolate_at(const RasterOut& raster, uint32_t si, int32_t i, double* v) 
     for (int c = 0; c < raster.layout.count; ++c) v[c] /= v[raster.layout.count];
 }
 
+// The last argument is this stage's output of the previous run, handed back so that its buffers
+// can be refilled (the reference does, to save allocating them anew each frame). You may ignore it.
 Frame shade_stage(const Scene& scene, const Plan& plan, const WorldOut& world, const ScreenOut& screen,
-                  const RasterOut& raster, const DepthOut& depth, StageLog* log) {
+                  const RasterOut& raster, const DepthOut& depth, StageLog* log, Frame /*reuse*/) {
   const Shader shader(scene, plan, world, screen, raster, log);
   Frame f;
   f.width = depth.width, f.height = depth.height;
