@@ -1,10 +1,16 @@
 #include "cli/bench.h"
 
 #include <algorithm>
+#include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <filesystem>
+#include <thread>
 
+#include "pipeline/parallel.h"
 #include "pipeline/pipeline.h"
+#include "pipeline/transforms.h"
+#include "scene/sphere.h"
 
 namespace pt {
 namespace {
@@ -31,6 +37,86 @@ std::array<double, kStageCount + 1> measure(const Scene& scene, const Plan& plan
   return m;
 }
 
+// ---- bench --scaling
+
+// The issue's sphere series: frequencies giving about 1k, 10k, 100k and 1M triangles (20 f^2),
+// with Mesa llvmpipe's time for the same draw calls, one thread, 1024 x 1024 (from the issue).
+struct SeriesRow {
+  int frequency;
+  double llvmpipe_cull_ms, llvmpipe_nocull_ms;
+};
+constexpr SeriesRow kSeries[] = {{7, 3.1, 4.6}, {22, 5.2, 10.1}, {71, 10.5, 24.7}, {224, 48.7, 85.5}};
+constexpr int kLlvmpipeSize = 1024;
+// A 1M-triangle run takes long enough that a few runs give a steady median.
+constexpr size_t kManyTriangles = 500'000;
+constexpr int kRunsForMany = 5;
+
+struct Timing {
+  std::array<double, kStageCount> stage{};  // median seconds per stage
+  double total = 0;                         // median wall time of the whole run_pipeline call
+  double cpu = 0;                           // median CPU time of the process in that call, all threads
+  size_t fragments = 0;                     // pixels written by the raster stage (span pixels)
+};
+
+double cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
+size_t span_pixels(const RasterOut& raster) {
+  size_t n = 0;
+  for (const Span& s : raster.spans) n += size_t(s.last - s.first + 1);
+  return n;
+}
+
+// Untraced runs of the same scene and plan: only the pipeline is timed, the scene is built.
+Timing time_untraced(const Scene& scene, const Plan& plan, int runs) {
+  std::array<std::vector<double>, kStageCount> stage;
+  std::vector<double> total, cpu;
+  Timing out;
+  Recorder off;
+  RunResult result;  // kept from run to run, as a renderer keeps its buffers between frames
+  for (int r = 0; r <= runs; ++r) {  // run 0 warms up (allocates and first touches the buffers), not counted
+    const auto t0 = std::chrono::steady_clock::now();
+    const double c0 = cpu_seconds();
+    run_pipeline(scene, plan, off, result);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (r == 0) {
+      out.fragments = span_pixels(result.stages.raster);
+      continue;
+    }
+    total.push_back(seconds);
+    cpu.push_back(cpu_seconds() - c0);
+    for (int s = 0; s < kStageCount; ++s) stage[s].push_back(result.seconds[s]);
+  }
+  out.total = median(total);
+  out.cpu = median(cpu);
+  for (int s = 0; s < kStageCount; ++s) out.stage[s] = median(stage[s]);
+  return out;
+}
+
+void print_header(const ScalingOptions& o) {
+  std::printf("pipetrace bench --scaling: an icosphere of radius 1, its centre 3 units in front of the eye (D = 1, F = 10,\n"
+              "h = 0.5), Gouraud-lit by one point light and ambient (ks > 0), depth-tested; untraced, draw calls only (each\n"
+              "scene and plan is built before timing); per row the median of %d runs after one warm-up run (%d for more than\n"
+              "%zu triangles); %u hardware threads. llvmpipe: Mesa's rasterizer, one thread, 1024 x 1024 (issue 6).\n\n",
+              o.runs, std::min(o.runs, kRunsForMany), kManyTriangles, std::thread::hardware_concurrency());
+  std::printf("%5s %9s %4s %3s", "size", "triangles", "cull", "thr");
+  for (int s = 0; s < kStageCount; ++s) std::printf(" %7s", stage_name(Stage(s)));
+  std::printf(" %8s %7s %8s %7s %9s %8s %6s\n", "total ms", "cpu ms", "Mtri/s", "Mfrag/s", "fragments", "llvmpipe", "ratio");
+}
+
+void print_row(int size, size_t triangles, bool cull, int threads, const Timing& t, double llvmpipe_ms) {
+  std::printf("%5d %9zu %4s %3d", size, triangles, cull ? "on" : "off", threads);
+  for (double s : t.stage) std::printf(" %7.2f", s * 1e3);
+  std::printf(" %8.2f %7.2f %7.2f %8.1f %9zu", t.total * 1e3, t.cpu * 1e3, triangles / t.total / 1e6, t.fragments / t.total / 1e6,
+              t.fragments);
+  if (llvmpipe_ms > 0) std::printf(" %8.1f %6.2f\n", llvmpipe_ms, t.total * 1e3 / llvmpipe_ms);
+  else std::printf(" %8s %6s\n", "-", "-");
+  std::fflush(stdout);
+}
+
 }  // namespace
 
 int run_bench(const Scene& scene, const Plan& plan, int runs) {
@@ -45,6 +131,82 @@ int run_bench(const Scene& scene, const Plan& plan, int runs) {
   std::printf("%-8s %12s %12s\n", "stage", "untraced ms", "traced ms");
   for (int s = 0; s <= kStageCount; ++s)
     std::printf("%-8s %12.3f %12.3f\n", s < kStageCount ? stage_name(Stage(s)) : "total", off[s] * 1e3, on[s] * 1e3);
+  return 0;
+}
+
+Scene bench_sphere_scene(int frequency, bool cull, int size) {
+  Scene s;
+  s.file = "icosphere (bench --scaling)";
+  s.width = s.height = size;
+  s.background = {0.05, 0.05, 0.08};
+  s.camera.eye = {0, 0, 0}, s.camera.target = {0, 0, 1}, s.camera.up = {0, 1, 0};
+  s.camera.D = 1, s.camera.F = 10, s.camera.h = 0.5;
+  s.shading = Shading::Gouraud;
+  s.lights = {{Light::Ambient, {0.15, 0.15, 0.15}}, {Light::Point, {1, 1, 1}, {-3, 4, -2}}};
+  const TriMesh mesh = icosphere(1.0, frequency);
+  Object o;
+  o.name = "icosphere", o.path = "bench --scaling";
+  o.transform = {{"translate", ojson::array({0, 0, 3}), translation({0, 0, 3})}};
+  o.local = o.still = o.transform[0].matrix;
+  o.material.colour = {0.9, 0.45, 0.2};
+  o.material.ka = 1, o.material.kd = 0.8, o.material.ks = 0.4, o.material.n = 20;
+  o.shading = Shading::Gouraud;
+  o.cull = cull;
+  o.vertices = mesh.vertices;
+  o.normals = mesh.normals;  // the sphere's exact normals, carried by the normal matrix (E7)
+  o.corners = mesh.corners;
+  for (size_t f = 0; f <= mesh.triangles(); ++f) o.face_offsets.push_back(uint32_t(3 * f));
+  s.objects.push_back(std::move(o));
+  return s;
+}
+
+ScalingOptions scaling_options(int runs, const std::string& sizes) {
+  ScalingOptions o;
+  o.runs = runs;
+  if (sizes.empty()) return o;
+  o.sizes.clear();
+  size_t at = 0;
+  while (at <= sizes.size()) {
+    const size_t comma = std::min(sizes.find(',', at), sizes.size());
+    const std::string s = sizes.substr(at, comma - at);
+    size_t used = 0;
+    int v = 0;
+    try {
+      v = std::stoi(s, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (s.empty() || used != s.size() || v < 16 || v > 8192)
+      throw InputError("--sizes: \"" + s + "\" is not an image size from 16 to 8192 pixels; write e.g. --sizes 256,512,1024");
+    o.sizes.push_back(v);
+    at = comma + 1;
+  }
+  return o;
+}
+
+int run_scaling_bench(const ScalingOptions& options) {
+  print_header(options);
+  // One thread, as llvmpipe was timed, and then every thread the machine has.
+  std::vector<int> thread_counts{1};
+  if (pipeline_threads() > 1) thread_counts.push_back(pipeline_threads());
+  for (int size : options.sizes)
+    for (const SeriesRow& row : kSeries)
+      for (bool cull : {true, false}) {
+        const Scene scene = bench_sphere_scene(row.frequency, cull, size);
+        Plan plan = make_plan(scene);
+        // The issue's scene is depth-tested, as llvmpipe's is. The planner would leave the test
+        // out for one closed convex object with culling (seed 000) where it can prove the
+        // convexity cheaply (here the 1k sphere): keep it, so every row does the same work.
+        plan.depth_test = true;
+        const size_t triangles = scene.polygon_count();
+        const int runs = triangles > kManyTriangles ? std::min(options.runs, kRunsForMany) : options.runs;
+        const double llvmpipe = size == kLlvmpipeSize ? (cull ? row.llvmpipe_cull_ms : row.llvmpipe_nocull_ms) : 0.0;
+        for (int threads : thread_counts) {
+          set_pipeline_threads(threads);
+          print_row(size, triangles, cull, threads, time_untraced(scene, plan, runs), llvmpipe);
+        }
+      }
+  set_pipeline_threads(0);
   return 0;
 }
 

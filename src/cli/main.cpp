@@ -116,7 +116,8 @@ int main(int argc, char** argv) {
   auto* trace = app.add_subcommand("trace", "render SCENE and write a trace of every stage into DIR");
   auto* bench = app.add_subcommand("bench", "time each stage of SCENE, median of several runs, tracing off and on");
   for (auto* c : {render, trace, bench}) {
-    c->add_option("scene", scene_path, "scene file (.json)")->required();
+    auto* scene_option = c->add_option("scene", scene_path, "scene file (.json)");
+    if (c != bench) scene_option->required();  // bench --scaling builds its own scenes
     c->add_flag("--full-plan", full, "run every stage on everything, skipping nothing the planner could skip");
   }
   std::string frames;
@@ -131,6 +132,10 @@ int main(int argc, char** argv) {
   bool pictures = true;
   trace->add_flag("--pictures,!--no-pictures", pictures, "draw each traced stage's state as PNG pictures beside its JSON (default: on)");
   bench->add_option("--runs", runs, "runs per measurement (the median is shown)")->check(CLI::Range(1, 1000));
+  bool scaling = false;
+  std::string sizes;
+  bench->add_flag("--scaling", scaling, "instead of SCENE: the speed benchmark, icospheres of 1k to 1M triangles, culling on and off");
+  bench->add_option("--sizes", sizes, "with --scaling: the square image sizes, e.g. 256,512,1024 (default 1024)");
   // The accuracy knobs (scene/knobs.h), each overriding the scene's own setting.
   std::map<std::string, std::string> knob;
   for (auto* c : {render, trace, bench}) {
@@ -175,6 +180,15 @@ int main(int argc, char** argv) {
       if (ij.size() != 2) throw InputError("--pixel: expected I,J, e.g. --pixel 12,7");
       return explain_pixel(trace_dir, int(parse_int(ij[0], "--pixel")), int(parse_int(ij[1], "--pixel")), as_json);
     }
+    if (bench->parsed() && (scaling || !sizes.empty())) {  // the scenes, built in code
+      if (!scaling) throw InputError("bench: --sizes goes with --scaling");
+      if (!scene_path.empty()) throw InputError("bench: give either a SCENE file or --scaling, not both");
+      bool knobs = full || accuracy;
+      for (const auto& [name, value] : knob) knobs |= !value.empty();
+      if (knobs) throw InputError("bench --scaling: its scenes are fixed (the issue's); --accuracy, --full-plan and knobs such as --shading go with a SCENE file");
+      return run_scaling_bench(scaling_options(runs, sizes));
+    }
+    if (bench->parsed() && scene_path.empty()) throw InputError("bench: give a SCENE file, or --scaling for the built-in sphere series");
     Scene scene = load_scene(scene_path);
     for (const std::string& name : knob_names())  // CLI11 has checked the names
       if (!knob[name].empty()) set_knob(scene, name, knob[name]);
