@@ -490,3 +490,26 @@ TEST_CASE("--tessellation: the trace records the override and the world stage wh
   CHECK(bad.code == 1);
   CHECK(bad.err.find("no curved surface") != std::string::npos);
 }
+
+TEST_CASE("trace: without --snapshot-every a scene of more than 200 polygons keeps to about 200 z-buffer snapshots") {
+  Scratch s("snapshot-default");
+  // --tessellation 3: 64 * 9 - 24 = 552 triangles (above), so a snapshot every ceil(552 / 200) = 3.
+  Run r = pipetrace("trace " + quote(kTeapotScene) + " -o " + quote(s / "out") + " --tessellation 3 --stages depth --no-pictures", s);
+  REQUIRE_MESSAGE(r.code == 0, r.err);
+  CHECK(read_json(s / "out/trace.json")["trace_filter"]["snapshot_every"] == 3);
+  const nlohmann::json depth = read_json(s / "out/07-depth.json");
+  size_t snapshots = 0, k = 0;
+  for (const nlohmann::json& rec : depth["records"]) {
+    ++k;
+    if (!rec.contains("snapshot")) continue;
+    ++snapshots;
+    CHECK(k % 3 == 0);
+  }
+  CHECK(snapshots == (k - 1) / 3);  // never after the last polygon: that one is "final"
+  Run all = pipetrace("trace " + quote(kTeapotScene) + " -o " + quote(s / "all") + " --tessellation 3 --stages depth --no-pictures --snapshot-every 1", s);
+  REQUIRE_MESSAGE(all.code == 0, all.err);
+  CHECK(read_json(s / "all/trace.json")["trace_filter"]["snapshot_every"] == 1);
+  Run small = pipetrace("trace " + quote(std::string(PIPETRACE_SOURCE_DIR) + "/lessons/01-pipeline/scene.json") + " -o " + quote(s / "small") + " --stages depth --no-pictures", s);
+  REQUIRE_MESSAGE(small.code == 0, small.err);
+  CHECK(read_json(s / "small/trace.json")["trace_filter"]["snapshot_every"] == 1);  // 8 polygons: every one
+}

@@ -1,4 +1,5 @@
 // The `pipetrace` command: render, trace and bench a scene.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -42,6 +43,12 @@ long long parse_int(const std::string& s, const std::string& option) {
   if (used != s.size() || s.empty()) throw InputError(option + ": \"" + s + "\" is not a whole number");
   return v;
 }
+
+// Without --snapshot-every, a z-buffer snapshot after every polygon, but no more than about
+// kDefaultSnapshots of them: a 2k-polygon scene would spend most of its trace writing a
+// thousand snapshots nobody steps through one by one (--snapshot-every 1 still does).
+constexpr size_t kDefaultSnapshots = 200;
+int default_snapshot_every(size_t polygons) { return int(std::max<size_t>(1, (polygons + kDefaultSnapshots - 1) / kDefaultSnapshots)); }
 
 TraceFilter make_filter(const std::string& stages, const std::string& polygons, const std::string& window, int every) {
   TraceFilter f;
@@ -109,7 +116,7 @@ int main(int argc, char** argv) {
   CLI::App app{"pipetrace: the classical rendering pipeline, one visible step at a time"};
   app.require_subcommand(1);
   std::string scene_path, out_dir, stages, polygons, window;
-  int every = 1, runs = 9;
+  int every = -1, runs = 9;  // every: -1 until given, then snapshot_default() decides
   bool full = false;
 
   auto* render = app.add_subcommand("render", "render SCENE into DIR: colour.png, depth.exr, depth.png");
@@ -128,7 +135,7 @@ int main(int argc, char** argv) {
   trace->add_option("--stages", stages, "only these stages, e.g. cull,clip");
   trace->add_option("--polygons", polygons, "only these polygon ids, e.g. 3,7");
   trace->add_option("--window", window, "only pixels x0 <= i < x1, y0 <= j < y1: x0,y0,x1,y1");
-  trace->add_option("--snapshot-every", every, "z-buffer snapshot every K polygons (0: only the final one)");
+  trace->add_option("--snapshot-every", every, "z-buffer snapshot every K polygons (0: only the final one; default: 1, or enough to keep to about " + std::to_string(kDefaultSnapshots) + " snapshots)");
   bool pictures = true;
   trace->add_flag("--pictures,!--no-pictures", pictures, "draw each traced stage's state as PNG pictures beside its JSON (default: on)");
   bench->add_option("--runs", runs, "runs per measurement (the median is shown)")->check(CLI::Range(1, 1000));
@@ -199,7 +206,7 @@ int main(int argc, char** argv) {
     }
     Plan plan = make_plan(scene, PlanOptions{full});
     if (bench->parsed()) return run_bench(scene, plan, runs);
-    TraceFilter filter = make_filter(stages, polygons, window, every);
+    TraceFilter filter = make_filter(stages, polygons, window, every < 0 ? default_snapshot_every(scene.polygon_count()) : every);
     if (!frames.empty()) {
       const FrameRange range = parse_frames(frames, scene, render->parsed() ? 10000 : 1000);
       prepare_output(out_dir);
