@@ -112,10 +112,14 @@ void check_same(const RunResult& got, const RunResult& want) {
   CHECK(same_bytes(got.frame.depth, want.frame.depth));
 }
 
+// Every split is made at 64 items a part (set_split_grain), so that this small scene is cut
+// wherever a big one would be: every stage that can split does, on every thread given.
 RunResult render(const Scene& s, const Plan& plan, int threads) {
   set_pipeline_threads(threads);
+  set_split_grain(64);
   Recorder off;
   RunResult r = run_pipeline(s, plan, off);
+  set_split_grain(0);
   set_pipeline_threads(0);
   return r;
 }
@@ -128,15 +132,15 @@ std::string bytes(const fs::path& p) {
 }  // namespace
 
 TEST_CASE("threads: splits and reused buffers give every stage's output of one thread, byte for byte") {
-  // 33620 triangles and 16812 vertices: more than two of every stage's grains, so that each
-  // split happens; culling off, so that every polygon goes on; the sphere crosses the left
-  // plane (x = -h z), so that the clipper cuts polygons in every piece; 192 rows, 12 bands.
+  // 33620 triangles and 16812 vertices, split at 64 a part (render); culling off, so that
+  // every polygon goes on; the sphere crosses the left plane (x = -h z), so that the clipper
+  // cuts polygons in every piece; 192 rows, 12 bands.
   Scene s = sphere_scene(41, {-1.2, 0.3, 3}, 160, 192);
   s.objects[0].cull = false;
   const Plan plan = make_plan(s);
   REQUIRE(plan.object_clip[0] == ObjectClip::Clip);
   const RunResult one = render(s, plan, 1);
-  REQUIRE(one.stages.clip.size() > 3 * 4096);  // enough on the screen for the rasterizer to split them 3 ways
+  REQUIRE(one.stages.clip.size() > 3 * 64);  // enough on the screen for the rasterizer to split them 3 ways
   REQUIRE(one.stages.clip.vertices.size() > 3 * one.stages.clip.size());  // some polygons were clipped into more corners
   for (int threads : {2, 3}) {
     CAPTURE(threads);
@@ -166,16 +170,21 @@ TEST_CASE("threads: a run into the buffers of another scene's run leaves nothing
   for (int threads : {1, 2}) {
     CAPTURE(threads);
     set_pipeline_threads(threads);
+    set_split_grain(64);
     Recorder off;
     RunResult reused;
     run_pipeline(big, big_plan, off, reused);
     run_pipeline(small, small_plan, off, reused);
+    set_split_grain(0);
     set_pipeline_threads(0);
     check_same(reused, want);
-    // And back: the big scene again, into the buffers the small one left.
+    // And back: the big scene again, into the buffers the small one left (and, with several
+    // threads, into the spans of the big one's run: they alternate, RunResult::spare_spans).
     const RunResult big_fresh = render(big, big_plan, 1);
     set_pipeline_threads(threads);
+    set_split_grain(64);
     run_pipeline(big, big_plan, off, reused);
+    set_split_grain(0);
     set_pipeline_threads(0);
     check_same(reused, big_fresh);
   }

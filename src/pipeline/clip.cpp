@@ -222,10 +222,14 @@ ClipOut clip_stage(const Scene& scene, const Plan& plan, const WorldOut& world, 
   out.clear();
   out.layout = plan.attributes;
   project_vertices(plan, P, world, eye, log != nullptr, out.projected, out.outside);
-  // Each polygon is clipped on its own: split the visible list into ranges, one per thread
-  // (the first clipped straight into `out`, the others into out.pieces), then append the
-  // pieces in order, so the polygons come out as one thread would have made them.
-  const Split parts = split(cull.visible.size(), 4096, log != nullptr);
+  // Each polygon is clipped on its own: the visible list may be split into ranges, one per
+  // thread (the first clipped straight into `out`, the others into out.pieces), the pieces then
+  // appended in order, so the polygons come out as one thread would have made them. It does not
+  // pay: most polygons pass whole, and appending them costs what the second thread saved
+  // (bench --scaling, 1M triangles: 9.4 ms on one thread, 11.1 on two), so kClipGrain keeps
+  // to one range below tens of millions of polygons.
+  constexpr size_t kClipGrain = size_t(1) << 24;
+  const Split parts = split(cull.visible.size(), kClipGrain, log != nullptr);
   out.pieces.resize(parts.parts - 1);
   run_parts(parts, [&](int k, size_t b, size_t e) {
     ClipOut& into = k == 0 ? out : out.pieces[k - 1];

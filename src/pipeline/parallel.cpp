@@ -12,6 +12,7 @@ namespace pt {
 namespace {
 
 std::atomic<int> g_threads{0};  // 0: the default
+std::atomic<size_t> g_grain{0};  // 0: each split's own
 
 int default_threads() {
   if (const char* env = std::getenv("PIPETRACE_THREADS")) {
@@ -92,10 +93,13 @@ int pipeline_threads() {
 
 void set_pipeline_threads(int n) { g_threads.store(std::max(0, n)); }
 
+void set_split_grain(size_t grain) { g_grain.store(grain); }
+
 Split split(size_t n, size_t grain, bool serial) {
   Split s;
   s.n = n;
   if (serial) return s;
+  if (const size_t g = g_grain.load()) grain = g;
   const size_t most = std::max<size_t>(1, n / std::max<size_t>(1, grain));
   s.parts = int(std::min<size_t>(size_t(pipeline_threads()), most));
   return s;

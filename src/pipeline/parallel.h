@@ -19,6 +19,10 @@ namespace pt {
 int pipeline_threads();
 void set_pipeline_threads(int n);
 
+// For tests: every split as if each stage's grain were `grain` (0: each stage's own again), so
+// that a small scene exercises every split that a large one would make.
+void set_split_grain(size_t grain);
+
 // [0, n) cut into `parts` contiguous ranges, part k being [begin(k), end(k)).
 struct Split {
   int parts = 1;

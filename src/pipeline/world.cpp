@@ -89,7 +89,11 @@ void vertex_normals(const Scene& scene, const std::vector<dmat3>& nm, WorldOut& 
   out.vertex_normals.assign(t.vertices, dvec3(0.0));
   std::vector<std::vector<uint32_t>> around(from ? t.vertices : 0);
   for (size_t p = 0; p < t.polygons(); ++p) {
-    if (!scene.objects[t.object[p]].normals.empty()) continue;
+    const Object& obj = scene.objects[t.object[p]];
+    if (!obj.normals.empty()) {  // it brings its own normals: skip its faces (consecutive, build_topology)
+      p += obj.face_count() - 1;
+      continue;
+    }
     for (uint32_t k = t.offsets[p]; k < t.offsets[p + 1]; ++k) {
       out.vertex_normals[t.corners[k]] += out.face_normals[p];
       if (from) around[t.corners[k]].push_back(uint32_t(p));
