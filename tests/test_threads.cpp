@@ -178,8 +178,7 @@ TEST_CASE("threads: a run into the buffers of another scene's run leaves nothing
     set_split_grain(0);
     set_pipeline_threads(0);
     check_same(reused, want);
-    // And back: the big scene again, into the buffers the small one left (and, with several
-    // threads, into the spans of the big one's run: they alternate, RunResult::spare_spans).
+    // And back: the big scene again, into the buffers the small one left.
     const RunResult big_fresh = render(big, big_plan, 1);
     set_pipeline_threads(threads);
     set_split_grain(64);

@@ -5,7 +5,6 @@
 
 #include "frame/image_io.h"
 #include "frame/resolve.h"
-#include "pipeline/parallel.h"
 #include "pipeline/stages.h"
 #include "trace/pictures.h"
 
@@ -38,11 +37,6 @@ void run_pipeline(const Scene& scene, const Plan& plan, Recorder& rec, RunResult
   o.cull = timed(t[2], [&] { return cull_stage(scene, o.world, o.eye, S(Stage::Cull), std::move(o.cull)); });
   o.clip = timed(t[3], [&] { return clip_stage(scene, plan, o.world, o.eye, o.cull, S(Stage::Clip), std::move(o.clip)); });
   o.screen = timed(t[4], [&] { return screen_stage(scene, o.clip, S(Stage::Screen), std::move(o.screen)); });
-  // With several threads, the last run's spans were read by every thread (depth and shade
-  // work by rows); writing over them would cost a cross-core invalidation per cache line
-  // (bench --scaling, 100k triangles on two threads: raster 7.8 ms instead of 4.3). The spans
-  // alternate between two buffers instead, as a renderer's frames alternate between two.
-  if (pipeline_threads() > 1) std::swap(o.raster, r.spare_spans);
   o.raster = timed(t[5], [&] { return raster_stage(scene, o.screen, S(Stage::Raster), std::move(o.raster)); });
   o.depth = timed(t[6], [&] { return depth_stage(scene, plan, o.screen, o.raster, S(Stage::Depth), std::move(o.depth)); });
   r.frame = timed(t[7], [&] { return shade_stage(scene, plan, o.world, o.screen, o.raster, o.depth, S(Stage::Shade), std::move(r.frame)); });

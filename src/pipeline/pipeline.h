@@ -27,8 +27,6 @@ struct RunResult {
   const Frame& output() const { return image.width ? image : frame; }
   std::array<double, kStageCount> seconds{};  // wall time per stage
   std::array<bool, kStageCount> ran{};
-  // The spans of the run before last, refilled in turn with stages.raster (see run_pipeline).
-  RasterOut spare_spans;
 };
 
 RunResult run_pipeline(const Scene& scene, const Plan& plan, Recorder& recorder);

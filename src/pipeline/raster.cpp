@@ -246,10 +246,7 @@ void start(const Scene& scene, const ScreenOut& screen, RasterOut& out) {
 // pieces in order, so the spans come out exactly as one thread would have made them.
 template <class Mode>
 void raster_all(const Scene& scene, const ScreenOut& screen, RasterOut& out, StageLog* log, ojson* polys) {
-  // Below ~32k polygons a second range costs more than it saves (bench --scaling: the 10k
-  // sphere rasterizes in 1.1 ms on one thread, 3.2 ms split in two; the 100k one without
-  // culling in 11.4 ms on one, 7.7 ms on two).
-  const Split parts = split(screen.size(), 32768, log != nullptr);
+  const Split parts = split(screen.size(), 2048, log != nullptr);
   out.pieces.resize(parts.parts - 1);
   run_parts(parts, [&](int k, size_t b, size_t e) {
     RasterOut& into = k == 0 ? out : out.pieces[k - 1];
