@@ -17,7 +17,9 @@ struct Facing {
 
 // `p` is room for the corners of a polygon with more than kCorners (polygon after polygon).
 constexpr size_t kCorners = 8;
-Facing facing(const Scene& scene, const WorldOut& world, const EyeOut& eye, uint32_t id, std::vector<dvec3>& p) {
+// Inlined by force: the traced records call it too, and a second caller made GCC keep it out
+// of the untraced loop, a call per polygon (tools/bench-tracing-overhead: cull 20% slower).
+[[gnu::always_inline]] inline Facing facing(const Scene& scene, const WorldOut& world, const EyeOut& eye, uint32_t id, std::vector<dvec3>& p) {
   const Topology& t = world.topology;
   const Object& obj = scene.objects[t.object[id]];
   const uint32_t first = t.offsets[id], n = t.offsets[id + 1] - first;

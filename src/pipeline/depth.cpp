@@ -31,7 +31,8 @@ struct DepthQuantizer {
 
 // E19 along span si: each pixel's fragment against the z-buffer. With `frags`, the fragments
 // inside the trace's window are listed there. Returns how many fragments were kept.
-uint32_t test_span(const Span& s, uint32_t si, bool test, const DepthQuantizer& quantize, DepthOut& d,
+// Inlined by force into both loops, traced and untraced (see cull.cpp's facing).
+[[gnu::always_inline]] inline uint32_t test_span(const Span& s, uint32_t si, bool test, const DepthQuantizer& quantize, DepthOut& d,
                    const StageLog* window, ojson* frags) {
   float* Z = &d.z[size_t(s.y) * d.width];
   int32_t* owner = &d.owner[size_t(s.y) * d.width];

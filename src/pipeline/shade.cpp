@@ -69,8 +69,9 @@ class Shader {
   }
 
   // What polygon k of the screen stage's list needs at every pixel; with `terms`, E25's terms.
-  // Made afresh when asked (E25 for a flat one), the same every time.
-  PolygonShading polygon(uint32_t k, ojson* terms = nullptr) const {
+  // Made afresh when asked (E25 for a flat one), the same every time. Inlined by force: asked
+  // once per polygon, and a call each cost the untraced run ~10 ns a polygon (11 ms at 1M).
+  [[gnu::always_inline]] PolygonShading polygon(uint32_t k, ojson* terms = nullptr) const {
     const uint32_t id = screen_.ids[k];
     const Object& obj = scene_.objects[world_.topology.object[id]];
     PolygonShading ps{objects_[world_.topology.object[id]], {}, {}};
@@ -229,7 +230,8 @@ void trace_window(const Shader& shader, const RasterOut& raster, const ScreenOut
 
 // The pixels of span si that it won (E19), into the frame. Gouraud's intensity, the common
 // case, is E21 written out here with the very operations interpolate_at does, on I alone.
-void shade_span(const Shader& shader, const PolygonShading& ps, const RasterOut& raster, uint32_t si, const int32_t* owner,
+// Inlined by force: called once per span (see cull.cpp's facing).
+[[gnu::always_inline]] inline void shade_span(const Shader& shader, const PolygonShading& ps, const RasterOut& raster, uint32_t si, const int32_t* owner,
                 float* rgb) {
   const Span& s = raster.spans[si];
   const bool gouraud = ps.how.model == Model::Gouraud && !ps.how.material->texture && !raster.perspective;
