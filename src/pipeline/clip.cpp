@@ -81,10 +81,7 @@ void project_vertices(const Plan& plan, const dmat4& P, const WorldOut& world, c
     parallel_for(end - first, 8192, serial, [&](size_t b, size_t e) {
       for (size_t v = first + b; v < first + e; ++v) {
         clip[v] = P * dvec4(eye.positions[v], 1.0);
-        const Boundaries bb = boundaries(clip[v]);
-        uint8_t bits = 0;
-        for (int plane = 0; plane < 6; ++plane) bits |= uint8_t(bb.b[plane] < 0) << plane;
-        outside[v] = bits;
+        outside[v] = outside_bits(clip[v]);
       }
     });
   }

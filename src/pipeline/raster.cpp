@@ -11,6 +11,7 @@
 // along long edges, and ties on pixel centres fall either way: the hard cases show where.
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #include "pipeline/parallel.h"
 #include "pipeline/stages.h"
@@ -25,6 +26,7 @@ constexpr int kMaxStride = 18;  // values per span end: every Attributes slot (1
 int64_t ceil_div(int64_t a, int64_t b) {  // b > 0
   return a >= 0 ? (a + b - 1) / b : -((-a) / b);
 }
+int64_t floor_div(int64_t a, int64_t b) { return -ceil_div(-a, b); }  // b > 0
 
 // A polygon's edges, ready to give each scanline its span. Both kinds of arithmetic share the
 // scanline loop below and differ only in how an edge finds its x.
@@ -199,6 +201,7 @@ class Rasterizer {
                         {"winding", winding(double(a2))}});
     }
     edges_.clear();
+    if (!holds_a_centre()) return;  // no span can start: skip making its edges
     for (size_t i = 0; i < v_.size() && a2 != 0; ++i) {
       const auto &a = v_[i], &b = v_[i + 1 < v_.size() ? i + 1 : 0];
       if (a.y == b.y) continue;  // a horizontal edge owns no scanline
@@ -214,6 +217,20 @@ class Rasterizer {
   }
 
  private:
+  // Whether a pixel centre, (256 i + 128, 256 j + 128) in sub-pixels, lies in the box around
+  // the corners: a pixel is drawn only if its centre is inside the polygon (E17), so one
+  // without is skipped. Most triangles of a finely tessellated surface hold no centre. Exact
+  // arithmetic only: the float modes' edges may round outside their own corners' box.
+  bool holds_a_centre() const {
+    if constexpr (!std::is_same_v<Mode, ExactMode>) {
+      return true;
+    } else {
+      int64_t x0 = INT64_MAX, x1 = INT64_MIN, y0 = INT64_MAX, y1 = INT64_MIN;
+      for (const auto& c : v_) x0 = std::min(x0, c.x), x1 = std::max(x1, c.x), y0 = std::min(y0, c.y), y1 = std::max(y1, c.y);
+      return ceil_div(x0 - kHalf, kSub) <= floor_div(x1 - kHalf, kSub) && ceil_div(y0 - kHalf, kSub) <= floor_div(y1 - kHalf, kSub);
+    }
+  }
+
   const Scene& scene_;
   RasterOut& out_;
   StageLog* log_;

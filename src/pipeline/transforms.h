@@ -1,5 +1,6 @@
 // The lecture's matrices, built one way and used by every stage and the planner.
 #pragma once
+#include <cstdint>
 #include <vector>
 
 #include "scene/scene.h"
@@ -41,6 +42,13 @@ struct Boundaries {
 };
 inline Boundaries boundaries(const dvec4& p) {
   return {{p.w + p.x, p.w - p.x, p.w + p.y, p.w - p.y, p.z, p.w - p.z}};
+}
+// E11's signs: bit k set where boundary k above is negative (the point is outside plane k).
+// Written out plane by plane (the same sums as boundaries()): a loop over b[k] here drew a
+// false out-of-bounds report from GCC 12's -fsanitize=undefined once unrolled.
+inline uint8_t outside_bits(const dvec4& p) {
+  return uint8_t((p.w + p.x < 0) | (p.w - p.x < 0) << 1 | (p.w + p.y < 0) << 2 | (p.w - p.y < 0) << 3 | (p.z < 0) << 4 |
+                 (p.w - p.z < 0) << 5);
 }
 extern const char* const kPlaneNames[6];
 
