@@ -201,7 +201,7 @@ class Rasterizer {
                         {"winding", winding(double(a2))}});
     }
     edges_.clear();
-    if (!holds_a_centre()) return;  // no span can start: skip making its edges
+    if (a2 == 0 || !holds_a_centre()) return;  // no span can start: skip making its edges
     for (size_t i = 0; i < v_.size() && a2 != 0; ++i) {
       const auto &a = v_[i], &b = v_[i + 1 < v_.size() ? i + 1 : 0];
       if (a.y == b.y) continue;  // a horizontal edge owns no scanline
@@ -225,6 +225,7 @@ class Rasterizer {
     if constexpr (!std::is_same_v<Mode, ExactMode>) {
       return true;
     } else {
+      if (v_.empty()) return false;
       int64_t x0 = INT64_MAX, x1 = INT64_MIN, y0 = INT64_MAX, y1 = INT64_MIN;
       for (const auto& c : v_) x0 = std::min(x0, c.x), x1 = std::max(x1, c.x), y0 = std::min(y0, c.y), y1 = std::max(y1, c.y);
       return ceil_div(x0 - kHalf, kSub) <= floor_div(x1 - kHalf, kSub) && ceil_div(y0 - kHalf, kSub) <= floor_div(y1 - kHalf, kSub);
