@@ -88,7 +88,10 @@ void vertex_normals(const Scene& scene, const std::vector<dmat3>& nm, WorldOut& 
   const Topology& t = out.topology;
   out.vertex_normals.assign(t.vertices, dvec3(0.0));
   std::vector<std::vector<uint32_t>> around(from ? t.vertices : 0);
-  for (size_t p = 0; p < t.polygons(); ++p) {
+  // No face normals: an untraced run that made none because no drawn, lit object needs E23
+  // (face_normals_needed); the objects without normals of their own are then never lit.
+  const size_t summed = out.face_normals.empty() ? 0 : t.polygons();
+  for (size_t p = 0; p < summed; ++p) {
     const Object& obj = scene.objects[t.object[p]];
     if (!obj.normals.empty()) {  // it brings its own normals: skip its faces (consecutive, build_topology)
       p += obj.face_count() - 1;
