@@ -19,30 +19,36 @@ struct Facing {
 constexpr size_t kCorners = 8;
 // Inlined by force: the traced records call it too, and a second caller made GCC keep it out
 // of the untraced loop, a call per polygon (tools/bench-tracing-overhead: cull 20% slower).
-[[gnu::always_inline]] inline Facing facing(const Scene& scene, const WorldOut& world, const EyeOut& eye, uint32_t id, std::vector<dvec3>& p) {
+[[gnu::always_inline]] inline Facing facing(const WorldOut& world, const EyeOut& eye, double orient, uint32_t id, std::vector<dvec3>& p) {
   const Topology& t = world.topology;
-  const Object& obj = scene.objects[t.object[id]];
   const uint32_t first = t.offsets[id], n = t.offsets[id + 1] - first;
+  if (n == 0) return {dvec3(0.0), dvec3(0.0), dvec3(0.0), 0.0, orient};  // no corners: no area, never visible
   std::array<dvec3, kCorners> few;  // most polygons: no vector to fill
   if (n > kCorners) p.resize(n);
   dvec3* corner = n > kCorners ? p.data() : few.data();
   for (uint32_t k = 0; k < n; ++k) corner[k] = eye.positions[t.corners[first + k]];
-  // A mirrored object, or one whose front faces run counter-clockwise, turns Np around so
-  // that its outside stays its outside.
-  const double orient = world.orientation[t.object[id]] * (obj.front_ccw ? -1.0 : 1.0);
   const dvec3 Np = newell_normal(corner, n) * orient;
   const dvec3 V = -corner[0];  // E - P0 with the eye at the origin
   return {corner[0], Np, V, glm::dot(Np, V), orient};
 }
 
-void record(const Scene& scene, const WorldOut& world, const EyeOut& eye, uint32_t id, bool kept, StageLog& log) {
+// A mirrored object, or one whose front faces run counter-clockwise, turns Np around so that
+// its outside stays its outside: per object, +1 or -1, and 0 where culling is off for it.
+std::vector<double> orientations(const Scene& scene, const WorldOut& world) {
+  std::vector<double> orient(scene.objects.size());
+  for (size_t o = 0; o < orient.size(); ++o)
+    orient[o] = scene.objects[o].cull ? world.orientation[o] * (scene.objects[o].front_ccw ? -1.0 : 1.0) : 0.0;
+  return orient;
+}
+
+void record(const WorldOut& world, const EyeOut& eye, const std::vector<double>& orient, uint32_t id, bool kept, StageLog& log) {
   const Topology& t = world.topology;
-  if (!scene.objects[t.object[id]].cull) {
+  if (orient[t.object[id]] == 0) {
     log.add({{"polygon", id}, {"object", t.object[id]}, {"face", t.face[id]}, {"verdict", "kept"}, {"why", "culling is off for this object"}});
     return;
   }
   std::vector<dvec3> p;
-  const Facing f = facing(scene, world, eye, id, p);
+  const Facing f = facing(world, eye, orient[t.object[id]], id, p);
   ojson rec = {{"polygon", id}, {"object", t.object[id]}, {"face", t.face[id]}, {"eq", "E9"},
                {"P0", arr(f.P0)}, {"Np", arr(f.Np)}, {"V", arr(f.V)}, {"Np_dot_V", f.d},
                {"verdict", kept ? "visible" : "culled"}};
@@ -57,11 +63,14 @@ CullOut cull_stage(const Scene& scene, const WorldOut& world, const EyeOut& eye,
   const Topology& t = world.topology;
   // One polygon's verdict does not depend on another's: find them on every thread, then list
   // the visible polygons in draw order.
+  const std::vector<double> orient = orientations(scene, world);
   std::vector<uint8_t> kept(t.polygons());
   parallel_for(t.polygons(), 8192, log != nullptr, [&](size_t b, size_t e) {
     std::vector<dvec3> p;
-    for (size_t id = b; id < e; ++id)
-      kept[id] = !scene.objects[t.object[id]].cull || facing(scene, world, eye, uint32_t(id), p).d > 0;
+    for (size_t id = b; id < e; ++id) {
+      const double o = orient[t.object[id]];
+      kept[id] = o == 0 || facing(world, eye, o, uint32_t(id), p).d > 0;
+    }
   });
   out.clear();
   out.visible.reserve(t.polygons());
@@ -69,7 +78,7 @@ CullOut cull_stage(const Scene& scene, const WorldOut& world, const EyeOut& eye,
     if (kept[id]) out.visible.push_back(id);
   if (log) {
     for (uint32_t id = 0; id < t.polygons(); ++id)
-      if (log->polygon(id)) record(scene, world, eye, id, kept[id], *log);
+      if (log->polygon(id)) record(world, eye, orient, id, kept[id], *log);
     log->set("eq", ojson::array({"E9"}));
   }
   return out;

@@ -10,7 +10,11 @@ namespace pt {
 Reflection reflect(const Scene& scene, const Material& m, const dvec3& P, const dvec3& N, const dvec3& E, ojson* terms) {
   // A surface point at the eye (an edge-on polygon) or at a light has no direction to it:
   // take the normal, rather than normalising a zero vector into NaN.
-  auto unit = [&](const dvec3& v) { return glm::length(v) > 0 ? glm::normalize(v) : N; };
+  // (glm::normalize's own v * 1/sqrt(v.v), the square root taken once for the test and the division.)
+  auto unit = [&](const dvec3& v) {
+    const double length = std::sqrt(glm::dot(v, v));
+    return length > 0 ? v * (1.0 / length) : N;
+  };
   const dvec3 V = unit(E - P);
   dvec3 ambient(0.0);
   for (const Light& l : scene.lights)

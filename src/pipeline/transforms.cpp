@@ -77,21 +77,6 @@ dmat3 inverse_by_cross_products(const dmat3& m) {
 
 dmat3 normal_matrix(const dmat4& m) { return glm::transpose(inverse_by_cross_products(dmat3(m))); }
 
-dvec3 unit_or_zero(const dvec3& v) {
-  const double m = std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)});
-  if (!(m > 0) || !std::isfinite(m)) return dvec3(0.0);
-  return glm::normalize(v / m);
-}
-
-dvec3 newell_normal(const std::vector<dvec3>& p) { return newell_normal(p.data(), p.size()); }
-
-dvec3 newell_normal(const dvec3* p, size_t count) {
-  dvec3 n(0.0);
-  const dvec3 c = p[0];
-  for (size_t i = 1; i + 1 < count; ++i) n += glm::cross(p[i] - c, p[i + 1] - c);
-  return n;
-}
-
 ojson rows(const dmat4& m) {
   ojson r = ojson::array();
   for (int i = 0; i < 4; ++i) r.push_back({m[0][i], m[1][i], m[2][i], m[3][i]});
