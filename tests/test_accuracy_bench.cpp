@@ -44,6 +44,18 @@ TEST_CASE("bench --accuracy: an unlit square filling the view has no error in an
   CHECK(slurp(s / "out/accuracy.svg").find("<svg") == 0);
 }
 
+TEST_CASE("bench --accuracy: 5 timed runs per setting unless --runs says, whatever plain bench's default") {
+  Scratch s("accuracy-runs");
+  write(s / "tiny.json", R"({"pipetrace": 1, "image": {"width": 4, "height": 4}, "camera": {"D": 1, "F": 10, "h": 1},
+    "shading": "none", "objects": [{"vertices": [[-9, -9, 2], [-9, 9, 2], [9, 9, 2]], "faces": [[0, 1, 2]]}]})");
+  for (const auto& [given, expected] : std::vector<std::pair<std::string, int>>{{"", 5}, {" --runs 9", 9}, {" --runs 2", 2}}) {
+    CAPTURE(given);
+    Run r = pipetrace("bench --accuracy " + quote(s / "tiny.json") + " -o " + quote(s / "out") + " --reference-rays 1" + given, s);
+    REQUIRE_MESSAGE(r.code == 0, r.err);
+    CHECK(read_json(s / "out/accuracy.json")["runs"] == expected);
+  }
+}
+
 TEST_CASE("bench --accuracy: a lit sphere, its tessellation and the Pareto front") {
   Scratch s("accuracy-sphere");
   write(s / "sphere.json", R"({"pipetrace": 1, "image": {"width": 48, "height": 36}, "camera": {"D": 1, "F": 10, "h": 0.5},

@@ -34,17 +34,13 @@ Scene sphere_scene(int frequency, dvec3 centre, int w, int h) {
   s.camera.D = 1, s.camera.F = 10, s.camera.h = 0.5;
   s.shading = Shading::Gouraud;
   s.lights = {{Light::Ambient, {0.2, 0.2, 0.2}}, {Light::Point, {1, 1, 1}, {-3, 4, -2}}};
-  const TriMesh mesh = icosphere(1.0, frequency);
   Object o;
   o.name = "sphere", o.path = "objects[0]";
   o.local = o.still = translation(centre);
   o.material.colour = {0.9, 0.45, 0.2};
   o.material.ks = 0.4, o.material.n = 20;
   o.shading = Shading::Gouraud;
-  o.vertices = mesh.vertices;
-  o.normals = mesh.normals;
-  o.corners = mesh.corners;
-  for (size_t f = 0; f <= mesh.triangles(); ++f) o.face_offsets.push_back(uint32_t(3 * f));
+  set_mesh(o, icosphere(1.0, frequency));
   s.objects.push_back(std::move(o));
   return s;
 }
@@ -133,8 +129,8 @@ std::string bytes(const fs::path& p) {
 
 TEST_CASE("threads: splits and reused buffers give every stage's output of one thread, byte for byte") {
   // 33620 triangles and 16812 vertices, split at 64 a part (render); culling off, so that
-  // every polygon goes on; the sphere crosses the left plane (x = -h z), so that the clipper
-  // cuts polygons in every piece; 192 rows, 12 bands.
+  // every polygon goes on; the sphere crosses the left plane (x = -h z), so that clipped
+  // polygons land in every range the rasterizer splits; 192 rows, 12 bands.
   Scene s = sphere_scene(41, {-1.2, 0.3, 3}, 160, 192);
   s.objects[0].cull = false;
   const Plan plan = make_plan(s);
@@ -145,8 +141,7 @@ TEST_CASE("threads: splits and reused buffers give every stage's output of one t
   for (int threads : {2, 3}) {
     CAPTURE(threads);
     const RunResult many = render(s, plan, threads);
-    // The work was shared out: the later ranges' pieces were made on other threads.
-    CHECK(many.stages.clip.pieces.size() == size_t(threads - 1));
+    // The work was shared out: the rasterizer's later ranges were made on other threads.
     CHECK(many.stages.raster.pieces.size() == size_t(threads - 1));
     check_same(many, one);
   }

@@ -143,7 +143,6 @@ Scene bench_sphere_scene(int frequency, bool cull, int size) {
   s.camera.D = 1, s.camera.F = 10, s.camera.h = 0.5;
   s.shading = Shading::Gouraud;
   s.lights = {{Light::Ambient, {0.15, 0.15, 0.15}}, {Light::Point, {1, 1, 1}, {-3, 4, -2}}};
-  const TriMesh mesh = icosphere(1.0, frequency);
   Object o;
   o.name = "icosphere", o.path = "bench --scaling";
   o.transform = {{"translate", ojson::array({0, 0, 3}), translation({0, 0, 3})}};
@@ -152,10 +151,7 @@ Scene bench_sphere_scene(int frequency, bool cull, int size) {
   o.material.ka = 1, o.material.kd = 0.8, o.material.ks = 0.4, o.material.n = 20;
   o.shading = Shading::Gouraud;
   o.cull = cull;
-  o.vertices = mesh.vertices;
-  o.normals = mesh.normals;  // the sphere's exact normals, carried by the normal matrix (E7)
-  o.corners = mesh.corners;
-  for (size_t f = 0; f <= mesh.triangles(); ++f) o.face_offsets.push_back(uint32_t(3 * f));
+  set_mesh(o, icosphere(1.0, frequency));  // with the sphere's exact normals, carried by the normal matrix (E7)
   s.objects.push_back(std::move(o));
   return s;
 }

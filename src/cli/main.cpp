@@ -48,6 +48,7 @@ long long parse_int(const std::string& s, const std::string& option) {
 // kDefaultSnapshots of them: a 2k-polygon scene would spend most of its trace writing a
 // thousand snapshots nobody steps through one by one (--snapshot-every 1 still does).
 constexpr size_t kDefaultSnapshots = 200;
+constexpr int kBenchRuns = 9;  // bench SCENE's runs per measurement unless --runs says
 int default_snapshot_every(size_t polygons) { return int(std::max<size_t>(1, (polygons + kDefaultSnapshots - 1) / kDefaultSnapshots)); }
 
 TraceFilter make_filter(const std::string& stages, const std::string& polygons, const std::string& window, int every) {
@@ -116,7 +117,7 @@ int main(int argc, char** argv) {
   CLI::App app{"pipetrace: the classical rendering pipeline, one visible step at a time"};
   app.require_subcommand(1);
   std::string scene_path, out_dir, stages, polygons, window;
-  int every = -1, runs = 9;  // every: -1 until given, then snapshot_default() decides
+  int every = -1, runs = 0;  // -1 and 0 until given; then snapshot_default() decides, and each bench its runs
   bool full = false;
 
   auto* render = app.add_subcommand("render", "render SCENE into DIR: colour.png, depth.exr, depth.png");
@@ -138,7 +139,9 @@ int main(int argc, char** argv) {
   trace->add_option("--snapshot-every", every, "z-buffer snapshot every K polygons (0: only the final one; default: 1, or enough to keep to about " + std::to_string(kDefaultSnapshots) + " snapshots)");
   bool pictures = true;
   trace->add_flag("--pictures,!--no-pictures", pictures, "draw each traced stage's state as PNG pictures beside its JSON (default: on)");
-  bench->add_option("--runs", runs, "runs per measurement (the median is shown)")->check(CLI::Range(1, 1000));
+  bench->add_option("--runs", runs, "runs per measurement, the median shown (default: " + std::to_string(kBenchRuns) +
+                                      "; --scaling " + std::to_string(ScalingOptions{}.runs) + ", --accuracy " +
+                                      std::to_string(AccuracyBenchOptions{}.runs) + ")")->check(CLI::Range(1, 1000));
   bool scaling = false;
   std::string sizes;
   bench->add_flag("--scaling", scaling, "instead of SCENE: the speed benchmark, icospheres of 1k to 1M triangles, culling on and off");
@@ -193,7 +196,7 @@ int main(int argc, char** argv) {
       bool knobs = full || accuracy;
       for (const auto& [name, value] : knob) knobs |= !value.empty();
       if (knobs) throw InputError("bench --scaling: its scenes are fixed (the issue's); --accuracy, --full-plan and knobs such as --shading go with a SCENE file");
-      return run_scaling_bench(scaling_options(runs, sizes));
+      return run_scaling_bench(scaling_options(runs ? runs : ScalingOptions{}.runs, sizes));
     }
     if (bench->parsed() && scene_path.empty()) throw InputError("bench: give a SCENE file, or --scaling for the built-in sphere series");
     Scene scene = load_scene(scene_path);
@@ -202,10 +205,10 @@ int main(int argc, char** argv) {
     if (accuracy) {
       if (out_dir.empty()) throw InputError("bench --accuracy: give the output folder with -o DIR");
       prepare_output(out_dir);
-      return run_accuracy_bench(scene, out_dir, AccuracyBenchOptions{runs == 9 ? 5 : runs, reference_rays, full});
+      return run_accuracy_bench(scene, out_dir, AccuracyBenchOptions{runs ? runs : AccuracyBenchOptions{}.runs, reference_rays, full});
     }
     Plan plan = make_plan(scene, PlanOptions{full});
-    if (bench->parsed()) return run_bench(scene, plan, runs);
+    if (bench->parsed()) return run_bench(scene, plan, runs ? runs : kBenchRuns);
     TraceFilter filter = make_filter(stages, polygons, window, every < 0 ? default_snapshot_every(scene.polygon_count()) : every);
     if (!frames.empty()) {
       const FrameRange range = parse_frames(frames, scene, render->parsed() ? 10000 : 1000);

@@ -196,15 +196,6 @@ class Clipper {
   std::vector<Corner> poly_, next_;
 };
 
-// Appends `piece` (the polygons after those of `out`) to `out`.
-void append(ClipOut& out, const ClipOut& piece) {
-  const uint32_t base = uint32_t(out.vertices.size());
-  out.vertices.insert(out.vertices.end(), piece.vertices.begin(), piece.vertices.end());
-  out.attributes.insert(out.attributes.end(), piece.attributes.begin(), piece.attributes.end());
-  out.ids.insert(out.ids.end(), piece.ids.begin(), piece.ids.end());
-  for (size_t k = 1; k < piece.offsets.size(); ++k) out.offsets.push_back(base + piece.offsets[k]);
-}
-
 }  // namespace
 
 ClipOut clip_stage(const Scene& scene, const Plan& plan, const WorldOut& world, const EyeOut& eye,
@@ -219,24 +210,14 @@ ClipOut clip_stage(const Scene& scene, const Plan& plan, const WorldOut& world, 
   out.clear();
   out.layout = plan.attributes;
   project_vertices(plan, P, world, eye, log != nullptr, out.projected, out.outside);
-  // Each polygon is clipped on its own: the visible list may be split into ranges, one per
-  // thread (the first clipped straight into `out`, the others into out.pieces), the pieces then
-  // appended in order, so the polygons come out as one thread would have made them. It does not
-  // pay: most polygons pass whole, and appending them costs what the second thread saved
-  // (bench --scaling, 1M triangles: 9.4 ms on one thread, 11.1 on two), so kClipGrain keeps
-  // to one range below tens of millions of polygons.
-  constexpr size_t kClipGrain = size_t(1) << 24;
-  const Split parts = split(cull.visible.size(), kClipGrain, log != nullptr);
-  out.pieces.resize(parts.parts - 1);
-  run_parts(parts, [&](int k, size_t b, size_t e) {
-    ClipOut& into = k == 0 ? out : out.pieces[k - 1];
-    if (k > 0) into.clear();
-    into.vertices.reserve(3 * (e - b)), into.attributes.reserve(3 * (e - b) * plan.attributes.count);
-    into.ids.reserve(e - b), into.offsets.reserve(e - b + 1);
-    Clipper clipper(plan, world, eye, out, log);
-    for (size_t i = b; i < e; ++i) clipper.polygon(cull.visible[i], into);
-  });
-  for (const ClipOut& piece : out.pieces) append(out, piece);
+  // One thread: most polygons pass whole, and the copying is what costs, so a second thread
+  // clipping half the list into a buffer of its own, then appended, saved nothing (bench
+  // --scaling, 1M triangles: 9.4 ms on one thread, 11.1 on two). The projection above is split.
+  const size_t n = cull.visible.size();
+  out.vertices.reserve(3 * n), out.attributes.reserve(3 * n * plan.attributes.count);
+  out.ids.reserve(n), out.offsets.reserve(n + 1);
+  Clipper clipper(plan, world, eye, out, log);
+  for (uint32_t id : cull.visible) clipper.polygon(id, out);
   return out;
 }
 

@@ -100,9 +100,6 @@ struct ClipOut : PolygonList<ClipVertex> {
   // 5) set where its boundary value is negative. Not filled for an object the plan rejects.
   std::vector<dvec4> projected;
   std::vector<uint8_t> outside;
-  // Untraced, with several threads: the polygons of the later ranges of the visible list, made
-  // on other threads and then appended to these. Kept only so that their buffers are reused.
-  std::vector<ClipOut> pieces;
   void clear() { PolygonList<ClipVertex>::clear(), projected.clear(), outside.clear(); }
 };
 

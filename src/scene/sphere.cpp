@@ -5,6 +5,8 @@
 #include <cmath>
 #include <map>
 
+#include "scene/scene.h"
+
 namespace pt {
 namespace {
 
@@ -68,6 +70,14 @@ TriMesh icosphere(double radius, int frequency) {
 
 int icosphere_frequency_for(double triangles) {
   return std::max(1, int(std::lround(std::sqrt(std::max(triangles, 20.0) / 20.0))));
+}
+
+void set_mesh(Object& obj, const TriMesh& mesh) {
+  obj.vertices = mesh.vertices;
+  obj.normals = mesh.normals;
+  obj.corners = mesh.corners;
+  obj.face_offsets.clear();
+  for (size_t f = 0; f <= mesh.triangles(); ++f) obj.face_offsets.push_back(uint32_t(3 * f));
 }
 
 }  // namespace pt

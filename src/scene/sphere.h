@@ -22,6 +22,11 @@ struct TriMesh {
 // vertices; frequency 1 is the icosahedron itself.
 TriMesh icosphere(double radius, int frequency);
 
+struct Object;  // scene/scene.h
+// The mesh as an object's polygons: its vertices, exact normals and triangles, one face each
+// (bench --scaling's sphere, and the tests'); the rest of the object is left as it was.
+void set_mesh(Object& obj, const TriMesh& mesh);
+
 // The frequency whose icosphere has about `triangles` triangles (20 f^2 closest to it).
 int icosphere_frequency_for(double triangles);
 
