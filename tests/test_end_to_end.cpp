@@ -385,6 +385,48 @@ TEST_CASE("e2e: a malformed scene is refused, naming the file, and no trace is w
   CHECK_FALSE(fs::exists(s.dir / "out" / "trace.json"));
 }
 
+TEST_CASE("e2e: a triangle 2e150 across, as far out as the loader takes, traces with every value finite and covers by hand") {
+  // Corners at +-1e150 in x and y, z = 5: the stages square such coordinates (E9's cross
+  // products: 4e300), which stays finite; the trace refuses any value that is not. The edge
+  // from (-1e150, 1e150) to (1e150, -1e150) is the line x + y = 0, so the triangle covers
+  // the view where x + y < 0. At pixel centre (i + 1/2, j + 1/2), E15 undone gives
+  // xs = (2i + 1 - W) / W and ys = (H - 2j - 1) / H, and on the view plane x = xs a h, y = ys h
+  // with a = W / H: x + y < 0 iff 2 (i - j) < W - H. W - H odd: no centre on the edge.
+  Scratch s("huge-triangle");
+  const int W = 32, H = 23;
+  std::ofstream(s / "huge.json") << R"({"pipetrace": 1, "image": {"width": 32, "height": 23}, "camera": {"D": 1, "F": 10, "h": 1},
+    "shading": "none", "objects": [{"vertices": [[-1e150, -1e150, 5], [-1e150, 1e150, 5], [1e150, -1e150, 5]], "faces": [[0, 1, 2]]}]})";
+  Run r = pipetrace("trace " + quote(s / "huge.json") + " -o " + quote(s / "out"), s);
+  REQUIRE_MESSAGE(r.code == 0, r.err);
+  int w = 0, h = 0, nch = 0;
+  auto z = read_image<float>(s / "out/depth.exr", OIIO::TypeDesc::FLOAT, w, h, nch);
+  REQUIRE((w == W && h == H && nch == 1));
+  long wrong = 0, covered = 0;
+  for (int j = 0; j < H; ++j)
+    for (int i = 0; i < W; ++i) {
+      const bool in = 2 * (i - j) < W - H, drawn = z[size_t(j) * W + i] < 1.0f;
+      wrong += in != drawn, covered += drawn;
+    }
+  CHECK(wrong == 0);
+  CHECK(covered > W * H / 3);
+}
+
+TEST_CASE("e2e: coordinates past 1e150 are refused before any stage runs, naming the vertex") {
+  // 1e307 is a finite double, but its cross products (1e614) are not: the trace of such a
+  // scene used to stop at the cull stage with a non-finite value.
+  Scratch s("past-1e150");
+  std::ofstream(s / "far.json") << R"({"pipetrace": 1, "image": {"width": 8, "height": 8}, "camera": {"D": 1, "F": 10, "h": 1},
+    "objects": [{"vertices": [[-1, -1, 5], [-1, 1e307, 5], [1, -1, 5]], "faces": [[0, 1, 2]]}]})";
+  for (const char* command : {"trace", "render"}) {
+    Run r = pipetrace(std::string(command) + " " + quote(s / "far.json") + " -o " + quote(s / "out"), s);
+    INFO(command << ": " << r.err);
+    CHECK(r.code == 1);
+    CHECK(r.err.find("far.json: objects[0].vertices[1]") != std::string::npos);
+    CHECK(r.err.find("1e150") != std::string::npos);
+    CHECK_FALSE(fs::exists(s.dir / "out" / "trace.json"));
+  }
+}
+
 TEST_CASE("e2e: a missing scene file is refused") {
   Scratch s("missing");
   Run r = pipetrace("trace " + quote(s / "no-such-scene.json") + " -o " + quote(s / "out"), s);

@@ -442,6 +442,30 @@ TEST_CASE("scene errors: transforms") {
   }
 }
 
+TEST_CASE("scene errors: points past 1e150, where the stages' products overflow") {
+  SUBCASE("a vertex at 1e307, finite but its cross products not") {
+    expect_error(with([](ojson& j) { j["objects"][0]["vertices"][2] = {1, 1e307, 5}; }),
+                 {"bad.json", "objects[0].vertices[2]", "1e+307 from the origin", "1e150"});
+  }
+  SUBCASE("a scale that carries a vertex past 1e308") {
+    expect_error(with([](ojson& j) {
+                   j["objects"][0]["transform"] = ojson::parse(R"([{"scale": [1, 1e300, 1]}])");
+                   j["objects"][0]["vertices"][0] = {-1, -1e10, 5};
+                 }),
+                 {"bad.json", "objects[0].vertices[0]", "more than 1e308", "smaller coordinates or factors"});
+  }
+  SUBCASE("the eye at 1e200") {
+    expect_error(with([](ojson& j) { j["camera"]["eye"] = {0, 0, -1e200}; }), {"bad.json", "camera.eye", "1e+200", "1e150"});
+  }
+  SUBCASE("a point light at 1e151") {
+    expect_error(with([](ojson& j) { j["lights"] = ojson::parse(R"([{"type": "point", "position": [0, 1e151, 0]}])"); }),
+                 {"bad.json", "lights[0].position", "1e+151", "1e150"});
+  }
+  SUBCASE("1e150 itself is taken") {
+    CHECK(error_of(with([](ojson& j) { j["objects"][0]["vertices"][2] = {1, 1e150, 5}; })) == "<no error>");
+  }
+}
+
 TEST_CASE("scene errors: shading") {
   SUBCASE("an unknown shading names the accepted ones") {
     expect_error(with([](ojson& j) { j["shading"] = "toon"; }), {"bad.json", "shading", "\"toon\"", "flat", "none", "gouraud", "phong"});

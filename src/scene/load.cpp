@@ -138,6 +138,20 @@ class Node {
   const std::string& file_;
 };
 
+// How far from the origin a world position, the eye or a light may be. The stages multiply
+// coordinates (E9's Newell normal is a sum of their products, E24 squares E - P to normalise
+// it): at 1e150 those stay below 1e308, at 1e307 they overflow.
+constexpr double kMaxCoordinate = 1e150;
+constexpr const char* kBeyond = "; past 1e150 the stages' products of coordinates (E9's cross products) overflow: ";
+bool within(const dvec3& p) {
+  return std::abs(p.x) <= kMaxCoordinate && std::abs(p.y) <= kMaxCoordinate && std::abs(p.z) <= kMaxCoordinate;  // false for NaN too
+}
+// "2e+160 from the origin" (its largest coordinate), or "more than 1e308 ..." once it overflowed.
+std::string how_far(const dvec3& p) {
+  const double m = std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z)});
+  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z) ? Node::fmt(m) + " from the origin" : "more than 1e308 from the origin";
+}
+
 struct Loader {
   Scene& scene;
   std::string base_dir;
@@ -205,6 +219,9 @@ struct Loader {
     if (!(c.D > 0)) at("D").fail("D (the view plane distance) must be > 0; found " + Node::fmt(c.D));
     if (!(c.F > c.D)) at("F").fail("F (the far plane) must be greater than D = " + Node::fmt(c.D) + "; found " + Node::fmt(c.F));
     if (!(c.h > 0)) at("h").fail("h (the view-plane half-height) must be > 0; found " + Node::fmt(c.h));
+    for (const char* k : {"eye", "target"})
+      if (!within(k[0] == 'e' ? c.eye : c.target))
+        at(k).fail(std::string(k) + " is " + how_far(k[0] == 'e' ? c.eye : c.target) + kBeyond + "bring the scene nearer the origin");
     dvec3 n = c.target - c.eye;
     if (glm::length(n) < 1e-12) cam.fail("eye and target are the same point; the view direction is undefined");
     if (glm::length(c.up) < 1e-12) at("up").fail("up must not be the zero vector; [0, 1, 0] is the usual choice");
@@ -787,7 +804,7 @@ std::string overflowing_number(const std::string& text) {
 }  // namespace
 
 // Finite numbers can still overflow when multiplied (scale 1e300 twice): refuse a scene whose
-// matrices or world positions are not finite, before any stage sees a NaN.
+// matrices are not finite or whose world positions are too far out, before any stage sees a NaN.
 namespace {
 // Which keys made an object's matrix: its transform list, or its keys at this frame too. Only
 // a scale can make the determinant 0, so a shrinking animated object is blamed on its scale.
@@ -796,6 +813,7 @@ std::string where(const Object& obj, bool shrink) {
   if (shrink && !obj.animation.scale.empty()) return ".animate.scale: the animated scale (with the transforms)";
   return ".animate: the animated keys at this frame, with the transforms,";
 }
+
 }  // namespace
 
 void check_world_finite(const Scene& scene) {
@@ -812,11 +830,20 @@ void check_world_finite(const Scene& scene) {
                        (obj.state ? " (an animated scale must not pass through 0 between its keys)" : ""));
     for (size_t v = 0; v < obj.vertices.size(); ++v) {
       const dvec4 p = world[o] * dvec4(obj.vertices[v], 1.0);
-      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
-        throw InputError(scene.file + ": " + obj.path + ".vertices[" + std::to_string(v) +
-                         "]: its transforms place it beyond 1e308; use smaller coordinates or factors");
+      if (!within(dvec3(p)))
+        throw InputError(scene.file + ": " + obj.path + ".vertices[" + std::to_string(v) + "]: its transforms place it " +
+                         how_far(dvec3(p)) + kBeyond + "use smaller coordinates or factors");
     }
   }
+  // The eye and the lights enter the same products (E6's E - P, E24's L - P).
+  const Camera& c = scene.camera;
+  for (const auto& [name, point] : {std::pair{"eye", c.eye}, std::pair{"target", c.target}})
+    if (!within(point))
+      throw InputError(scene.file + ": camera." + name + (c.animation.eye.empty() && c.animation.target.empty() ? "" : " (at this frame)") +
+                       " is " + how_far(point) + kBeyond + "bring the scene nearer the origin");
+  for (size_t l = 0; l < scene.lights.size(); ++l)
+    if (scene.lights[l].type == Light::Point && !within(scene.lights[l].position))
+      throw InputError(scene.file + ": lights[" + std::to_string(l) + "].position is " + how_far(scene.lights[l].position) + kBeyond + "bring the light nearer");
 }
 
 
