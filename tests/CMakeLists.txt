@@ -84,9 +84,10 @@ add_test(NAME trace.schema.self_test
 
 # The grader (issue 5). Its unit tests (test_grade.cpp) need the grade library.
 target_link_libraries(pipetrace_tests PRIVATE pipetrace_grade)
-# The mutation test: ten planted bugs and four starters, built as submissions (one compile and
-# one link each: see src/grade/grade.cmake), then graded; and the two example bundles, each
-# building sample submissions into its slot. The three build into this build folder, so they
+# The mutation test: ten planted bugs (tests/mutants/*.patch, applied to today's stages at
+# configure time) and four starters, built as submissions (one compile and one link each: see
+# src/grade/grade.cmake), then graded; and the two example bundles, each building sample
+# submissions into its slot. The three build into this build folder, so they
 # take turns (RESOURCE_LOCK), and the build is a test of its own so its time shows apart.
 if(PIPETRACE_MUTANTS)
   add_test(NAME grade.mutants.build
@@ -103,17 +104,21 @@ if(PIPETRACE_MUTANTS)
 endif()
 
 # The lessons' gallery of wrong pictures (lessons/gallery): the wrong stages it needs that are
-# not mutants (lessons/gallery/wrong/STAGE-what.cpp), one pipetrace variant each, and the
+# not mutants (lessons/gallery/wrong/STAGE-what.patch, each a `diff -u` that plants one bug in
+# today's src/pipeline/STAGE.cpp, applied at configure time into BUILD/gallery-wrong/STAGE-what.cpp
+# by pipetrace_patched_variant, src/grade/grade.cmake), one pipetrace variant each, and the
 # marker checker (tests/lessons/markers.h) that tools/gallery runs on the gallery's README with
 # the wrong builds. Neither is part of `all`: tools/gallery builds them. The lessons' own test
 # is test_lessons.cpp, in pipetrace_tests.
-if(COMMAND pipetrace_variant)
-  file(GLOB _gallery_wrong CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/lessons/gallery/wrong/*.cpp)
+if(COMMAND pipetrace_patched_variant)
+  file(GLOB _gallery_wrong CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/lessons/gallery/wrong/*.patch)
   foreach(file IN LISTS _gallery_wrong)
-    get_filename_component(wrong ${file} NAME_WE)
+    get_filename_component(wrong ${file} NAME_WLE)
     string(REGEX MATCH "^([a-z]+)-" _ ${wrong})
-    pipetrace_variant(pipetrace-gallery-${wrong} "${CMAKE_MATCH_1}" ${file})
-    set_target_properties(pipetrace-gallery-${wrong} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+    pipetrace_patched_variant(pipetrace-gallery-${wrong} "${CMAKE_MATCH_1}" ${file} ${CMAKE_BINARY_DIR}/gallery-wrong _defined)
+    if(_defined)
+      set_target_properties(pipetrace-gallery-${wrong} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+    endif()
   endforeach()
 endif()
 add_executable(pipetrace_lesson_check EXCLUDE_FROM_ALL lessons/lesson_check.cpp)

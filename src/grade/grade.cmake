@@ -47,6 +47,47 @@ function(pipetrace_variant name stage file)
   target_link_libraries(${name} PRIVATE ${name}-stage ${_pipetrace_cli_libraries})
 endfunction()
 
+# A planted bug is a patch, not a copy of the stage: PATCH is a `diff -u` against today's
+# src/pipeline/STAGE.cpp (a description, then the diff), applied here at configure time.
+# pipetrace_patched_variant(NAME STAGE PATCH DIR DEFINED): writes DIR/<PATCH's name>.cpp, the
+# stage with the patch applied (rewritten only when its text changed, so an unchanged variant
+# is not compiled again), and defines the variant NAME on it (pipetrace_variant); DEFINED is set
+# to TRUE. Editing the patch or the stage configures again. A patch that no longer applies (the
+# stage changed under it) stops nothing: a warning says how to re-make it, NAME is left
+# undefined, DEFINED is FALSE, and a binary NAME left from an earlier build is removed, so
+# whatever runs it (tests/mutants/run.sh) fails naming it instead of running a stale one.
+find_program(PIPETRACE_PATCH patch DOC "GNU patch, which plants the mutants' and the gallery's bugs (tests/mutants/*.patch)")
+function(pipetrace_patched_variant name stage patch dir defined)
+  get_filename_component(variant ${patch} NAME_WLE)
+  file(RELATIVE_PATH shown ${PROJECT_SOURCE_DIR} ${patch})
+  set(source ${PROJECT_SOURCE_DIR}/src/pipeline/${stage}.cpp)
+  set(out ${dir}/${variant}.cpp)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${patch} ${source})
+  set(${defined} FALSE PARENT_SCOPE)
+  if(NOT PIPETRACE_PATCH)
+    message(WARNING "${shown}: no `patch` program (GNU patch) to apply it, so ${name} is not defined; install it (tools/deps)")
+  elseif(NOT EXISTS ${source})
+    message(WARNING "${shown}: src/pipeline/${stage}.cpp does not exist, so ${name} is not defined")
+  else()
+    file(MAKE_DIRECTORY ${dir})
+    execute_process(
+      COMMAND ${PIPETRACE_PATCH} --force --fuzz=0 --no-backup-if-mismatch --reject-file=- -o ${out}.new ${source} ${patch}
+      WORKING_DIRECTORY ${dir} RESULT_VARIABLE result OUTPUT_VARIABLE said ERROR_VARIABLE said)
+    if(result EQUAL 0)
+      file(COPY_FILE ${out}.new ${out} ONLY_IF_DIFFERENT)
+      file(REMOVE ${out}.new)
+      pipetrace_variant(${name} ${stage} ${out})
+      set(${defined} TRUE PARENT_SCOPE)
+      return()
+    endif()
+    string(STRIP "${said}" said)
+    message(WARNING "${shown} no longer applies to src/pipeline/${stage}.cpp (the stage changed under it), so ${name} "
+                    "is not defined. Re-make it: plant the bug in today's src/pipeline/${stage}.cpp and `diff -u` it "
+                    "(the patch's header says what the bug is). patch said:\n${said}")
+  endif()
+  file(REMOVE ${out}.new ${out} ${CMAKE_BINARY_DIR}/${name})
+endfunction()
+
 # A student's stage: -DPIPETRACE_STUDENT_STAGE=clip -DPIPETRACE_STUDENT_FILE=/path/clip.cpp makes
 # build/pipetrace run the student's clip stage, and build/pipetrace-reference the reference's
 # (the grader: `pipetrace-reference grade --scenes ... --submission-binary build/pipetrace`).
@@ -69,9 +110,10 @@ if(PIPETRACE_STUDENT_STAGE)
   target_link_libraries(pipetrace PRIVATE pipetrace_student_stage)
 endif()
 
-# The mutation test's planted bugs (tests/mutants/NN-STAGE-what.cpp), one variant each, four of
-# the starters, and the slots the example bundles' test builds a submission into. Built by the
-# tests (the target pipetrace_mutants, and the slots by the bundles' scripts), not by `all`.
+# The mutation test's planted bugs (tests/mutants/NN-STAGE-what.patch, applied to today's
+# stages into BUILD/mutants/NN-STAGE-what.cpp), one variant each, four of the starters, and the
+# slots the example bundles' test builds a submission into. Built by the tests (the target
+# pipetrace_mutants, and the slots by the bundles' scripts), not by `all`.
 # Off by default under the sanitizers (tools/sanitize): there the mutation test and the bundles
 # take ten minutes and exercise no grader code that tests/test_grade.cpp does not.
 if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=")
@@ -81,13 +123,15 @@ else()
 endif()
 option(PIPETRACE_MUTANTS "define the mutation test's variants (tests/mutants) and the bundles' slots, and their tests" ${_pipetrace_mutants_default})
 if(PIPETRACE_MUTANTS)
-  file(GLOB _pipetrace_mutants CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/mutants/[0-9][0-9]-*.cpp)
+  file(GLOB _pipetrace_mutants CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/mutants/[0-9][0-9]-*.patch)
   set(_pipetrace_mutant_targets)
   foreach(file IN LISTS _pipetrace_mutants)
-    get_filename_component(mutant ${file} NAME_WE)
+    get_filename_component(mutant ${file} NAME_WLE)
     string(REGEX MATCH "^[0-9][0-9]-([a-z]+)-" _ ${mutant})
-    pipetrace_variant(pipetrace-mutant-${mutant} "${CMAKE_MATCH_1}" ${file})
-    list(APPEND _pipetrace_mutant_targets pipetrace-mutant-${mutant})
+    pipetrace_patched_variant(pipetrace-mutant-${mutant} "${CMAKE_MATCH_1}" ${file} ${CMAKE_BINARY_DIR}/mutants _defined)
+    if(_defined)
+      list(APPEND _pipetrace_mutant_targets pipetrace-mutant-${mutant})
+    endif()
   endforeach()
   # The starters the bundles' test does not build (it builds clip's and raster's into its slots):
   # each must build, run and score low.

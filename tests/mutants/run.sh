@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
-# The mutation test (issue 5). Each tests/mutants/NN-STAGE-what.cpp is a reference stage with one
-# classic bug planted, built as a submission (pipetrace-mutant-NN-STAGE-what, by the target
-# pipetrace_mutants); the grader must catch every one at its own stage: on some scene the first
+# The mutation test (issue 5). Each tests/mutants/NN-STAGE-what.patch plants one classic bug in
+# today's reference stage src/pipeline/STAGE.cpp (applied at configure time, src/grade/grade.cmake),
+# built as a submission (pipetrace-mutant-NN-STAGE-what, by the target pipetrace_mutants); a
+# patch that no longer applies leaves its mutant unbuilt, and this run fails naming it. The
+# grader must catch every one at its own stage: on some scene the first
 # divergence is "STAGE: ..." (one line), no scene's is at another stage, and the score is below
 # full marks. The reference itself, graded as a submission, must score full marks in every
 # stage, and the starters the bundles' test does not build must run and score low.
@@ -50,10 +52,16 @@ printf '\n%-34s %-7s %-6s %s\n' "mutant" "caught" "score" "first divergence (one
 : > "$work/firsts.txt"
 caught=0
 total=0
-for file in "$src"/tests/mutants/[0-9][0-9]-*.cpp; do
-  name=$(basename "$file" .cpp)
+for file in "$src"/tests/mutants/[0-9][0-9]-*.patch; do
+  name=$(basename "$file" .patch)
   stage=$(sed -E 's/^[0-9]+-([a-z]+)-.*/\1/' <<<"$name")
   total=$((total + 1))
+  if [ ! -x "$build/pipetrace-mutant-$name" ]; then
+    printf '%-34s %-7s %-6s %s\n' "$name" "-" "-" "(not built)"
+    echo "FAIL: mutant $name: no binary $build/pipetrace-mutant-$name: tests/mutants/$name.patch no longer applies to src/pipeline/$stage.cpp (see CMake's warning) or was not built; re-make it: plant the bug in today's src/pipeline/$stage.cpp and \`diff -u\` it"
+    failed=1
+    continue
+  fi
   grade "$build/pipetrace-mutant-$name" "$stage"
   read -r got max < "$work/score"
   firsts=$(sed -n 's/^scene [^:]*: FIRST DIVERGENCE //p' "$work/report.txt")
