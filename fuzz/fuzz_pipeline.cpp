@@ -216,6 +216,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   } catch (const pt::InputError&) {
     return 0;  // the validator refused the generated scene: fine, nothing to draw
   }
-  fuzz::render_checked(scene);
+  try {
+    fuzz::render_checked(scene);
+  } catch (const pt::InputError&) {
+    return 0;  // refused while drawing: a polygon too large to clip in double precision (E13)
+  }
   return 0;
 }

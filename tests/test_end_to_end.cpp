@@ -385,17 +385,20 @@ TEST_CASE("e2e: a malformed scene is refused, naming the file, and no trace is w
   CHECK_FALSE(fs::exists(s.dir / "out" / "trace.json"));
 }
 
-TEST_CASE("e2e: a triangle 2e150 across, as far out as the loader takes, traces with every value finite and covers by hand") {
-  // Corners at +-1e150 in x and y, z = 5: the stages square such coordinates (E9's cross
-  // products: 4e300), which stays finite; the trace refuses any value that is not. The edge
-  // from (-1e150, 1e150) to (1e150, -1e150) is the line x + y = 0, so the triangle covers
-  // the view where x + y < 0. At pixel centre (i + 1/2, j + 1/2), E15 undone gives
-  // xs = (2i + 1 - W) / W and ys = (H - 2j - 1) / H, and on the view plane x = xs a h, y = ys h
-  // with a = W / H: x + y < 0 iff 2 (i - j) < W - H. W - H odd: no centre on the edge.
+TEST_CASE("e2e: a triangle 2e14 across seen from 5 away covers the half of the view worked out by hand; at 2e16 it is refused") {
+  // Corners at +-1e14 in x and y, z = 5. The edge from (-1e14, 1e14) to (1e14, -1e14) is the
+  // line x + y = 0, so the triangle covers the view where x + y < 0. At pixel centre
+  // (i + 1/2, j + 1/2), E15 undone gives xs = (2i + 1 - W) / W and ys = (H - 2j - 1) / H, and on
+  // the view plane x = xs a h, y = ys h with a = W / H: x + y < 0 iff 2 (i - j) < W - H.
+  // W - H odd: no centre on the edge. Clipping cuts corners 1e14 away down to ones near the
+  // view: a rounding step of 1e14 is 0.016, a third of a pixel here after E14 and E15.
   Scratch s("huge-triangle");
   const int W = 32, H = 23;
-  std::ofstream(s / "huge.json") << R"({"pipetrace": 1, "image": {"width": 32, "height": 23}, "camera": {"D": 1, "F": 10, "h": 1},
-    "shading": "none", "objects": [{"vertices": [[-1e150, -1e150, 5], [-1e150, 1e150, 5], [1e150, -1e150, 5]], "faces": [[0, 1, 2]]}]})";
+  auto write = [&](const std::string& name, const std::string& f) {
+    std::ofstream(s / name) << R"({"pipetrace": 1, "image": {"width": 32, "height": 23}, "camera": {"D": 1, "F": 10, "h": 1},
+      "shading": "none", "objects": [{"faces": [[0, 1, 2]], "vertices": [[-)" + f + ", -" + f + ", 5], [-" + f + ", " + f + ", 5], [" + f + ", -" + f + ", 5]]}]})";
+  };
+  write("huge.json", "1e14");
   Run r = pipetrace("trace " + quote(s / "huge.json") + " -o " + quote(s / "out"), s);
   REQUIRE_MESSAGE(r.code == 0, r.err);
   int w = 0, h = 0, nch = 0;
@@ -409,6 +412,16 @@ TEST_CASE("e2e: a triangle 2e150 across, as far out as the loader takes, traces 
     }
   CHECK(wrong == 0);
   CHECK(covered > W * H / 3);
+  // At 1e16 a rounding step is 2: the clipped corners land pixels away (whole rows came out
+  // wrong before this was refused).
+  write("huger.json", "1e16");
+  for (const char* command : {"trace", "render"}) {
+    Run bad = pipetrace(std::string(command) + " " + quote(s / "huger.json") + " -o " + quote(s / "out2"), s);
+    INFO(command << ": " << bad.err);
+    CHECK(bad.code == 1);
+    for (const char* part : {"huger.json: objects[0], face 0", "E13", "pixels", "split it"}) CHECK(bad.err.find(part) != std::string::npos);
+    CHECK_FALSE(fs::exists(s.dir / "out2" / "trace.json"));
+  }
 }
 
 TEST_CASE("e2e: coordinates past 1e150 are refused before any stage runs, naming the vertex") {

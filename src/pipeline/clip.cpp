@@ -2,6 +2,10 @@
 // coordinates, before any division (E11-E13), so vertices behind the eye come out right.
 #include <algorithm>
 #include <array>
+#include <bit>
+#include <cmath>
+#include <cstdio>
+#include <string>
 
 #include "pipeline/parallel.h"
 #include "pipeline/stages.h"
@@ -88,10 +92,17 @@ void project_vertices(const Plan& plan, const dmat4& P, const WorldOut& world, c
 }
 
 // Clips polygon after polygon into a ClipOut, reusing its corner buffers; one per thread.
+// A number to 4 significant digits, for a message.
+std::string short_number(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.4g", v);
+  return b;
+}
+
 class Clipper {
  public:
-  Clipper(const Plan& plan, const WorldOut& world, const EyeOut& eye, const ClipOut& projection, StageLog* log)
-      : plan_(plan), topo_(world.topology), attributes_(world.attributes), eye_(eye), clip_(projection.projected),
+  Clipper(const Scene& scene, const Plan& plan, const WorldOut& world, const EyeOut& eye, const ClipOut& projection, StageLog* log)
+      : scene_(scene), plan_(plan), topo_(world.topology), attributes_(world.attributes), eye_(eye), clip_(projection.projected),
         outside_(projection.outside), stride_(plan.attributes.count), log_(log) {}
 
   // E11-E13 for polygon id: appended to `out` unless rejected or clipped away.
@@ -127,10 +138,34 @@ class Clipper {
       return;
     }
     clip(id, any_out, traced ? &rec : nullptr);
-    if (poly_.size() >= 3) emit(id, out);
+    if (poly_.size() >= 3) check_precision(id, any_out), emit(id, out);
   }
 
  private:
+  // A new corner of E13 is P0 + t (P1 - P0), rounded: off by a few rounding steps of the
+  // edge's largest coordinate, about eps max|P| (eps = 2^-52; P the edge's ends, no larger than
+  // the polygon's own corners), once for every plane it was cut by. After the division (E14)
+  // and the viewport (E15) that is 2 err / w times half the image: a pixel or more once the
+  // corners are ~1e14 times their depth away (a huge polygon seen close by), and at 1e16 whole
+  // rows come out wrong (tests/test_end_to_end.cpp). Refused, rather than drawn wrong.
+  void check_precision(uint32_t id, int any_out) const {
+    double far = 0, near_w = INFINITY;
+    for (uint32_t k = topo_.offsets[id]; k < topo_.offsets[id + 1]; ++k) {
+      const dvec4& p = clip_[topo_.corners[k]];
+      far = std::max({far, std::abs(p.x), std::abs(p.y), std::abs(p.z), std::abs(p.w)});
+    }
+    for (const Corner& v : poly_) near_w = std::min(near_w, v.p.w);
+    const double err = 0x1p-52 * far * std::popcount(unsigned(any_out));
+    const double pixels = err / near_w * std::max(scene_.width, scene_.height);
+    if (!(pixels > 1)) return;
+    const uint32_t o = topo_.object[id];
+    throw InputError(scene_.file + ": " + scene_.objects[o].path + ", face " + std::to_string(topo_.face[id]) + " (polygon " +
+                     std::to_string(id) + "): clipping it (E13) in double precision puts its new corners only within about " +
+                     short_number(pixels) + " pixels of the true ones: its corners are up to " + short_number(far) +
+                     " from the eye in clip coordinates, where the clipped polygon's nearest w is " + short_number(near_w) +
+                     "; split it into smaller polygons, or bring it within about " + short_number(far / pixels) + " of the eye");
+  }
+
   // The record's start: E10's inputs, (xe, ye, ze, 1) per corner, its outputs and E11's values.
   ojson record(uint32_t id) const {
     ojson ids = ojson::array(), eye_rows = ojson::array(), clip_rows = ojson::array(), b = ojson::array();
@@ -185,6 +220,7 @@ class Clipper {
     out.close(id);
   }
 
+  const Scene& scene_;
   const Plan& plan_;
   const Topology& topo_;
   const std::vector<double>& attributes_;
@@ -216,7 +252,7 @@ ClipOut clip_stage(const Scene& scene, const Plan& plan, const WorldOut& world, 
   const size_t n = cull.visible.size();
   out.vertices.reserve(3 * n), out.attributes.reserve(3 * n * plan.attributes.count);
   out.ids.reserve(n), out.offsets.reserve(n + 1);
-  Clipper clipper(plan, world, eye, out, log);
+  Clipper clipper(scene, plan, world, eye, out, log);
   for (uint32_t id : cull.visible) clipper.polygon(id, out);
   return out;
 }
