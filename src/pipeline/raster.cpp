@@ -181,17 +181,11 @@ class Rasterizer {
 
   void polygon(const ScreenOut& screen, uint32_t k, ojson* polys) {
     v_.clear();
-    values_.clear();
     for (uint32_t i = screen.offsets[k]; i < screen.offsets[k + 1]; ++i) {
       const ScreenVertex& s = screen.vertices[i];
       if (!std::isfinite(s.x) || !std::isfinite(s.y)) return;  // the loader refuses overflow; never convert NaN
       v_.push_back({Mode::coord(guard(s.x, scene_.width)), Mode::coord(guard(s.y, scene_.height)), s.z,
                     uint32_t(v_.size())});
-      // E26: interpolate a/w and 1/w in screen space, divide per pixel; affine: a itself.
-      const double* a = screen.attributes.data() + size_t(i) * screen.layout.count;  // none when count is 0
-      const double scale = out_.perspective ? s.inv_w : 1.0;
-      for (int c = 0; c < screen.layout.count; ++c) values_.push_back(a[c] * scale);
-      if (out_.perspective) values_.push_back(s.inv_w);
     }
     const typename Mode::N a2 = area2(v_);
     if (polys) {
@@ -202,6 +196,7 @@ class Rasterizer {
     }
     edges_.clear();
     if (a2 == 0 || !holds_a_centre()) return;  // no span can start: skip making its edges
+    corner_values(screen, k);
     for (size_t i = 0; i < v_.size() && a2 != 0; ++i) {
       const auto &a = v_[i], &b = v_[i + 1 < v_.size() ? i + 1 : 0];
       if (a.y == b.y) continue;  // a horizontal edge owns no scanline
@@ -217,6 +212,18 @@ class Rasterizer {
   }
 
  private:
+  // The values the span ends interpolate, corner after corner (E20). E26: a/w and 1/w, to be
+  // divided per pixel; affine: a itself.
+  void corner_values(const ScreenOut& screen, uint32_t k) {
+    values_.clear();
+    for (uint32_t i = screen.offsets[k]; i < screen.offsets[k + 1]; ++i) {
+      const double* a = screen.attributes.data() + size_t(i) * screen.layout.count;  // none when count is 0
+      const double scale = out_.perspective ? screen.vertices[i].inv_w : 1.0;
+      for (int c = 0; c < screen.layout.count; ++c) values_.push_back(a[c] * scale);
+      if (out_.perspective) values_.push_back(screen.vertices[i].inv_w);
+    }
+  }
+
   // Whether a pixel centre, (256 i + 128, 256 j + 128) in sub-pixels, lies in the box around
   // the corners: a pixel is drawn only if its centre is inside the polygon (E17), so one
   // without is skipped. Most triangles of a finely tessellated surface hold no centre. Exact
