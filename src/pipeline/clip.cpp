@@ -91,7 +91,6 @@ void project_vertices(const Plan& plan, const dmat4& P, const WorldOut& world, c
   }
 }
 
-// Clips polygon after polygon into a ClipOut, reusing its corner buffers; one per thread.
 // A number to 4 significant digits, for a message.
 std::string short_number(double v) {
   char b[32];
@@ -99,6 +98,7 @@ std::string short_number(double v) {
   return b;
 }
 
+// Clips polygon after polygon into a ClipOut, reusing its corner buffers.
 class Clipper {
  public:
   Clipper(const Scene& scene, const Plan& plan, const WorldOut& world, const EyeOut& eye, const ClipOut& projection, StageLog* log)

@@ -9,8 +9,8 @@ namespace pt {
 
 Reflection reflect(const Scene& scene, const Material& m, const dvec3& P, const dvec3& N, const dvec3& E, ojson* terms) {
   // A surface point at the eye (an edge-on polygon) or at a light has no direction to it:
-  // take the normal, rather than normalising a zero vector into NaN.
-  // (glm::normalize's own v * 1/sqrt(v.v), the square root taken once for the test and the division.)
+  // take the normal, rather than normalising a zero vector into NaN. Otherwise v * 1/sqrt(v.v),
+  // glm::normalize's own arithmetic, with the square root taken once for the test and the division.
   auto unit = [&](const dvec3& v) {
     const double length = std::sqrt(glm::dot(v, v));
     return length > 0 ? v * (1.0 / length) : N;
