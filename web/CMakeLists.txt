@@ -24,9 +24,13 @@ set_tests_properties(web.viewer.accuracy PROPERTIES
   ENVIRONMENT "PIPETRACE_BIN=$<TARGET_FILE:pipetrace>;PIPETRACE_ARTEFACTS=${viewer_artefacts}"
   TIMEOUT 120)
 
+# web.engines: every npm package in the lock file accepts Debian 12's Node and the Node in use
+# (web/engines.mjs, which tools/deps also runs).
+add_test(NAME web.engines COMMAND ${NODE} --test ${PROJECT_SOURCE_DIR}/web/tests/engines.test.mjs)
+
 # web.lint: ESLint (web/eslint.config.js) on the viewer and the web tests.
 add_test(NAME web.lint
-         COMMAND ${NODE} ${PROJECT_SOURCE_DIR}/web/node_modules/eslint/bin/eslint.js --max-warnings 0 app tests eslint.config.js
+         COMMAND ${NODE} ${PROJECT_SOURCE_DIR}/web/node_modules/eslint/bin/eslint.js --max-warnings 0 app tests engines.mjs eslint.config.js
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/web)
 
 # The viewer's checks on a real `bench --accuracy` folder (lesson 13's scene, one run per

@@ -35,5 +35,5 @@ const noHtml = {
 
 export default [
   { files: ["app/**/*.js"], languageOptions: { ecmaVersion: "latest", sourceType: "module", globals: browser }, rules: { ...rules, ...noHtml } },
-  { files: ["tests/**/*.mjs", "eslint.config.js"], languageOptions: { ecmaVersion: "latest", sourceType: "module", globals: node }, rules },
+  { files: ["tests/**/*.mjs", "engines.mjs", "eslint.config.js"], languageOptions: { ecmaVersion: "latest", sourceType: "module", globals: node }, rules },
 ];
