@@ -10,6 +10,7 @@
 #include <set>
 
 #include "cli_helpers.h"
+#include "frame/image_io.h"
 #include "grade/compare.h"
 #include "grade/gen.h"
 #include "grade/report.h"
@@ -228,7 +229,8 @@ TEST_CASE("grade: a broken submission trace is a failing result that names the f
   SUBCASE("malformed JSON") {
     write_file(s / "sub/04-clip.json", "{\"records\": [ {\"polygon\": 0, ");
     const SceneResult r = compare(s);
-    CHECK(r.first.find("04-clip.json: not valid JSON") != std::string::npos);
+    // The text is 29 characters long: the key it lacks would start at column 30.
+    CHECK(r.first.find("clip: the submission's 04-clip.json is not valid JSON at line 1, column 30: ") == 0);
     CHECK(check(r, "clip.crossings").status == Status::Fail);
     CHECK(check(r, "screen.divide").status == Status::Skipped);  // nothing later is compared
   }
@@ -263,6 +265,88 @@ TEST_CASE("grade: a broken submission trace is a failing result that names the f
     m["scene"] = {{"other", 1}};
     write_file(s / "sub/trace.json", m.dump());
     CHECK(compare(s).error.find("its \"scene\" differs from the reference's") != std::string::npos);
+  }
+}
+
+// Issue 16: a part earns points only for what was compared. "Nothing of this kind" is read off
+// the reference's trace alone; a part the reference exercises that the grader could not compare
+// fails, saying why, and with one stage graded, a divergence before it costs that stage the scene.
+TEST_CASE("grade: a part the grader could not compare scores nothing and says why") {
+  Scratch s("grade-not-compared");
+  auto cull = [](int p, const char* verdict) {
+    return oj{{"polygon", p}, {"P0", {0, 0, 2}}, {"Np", {0, 0, -1}}, {"V", {0, 0, -2}}, {"Np_dot_V", 2}, {"verdict", verdict}};
+  };
+  write_trace(s / "ref", {{"cull", oj::array({cull(0, "visible")})}, {"clip", oj::array({clip_record(0, 1.0 / 3)})}});
+  write_trace(s / "sub", {{"cull", oj::array({cull(0, "visible")})}, {"clip", oj::array({clip_record(0, 1.0 / 3)})}});
+  REQUIRE(compare(s).first == "");
+
+  SUBCASE("the upstream file is not JSON") {
+    write_file(s / "sub/03-cull.json", "not json");
+    const SceneResult r = compare(s);
+    // "not json": 'n' starts the literal null, and 'o' (line 1, column 2) ends it.
+    CHECK(r.first.find("cull: the submission's 03-cull.json is not valid JSON at line 1, column 2: ") == 0);
+    const CheckResult& crossings = check(r, "clip.crossings");
+    CHECK(crossings.status == Status::Fail);
+    CHECK(crossings.exercised == 2);  // the reference's two crossings
+    CHECK(crossings.message.find("not compared: the submission's 03-cull.json is not valid JSON at line 1, column 2") == 0);
+    CHECK(check(r, "clip.trivial").status == Status::Skipped);  // the reference has no trivial verdict: owed nothing
+    const Report rep = make_report({r}, Stage::Clip);
+    // project 1, crossings 4, output 3 fail; trivial 1 and attributes 1 are not exercised: 2 of 10.
+    CHECK(rep.score == doctest::Approx(2));
+  }
+  SUBCASE("every polygon diverged upstream") {
+    write_trace(s / "sub", {{"cull", oj::array({cull(0, "culled")})}, {"clip", oj::array({clip_record(0, 1.0 / 3)})}});
+    const SceneResult r = compare(s);
+    CHECK(r.first == "cull: polygon 0: expected verdict visible (Np . V = 2 > 0), got culled");
+    const CheckResult& crossings = check(r, "clip.crossings");
+    CHECK(crossings.status == Status::Fail);
+    CHECK(crossings.message == "not compared: each of the reference's 2 items for it diverged in an earlier stage (first: " + r.first + ")");
+    CHECK(make_report({r}, Stage::Clip).score == doctest::Approx(2));
+  }
+  SUBCASE("graded on one stage, a divergence before it costs the scene, even where the stage compared something") {
+    // Two polygons; polygon 1's cull verdict is tampered with, polygon 0 agrees everywhere: clip
+    // compared polygon 0 and passed, yet its inputs did not all agree.
+    write_trace(s / "ref", {{"cull", oj::array({cull(0, "visible"), cull(1, "visible")})},
+                            {"clip", oj::array({clip_record(0, 1.0 / 3), clip_record(1, 1.0 / 3)})}});
+    write_trace(s / "sub", {{"cull", oj::array({cull(0, "visible"), cull(1, "culled")})},
+                            {"clip", oj::array({clip_record(0, 1.0 / 3), clip_record(1, 1.0 / 3)})}});
+    const SceneResult r = compare(s);
+    CHECK(check(r, "clip.crossings").status == Status::Pass);
+    const Report rep = make_report({r}, Stage::Clip);
+    CHECK(rep.score == doctest::Approx(2));
+    CHECK(rep.tests[2].output.find("not compared in full: the submission's trace diverged before the clip stage") != std::string::npos);
+    // Graded on every stage, the bug is counted once, where it starts: clip keeps its points.
+    const Report all = make_report({r}, std::nullopt);
+    for (const TestResult& t : all.tests)
+      if (t.check.rfind("clip.", 0) == 0) CHECK(t.score == t.max_score);
+  }
+}
+
+TEST_CASE("grade: messages name the trace's files, never the grader's scratch folders, and a wrong type is a type error") {
+  Scratch s("grade-messages");
+  auto span = [](int y, oj first, oj last) {
+    return oj{{"polygon", 0}, {"scanline", y}, {"xstart", 35.5}, {"xend", 38.5}, {"first", first}, {"last", last}, {"z", {0.5, 0.5}}};
+  };
+  write_trace(s / "ref", {{"raster", oj::array({span(3, 35, 37)})}}, 64, 8);
+  write_trace(s / "sub", {{"raster", oj::array({span(3, "35", "37")})}}, 64, 8);
+  CHECK(compare(s).first == "raster: scanline 3 of polygon 0: type error: \"first\" is \"35\" (JSON string), not a whole number");
+
+  // A depth.exr that is not an image: read through the grader's private copy in its scratch
+  // folder, yet reported as the submission's depth.exr.
+  oj depth = oj{{"records", oj::array()}, {"final", {{"depth", "depth.exr"}}}};
+  write_trace(s / "ref", {{"depth", depth}});
+  write_trace(s / "sub", {{"depth", depth}});
+  std::vector<float> z(64, 1.0f);
+  write_depth_exr(s / "ref/depth.exr", 8, 8, z);
+  write_file(s / "sub/depth.exr", "this is not an EXR file");
+  const Scratch scratch("grade-messages-scratch");
+  const SceneResult r = compare_traces(TraceFolder(s / "ref", "reference"), TraceFolder(s / "sub", "submission"), "hand", scratch.str());
+  const CheckResult& buffer = check(r, "depth.buffer");
+  CHECK(buffer.status == Status::Fail);
+  CHECK(buffer.message.find("the submission's depth.exr: not an image") != std::string::npos);
+  for (const CheckResult& c : r.checks) {
+    CHECK(c.message.find(scratch.str()) == std::string::npos);
+    CHECK(c.message.find(s.str()) == std::string::npos);
   }
 }
 
@@ -333,7 +417,7 @@ TEST_CASE("grade: a submission binary that crashes, hangs, writes garbage or flo
   CHECK(r.error == "the submission did not finish within 0.3 s and was stopped");
   // Garbage in trace.json (not even UTF-8), exit 0.
   r = grade_script(s, "garbage.sh", "mkdir -p \"$4\"; printf 'garbage\\377' > \"$4/trace.json\"; echo \"$@\"");
-  CHECK(r.first.find("trace.json: not valid JSON") != std::string::npos);
+  CHECK(r.first.find("the submission's trace.json is not valid JSON at line") != std::string::npos);
   CHECK_NOTHROW(to_json(make_report({r}, std::nullopt)).dump());
   // A flood of output, bounded.
   r = grade_script(s, "flood.sh", "yes 'flood' | head -c 1000000; exit 3");

@@ -94,6 +94,15 @@ std::optional<int64_t> as_int(const Json* j) {
   return std::nullopt;
 }
 
+// "" if each of `keys` that `record` holds is a whole number, else a type error naming the first that is not.
+std::string not_whole_numbers(const Json& record, std::initializer_list<const char*> keys) {
+  for (const char* key : keys) {
+    const Json* v = field(&record, key);
+    if (v && !as_int(v)) return std::string("type error: \"") + key + "\" is " + v->dump().substr(0, 40) + " (JSON " + v->type_name() + "), not a whole number";
+  }
+  return "";
+}
+
 std::string as_str(const Json* j) { return j && j->is_string() ? j->get<std::string>() : std::string(); }
 
 std::optional<std::pair<int, int>> as_pixel(const Json* j, int W, int H) {
@@ -333,7 +342,7 @@ class Comparer {
   const Json *rman_ = nullptr, *sman_ = nullptr;
   int W_ = 0, H_ = 0;
   bool complete_ = true;  // every span of the trace is in it (no window, or a window over the whole image)
-  bool broken_ = false;   // a stage file of the submission could not be read: nothing later is compared
+  std::string broken_;    // why a stage file of the submission could not be read: nothing later is compared
   std::set<int64_t> bad_;  // polygons left out of every later comparison
   std::vector<uint8_t> bad_px_;
 
@@ -384,8 +393,8 @@ class Comparer {
 
   // The records of stage s from both traces, or false with the stage's checks settled.
   bool load(Stage s, const Json*& r, const Json*& sb) {
-    if (broken_) {
-      all_checks_of(s, [](CheckResult& c) { c.message = "not compared: an earlier stage of the submission's trace could not be read"; });
+    if (!broken_.empty()) {
+      all_checks_of(s, [&](CheckResult& c) { c.message = "not compared: " + broken_; });
       return false;
     }
     if (!traced(rman_, s)) {
@@ -396,16 +405,16 @@ class Comparer {
     r = field(ref_file(name), "records");
     if (!r || !r->is_array()) throw std::runtime_error("the reference trace: " + name + " has no records");
     std::string why;
-    if (!traced(sman_, s)) why = std::string(stage_name(s)) + ": the submission's trace does not include this stage (trace.json)";
+    if (!traced(sman_, s)) why = "the submission's trace does not include the " + std::string(stage_name(s)) + " stage (trace.json)";
     const Json* file = why.empty() ? sub_.json(name, why) : nullptr;
     if (why.empty()) {
       sb = field(file, "records");
-      if (!sb || !sb->is_array()) why = sub_.dir() + "/" + name + ": has no \"records\" list";
-      else if (as_str(field(file, "stage")) != stage_name(s)) why = sub_.dir() + "/" + name + ": is not the " + std::string(stage_name(s)) + " stage's file";
+      if (!sb || !sb->is_array()) why = sub_.where(name) + " has no \"records\" list";
+      else if (as_str(field(file, "stage")) != stage_name(s)) why = sub_.where(name) + " is not the " + std::string(stage_name(s)) + " stage's file";
     }
     if (!why.empty()) {
       all_checks_of(s, [&](CheckResult& c) { fail(c.id.c_str(), std::string(stage_name(s)) + ": " + why); });
-      broken_ = true;
+      broken_ = why;
       return false;
     }
     return true;
@@ -429,7 +438,7 @@ class Comparer {
     std::string why = sub_.check();
     if (why.empty()) {
       sman_ = sub_.json("trace.json", why);
-      if (sman_ && as_int(field(sman_, "pipetrace_trace")) != 1) why = sub_.dir() + "/trace.json: not a pipetrace trace (version 1)";
+      if (sman_ && as_int(field(sman_, "pipetrace_trace")) != 1) why = sub_.where("trace.json") + " is not a pipetrace trace (version 1)";
     }
     const Json* img = field(rman_, "image");
     auto w = as_int(field(img, "width")), h = as_int(field(img, "height"));
@@ -441,14 +450,14 @@ class Comparer {
         const Json* a = field(rman_, key);
         const Json* b = field(sman_, key);
         if (a && (!b || *a != *b)) {
-          why = sub_.dir() + "/trace.json: its \"" + key + "\" differs from the reference's: the traces are not of the same scene with the same options";
+          why = sub_.where("trace.json") + ": its \"" + key + "\" differs from the reference's: the traces are not of the same scene with the same options";
           break;
         }
       }
     if (why.empty()) {
       const Json* a = field(field(rman_, "plan"), "full");
       const Json* b = field(field(sman_, "plan"), "full");
-      if (!a || !b || *a != *b) why = sub_.dir() + "/trace.json: made with a different --full-plan setting than the reference";
+      if (!a || !b || *a != *b) why = sub_.where("trace.json") + " was made with a different --full-plan setting than the reference";
     }
     if (!why.empty()) {
       res_.error = why;
@@ -493,6 +502,7 @@ class Comparer {
         if (edge_on(r)) {
           res_.notes.push_back(at + " is edge-on (Np . V = " + num(field(&r, "Np_dot_V")->get<double>()) +
                                "): either verdict is accepted, and it is left out of later stages");
+          ok("cull.verdict");
           bad_.insert(*p);
           continue;
         }
@@ -835,6 +845,12 @@ class Comparer {
       auto range = [](const Json* s) {
         return std::make_pair(as_int(field(s, "first")).value_or(0), as_int(field(s, "last")).value_or(-1));
       };
+      if (rb != b.end())
+        if (const std::string why = not_whole_numbers(*rb->second, {"first", "last"}); !why.empty()) {
+          fail("raster.coverage", at + ": " + why);
+          rest({"raster.edges", "raster.depth", "raster.attributes"});
+          return false;
+        }
       if (rb == b.end()) {
         auto [f, l] = range(ra->second);
         fail("raster.coverage", at + ": " + interval_text(f, l, "MISSING") + " (no span in the submission)");
@@ -1203,10 +1219,24 @@ static SceneResult blank(const std::string& name) {
   return r;
 }
 
-static void settle(SceneResult& r) {
-  for (CheckResult& c : r.checks) {
-    c.status = c.failed ? Status::Fail : c.compared ? Status::Pass : Status::Skipped;
-    if (c.status == Status::Skipped && c.message.empty()) c.message = "nothing of this kind in the scene";
+// A check owes what the reference's own trace holds for it (`owed`, from the reference compared
+// with itself): nothing owed, skipped; owed but nothing compared, failed with the reason.
+static void settle(SceneResult& r, const SceneResult* owed) {
+  for (size_t k = 0; k < r.checks.size(); ++k) {
+    CheckResult& c = r.checks[k];
+    if (owed) c.exercised = owed->checks[k].compared + owed->checks[k].failed;
+    if (c.failed) c.status = Status::Fail;
+    else if (owed ? c.exercised == 0 : c.compared == 0) c.status = Status::Skipped;
+    else if (c.compared) c.status = Status::Pass;
+    else {
+      c.status = Status::Fail, c.failed = 1;
+      if (c.message.empty())
+        c.message = "not compared: each of the reference's " + std::to_string(c.exercised) + " items for it diverged in an earlier stage (first: " +
+                    r.first + ")";
+      if (r.first.empty()) r.first = c.message;
+    }
+    if (c.status == Status::Skipped)
+      c.message = owed && !owed->checks[k].message.empty() ? owed->checks[k].message : "nothing of this kind in the scene";
   }
 }
 
@@ -1214,15 +1244,17 @@ SceneResult failed_scene(const std::string& name, const std::string& error, cons
   SceneResult r = blank(name);
   r.error = error, r.output = output, r.first = error;
   for (CheckResult& c : r.checks) c.failed = 1, c.message = error;
-  settle(r);
+  settle(r, nullptr);
   return r;
 }
 
 SceneResult compare_traces(const TraceFolder& reference, const TraceFolder& submission, const std::string& name,
                            const std::string& scratch) {
+  SceneResult owed = blank(name);
+  Comparer(reference, reference, owed, scratch).run();
   SceneResult r = blank(name);
   Comparer(reference, submission, r, scratch).run();
-  settle(r);
+  settle(r, &owed);
   return r;
 }
 

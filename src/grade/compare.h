@@ -37,6 +37,10 @@ struct NamedTolerance {
 // The tolerance of every quantity the grader compares, for the report and the README.
 const std::vector<NamedTolerance>& tolerances();
 
+// Pass: every item compared agreed. Fail: an item diverged, or the reference's trace holds items
+// for this check and none of them could be compared (the submission's file was unreadable, or
+// every such item diverged upstream): a part earns points only for what was compared. Skipped:
+// the reference's trace holds nothing for this check (a property of the reference alone).
 enum class Status { Pass, Fail, Skipped };
 const char* to_string(Status s);
 
@@ -44,8 +48,9 @@ struct CheckResult {
   std::string id;
   Status status = Status::Skipped;
   std::string message;  // the first divergence (Fail), or why nothing was compared (Skipped)
-  size_t compared = 0;  // items that agreed
-  size_t failed = 0;    // items that diverged
+  size_t compared = 0;   // items that agreed
+  size_t failed = 0;     // items that diverged
+  size_t exercised = 0;  // items the reference's trace holds for this check: 0, and nothing is owed
 };
 
 struct SceneResult {
@@ -60,7 +65,8 @@ struct SceneResult {
 // A scene whose every check fails with `error` (a crash, a timeout, a broken trace).
 SceneResult failed_scene(const std::string& name, const std::string& error, const std::string& output = "");
 
-// Compares the submission's trace with the reference's. `scratch` is a folder of the grader's
+// Compares the submission's trace with the reference's (and the reference's with itself, for
+// what each check owes: CheckResult::exercised). `scratch` is a folder of the grader's
 // own, for private copies of the images. Throws std::runtime_error when the *reference* trace is
 // unreadable (a grader problem); everything wrong with the submission's is in the result.
 SceneResult compare_traces(const TraceFolder& reference, const TraceFolder& submission, const std::string& name,

@@ -25,7 +25,8 @@ struct FolderLimits {
 class TraceFolder {
  public:
   TraceFolder(std::string dir, std::string label, FolderLimits limits = {});
-  // Is `dir` a folder (not a symlink) holding a finished trace (a regular trace.json)? "" or why not.
+  // Is `dir` a folder (not a symlink) holding a finished trace (a regular trace.json)? "" or why
+  // not, naming the folder by its label.
   std::string check() const;
   // The parsed file `name` (a plain file name, no '/'), cached; nullptr and `error` set when it
   // is missing, a symlink, too large, not JSON or too deeply nested.
@@ -34,6 +35,9 @@ class TraceFolder {
   std::string bytes(const std::string& name, uint64_t max_bytes, std::string& error) const;
   // A size in bytes of `name` if it is a regular file (not a symlink), else -1.
   int64_t size(const std::string& name) const;
+  // How messages name the file `name`: "the submission's 03-cull.json". Never its path: the
+  // grader's scratch folders are its own business, and a hidden scene's folder may name it.
+  std::string where(const std::string& name) const { return "the " + label_ + "'s " + name; }
   const std::string& dir() const { return dir_; }
   const std::string& label() const { return label_; }
   const FolderLimits& limits() const { return limits_; }

@@ -78,6 +78,16 @@ std::string tolerance_lines_impl() {
   return s;
 }
 
+// With one stage graded, the stages before it are the reference's own code in the submitted
+// build, so they diverge only where the trace was tampered with (the student's stage runs in the
+// traced process and can write any file): the graded stage was then compared on part of its
+// inputs at most, and earns nothing for the scene. The first failing earlier check's message, or "".
+std::string divergence_before(const SceneResult& s, Stage graded) {
+  for (const CheckResult& c : s.checks)
+    if (find_check(c.id)->stage < graded && c.status == Status::Fail) return c.message;
+  return "";
+}
+
 }  // namespace
 
 std::string tolerances_text() { return tolerance_lines_impl(); }
@@ -108,7 +118,11 @@ Report make_report(std::vector<SceneResult> scenes, std::optional<Stage> stage) 
       const CheckResult* c = result_of(s, item.check);
       if (!c || c->status == Status::Skipped) continue;
       ++t.applicable;
-      if (c->status == Status::Pass) {
+      const std::string before = stage ? divergence_before(s, *stage) : "";
+      if (c->status == Status::Pass && !before.empty()) {
+        t.output += "scene " + s.name + ": not compared in full: the submission's trace diverged before the " + stage_name(*stage) +
+                    " stage, which runs on the reference's own earlier stages (" + before + ")\n";
+      } else if (c->status == Status::Pass) {
         ++t.passed;
         t.output += "scene " + s.name + ": agrees (" + std::to_string(c->compared) + " compared)\n";
       } else {
@@ -117,7 +131,7 @@ Report make_report(std::vector<SceneResult> scenes, std::optional<Stage> stage) 
       }
     }
     t.score = t.applicable ? item.points * double(t.passed) / double(t.applicable) : item.points;
-    if (!t.applicable) t.output = "not exercised by these scenes: nothing to compare, so full marks\n";
+    if (!t.applicable) t.output = "not exercised by these scenes (the reference's traces hold nothing for it), so full marks\n";
     r.score += t.score, r.max_score += t.max_score;
     r.tests.push_back(std::move(t));
   }

@@ -214,10 +214,10 @@ std::vector<SceneResult> grade_binary(const BinaryOptions& opt) {
 
 SceneResult grade_folders(const std::string& reference, const std::string& submission, const std::string& work) {
   const TraceFolder R(reference, "reference");
-  if (std::string why = R.check(); !why.empty()) throw InputError("--reference: " + why);
+  if (std::string why = R.check(); !why.empty()) throw InputError("--reference " + reference + ": " + why);
   const TraceFolder S(submission, "submission", limits_from(reference));
   const std::string name = scene_name(fs::path(submission).filename().empty() ? fs::path(submission).parent_path() : fs::path(submission));
-  if (std::string why = S.check(); !why.empty()) return failed_scene(name, why);
+  if (std::string why = S.check(); !why.empty()) return failed_scene(name, "--submission " + submission + ": " + why);
   ScratchDir scratch(work);
   return compare_traces(R, S, name, scratch.path);
 }
