@@ -429,6 +429,58 @@ TEST_CASE("grade: a submission binary that crashes, hangs, writes garbage or flo
   CHECK(r.error.find("no finished trace") != std::string::npos);
 }
 
+// A student's stage runs inside the traced process, so it can write any file of the trace: here
+// the build traces correctly, then spoils the cull stage's file before the clip stage is graded.
+TEST_CASE("grade: a submitted build that writes a broken upstream file earns nothing for the stage after it") {
+  Scratch s("grade-binary-upstream");
+  const SceneResult r = grade_script(s, "spoil.sh", "" + quote(kBinary) + " \"$@\" || exit $?\necho 'not json' > \"$4/03-cull.json\"");
+  CHECK(r.first.find("cull: the submission's 03-cull.json is not valid JSON at line 1, column 2") == 0);
+  CHECK(check(r, "clip.project").status == Status::Fail);
+  CHECK(check(r, "clip.project").message.find("not compared: the submission's 03-cull.json is not valid JSON") == 0);
+  // The triangle lies inside the view (x, y within +-1/3 of ze = 3 against h / D = 1): trivially
+  // accepted, so the reference owes clip.project, clip.trivial and clip.output (1 + 1 + 3), and
+  // nothing for crossings and their attributes (4 + 1, full marks for want of a case).
+  CHECK(check(r, "clip.crossings").status == Status::Skipped);
+  const Report rep = make_report({r}, Stage::Clip);
+  CHECK(rep.score == doctest::Approx(5));
+}
+
+TEST_CASE("grade: hidden scenes go by neutral names and show no numbers, records or output") {
+  Scratch s("grade-hidden");
+  const std::string triangle = R"({"pipetrace": 1, "image": {"width": 8, "height": 8},
+    "objects": [{"vertices": [[-1, -1, 3], [0, 1, 3], [1, -1, 3]], "faces": [[0, 1, 2]]}]})";
+  fs::create_directories(s / "visible");
+  fs::create_directories(s / "hidden");
+  write_file(s / "visible/lesson.json", triangle);
+  write_file(s / "hidden/hard-425242.json", triangle);
+  // The build traces correctly, prints the scene it was given, notes its path, then turns the
+  // cull verdict round: a divergence with numbers (Np . V) in it.
+  const std::string script = s / "leak.sh";
+  write_file(script, "#!/bin/sh\n" + quote(kBinary) + " \"$@\" || exit $?\necho \"$2\" >> " + quote(s / "args.txt") +
+                         "\necho SCENE; cat \"$2\"\nsed -i 's/\"visible\"/\"culled\"/' \"$4/03-cull.json\"\n");
+  ::chmod(script.c_str(), 0755);
+  BinaryOptions o;
+  o.scenes = s / "visible", o.hidden = s / "hidden", o.binary = script, o.work = s.str();
+  std::vector<SceneResult> r = grade_binary(o);
+  REQUIRE(r.size() == 2);
+  CHECK(r[0].name == "lesson");
+  CHECK(r[0].first.find("cull: polygon 0: expected verdict visible (Np . V = ") == 0);
+  CHECK(r[1].name == "hidden-1");
+  CHECK(r[1].first == "cull: cull.verdict diverges (a hidden scene: its details are not shown)");
+  CHECK(r[1].output.empty());
+  for (const CheckResult& c : r[1].checks) CHECK(c.message.find("Np") == std::string::npos);
+  const std::string args = slurp(s / "args.txt");
+  CHECK(args.find("425242") == std::string::npos);
+  CHECK(args.find("/hidden-1.json\n") != std::string::npos);
+  const std::string report = to_text(make_report(r, Stage::Cull));
+  CHECK(report.find("425242") == std::string::npos);
+  CHECK(report.find("SCENE") == std::string::npos);  // the visible scene's output is shown only where it failed outright
+  // The instructor may show them.
+  o.show_hidden = true;
+  r = grade_binary(o);
+  CHECK(r[1].first.find("cull: polygon 0: expected verdict visible (Np . V = ") == 0);
+}
+
 TEST_CASE("gen: the same seed makes the same scene, every difficulty loads, hard has its hard cases") {
   // std::mt19937_64's 10000th output from the default seed is fixed by the C++ standard
   // ([rand.predef]): the generator's portability rests on it.

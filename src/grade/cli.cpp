@@ -21,7 +21,8 @@ struct Commands {
   CLI::App* grade = nullptr;
   CLI::App* gen = nullptr;
   // grade
-  std::string reference, submission, scenes, binary, work, keep, stage, format = "text", out;
+  std::string reference, submission, scenes, hidden, binary, work, keep, stage, format = "text", out;
+  bool show_hidden = false;
   std::string build_log, also_text, also_json, also_gradescope, also_junit;
   double timeout = 30, min_score = -1;
   // gen
@@ -39,6 +40,9 @@ CommandsPtr add_commands(CLI::App& app) {
   g->add_option("--reference", c->reference, "the reference's trace folder (with --submission)");
   g->add_option("--submission", c->submission, "the submission's trace folder (with --reference)");
   g->add_option("--scenes", c->scenes, "a folder of scenes (*.json), or one scene: trace each with the reference here and with --submission-binary");
+  g->add_option("--hidden-scenes", c->hidden, "a folder of hidden scenes (or one), graded like --scenes: named hidden-1, hidden-2, ... and "
+                                               "reported without their numbers, records or the submission's output");
+  g->add_flag("--show-hidden-details", c->show_hidden, "report hidden scenes' divergences in full, as visible scenes' are");
   g->add_option("--submission-binary", c->binary, "the submission's pipetrace (built with its stage swapped in), run on every scene");
   g->add_option("--timeout", c->timeout, "seconds the submission may take per scene (default 30)");
   g->add_option("--work", c->work, "where the scratch folder goes (default: the system's temporary folder)");
@@ -116,6 +120,7 @@ int grade(const Commands& c) {
     write_reports(c, make_report({build_failure(c.build_log)}, stage_from_name(c.stage)));
     return c.min_score > 0 ? 2 : 0;
   }
+  if ((!c.hidden.empty() || c.show_hidden) && !binary) throw InputError("grade: --hidden-scenes and --show-hidden-details go with --scenes DIR --submission-binary PATH");
   if (folders == binary)
     throw InputError("grade: give either --reference DIR --submission DIR (two traces) or --scenes DIR --submission-binary PATH (run the submission)");
   if (folders && (c.reference.empty() || c.submission.empty())) throw InputError("grade: --reference and --submission go together");
@@ -130,7 +135,7 @@ int grade(const Commands& c) {
     }
   } else {
     BinaryOptions o;
-    o.scenes = c.scenes, o.binary = c.binary, o.timeout = c.timeout, o.work = c.work, o.keep = c.keep;
+    o.scenes = c.scenes, o.hidden = c.hidden, o.show_hidden = c.show_hidden, o.binary = c.binary, o.timeout = c.timeout, o.work = c.work, o.keep = c.keep;
     scenes = grade_binary(o);
   }
   std::optional<Stage> stage;

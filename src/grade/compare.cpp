@@ -1248,6 +1248,20 @@ SceneResult failed_scene(const std::string& name, const std::string& error, cons
   return r;
 }
 
+void hide_details(SceneResult& r) {
+  static const std::string hidden = " (a hidden scene: its details are not shown)";
+  const bool failed_outright = !r.error.empty();
+  r.output.clear(), r.notes.clear();
+  r.first.clear();
+  for (CheckResult& c : r.checks) {
+    if (c.status != Status::Fail) continue;
+    const CheckInfo* info = find_check(c.id);
+    if (failed_outright) c.message = r.error;
+    else c.message = std::string(stage_name(info->stage)) + ": " + c.id + (c.message.rfind("not compared", 0) == 0 ? " not compared" : " diverges") + hidden;
+    if (r.first.empty()) r.first = c.message;
+  }
+}
+
 SceneResult compare_traces(const TraceFolder& reference, const TraceFolder& submission, const std::string& name,
                            const std::string& scratch) {
   SceneResult owed = blank(name);

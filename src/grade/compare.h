@@ -72,4 +72,9 @@ SceneResult failed_scene(const std::string& name, const std::string& error, cons
 SceneResult compare_traces(const TraceFolder& reference, const TraceFolder& submission, const std::string& name,
                            const std::string& scratch);
 
+// A hidden scene's result as students may see it: which parts agree and which diverge, where the
+// scene failed outright (a crash, a timeout), but no numbers, no records, no notes and none of
+// the submission's output (a submitted build could print the scene it was given).
+void hide_details(SceneResult& r);
+
 }  // namespace pt::grade

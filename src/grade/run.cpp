@@ -159,18 +159,47 @@ Outcome run_bounded(const std::vector<std::string>& args, double timeout, const 
   return o;
 }
 
-std::vector<SceneResult> grade_binary(const BinaryOptions& opt) {
+namespace {
+
+// The scene files of `where` (a folder of *.json, in name order, or one file); `what` names the option.
+std::vector<fs::path> list_scenes(const std::string& where, const std::string& what) {
   std::error_code ec;
   std::vector<fs::path> scenes;
-  if (fs::is_directory(opt.scenes, ec)) {
-    for (const auto& e : fs::directory_iterator(opt.scenes, ec))
+  if (fs::is_directory(where, ec)) {
+    for (const auto& e : fs::directory_iterator(where, ec))
       if (e.path().extension() == ".json" && e.is_regular_file(ec)) scenes.push_back(e.path());
     std::sort(scenes.begin(), scenes.end());
-  } else if (fs::is_regular_file(opt.scenes, ec)) {
-    scenes.push_back(opt.scenes);
+  } else if (fs::is_regular_file(where, ec)) {
+    scenes.push_back(where);
   }
-  if (scenes.empty()) throw InputError(opt.scenes + ": no scene files (*.json) to grade with");
-  if (scenes.size() > 1000) throw InputError(opt.scenes + ": more than 1000 scenes; grade with fewer");
+  if (scenes.empty()) throw InputError(what + " " + where + ": no scene files (*.json) to grade with");
+  return scenes;
+}
+
+struct GradedScene {
+  fs::path file;
+  std::string name;
+  bool hidden = false;
+};
+
+// The visible scenes under their own names, then the hidden ones as hidden-1, hidden-2, ...: a
+// hidden scene's file name may give it away (gen names its scenes after their seeds).
+std::vector<GradedScene> graded_scenes(const BinaryOptions& opt) {
+  std::vector<GradedScene> out;
+  for (const fs::path& f : list_scenes(opt.scenes, "--scenes")) out.push_back({f, scene_name(f), false});
+  if (!opt.hidden.empty()) {
+    int n = 0;
+    for (const fs::path& f : list_scenes(opt.hidden, "--hidden-scenes")) out.push_back({f, "hidden-" + std::to_string(++n), true});
+  }
+  if (out.size() > 1000) throw InputError("--scenes: more than 1000 scenes; grade with fewer");
+  return out;
+}
+
+}  // namespace
+
+std::vector<SceneResult> grade_binary(const BinaryOptions& opt) {
+  std::error_code ec;
+  const std::vector<GradedScene> scenes = graded_scenes(opt);
   if (!fs::is_regular_file(opt.binary, ec) || ::access(opt.binary.c_str(), X_OK) != 0)
     throw InputError(opt.binary + ": no such executable; give the submission's pipetrace binary");
   if (!(opt.timeout > 0 && opt.timeout <= 3600)) throw InputError("--timeout: expected 0 to 3600 seconds");
@@ -178,7 +207,16 @@ std::vector<SceneResult> grade_binary(const BinaryOptions& opt) {
   ScratchDir scratch(opt.work);
   std::vector<SceneResult> results;
   for (size_t k = 0; k < scenes.size(); ++k) {
-    const std::string scene = fs::absolute(scenes[k]).string(), name = scene_name(scenes[k]);
+    const std::string& name = scenes[k].name;
+    std::string scene = fs::absolute(scenes[k].file).string();
+    if (scenes[k].hidden) {
+      // The submission reads a copy under the neutral name (so a hidden scene must hold all it
+      // needs, as gen's do: a mesh or texture beside the original is not beside the copy).
+      const std::string copy = scratch.path + "/" + name + ".json";
+      fs::copy_file(scene, copy, fs::copy_options::overwrite_existing, ec);
+      if (ec) throw InputError("--hidden-scenes: cannot copy " + scene + " into the grader's scratch folder: " + ec.message());
+      scene = copy;
+    }
     const std::string tag = std::to_string(k) + "-" + name;
     const std::string ref = scratch.path + "/reference-" + tag, sub = scratch.path + "/submission-" + tag;
     Scene s;
@@ -186,7 +224,7 @@ std::vector<SceneResult> grade_binary(const BinaryOptions& opt) {
       reference_trace(scene, ref);
       s = load_scene(scene);
     } catch (const InputError& e) {
-      throw InputError(scene + ": the reference refuses this scene, so it cannot grade with it: " + e.what());
+      throw InputError(scenes[k].file.string() + ": the reference refuses this scene, so it cannot grade with it: " + e.what());
     }
     const FolderLimits limits = limits_from(ref);
     const Outcome out = run_bounded(submission_command(binary, scene, sub, s.width, s.height), opt.timeout, scratch.path + "/output-" + tag + ".txt",
@@ -199,6 +237,7 @@ std::vector<SceneResult> grade_binary(const BinaryOptions& opt) {
     } else {
       results.push_back(compare_traces(R, S, name, scratch.path));
     }
+    if (scenes[k].hidden && !opt.show_hidden) hide_details(results.back());
     if (!opt.keep.empty()) {
       const std::string dest = opt.keep + "/" + tag;
       fs::remove_all(dest, ec);

@@ -33,6 +33,8 @@ Outcome run_bounded(const std::vector<std::string>& argv, double timeout, const 
 
 struct BinaryOptions {
   std::string scenes;    // a folder of scene files (*.json), or one scene file
+  std::string hidden;    // the same for hidden scenes: graded alike, named hidden-1, hidden-2, ...
+  bool show_hidden = false;  // report a hidden scene's divergences in full (else hide_details)
   std::string binary;    // the submission's pipetrace
   double timeout = 30;   // seconds per scene
   std::string work;      // where the scratch folder goes ("": the system's temporary folder)

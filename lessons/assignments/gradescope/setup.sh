@@ -12,7 +12,8 @@
 #
 # Every path can be changed through the environment, so a test can run the bundle elsewhere:
 #   PIPETRACE_STAGE       the stage (default: the file STAGE beside this script)
-#   PIPETRACE_SOURCE      the pipetrace source tree (default: /autograder/source/pipetrace)
+#   PIPETRACE_SOURCE      the pipetrace source tree (default: pipetrace/ beside this script, which
+#                         Gradescope unpacks in /autograder/source/)
 #   PIPETRACE_BUILD       the build folder (default: /autograder/build)
 #   PIPETRACE_TARGET      the target a submission is built as (default: pipetrace)
 #   PIPETRACE_SLOT        the file a submission is copied to (default: $PIPETRACE_BUILD/student/STAGE.cpp)
@@ -21,7 +22,7 @@
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 stage=${PIPETRACE_STAGE:-$(cat "$here/STAGE")}
-src=${PIPETRACE_SOURCE:-/autograder/source/pipetrace}
+src=${PIPETRACE_SOURCE:-$here/pipetrace}
 build=${PIPETRACE_BUILD:-/autograder/build}
 target=${PIPETRACE_TARGET:-pipetrace}
 slot=${PIPETRACE_SLOT:-$build/student/$stage.cpp}

@@ -1,30 +1,44 @@
 #!/usr/bin/env bash
-# Runs this bundle away from /autograder, the way Gradescope would, on three sample submissions:
-# the starter (must score low), a file that does not compile (must score 0 and say why), and the
-# reference stage itself (must score full marks). CTest runs it (grade.bundle.gradescope) with
+# Runs this bundle in Gradescope's own layout, in folders standing for /autograder: run_autograder
+# copied to ROOT/run_autograder, the bundle to ROOT/source/ (pipetrace/ in it: the source tree),
+# the submission to ROOT/submission/, the result read from ROOT/results/results.json, each run
+# started from / (so nothing is found beside the script by accident). Four sample submissions:
+# the starter (must score low), a file that does not compile (0, saying why), the reference stage
+# that spoils its trace's cull file on the way out (a stage runs inside the traced process: must
+# score low, "not compared"), and the reference stage itself (full marks); and a bundle without
+# its hidden-seed, which must be refused loudly. CTest runs it (grade.bundle.gradescope) with
 #   test-bundle.sh SOURCE BUILD
 # where BUILD is a configured pipetrace build folder (with PIPETRACE_MUTANTS on, so it has the
 # slot target pipetrace-slot-gradescope) whose pipetrace is the grader.
 set -euo pipefail
-src=$1
+src=$(cd "$1" && pwd)
 build=$2
 here=$(cd "$(dirname "$0")" && pwd)
 stage=$(cat "$here/STAGE")
+seed=$(cat "$here/hidden-seed")
 work=$(mktemp -d "${TMPDIR:-/tmp}/pipetrace-gradescope.XXXXXX")
 trap 'rm -rf "$work"' EXIT
-export PIPETRACE_SOURCE=$src PIPETRACE_BUILD=$build PIPETRACE_TARGET=pipetrace-slot-gradescope
+export PIPETRACE_BUILD=$build PIPETRACE_TARGET=pipetrace-slot-gradescope
 export PIPETRACE_SLOT=$build/slots/gradescope/$stage.cpp PIPETRACE_GRADER=$build/pipetrace
 export PIPETRACE_SKIP_DEPS=1 PIPETRACE_CONFIGURED=1 PIPETRACE_HIDDEN_COUNT=1
 
-"$here/setup.sh"
+# layout ROOT: the bundle as Gradescope lays it out under ROOT (standing for /autograder).
+layout() {
+  mkdir -p "$1/source" "$1/submission"
+  cp "$here/setup.sh" "$here/run_autograder" "$here/STAGE" "$here/hidden-seed" "$1/source/"
+  ln -s "$src" "$1/source/pipetrace"
+  cp "$here/run_autograder" "$1/run_autograder"
+}
+layout "$work/setup"
+(cd / && "$work/setup/source/setup.sh")
 
 # submit NAME FILE: runs the autograder on FILE as the submission; $work/NAME.result gets
 # "score max first-lines-of-the-tests".
 submit() {
   local root=$work/$1
-  mkdir -p "$root/submission"
+  layout "$root"
   cp "$2" "$root/submission/$stage.cpp"
-  AUTOGRADER_ROOT=$root "$here/run_autograder" >"$work/$1.log" 2>&1 || { cat "$work/$1.log"; exit 1; }
+  (cd / && AUTOGRADER_ROOT=$root "$root/run_autograder") >"$work/$1.log" 2>&1 || { cat "$work/$1.log"; exit 1; }
   # Gradescope's format: score, max_score, and tests with name, score, max_score, status, output, visibility.
   node -e '
     const r = JSON.parse(require("fs").readFileSync(process.argv[1], "utf8"));
@@ -48,8 +62,51 @@ read -r score max first < "$work/broken.result"
 echo "broken: $score / $max: $first"
 [ "$score" = 0 ] && grep -q "did not build" <<<"$first" || { echo "FAIL: a file that does not compile should score 0 and say so"; exit 1; }
 
+# The reference stage, which on the way out (its trace written) overwrites the trace's cull file.
+{
+  echo "#include \"$src/src/pipeline/$stage.cpp\""
+  cat <<'CPP'
+#include <fstream>
+#include <string>
+namespace {
+struct Spoil {
+  ~Spoil() {
+    std::ifstream args("/proc/self/cmdline");
+    std::string a, out;
+    for (bool next = false; std::getline(args, a, '\0'); next = a == "-o")
+      if (next) out = a;
+    if (!out.empty()) std::ofstream(out + "/03-cull.json") << "not json";
+  }
+} spoil;
+}  // namespace
+CPP
+} > "$work/spoil.cpp"
+submit spoil "$work/spoil.cpp"
+read -r score max first < "$work/spoil.result"
+echo "spoiled upstream: $score / $max: $first"
+awk -v s="$score" -v m="$max" 'BEGIN { exit !(m == 10 && s <= 0.3 * m) }' || { echo "FAIL: a spoiled upstream file should score low"; exit 1; }
+grep -q "not compared: the submission's 03-cull.json is not valid JSON" <<<"$first" || { echo "FAIL: the spoiled file should be named"; exit 1; }
+
+# Hidden scenes go by neutral names: no seed in what the student sees.
+grep -q "hidden-1" "$work/spoil/results/results.json" || { echo "FAIL: no hidden scene was graded"; exit 1; }
+if grep -qE "(medium|hard)-[0-9]|$seed|$((seed + 1000))" "$work/spoil/results/results.json"; then
+  echo "FAIL: results.json names a hidden scene's seed"; exit 1
+fi
+
+# A bundle without its hidden-seed is refused, loudly: exit 1, and results.json says so.
+layout "$work/noseed"
+rm "$work/noseed/source/hidden-seed"
+cp "$src/src/pipeline/$stage.cpp" "$work/noseed/submission/"
+if (cd / && AUTOGRADER_ROOT=$work/noseed "$work/noseed/run_autograder") >"$work/noseed.log" 2>&1; then
+  echo "FAIL: run_autograder graded without a hidden-seed"; exit 1
+fi
+node -e 'const r = JSON.parse(require("fs").readFileSync(process.argv[1], "utf8"));
+  if (r.score !== 0 || !/hidden-seed is missing/.test(r.output)) throw new Error("results.json: " + JSON.stringify(r));' \
+  "$work/noseed/results/results.json"
+echo "no hidden-seed: refused ($(head -1 "$work/noseed.log"))"
+
 submit reference "$src/src/pipeline/$stage.cpp"
 read -r score max first < "$work/reference.result"
 echo "reference: $score / $max"
 [ "$score" = "$max" ] || { echo "FAIL: the reference stage should score full marks"; cat "$work/reference/results/results.json"; exit 1; }
-echo "gradescope bundle: starter low, broken 0, reference full marks"
+echo "gradescope bundle: starter low, broken 0, spoiled upstream low, no hidden-seed refused, reference full marks"
