@@ -356,6 +356,9 @@ TEST_CASE("scene errors: mesh files") {
   SUBCASE("an OBJ vertex \"v nan 0 0\" (on line 3 of the file)") {
     expect_error(mesh_scene("bad/nan_vertex.obj"), {"nan_vertex.obj", "objects[0].mesh", "line 3", "not a finite number"});
   }
+  SUBCASE("an OBJ face \"f 1 2\" of two corners (on line 6 of the file), which tinyobjloader drops without a word") {
+    expect_error(mesh_scene("bad/two_corner_face.obj"), {"two_corner_face.obj", "objects[0].mesh", "line 6", "2 corners", "at least 3"});
+  }
   SUBCASE("both an inline mesh and a mesh file") {
     expect_error(with([](ojson& j) { j["objects"][0]["mesh"] = "cube.obj"; }), {"bad.json", "objects[0]", "not both"});
   }

@@ -33,7 +33,8 @@ void load_obj(const std::string& file, const std::string& where, Object& obj) {
   const auto& v = attrib.vertices;
   if (v.empty()) fail("has no vertices (\"v x y z\" lines); is it an OBJ file?");
   // tinyobjloader reads "nan" and "inf" as 0, so read each v, vn and vt line's numbers
-  // ourselves, split at any blank as tinyobjloader splits them (tabs, leading blanks).
+  // ourselves, split at any blank as tinyobjloader splits them (tabs, leading blanks); and it
+  // drops a face of fewer than 3 corners without a word, so count each f line's corners too.
   {
     std::ifstream in(file);
     std::string line;
@@ -41,6 +42,14 @@ void load_obj(const std::string& file, const std::string& where, Object& obj) {
       std::istringstream words(line);
       std::string keyword;
       words >> keyword;
+      if (keyword == "f") {
+        size_t corners = 0;
+        for (std::string w; words >> w;) ++corners;
+        if (corners < 3)
+          fail("line " + std::to_string(n) + ": a face (\"f\") of " + std::to_string(corners) + " corner" + (corners == 1 ? "" : "s") +
+               "; a polygon needs at least 3 (an edge alone is an \"l\" line, which pipetrace does not draw)");
+        continue;
+      }
       if (keyword != "v" && keyword != "vn" && keyword != "vt") continue;
       for (std::string w; words >> w;) {
         char* end = nullptr;
