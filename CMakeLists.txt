@@ -35,6 +35,7 @@ add_library(pipetrace_core STATIC
   src/pipeline/transforms.cpp
   src/pipeline/parallel.cpp
   src/pipeline/reflection.cpp
+  src/pipeline/texture.cpp
   src/plan/plan.cpp
   src/pipeline/world.cpp
   src/pipeline/eye.cpp
@@ -70,6 +71,8 @@ target_compile_options(pipetrace PRIVATE -Wall -Wextra)
 
 # The grader (issue 5), and pipetrace with a student's stage swapped in (PIPETRACE_STUDENT_STAGE).
 include(src/grade/grade.cmake)
+# The student kits (issue 16): every stage but one, prebuilt, with that stage's starter.
+include(src/grade/kit.cmake)
 
 enable_testing()
 add_subdirectory(tests)

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "pipeline/reflection.h"
+#include "pipeline/newell.h"
 #include "pipeline/transforms.h"
 #include "scene/bezier.h"
 

@@ -15,6 +15,16 @@ struct Facing {
   double orient;  // -1 where Np was turned around
 };
 
+// E9: Newell's normal Np = Σ (Pi - P0) x (Pi+1 - P0). Written out here, not taken from
+// pipeline/newell.h as the other stages do: it is the formula the cull assignment grades, and
+// the student kit for cull leaves that header out. The same sums in the same order, so the
+// same bits as the world stage's.
+inline dvec3 newell_normal(const dvec3* p, size_t n) {
+  dvec3 sum(0.0);
+  for (size_t i = 1; i + 1 < n; ++i) sum += glm::cross(p[i] - p[0], p[i + 1] - p[0]);
+  return sum;
+}
+
 // `p` is room for the corners of a polygon with more than kCorners (polygon after polygon).
 constexpr size_t kCorners = 8;
 // Inlined by force: the traced records call it too, and a second caller made GCC keep it out

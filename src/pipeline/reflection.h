@@ -1,6 +1,8 @@
-// The Phong local reflection model (E24) and texture lookup: used per polygon (flat, E25),
-// per vertex (Gouraud, E20) and per pixel (Phong, E22). Not a stage: a formula stages share.
+// The Phong local reflection model (E24): used per polygon (flat, E25), per vertex (Gouraud,
+// E20) and per pixel (Phong, E22). Not a stage: a formula stages share. Its own file because it
+// is the shade assignment's graded work: the student kit for shade hides reflect().
 #pragma once
+#include "pipeline/texture.h"
 #include "scene/scene.h"
 
 namespace pt {
@@ -17,12 +19,5 @@ struct Reflection {
 // every vector and term, each with where it came from, so a learner can redo the sum.
 Reflection reflect(const Scene& scene, const Material& m, const dvec3& P, const dvec3& N, const dvec3& E,
                    ojson* terms = nullptr);
-
-// The texel colour at (u, v): nearest takes the texel whose square holds the point; bilinear
-// weighs the four texels whose centres surround it. The image repeats outside [0, 1].
-dvec3 sample(const Texture& t, dvec2 uv);
-
-// The colour C that E24 multiplies: the texture's at uv, else the material's.
-inline dvec3 surface_colour(const Material& m, dvec2 uv) { return m.texture ? sample(*m.texture, uv) : m.colour; }
 
 }  // namespace pt

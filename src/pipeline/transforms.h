@@ -31,8 +31,8 @@ dmat3 inverse_by_cross_products(const dmat3& m);
 dmat3 normal_matrix(const dmat4& m);  // (M3^-1)^T
 
 // v / |v|, computed without overflow or underflow (scaled by its largest component first);
-// the zero vector for a zero or non-finite v. Inline, like newell_normal: the world and cull
-// stages call them per vertex and per polygon (a call each cost ~10% of those stages).
+// the zero vector for a zero or non-finite v. Inline: the world stage calls it per vertex and
+// per polygon (a call each cost ~10% of that stage).
 inline dvec3 unit_or_zero(const dvec3& v) {
   // Most vectors: |v|^2 is a normal double, and one square root and one division will do.
   const double d = glm::dot(v, v);
@@ -41,16 +41,6 @@ inline dvec3 unit_or_zero(const dvec3& v) {
   if (!(m > 0) || !std::isfinite(m)) return dvec3(0.0);
   return glm::normalize(v / m);
 }
-
-// E9: Newell's normal of a polygon, Σ (Pi - C) x (Pi+1 - C) with C the first corner, on n
-// corners in a plain array.
-inline dvec3 newell_normal(const dvec3* p, size_t n) {
-  dvec3 sum(0.0);
-  const dvec3 c = p[0];
-  for (size_t i = 1; i + 1 < n; ++i) sum += glm::cross(p[i] - c, p[i + 1] - c);
-  return sum;
-}
-inline dvec3 newell_normal(const std::vector<dvec3>& p) { return newell_normal(p.data(), p.size()); }
 
 // E11: the six boundary values, in the lecture's order (left, right, bottom, top, near, far).
 struct Boundaries {

@@ -2,6 +2,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "pipeline/newell.h"
 #include "pipeline/parallel.h"
 #include "pipeline/reflection.h"
 #include "pipeline/stages.h"

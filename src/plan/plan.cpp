@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <map>
 
+#include "pipeline/newell.h"
 #include "pipeline/transforms.h"
 
 namespace pt {

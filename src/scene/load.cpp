@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "frame/image_io.h"
+#include "pipeline/newell.h"
 #include "pipeline/transforms.h"
 #include "scene/animation.h"
 #include "scene/obj.h"
