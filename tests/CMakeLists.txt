@@ -96,11 +96,21 @@ if(PIPETRACE_MUTANTS)
   add_test(NAME grade.mutants
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mutants/run.sh $<TARGET_FILE:pipetrace> ${CMAKE_BINARY_DIR})
   set_tests_properties(grade.mutants PROPERTIES FIXTURES_REQUIRED grade_mutants)
-  foreach(bundle gradescope classroom)
+  foreach(bundle gradescope)
     add_test(NAME grade.bundle.${bundle}
              COMMAND ${PROJECT_SOURCE_DIR}/lessons/assignments/${bundle}/test-bundle.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
     set_tests_properties(grade.bundle.${bundle} PROPERTIES RESOURCE_LOCK pipetrace_build_folder)
   endforeach()
+  # The student kits (src/grade/kit.cmake): written into this build folder once, then each
+  # copied away and built twice, with the reference stage and with the starter.
+  if(TARGET pipetrace-kits)
+    add_test(NAME grade.kits.build COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target pipetrace-kits)
+    set_tests_properties(grade.kits.build PROPERTIES FIXTURES_SETUP grade_kits RESOURCE_LOCK pipetrace_build_folder)
+    foreach(stage IN LISTS PIPETRACE_SWAPPABLE_STAGES)
+      add_test(NAME grade.kit.${stage} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/kit/test-kit.sh ${stage} ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+      set_tests_properties(grade.kit.${stage} PROPERTIES FIXTURES_REQUIRED grade_kits)
+    endforeach()
+  endif()
 endif()
 
 # The lessons' gallery of wrong pictures (lessons/gallery): the wrong stages it needs that are

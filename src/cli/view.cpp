@@ -58,8 +58,14 @@ fs::path canonical_dir(const std::string& dir, const std::string& what) {
 
 }  // namespace
 
+// PIPETRACE_WEB if set; else a web/ folder beside the folder this executable is in, as in a
+// student kit (kit/build/pipetrace finds kit/web: the kit's library was compiled in another
+// tree); else the source tree pipetrace was built from.
 std::string web_dir() {
   if (const char* env = std::getenv("PIPETRACE_WEB")) return env;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec && fs::is_directory(exe.parent_path().parent_path() / "web" / "app", ec)) return (exe.parent_path().parent_path() / "web").string();
   return PIPETRACE_WEB_DIR;
 }
 

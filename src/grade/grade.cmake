@@ -111,9 +111,8 @@ if(PIPETRACE_STUDENT_STAGE)
 endif()
 
 # The mutation test's planted bugs (tests/mutants/NN-STAGE-what.patch, applied to today's
-# stages into BUILD/mutants/NN-STAGE-what.cpp), one variant each, four of the starters, and the
-# slots the example bundles' test builds a submission into. Built by the tests (the target
-# pipetrace_mutants, and the slots by the bundles' scripts), not by `all`.
+# stages into BUILD/mutants/NN-STAGE-what.cpp), one variant each, and four of the starters.
+# Built by the tests (the target pipetrace_mutants), not by `all`.
 # Off by default under the sanitizers (tools/sanitize): there the mutation test and the bundles
 # take ten minutes and exercise no grader code that tests/test_grade.cpp does not.
 if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=")
@@ -133,22 +132,11 @@ if(PIPETRACE_MUTANTS)
       list(APPEND _pipetrace_mutant_targets pipetrace-mutant-${mutant})
     endif()
   endforeach()
-  # The starters the bundles' test does not build (it builds clip's and raster's into its slots):
-  # each must build, run and score low.
+  # Four of the starters, built into the tree as the mutants are: each must build, run and score
+  # low (the kits' tests, tests/kit, build all six from their kits).
   foreach(stage cull screen depth shade)
     pipetrace_variant(pipetrace-starter-${stage} ${stage} ${PROJECT_SOURCE_DIR}/lessons/assignments/${stage}/starter.cpp)
     list(APPEND _pipetrace_mutant_targets pipetrace-starter-${stage})
   endforeach()
   add_custom_target(pipetrace_mutants DEPENDS ${_pipetrace_mutant_targets})
-  # A slot: a file in the build folder that a bundle's script overwrites with a submission and
-  # rebuilds. It starts as the reference stage, so the build folder configures.
-  foreach(bundle gradescope classroom)
-    file(STRINGS ${PROJECT_SOURCE_DIR}/lessons/assignments/${bundle}/STAGE stage LIMIT_COUNT 1)
-    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/lessons/assignments/${bundle}/STAGE)
-    set(file ${CMAKE_BINARY_DIR}/slots/${bundle}/${stage}.cpp)
-    if(NOT EXISTS ${file})
-      file(COPY ${PROJECT_SOURCE_DIR}/src/pipeline/${stage}.cpp DESTINATION ${CMAKE_BINARY_DIR}/slots/${bundle})
-    endif()
-    pipetrace_variant(pipetrace-slot-${bundle} ${stage} ${file})
-  endforeach()
 endif()

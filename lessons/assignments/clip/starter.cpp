@@ -1,7 +1,7 @@
 // Assignment: clipping in homogeneous coordinates (E10-E13). Replace the TODO in clip_plane;
 // keep the functions' signatures and the trace records they write (the grader compares your
-// records with the reference's, field by field). Build with your file swapped in:
-//   cmake -S . -B build-clip -DPIPETRACE_STUDENT_STAGE=clip -DPIPETRACE_STUDENT_FILE=$PWD/clip.cpp
+// records with the reference's, field by field). Build it in your kit,
+// where this file is clip.cpp at the top: cmake -S . -B build && cmake --build build && ./grade.sh run
 // See lessons/assignments/clip/README.md for what is graded.
 //
 // As it is, this starter projects (E10), computes the boundary values (E11) and trivially accepts

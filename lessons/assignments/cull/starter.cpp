@@ -1,7 +1,7 @@
 // Assignment: backface culling (E9). Replace each TODO; keep the function's signature and the
 // trace record it writes (the grader compares your record with the reference's, field by field).
-// Build with your file swapped in:
-//   cmake -S . -B build-cull -DPIPETRACE_STUDENT_STAGE=cull -DPIPETRACE_STUDENT_FILE=$PWD/cull.cpp
+// Build it in your kit, where this file is cull.cpp at the top:
+//   cmake -S . -B build && cmake --build build && ./grade.sh run
 // See lessons/assignments/cull/README.md for what is graded.
 //
 // As it is, this starter keeps every polygon: back faces are drawn too (visibly wrong wherever a

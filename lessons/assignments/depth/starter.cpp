@@ -1,7 +1,7 @@
 // Assignment: the z-buffer (E18, E19). Replace each TODO; keep the function's signature and the
 // trace records it writes (the grader compares your records with the reference's, field by
-// field). Build with your file swapped in:
-//   cmake -S . -B build-depth -DPIPETRACE_STUDENT_STAGE=depth -DPIPETRACE_STUDENT_FILE=$PWD/depth.cpp
+// field). Build it in your kit,
+// where this file is depth.cpp at the top: cmake -S . -B build && cmake --build build && ./grade.sh run
 // See lessons/assignments/depth/README.md for what is graded.
 //
 // As it is, this starter gives each span one depth (its left end's) and keeps every fragment,

@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # Gradescope runs this once, as root, when it builds the autograder's image (choose the Ubuntu
 # 24.04 base image in the assignment's settings: pipetrace needs CMake 3.25 and nlohmann-json
-# 3.11). It installs what pipetrace needs, then builds the reference pipetrace (the grader,
-# pipetrace-reference) and a pipetrace whose stage is a slot that run_autograder compiles each
-# submission into: the rest of pipetrace is compiled here, once, so a submission costs one
-# compile and one link.
+# 3.11). It installs what pipetrace needs, builds the reference pipetrace (the grader) and the
+# student kit of the assignment's stage (lessons/assignments/kit), and configures the kit's
+# build with the starter as the student's file: run_autograder builds each submission exactly as
+# a student builds it from the kit (the same headers, the same library, where the stage's
+# helpers cannot be called), one compile and one link.
 #
 # The bundle (zip this folder's files with a copy of pipetrace beside them as pipetrace/):
 #   setup.sh, run_autograder, STAGE (the assignment's stage: cull, clip, screen, raster, depth or
@@ -14,18 +15,19 @@
 #   PIPETRACE_STAGE       the stage (default: the file STAGE beside this script)
 #   PIPETRACE_SOURCE      the pipetrace source tree (default: pipetrace/ beside this script, which
 #                         Gradescope unpacks in /autograder/source/)
-#   PIPETRACE_BUILD       the build folder (default: /autograder/build)
-#   PIPETRACE_TARGET      the target a submission is built as (default: pipetrace)
-#   PIPETRACE_SLOT        the file a submission is copied to (default: $PIPETRACE_BUILD/student/STAGE.cpp)
+#   PIPETRACE_BUILD       pipetrace's build folder (default: /autograder/build); the kit is
+#                         written to its kits/STAGE/
+#   PIPETRACE_SUBMISSION_BUILD  the kit's build folder, where submissions are built
+#                         (default: /autograder/submission-build); the submission is copied to
+#                         its student/STAGE.cpp
 #   PIPETRACE_SKIP_DEPS=1    install nothing
-#   PIPETRACE_CONFIGURED=1   the build folder is configured already, with its slot: build only
+#   PIPETRACE_CONFIGURED=1   pipetrace's build folder is configured already: build only
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 stage=${PIPETRACE_STAGE:-$(cat "$here/STAGE")}
 src=${PIPETRACE_SOURCE:-$here/pipetrace}
 build=${PIPETRACE_BUILD:-/autograder/build}
-target=${PIPETRACE_TARGET:-pipetrace}
-slot=${PIPETRACE_SLOT:-$build/student/$stage.cpp}
+subbuild=${PIPETRACE_SUBMISSION_BUILD:-/autograder/submission-build}
 
 if [ "${PIPETRACE_SKIP_DEPS:-0}" != 1 ]; then
   export DEBIAN_FRONTEND=noninteractive
@@ -35,14 +37,13 @@ if [ "${PIPETRACE_SKIP_DEPS:-0}" != 1 ]; then
     libopenimageio-dev doctest-dev libcli11-dev libtinyobjloader-dev libcpp-httplib-dev nodejs
 fi
 
-# The slot starts as the assignment's starter: the build folder configures and builds from day one.
-mkdir -p "$(dirname "$slot")"
-cp "$src/lessons/assignments/$stage/starter.cpp" "$slot"
-targets=("$target")
 if [ "${PIPETRACE_CONFIGURED:-0}" != 1 ]; then
-  cmake -S "$src" -B "$build" -DCMAKE_BUILD_TYPE=Release -DPIPETRACE_MUTANTS=OFF \
-    -DPIPETRACE_STUDENT_STAGE="$stage" -DPIPETRACE_STUDENT_FILE="$slot" >/dev/null
-  targets+=(pipetrace-reference)
+  cmake -S "$src" -B "$build" -DCMAKE_BUILD_TYPE=Release -DPIPETRACE_MUTANTS=OFF >/dev/null
 fi
-cmake --build "$build" -j"$(nproc)" --target "${targets[@]}"
-echo "setup: $stage assignment ready in $build"
+cmake --build "$build" -j"$(nproc)" --target pipetrace "pipetrace-kit-$stage"
+# The submission's file starts as the starter: the kit's build configures and builds from day one.
+mkdir -p "$subbuild/student"
+cp "$src/lessons/assignments/$stage/starter.cpp" "$subbuild/student/$stage.cpp"
+cmake -S "$build/kits/$stage" -B "$subbuild" -DSTUDENT_FILE="$subbuild/student/$stage.cpp" >/dev/null
+cmake --build "$subbuild" -j"$(nproc)"
+echo "setup: $stage assignment ready: the grader $build/pipetrace, submissions built in $subbuild"

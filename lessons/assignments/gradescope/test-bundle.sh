@@ -8,8 +8,9 @@
 # score low, "not compared"), and the reference stage itself (full marks); and a bundle without
 # its hidden-seed, which must be refused loudly. CTest runs it (grade.bundle.gradescope) with
 #   test-bundle.sh SOURCE BUILD
-# where BUILD is a configured pipetrace build folder (with PIPETRACE_MUTANTS on, so it has the
-# slot target pipetrace-slot-gradescope) whose pipetrace is the grader.
+# where BUILD is a configured pipetrace build folder whose pipetrace is the grader; setup.sh writes
+# the kit of the bundle's stage there, and the submissions are built from the kit in a folder of
+# the test's own.
 set -euo pipefail
 src=$(cd "$1" && pwd)
 build=$2
@@ -18,8 +19,7 @@ stage=$(cat "$here/STAGE")
 seed=$(cat "$here/hidden-seed")
 work=$(mktemp -d "${TMPDIR:-/tmp}/pipetrace-gradescope.XXXXXX")
 trap 'rm -rf "$work"' EXIT
-export PIPETRACE_BUILD=$build PIPETRACE_TARGET=pipetrace-slot-gradescope
-export PIPETRACE_SLOT=$build/slots/gradescope/$stage.cpp PIPETRACE_GRADER=$build/pipetrace
+export PIPETRACE_BUILD=$build PIPETRACE_SUBMISSION_BUILD=$work/submission-build PIPETRACE_GRADER=$build/pipetrace
 export PIPETRACE_SKIP_DEPS=1 PIPETRACE_CONFIGURED=1 PIPETRACE_HIDDEN_COUNT=1
 
 # layout ROOT: the bundle as Gradescope lays it out under ROOT (standing for /autograder).

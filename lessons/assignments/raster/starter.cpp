@@ -1,7 +1,7 @@
 // Assignment: scanline rasterization and the fill rule (E16, E17, E18, E20). Replace each TODO;
 // keep the function's signature and the trace records it writes (the grader compares your
-// records with the reference's, field by field). Build with your file swapped in:
-//   cmake -S . -B build-raster -DPIPETRACE_STUDENT_STAGE=raster -DPIPETRACE_STUDENT_FILE=$PWD/raster.cpp
+// records with the reference's, field by field). Build it in your kit,
+// where this file is raster.cpp at the top: cmake -S . -B build && cmake --build build && ./grade.sh run
 // See lessons/assignments/raster/README.md for what is graded.
 //
 // As it is, this starter fills each polygon's bounding box with the depth and the attributes of

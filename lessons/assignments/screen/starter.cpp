@@ -1,7 +1,7 @@
 // Assignment: perspective division and the viewport (E14, E15). Replace each TODO; keep the
 // function's signature and the trace record it writes (the grader compares your record with the
-// reference's, field by field). Build with your file swapped in:
-//   cmake -S . -B build-screen -DPIPETRACE_STUDENT_STAGE=screen -DPIPETRACE_STUDENT_FILE=$PWD/screen.cpp
+// reference's, field by field). Build it in your kit,
+// where this file is screen.cpp at the top: cmake -S . -B build && cmake --build build && ./grade.sh run
 // See lessons/assignments/screen/README.md for what is graded.
 //
 // As it is, this starter neither divides nor maps to pixels: every polygon lands, undivided, in

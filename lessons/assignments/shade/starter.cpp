@@ -1,7 +1,7 @@
 // Assignment: shading (E21, E22, E24, E25). Replace each TODO; keep the functions' signatures
 // and the trace records they write (the grader compares your records with the reference's, field
-// by field). Build with your file swapped in:
-//   cmake -S . -B build-shade -DPIPETRACE_STUDENT_STAGE=shade -DPIPETRACE_STUDENT_FILE=$PWD/shade.cpp
+// by field). Build it in your kit,
+// where this file is shade.cpp at the top: cmake -S . -B build && cmake --build build && ./grade.sh run
 // See lessons/assignments/shade/README.md for what is graded.
 //
 // What this file does, once done:
