@@ -27,6 +27,8 @@ set_tests_properties(web.viewer.accuracy PROPERTIES
 # web.engines: every npm package in the lock file accepts Debian 12's Node and the Node in use
 # (web/engines.mjs, which tools/deps also runs).
 add_test(NAME web.engines COMMAND ${NODE} --test ${PROJECT_SOURCE_DIR}/web/tests/engines.test.mjs)
+# web.devcontainer: .devcontainer/ is Debian 12 and runs tools/deps and tools/build.
+add_test(NAME web.devcontainer COMMAND ${NODE} --test ${PROJECT_SOURCE_DIR}/web/tests/devcontainer.test.mjs)
 
 # web.lint: ESLint (web/eslint.config.js) on the viewer and the web tests.
 add_test(NAME web.lint
