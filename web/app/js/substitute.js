@@ -149,7 +149,8 @@ export function crossing(c, before, plane) {
   return [item("E13", lines, [`Plane ${own(PLANE_WORDS, plane) || "?"}; the edge runs from corner ${e[0]} (inside) to corner ${e[1]} (outside) of the polygon before this plane.`])];
 }
 
-const PLANE_WORDS = { left: "left (w + x)", right: "right (w − x)", bottom: "bottom (w + y)", top: "top (w − y)", near: "near (z)", far: "far (w − z)" };
+// The grader's and the lessons' names: "right (w-x)".
+const PLANE_WORDS = { left: "left (w+x)", right: "right (w-x)", bottom: "bottom (w+y)", top: "top (w-y)", near: "near (z)", far: "far (w-z)" };
 
 // --- screen (E14, E15) ------------------------------------------------------------------------
 
