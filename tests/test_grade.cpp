@@ -453,6 +453,11 @@ TEST_CASE("grade: hidden scenes go by neutral names and show no numbers, records
   fs::create_directories(s / "hidden");
   write_file(s / "visible/lesson.json", triangle);
   write_file(s / "hidden/hard-425242.json", triangle);
+  // Where a grader running as root wants them: in a folder only root may enter. The build notes
+  // what it was given in a file every user may write (it runs as nobody there).
+  ::chmod((s / "hidden").c_str(), 0700);
+  write_file(s / "args.txt", "");
+  ::chmod((s / "args.txt").c_str(), 0666);
   // The build traces correctly, prints the scene it was given, notes its path, then turns the
   // cull verdict round: a divergence with numbers (Np . V) in it.
   const std::string script = s / "leak.sh";

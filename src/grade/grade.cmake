@@ -13,6 +13,9 @@ add_library(pipetrace_grade STATIC
   src/grade/folder.cpp
   src/grade/compare.cpp
   src/grade/report.cpp
+  src/grade/reap.cpp
+  src/grade/sandbox.cpp
+  src/grade/bounded.cpp
   src/grade/run.cpp
   src/grade/gen.cpp
   src/grade/cli.cpp

@@ -1,10 +1,6 @@
 #include "grade/run.h"
 
-#include <fcntl.h>
-#include <signal.h>
-#include <sys/resource.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -13,8 +9,9 @@
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
-#include <thread>
 
+#include "grade/bounded.h"
+#include "grade/sandbox.h"
 #include "pipeline/pipeline.h"
 #include "plan/plan.h"
 #include "scene/load.h"
@@ -23,12 +20,6 @@ namespace pt::grade {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string seconds_text(double s) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.1f s", s);
-  return buf;
-}
 
 // A scene's name in reports and scratch folders: its file name without .json, and only
 // characters that are safe in a path and in XML.
@@ -91,74 +82,6 @@ std::vector<std::string> submission_command(const std::string& binary, const std
           "0,0," + std::to_string(width) + "," + std::to_string(height), "--snapshot-every", "0", "--no-pictures"};
 }
 
-std::string Outcome::describe(double timeout) const {
-  if (!started) return "the submission could not be started";
-  if (timed_out) return "the submission did not finish within " + seconds_text(timeout) + " and was stopped";
-  if (signal) {
-    const char* name = strsignal(signal);
-    return "the submission crashed with signal " + std::to_string(signal) + " (" + (name ? name : "?") + ") after " + seconds_text(seconds) +
-           (signal == SIGXFSZ ? ": it wrote a file larger than the grader allows" : "");
-  }
-  if (code == 127 && output.find("cannot run the submission binary") != std::string::npos) return "the submission binary cannot be run (is it an executable?)";
-  return "the submission exited with code " + std::to_string(code) + " after " + seconds_text(seconds) +
-         (code == 1 ? " (pipetrace's code for bad input: it refused the scene)" : code == 3 ? " (pipetrace's code for an internal error)" : "");
-}
-
-Outcome run_bounded(const std::vector<std::string>& args, double timeout, const std::string& log, uint64_t max_file_bytes, size_t max_output) {
-  Outcome o;
-  std::vector<char*> argv;
-  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  const int out = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0600);
-  const int in = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
-  if (out < 0 || in < 0) throw std::runtime_error(log + ": cannot open for the submission's output");
-  const auto t0 = std::chrono::steady_clock::now();
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    // Only async-signal-safe calls between fork and exec.
-    ::setpgid(0, 0);
-    ::dup2(in, 0), ::dup2(out, 1), ::dup2(out, 2);
-    struct rlimit fsize = {rlim_t(max_file_bytes), rlim_t(max_file_bytes)};
-    struct rlimit core = {0, 0};
-    ::setrlimit(RLIMIT_FSIZE, &fsize);
-    ::setrlimit(RLIMIT_CORE, &core);
-    ::execv(argv[0], argv.data());
-    const char msg[] = "pipetrace grade: cannot run the submission binary\n";
-    (void)!::write(2, msg, sizeof msg - 1);
-    ::_exit(127);
-  }
-  ::close(out), ::close(in);
-  if (pid < 0) return o;
-  o.started = true;
-  ::setpgid(pid, pid);  // from this side too: the child may not have run yet
-  int status = 0;
-  for (;;) {
-    const pid_t w = ::waitpid(pid, &status, WNOHANG);
-    o.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (w == pid) break;
-    if (w < 0 && errno != EINTR) break;
-    if (o.seconds > timeout) {
-      ::kill(-pid, SIGKILL), ::kill(pid, SIGKILL);
-      ::waitpid(pid, &status, 0);
-      o.timed_out = true;
-      break;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(o.seconds < 1 ? 2 : 20));
-  }
-  ::kill(-pid, SIGKILL);  // whatever it left running in its group
-  if (!o.timed_out) {
-    if (WIFEXITED(status)) o.exited = true, o.code = WEXITSTATUS(status);
-    else if (WIFSIGNALED(status)) o.signal = WTERMSIG(status);
-  }
-  std::ifstream f(log, std::ios::binary);
-  o.output.resize(max_output + 1);
-  f.read(o.output.data(), std::streamsize(max_output + 1));
-  o.output.resize(size_t(f.gcount()));
-  if (o.output.size() > max_output) o.output.resize(max_output), o.truncated = true;
-  if (o.truncated) o.output += "\n[... cut: the submission printed more than " + std::to_string(max_output) + " bytes]";
-  return o;
-}
-
 namespace {
 
 // The scene files of `where` (a folder of *.json, in name order, or one file); `what` names the option.
@@ -204,38 +127,51 @@ std::vector<SceneResult> grade_binary(const BinaryOptions& opt) {
     throw InputError(opt.binary + ": no such executable; give the submission's pipetrace binary");
   if (!(opt.timeout > 0 && opt.timeout <= 3600)) throw InputError("--timeout: expected 0 to 3600 seconds");
   const std::string binary = fs::absolute(opt.binary).string();
+  const RunAs user = run_as_user(opt.run_as);
+  if (std::string why = unreachable(binary, user, true); !why.empty())
+    throw InputError(opt.binary + ": the submission would run as " + user.name + ", who cannot run it: " + why +
+                     "; build it where every user may pass, read and run it");
+  for (const GradedScene& g : scenes)
+    if (g.hidden && user.drop && unreachable(g.file, user, false).empty())
+      throw InputError("--hidden-scenes " + opt.hidden + ": the submission runs as " + user.name + ", who can read " + g.file.string() +
+                       "; keep hidden scenes in a folder only root may enter (chmod 0700)");
   ScratchDir scratch(opt.work);
+  // The grader's own files (the reference's traces, the submission's output) in a folder only
+  // it may enter; beside it, a folder for each run of the submission, only its user may enter.
+  const std::string mine = scratch.path + "/grader";
+  make_private_folder(mine, RunAs{});
+  if (user.drop) ::chmod(scratch.path.c_str(), 0711);  // its user may pass through, not list
   std::vector<SceneResult> results;
   for (size_t k = 0; k < scenes.size(); ++k) {
     const std::string& name = scenes[k].name;
-    std::string scene = fs::absolute(scenes[k].file).string();
-    if (scenes[k].hidden) {
-      // The submission reads a copy under the neutral name (so a hidden scene must hold all it
-      // needs, as gen's do: a mesh or texture beside the original is not beside the copy).
-      const std::string copy = scratch.path + "/" + name + ".json";
-      fs::copy_file(scene, copy, fs::copy_options::overwrite_existing, ec);
-      if (ec) throw InputError("--hidden-scenes: cannot copy " + scene + " into the grader's scratch folder: " + ec.message());
-      scene = copy;
-    }
     const std::string tag = std::to_string(k) + "-" + name;
-    const std::string ref = scratch.path + "/reference-" + tag, sub = scratch.path + "/submission-" + tag;
+    const std::string box = scratch.path + "/box-" + tag, ref = mine + "/reference-" + tag, sub = box + "/trace";
+    make_private_folder(box, user);
+    if (std::string why = unreachable(box, user, false); !why.empty())
+      throw InputError("--work " + (opt.work.empty() ? fs::temp_directory_path().string() : opt.work) + ": the submission runs as " + user.name +
+                       ", who cannot reach its folder there: " + why + "; choose a --work folder every user may pass through, as /tmp");
+    // The submission reads a copy in its folder, under the scene's name (a hidden scene's file
+    // name may give it away: gen names its scenes after their seeds); the reference reads the
+    // same copy, so both trace the same files.
+    const std::string scene = stage_scene(fs::absolute(scenes[k].file), box, name);
     Scene s;
     try {
       reference_trace(scene, ref);
       s = load_scene(scene);
     } catch (const InputError& e) {
-      throw InputError(scenes[k].file.string() + ": the reference refuses this scene, so it cannot grade with it: " + e.what());
+      throw InputError(scenes[k].file.string() + ": the reference refuses this scene, so it cannot grade with it: " + e.what() +
+                       " (the submission and the reference trace a copy of the scene, with the files it names by a path inside its folder)");
     }
     const FolderLimits limits = limits_from(ref);
-    const Outcome out = run_bounded(submission_command(binary, scene, sub, s.width, s.height), opt.timeout, scratch.path + "/output-" + tag + ".txt",
-                                    2 * limits.max_json_bytes);
+    const Outcome out = run_bounded(submission_command(binary, scene, sub, s.width, s.height), opt.timeout, mine + "/output-" + tag + ".txt",
+                                    2 * limits.max_json_bytes, 8192, Confinement{box, user});
     const TraceFolder R(ref, "reference"), S(sub, "submission", limits);
     if (!(out.exited && out.code == 0)) {
       results.push_back(failed_scene(name, out.describe(opt.timeout), out.output));
     } else if (std::string why = S.check(); !why.empty()) {
       results.push_back(failed_scene(name, "the submission exited normally but left no finished trace: " + why, out.output));
     } else {
-      results.push_back(compare_traces(R, S, name, scratch.path));
+      results.push_back(compare_traces(R, S, name, mine));
     }
     if (scenes[k].hidden && !opt.show_hidden) hide_details(results.back());
     if (!opt.keep.empty()) {
@@ -246,7 +182,7 @@ std::vector<SceneResult> grade_binary(const BinaryOptions& opt) {
       fs::rename(sub, dest + "/submission", ec);
     }
     fs::remove_all(ref, ec);
-    fs::remove_all(sub, ec);
+    fs::remove_all(box, ec);  // never follows symlinks: a link the submission left is removed, not its target
   }
   return results;
 }

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "grade/bounded.h"
 #include "grade/compare.h"
 
 namespace pt::grade {
@@ -18,19 +19,6 @@ void reference_trace(const std::string& scene_path, const std::string& out_dir);
 std::vector<std::string> submission_command(const std::string& binary, const std::string& scene_path, const std::string& out_dir,
                                             int width, int height);
 
-struct Outcome {
-  bool started = false, exited = false, timed_out = false;
-  int code = 0, signal = 0;
-  double seconds = 0;
-  std::string output;  // stdout and stderr together, at most max_output bytes
-  bool truncated = false;
-  std::string describe(double timeout) const;  // "crashed with signal 11 (Segmentation fault) after 0.2 s", ...
-};
-// Runs argv[0] with argv in its own process group, stdin from /dev/null, stdout and stderr into
-// `log`, no file larger than max_file_bytes, killed (with its whole group) after `timeout` s.
-Outcome run_bounded(const std::vector<std::string>& argv, double timeout, const std::string& log, uint64_t max_file_bytes,
-                    size_t max_output = 8192);
-
 struct BinaryOptions {
   std::string scenes;    // a folder of scene files (*.json), or one scene file
   std::string hidden;    // the same for hidden scenes: graded alike, named hidden-1, hidden-2, ...
@@ -39,13 +27,15 @@ struct BinaryOptions {
   double timeout = 30;   // seconds per scene
   std::string work;      // where the scratch folder goes ("": the system's temporary folder)
   std::string keep;      // keep both traces of every scene here ("": remove them)
+  std::string run_as;    // a grader running as root runs the submission as this user ("": nobody)
 };
 std::vector<SceneResult> grade_binary(const BinaryOptions& o);
 
 // Two trace folders already written (`pipetrace trace` made both).
 SceneResult grade_folders(const std::string& reference, const std::string& submission, const std::string& work = "");
 
-// A scratch folder of the grader's own (mode 0700), removed when this goes.
+// A scratch folder of the grader's own (mode 0700; grade_binary opens it to 0711 for the user it
+// runs the submission as, whose folders in it are that user's, its own in a 0700 one), removed when this goes.
 struct ScratchDir {
   explicit ScratchDir(const std::string& parent);
   ~ScratchDir();
