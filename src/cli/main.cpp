@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 
 #include "accuracy/bench.h"
+#include "cli/batch.h"
 #include "cli/bench.h"
 #include "cli/explain.h"
 #include "cli/frames.h"
@@ -111,6 +112,23 @@ int print_hard_cases() {
   return exact_ok ? 0 : 1;
 }
 
+// --window all: every pixel of this scene's image (a batch's scenes differ in size).
+std::string window_for(const std::string& window, const Scene& scene) {
+  return window == "all" ? "0,0," + std::to_string(scene.width) + "," + std::to_string(scene.height) : window;
+}
+
+void apply_knobs(Scene& scene, std::map<std::string, std::string>& knob) {
+  for (const std::string& name : knob_names())  // CLI11 has checked the names
+    if (!knob[name].empty()) set_knob(scene, name, knob[name]);
+}
+
+void trace_into(const Scene& scene, const Plan& plan, const TraceFilter& filter, const std::string& out_dir, bool pictures) {
+  prepare_output(out_dir);
+  Recorder rec(out_dir, filter);
+  RunResult r = run_pipeline(scene, plan, rec);
+  write_trace(scene, plan, r, rec, pictures);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -125,17 +143,20 @@ int main(int argc, char** argv) {
   auto* bench = app.add_subcommand("bench", "time each stage of SCENE, median of several runs, tracing off and on");
   for (auto* c : {render, trace, bench}) {
     auto* scene_option = c->add_option("scene", scene_path, "scene file (.json)");
-    if (c != bench) scene_option->required();  // bench --scaling builds its own scenes
+    if (c == render) scene_option->required();  // bench --scaling builds its own scenes, trace --batch reads a list
     c->add_flag("--full-plan", full, "run every stage on everything, skipping nothing the planner could skip");
   }
   std::string frames;
   for (auto* c : {render, trace}) {
-    c->add_option("-o,--out", out_dir, "output folder")->required();
+    auto* out_option = c->add_option("-o,--out", out_dir, "output folder");
+    if (c == render) out_option->required();  // trace --batch names a folder per scene
     c->add_option("--frames", frames, "an animated scene's frames A:B (both included), or all: one image (render) or trace per frame");
   }
   trace->add_option("--stages", stages, "only these stages, e.g. cull,clip");
   trace->add_option("--polygons", polygons, "only these polygon ids, e.g. 3,7");
-  trace->add_option("--window", window, "only pixels x0 <= i < x1, y0 <= j < y1: x0,y0,x1,y1");
+  trace->add_option("--window", window, "only pixels x0 <= i < x1, y0 <= j < y1: x0,y0,x1,y1 (all: every pixel)");
+  std::string batch;
+  trace->add_option("--batch", batch, "instead of SCENE -o DIR: trace every SCENE<TAB>OUTDIR line of this file, with the same options, in one process");
   trace->add_option("--snapshot-every", every, "z-buffer snapshot every K polygons (0: only the final one; default: 1, or enough to keep to about " + std::to_string(kDefaultSnapshots) + " snapshots)");
   bool pictures = true;
   trace->add_flag("--pictures,!--no-pictures", pictures, "draw each traced stage's state as PNG pictures beside its JSON (default: on)");
@@ -199,9 +220,19 @@ int main(int argc, char** argv) {
       return run_scaling_bench(scaling_options(runs ? runs : ScalingOptions{}.runs, sizes));
     }
     if (bench->parsed() && scene_path.empty()) throw InputError("bench: give a SCENE file, or --scaling for the built-in sphere series");
+    if (trace->parsed() && !batch.empty()) {
+      if (!scene_path.empty() || !out_dir.empty() || !frames.empty()) throw InputError("trace --batch LIST: the scenes and folders are LIST's; give no SCENE, -o or --frames");
+      return run_batch(batch, [&](const std::string& file, const std::string& dir) {
+        Scene scene = load_scene(file);
+        apply_knobs(scene, knob);
+        const Plan plan = make_plan(scene, PlanOptions{full});
+        trace_into(scene, plan, make_filter(stages, polygons, window_for(window, scene), every < 0 ? default_snapshot_every(scene.polygon_count()) : every),
+                   dir, pictures);
+      });
+    }
+    if (trace->parsed() && (scene_path.empty() || out_dir.empty())) throw InputError("trace: give SCENE and -o DIR (or --batch LIST)");
     Scene scene = load_scene(scene_path);
-    for (const std::string& name : knob_names())  // CLI11 has checked the names
-      if (!knob[name].empty()) set_knob(scene, name, knob[name]);
+    apply_knobs(scene, knob);
     if (accuracy) {
       if (out_dir.empty()) throw InputError("bench --accuracy: give the output folder with -o DIR");
       prepare_output(out_dir);
@@ -209,7 +240,7 @@ int main(int argc, char** argv) {
     }
     Plan plan = make_plan(scene, PlanOptions{full});
     if (bench->parsed()) return run_bench(scene, plan, runs ? runs : kBenchRuns);
-    TraceFilter filter = make_filter(stages, polygons, window, every < 0 ? default_snapshot_every(scene.polygon_count()) : every);
+    TraceFilter filter = make_filter(stages, polygons, window_for(window, scene), every < 0 ? default_snapshot_every(scene.polygon_count()) : every);
     if (!frames.empty()) {
       const FrameRange range = parse_frames(frames, scene, render->parsed() ? 10000 : 1000);
       prepare_output(out_dir);
@@ -219,16 +250,14 @@ int main(int argc, char** argv) {
                                      : "traces: " + out_dir + "/frame-NNNN/, listed in " + out_dir + "/animation.json\n");
       return 0;
     }
-    prepare_output(out_dir);
     if (render->parsed()) {
+      prepare_output(out_dir);
       Recorder off;
       RunResult r = run_pipeline(scene, plan, off);
       write_frame(r.output(), out_dir);
       std::cout << "image: " << out_dir << "/colour.png\ndepth: " << out_dir << "/depth.exr\n";
     } else {
-      Recorder rec(out_dir, filter);
-      RunResult r = run_pipeline(scene, plan, rec);
-      write_trace(scene, plan, r, rec, pictures);
+      trace_into(scene, plan, filter, out_dir, pictures);
       std::cout << "image: " << out_dir << "/colour.png\ntrace: " << out_dir << "/trace.json\n";
     }
     return 0;

@@ -22,7 +22,7 @@ struct Commands {
   CLI::App* gen = nullptr;
   // grade
   std::string reference, submission, scenes, hidden, binary, work, keep, run_as, stage, format = "text", out;
-  bool show_hidden = false;
+  bool show_hidden = false, batch = false;
   std::string build_log, also_text, also_json, also_gradescope, also_junit;
   double timeout = 30, min_score = -1;
   // gen
@@ -47,6 +47,8 @@ CommandsPtr add_commands(CLI::App& app) {
   g->add_option("--timeout", c->timeout, "seconds the submission may take per scene (default 30)");
   g->add_option("--work", c->work, "where the scratch folder goes (default: the system's temporary folder)");
   g->add_option("--keep", c->keep, "keep both traces of every scene in this folder");
+  g->add_flag("--batch", c->batch, "run the submission once for all scenes (trace --batch), with the timeout times the scenes; a scene it leaves "
+                                    "no finished trace for runs again alone");
   g->add_option("--run-as", c->run_as, "a grader running as root runs the submission as this user (default nobody); not root, it runs as the grader's user");
   g->add_option("--stage", c->stage, "the stage graded: its assignment's points (default: every stage's)")
       ->check(CLI::IsMember({"cull", "clip", "screen", "raster", "depth", "shade"}));
@@ -121,7 +123,7 @@ int grade(const Commands& c) {
     write_reports(c, make_report({build_failure(c.build_log)}, stage_from_name(c.stage)));
     return c.min_score > 0 ? 2 : 0;
   }
-  if (!c.run_as.empty() && !binary) throw InputError("grade: --run-as goes with --scenes DIR --submission-binary PATH");
+  if ((!c.run_as.empty() || c.batch) && !binary) throw InputError("grade: --run-as and --batch go with --scenes DIR --submission-binary PATH");
   if ((!c.hidden.empty() || c.show_hidden) && !binary) throw InputError("grade: --hidden-scenes and --show-hidden-details go with --scenes DIR --submission-binary PATH");
   if (folders == binary)
     throw InputError("grade: give either --reference DIR --submission DIR (two traces) or --scenes DIR --submission-binary PATH (run the submission)");
@@ -138,7 +140,7 @@ int grade(const Commands& c) {
   } else {
     BinaryOptions o;
     o.scenes = c.scenes, o.hidden = c.hidden, o.show_hidden = c.show_hidden, o.binary = c.binary, o.timeout = c.timeout, o.work = c.work, o.keep = c.keep;
-    o.run_as = c.run_as;
+    o.run_as = c.run_as, o.batch = c.batch;
     scenes = grade_binary(o);
   }
   std::optional<Stage> stage;

@@ -120,6 +120,98 @@ std::vector<GradedScene> graded_scenes(const BinaryOptions& opt) {
 
 }  // namespace
 
+namespace {
+
+// The checks before anything runs: the submission's user can run the binary and cannot read the
+// hidden scenes.
+void check_reach(const BinaryOptions& opt, const std::string& binary, const RunAs& user, const std::vector<GradedScene>& scenes) {
+  if (std::string why = unreachable(binary, user, true); !why.empty())
+    throw InputError(opt.binary + ": the submission would run as " + user.name + ", who cannot run it: " + why +
+                     "; build it where every user may pass, read and run it");
+  for (const GradedScene& g : scenes)
+    if (g.hidden && user.drop && unreachable(g.file, user, false).empty())
+      throw InputError("--hidden-scenes " + opt.hidden + ": the submission runs as " + user.name + ", who can read " + g.file.string() +
+                       "; keep hidden scenes in a folder only root may enter (chmod 0700)");
+}
+
+// A folder for the submission's user, which it must be able to reach.
+void make_box(const std::string& box, const RunAs& user, const BinaryOptions& opt) {
+  make_private_folder(box, user);
+  if (std::string why = unreachable(box, user, false); !why.empty())
+    throw InputError("--work " + (opt.work.empty() ? fs::temp_directory_path().string() : opt.work) + ": the submission runs as " + user.name +
+                     ", who cannot reach its folder there: " + why + "; choose a --work folder every user may pass through, as /tmp");
+}
+
+// One scene's run: where its copy, its traces and its output go.
+struct Job {
+  std::string name, tag, box, scene, ref, sub;
+  int width = 0, height = 0;
+  FolderLimits limits;
+};
+
+// Makes the job's folder, gives it a copy of the scene and traces that copy with the reference.
+Job prepare(const GradedScene& g, size_t k, const std::string& box_parent, const std::string& mine, const RunAs& user, const BinaryOptions& opt) {
+  Job j;
+  j.name = g.name, j.tag = std::to_string(k) + "-" + g.name;
+  j.box = box_parent + "/box-" + j.tag, j.ref = mine + "/reference-" + j.tag, j.sub = j.box + "/trace";
+  make_box(j.box, user, opt);
+  // The submission reads a copy in its folder, under the scene's name (a hidden scene's file
+  // name may give it away: gen names its scenes after their seeds); the reference reads the
+  // same copy, so both trace the same files.
+  j.scene = stage_scene(fs::absolute(g.file), j.box, g.name);
+  try {
+    reference_trace(j.scene, j.ref);
+    const Scene s = load_scene(j.scene);
+    j.width = s.width, j.height = s.height;
+  } catch (const InputError& e) {
+    throw InputError(g.file.string() + ": the reference refuses this scene, so it cannot grade with it: " + e.what() +
+                     " (the submission and the reference trace a copy of the scene, with the files it names by a path inside its folder)");
+  }
+  j.limits = limits_from(j.ref);
+  return j;
+}
+
+// --batch: every job in one run of the submission (its timeout theirs together); which of
+// them it left a finished trace for.
+std::vector<bool> run_batch(const std::vector<Job>& jobs, const std::string& binary, const std::string& box, const std::string& mine,
+                            const RunAs& user, double timeout) {
+  const std::string list = box + "/scenes.txt";
+  {
+    std::ofstream o(list, std::ios::binary);
+    for (const Job& j : jobs) o << j.scene << '\t' << j.sub << '\n';
+    if (!o) throw std::runtime_error(list + ": cannot write the batch's list");
+  }
+  uint64_t max = 0;
+  for (const Job& j : jobs) max = std::max(max, 2 * j.limits.max_json_bytes);
+  run_bounded(batch_command(binary, list), timeout * double(jobs.size()), mine + "/output-batch.txt", max, 8192, Confinement{box, user});
+  std::vector<bool> done;
+  for (const Job& j : jobs) done.push_back(TraceFolder(j.sub, "submission", j.limits).check().empty());
+  return done;
+}
+
+// The job's result: its trace compared, or why there is none. `finished`: a batch wrote it (its
+// output, all scenes' together, is never shown: a hidden scene's might be in it).
+SceneResult run_job(const Job& j, bool finished, const std::string& binary, const std::string& mine, const RunAs& user, double timeout) {
+  Outcome out;
+  out.started = out.exited = true;
+  if (!finished) {
+    std::error_code ec;
+    fs::remove_all(j.sub, ec);  // what a batch that failed on it left
+    out = run_bounded(submission_command(binary, j.scene, j.sub, j.width, j.height), timeout, mine + "/output-" + j.tag + ".txt",
+                      2 * j.limits.max_json_bytes, 8192, Confinement{j.box, user});
+  }
+  const TraceFolder R(j.ref, "reference"), S(j.sub, "submission", j.limits);
+  if (!(out.exited && out.code == 0)) return failed_scene(j.name, out.describe(timeout), out.output);
+  if (std::string why = S.check(); !why.empty()) return failed_scene(j.name, "the submission exited normally but left no finished trace: " + why, out.output);
+  return compare_traces(R, S, j.name, mine);
+}
+
+}  // namespace
+
+std::vector<std::string> batch_command(const std::string& binary, const std::string& list) {
+  return {binary, "trace", "--batch", list, "--full-plan", "--window", "all", "--snapshot-every", "0", "--no-pictures"};
+}
+
 std::vector<SceneResult> grade_binary(const BinaryOptions& opt) {
   std::error_code ec;
   const std::vector<GradedScene> scenes = graded_scenes(opt);
@@ -128,61 +220,34 @@ std::vector<SceneResult> grade_binary(const BinaryOptions& opt) {
   if (!(opt.timeout > 0 && opt.timeout <= 3600)) throw InputError("--timeout: expected 0 to 3600 seconds");
   const std::string binary = fs::absolute(opt.binary).string();
   const RunAs user = run_as_user(opt.run_as);
-  if (std::string why = unreachable(binary, user, true); !why.empty())
-    throw InputError(opt.binary + ": the submission would run as " + user.name + ", who cannot run it: " + why +
-                     "; build it where every user may pass, read and run it");
-  for (const GradedScene& g : scenes)
-    if (g.hidden && user.drop && unreachable(g.file, user, false).empty())
-      throw InputError("--hidden-scenes " + opt.hidden + ": the submission runs as " + user.name + ", who can read " + g.file.string() +
-                       "; keep hidden scenes in a folder only root may enter (chmod 0700)");
+  check_reach(opt, binary, user, scenes);
   ScratchDir scratch(opt.work);
   // The grader's own files (the reference's traces, the submission's output) in a folder only
-  // it may enter; beside it, a folder for each run of the submission, only its user may enter.
-  const std::string mine = scratch.path + "/grader";
+  // it may enter; beside it, a folder for each run of the submission, only its user may enter
+  // (with --batch, one for the batch holding one for each scene).
+  const std::string mine = scratch.path + "/grader", batch_box = scratch.path + "/batch";
   make_private_folder(mine, RunAs{});
   if (user.drop) ::chmod(scratch.path.c_str(), 0711);  // its user may pass through, not list
+  if (opt.batch) make_box(batch_box, user, opt);
+  std::vector<Job> jobs;
+  for (size_t k = 0; k < scenes.size(); ++k) jobs.push_back(prepare(scenes[k], k, opt.batch ? batch_box : scratch.path, mine, user, opt));
+  // A batch that crashed or hung on a scene costs only that scene: the ones without a finished
+  // trace run again on their own.
+  const std::vector<bool> finished = opt.batch ? run_batch(jobs, binary, batch_box, mine, user, opt.timeout) : std::vector<bool>(jobs.size(), false);
   std::vector<SceneResult> results;
-  for (size_t k = 0; k < scenes.size(); ++k) {
-    const std::string& name = scenes[k].name;
-    const std::string tag = std::to_string(k) + "-" + name;
-    const std::string box = scratch.path + "/box-" + tag, ref = mine + "/reference-" + tag, sub = box + "/trace";
-    make_private_folder(box, user);
-    if (std::string why = unreachable(box, user, false); !why.empty())
-      throw InputError("--work " + (opt.work.empty() ? fs::temp_directory_path().string() : opt.work) + ": the submission runs as " + user.name +
-                       ", who cannot reach its folder there: " + why + "; choose a --work folder every user may pass through, as /tmp");
-    // The submission reads a copy in its folder, under the scene's name (a hidden scene's file
-    // name may give it away: gen names its scenes after their seeds); the reference reads the
-    // same copy, so both trace the same files.
-    const std::string scene = stage_scene(fs::absolute(scenes[k].file), box, name);
-    Scene s;
-    try {
-      reference_trace(scene, ref);
-      s = load_scene(scene);
-    } catch (const InputError& e) {
-      throw InputError(scenes[k].file.string() + ": the reference refuses this scene, so it cannot grade with it: " + e.what() +
-                       " (the submission and the reference trace a copy of the scene, with the files it names by a path inside its folder)");
-    }
-    const FolderLimits limits = limits_from(ref);
-    const Outcome out = run_bounded(submission_command(binary, scene, sub, s.width, s.height), opt.timeout, mine + "/output-" + tag + ".txt",
-                                    2 * limits.max_json_bytes, 8192, Confinement{box, user});
-    const TraceFolder R(ref, "reference"), S(sub, "submission", limits);
-    if (!(out.exited && out.code == 0)) {
-      results.push_back(failed_scene(name, out.describe(opt.timeout), out.output));
-    } else if (std::string why = S.check(); !why.empty()) {
-      results.push_back(failed_scene(name, "the submission exited normally but left no finished trace: " + why, out.output));
-    } else {
-      results.push_back(compare_traces(R, S, name, mine));
-    }
+  for (size_t k = 0; k < jobs.size(); ++k) {
+    const Job& j = jobs[k];
+    results.push_back(run_job(j, finished[k], binary, mine, user, opt.timeout));
     if (scenes[k].hidden && !opt.show_hidden) hide_details(results.back());
     if (!opt.keep.empty()) {
-      const std::string dest = opt.keep + "/" + tag;
+      const std::string dest = opt.keep + "/" + j.tag;
       fs::remove_all(dest, ec);
       fs::create_directories(dest, ec);
-      fs::rename(ref, dest + "/reference", ec);
-      fs::rename(sub, dest + "/submission", ec);
+      fs::rename(j.ref, dest + "/reference", ec);
+      fs::rename(j.sub, dest + "/submission", ec);
     }
-    fs::remove_all(ref, ec);
-    fs::remove_all(box, ec);  // never follows symlinks: a link the submission left is removed, not its target
+    fs::remove_all(j.ref, ec);
+    fs::remove_all(j.box, ec);  // never follows symlinks: a link the submission left is removed, not its target
   }
   return results;
 }

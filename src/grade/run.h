@@ -19,6 +19,9 @@ void reference_trace(const std::string& scene_path, const std::string& out_dir);
 std::vector<std::string> submission_command(const std::string& binary, const std::string& scene_path, const std::string& out_dir,
                                             int width, int height);
 
+// All of a batch's traces (`trace --batch LIST`, LIST's lines SCENE<TAB>OUTDIR) in one run.
+std::vector<std::string> batch_command(const std::string& binary, const std::string& list);
+
 struct BinaryOptions {
   std::string scenes;    // a folder of scene files (*.json), or one scene file
   std::string hidden;    // the same for hidden scenes: graded alike, named hidden-1, hidden-2, ...
@@ -27,6 +30,7 @@ struct BinaryOptions {
   double timeout = 30;   // seconds per scene
   std::string work;      // where the scratch folder goes ("": the system's temporary folder)
   std::string keep;      // keep both traces of every scene here ("": remove them)
+  bool batch = false;     // run the submission once for every scene (trace --batch), each scene it fails on again alone
   std::string run_as;    // a grader running as root runs the submission as this user ("": nobody)
 };
 std::vector<SceneResult> grade_binary(const BinaryOptions& o);
