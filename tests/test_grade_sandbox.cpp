@@ -151,4 +151,15 @@ TEST_CASE("grade: a grader running as root runs the submitted build as nobody, w
   o.run_as = "", o.hidden = s / "hidden";
   ::chmod((s / "hidden").c_str(), 0755);
   CHECK(refusal(o).find("who can read " + s.str() + "/hidden/hard-7.json;") != std::string::npos);
+  // A --work folder nobody cannot pass through, and a binary in a folder nobody cannot enter.
+  o.hidden = "";
+  fs::create_directories(s / "closed");
+  ::chmod((s / "closed").c_str(), 0700);
+  o.work = s / "closed";
+  CHECK(refusal(o).find("who cannot reach its folder there: the user nobody cannot pass through the folder " + s.str() + "/closed (mode 0700)") !=
+        std::string::npos);
+  o.work = s.str();
+  fs::copy_file(s / "submission.sh", s / "closed/submission.sh");
+  o.binary = s / "closed/submission.sh";
+  CHECK(refusal(o).find("who cannot run it: the user nobody cannot pass through the folder " + s.str() + "/closed (mode 0700)") != std::string::npos);
 }
