@@ -18,6 +18,9 @@ here=$(cd "$(dirname "$0")" && pwd)
 stage=$(cat "$here/STAGE")
 seed=$(cat "$here/hidden-seed")
 work=$(mktemp -d "${TMPDIR:-/tmp}/pipetrace-gradescope.XXXXXX")
+# Passable, not listable: run as root, the grader runs the submitted build as nobody, who must
+# reach it in $work/submission-build (as on Gradescope, /autograder/submission-build).
+chmod 0711 "$work"
 trap 'rm -rf "$work"' EXIT
 export PIPETRACE_BUILD=$build PIPETRACE_SUBMISSION_BUILD=$work/submission-build PIPETRACE_GRADER=$build/pipetrace
 export PIPETRACE_SKIP_DEPS=1 PIPETRACE_CONFIGURED=1 PIPETRACE_HIDDEN_COUNT=1
