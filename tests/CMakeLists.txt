@@ -8,7 +8,9 @@ target_compile_definitions(pipetrace_tests PRIVATE
   PIPETRACE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   PIPETRACE_BINARY="$<TARGET_FILE:pipetrace>")
 add_dependencies(pipetrace_tests pipetrace)
-doctest_discover_tests(pipetrace_tests)
+# A CTest entry that runs no doctest case fails: a ';' in a case's name splits it in CMake's
+# lists, and the entry then matched nothing and passed without checking anything.
+doctest_discover_tests(pipetrace_tests PROPERTIES FAIL_REGULAR_EXPRESSION "test cases: +0 [|]")
 
 # The trace of the default lesson scene must validate against the published JSON Schema (ajv).
 find_program(NODE node REQUIRED)

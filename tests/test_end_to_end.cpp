@@ -385,7 +385,7 @@ TEST_CASE("e2e: a malformed scene is refused, naming the file, and no trace is w
   CHECK_FALSE(fs::exists(s.dir / "out" / "trace.json"));
 }
 
-TEST_CASE("e2e: a triangle 2e14 across seen from 5 away covers the half of the view worked out by hand; at 2e16 it is refused") {
+TEST_CASE("e2e: a triangle 2e14 across seen from 5 away covers the half of the view worked out by hand, and at 2e16 it is refused") {
   // Corners at +-1e14 in x and y, z = 5. The edge from (-1e14, 1e14) to (1e14, -1e14) is the
   // line x + y = 0, so the triangle covers the view where x + y < 0. At pixel centre
   // (i + 1/2, j + 1/2), E15 undone gives xs = (2i + 1 - W) / W and ys = (H - 2j - 1) / H, and on
@@ -396,7 +396,7 @@ TEST_CASE("e2e: a triangle 2e14 across seen from 5 away covers the half of the v
   const int W = 32, H = 23;
   auto write = [&](const std::string& name, const std::string& f) {
     std::ofstream(s / name) << R"({"pipetrace": 1, "image": {"width": 32, "height": 23}, "camera": {"D": 1, "F": 10, "h": 1},
-      "shading": "none", "objects": [{"faces": [[0, 1, 2]], "vertices": [[-)" + f + ", -" + f + ", 5], [-" + f + ", " + f + ", 5], [" + f + ", -" + f + ", 5]]}]})";
+      "shading": "none", "objects": [{"faces": [[0, 1, 2]], "vertices": [[-)" + f + ", -" + f + ", 5], [-" + f + ", " + f + ", 5], [" + f + ", -" + f + ", 5]]}]}";
   };
   write("huge.json", "1e14");
   Run r = pipetrace("trace " + quote(s / "huge.json") + " -o " + quote(s / "out"), s);
