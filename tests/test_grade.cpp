@@ -549,3 +549,29 @@ TEST_CASE("grade: the assignments' READMEs state the rubric's points and the gra
   }
   CHECK(slurp(dir + "README.md").find("```\n" + tolerances_text() + "```") != std::string::npos);
 }
+
+TEST_CASE("grade: a course config's tolerance flips a check next to the boundary, and only while it is in force") {
+  // The submission's first crossing has t = 1/3 + 5e-9, so its new vertex's x = 3t is off by
+  // 1.5e-8. The default geometry tolerance on t is 1e-9 + 1e-9 * 1/3 = 1.33e-9 < 5e-9: it diverges.
+  // With "geometry": {"abs": 2e-8, "rel": 0} both 5e-9 and 1.5e-8 are within: it agrees.
+  Scratch s("grade-tolerance-config");
+  write_trace(s / "ref", {{"clip", oj::array({clip_record(4, 1.0 / 3)})}});
+  write_trace(s / "sub", {{"clip", oj::array({clip_record(4, 1.0 / 3 + 5e-9)})}});
+  CHECK(check(compare(s), "clip.crossings").status == Status::Fail);
+  const Course course = parse_course(R"({"pipetrace_course": 1, "assignments": {"clip": {
+      "parts": {"clip.crossings": {"points": 4}}, "tolerances": {"geometry": {"abs": 2e-8, "rel": 0}}}}})", "course.json", ".");
+  const Assignment& clip = assignment_of(course, Stage::Clip);
+  const SceneResult loose = compare_traces(TraceFolder(s / "ref", "reference"), TraceFolder(s / "sub", "submission"), "hand", s.str(), clip.tolerances);
+  CHECK(check(loose, "clip.crossings").status == Status::Pass);
+  CHECK(check(loose, "clip.output").status == Status::Pass);
+  // 2e-8 is not enough for a t off by 3e-8.
+  write_trace(s / "far", {{"clip", oj::array({clip_record(4, 1.0 / 3 + 3e-8)})}});
+  CHECK(check(compare_traces(TraceFolder(s / "ref", "reference"), TraceFolder(s / "far", "submission"), "hand", s.str(), clip.tolerances),
+              "clip.crossings").status == Status::Fail);
+  // The defaults are back once that comparison is over.
+  CHECK(check(compare(s), "clip.crossings").status == Status::Fail);
+  // The report states the tolerance in force and the default it replaced.
+  const std::string text = to_text(make_report({loose}, Stage::Clip, course));
+  CHECK(text.find("|got - expected| <= 2e-08 (rounding only") != std::string::npos);
+  CHECK(text.find("[the course config's \"geometry\"; the default is |got - expected| <= 1e-09 + 1e-09 |expected|]") != std::string::npos);
+}

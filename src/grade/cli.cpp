@@ -8,6 +8,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "grade/config.h"
+#include "grade/coverage.h"
 #include "grade/gen.h"
 #include "grade/report.h"
 #include "grade/run.h"
@@ -20,8 +22,11 @@ namespace fs = std::filesystem;
 struct Commands {
   CLI::App* grade = nullptr;
   CLI::App* gen = nullptr;
+  CLI::App* config = nullptr;
+  CLI::App* config_default = nullptr;
+  CLI::App* config_check = nullptr;
   // grade
-  std::string reference, submission, scenes, hidden, binary, work, keep, stage, format = "text", out;
+  std::string reference, submission, scenes, hidden, binary, work, keep, stage, format = "text", out, config_file;
   bool show_hidden = false;
   std::string build_log, also_text, also_json, also_gradescope, also_junit;
   double timeout = 30, min_score = -1;
@@ -29,6 +34,8 @@ struct Commands {
   uint64_t seed = 0;
   std::string difficulty = "medium", gen_out;
   int count = 0;
+  // config
+  std::string config_out, checked, checked_stage;
 };
 
 void CommandsDeleter::operator()(Commands* c) const { delete c; }
@@ -47,8 +54,11 @@ CommandsPtr add_commands(CLI::App& app) {
   g->add_option("--timeout", c->timeout, "seconds the submission may take per scene (default 30)");
   g->add_option("--work", c->work, "where the scratch folder goes (default: the system's temporary folder)");
   g->add_option("--keep", c->keep, "keep both traces of every scene in this folder");
-  g->add_option("--stage", c->stage, "the stage graded: its assignment's points (default: every stage's)")
+  g->add_option("--stage,--assignment", c->stage, "the stage graded: its assignment's parts, points, tolerances and scene sets "
+                                                  "(default: every stage's parts, or the config's one assignment)")
       ->check(CLI::IsMember({"cull", "clip", "screen", "raster", "depth", "shade"}));
+  g->add_option("--config", c->config_file, "the course config (JSON, see `pipetrace config default`): points, partial credit, scene sets, "
+                                            "tolerances, hidden tests' visibility (default: the built-in one)");
   g->add_option("--format", c->format, "text, json, gradescope (results.json) or junit (XML)")->check(CLI::IsMember({"text", "json", "gradescope", "junit"}));
   g->add_option("-o,--out", c->out, "write the report into this file (default: standard output)");
   g->add_option("--min-score", c->min_score, "exit with code 2 when the score is below this");
@@ -62,6 +72,14 @@ CommandsPtr add_commands(CLI::App& app) {
   n->add_option("--difficulty", c->difficulty, "easy, medium (default) or hard")->check(CLI::IsMember({"easy", "medium", "hard"}));
   n->add_option("-o,--out", c->gen_out, "the scene file to write; with --count, a folder")->required();
   n->add_option("--count", c->count, "make this many scenes, seeds N, N+1, ..., into the folder -o as DIFFICULTY-SEED.json")->check(CLI::Range(1, 10000));
+  auto* k = c->config = app.add_subcommand("config", "the course config that `grade --config` reads: write the default, or check one");
+  k->require_subcommand(1);
+  c->config_default = k->add_subcommand("default", "write the built-in default config (today's points, no scene sets of its own) to start from");
+  c->config_default->add_option("-o,--out", c->config_out, "the file to write (default: standard output)");
+  c->config_check = k->add_subcommand("check", "validate a course config, make its scene sets and show how many scenes exercise each part");
+  c->config_check->add_option("file", c->checked, "the course config")->required();
+  c->config_check->add_option("--assignment", c->checked_stage, "only this assignment")
+      ->check(CLI::IsMember({"cull", "clip", "screen", "raster", "depth", "shade"}));
   return c;
 }
 
@@ -112,38 +130,100 @@ void write_reports(const Commands& c, const Report& r) {
   if (!c.also_junit.empty()) write_text(c.also_junit, junit());
 }
 
+// The assignment graded: --assignment's, or a course config's only one; with neither, none
+// (every stage's parts count).
+std::optional<Stage> graded_stage(const Commands& c, const Course& course) {
+  if (!c.stage.empty()) return stage_from_name(c.stage);
+  if (c.config_file.empty()) return std::nullopt;
+  if (course.assignments.size() == 1) return course.assignments.front().stage;
+  std::string names;
+  for (const Assignment& a : course.assignments) names += std::string(names.empty() ? "" : ", ") + stage_name(a.stage);
+  throw InputError(c.config_file + ": it holds several assignments (" + names + "); say which is graded with --assignment STAGE");
+}
+
+// A scene set as graded: the command line's (which replaces the config's), or the config's,
+// its generated scenes made in `dir`; and how messages name it.
+struct GradedSet {
+  std::vector<std::string> paths;
+  std::string name;
+};
+GradedSet graded_set(const std::string& given, const char* option, const SceneSet* set, const std::string& dir) {
+  if (!given.empty()) return {{given}, std::string(option) + " " + given};
+  if (!set) return {};
+  return {materialise(*set, dir), set->where};
+}
+
+// The assignment's rule "unexercised": "refuse": each set graded must exercise every part.
+void require_exercised(const Assignment* a, const GradedSet& set, const std::string& scratch) {
+  if (a && a->unexercised == Unexercised::Refuse && !set.paths.empty()) refuse_unexercised(*a, exercising_scenes(*a, set.paths, scratch), set.name);
+}
+
+std::vector<SceneResult> grade_with_binary(const Commands& c, const Assignment* a) {
+  ScratchDir scratch(c.work);  // the config's generated scenes, the reference's traces for the coverage check
+  const GradedSet visible = graded_set(c.scenes, "--scenes", a ? &a->visible : nullptr, scratch.path + "/visible");
+  const GradedSet hidden = graded_set(c.hidden, "--hidden-scenes", a ? &a->hidden : nullptr, scratch.path + "/hidden");
+  if (visible.paths.empty() && hidden.paths.empty())
+    throw InputError("grade: --submission-binary goes with --scenes DIR (or a course config whose assignment has scene sets)");
+  require_exercised(a, visible, scratch.path);
+  require_exercised(a, hidden, scratch.path);
+  BinaryOptions o;
+  o.more_scenes = visible.paths, o.more_hidden = hidden.paths, o.show_hidden = c.show_hidden, o.binary = c.binary, o.timeout = c.timeout;
+  o.work = c.work, o.keep = c.keep;
+  if (a) o.tolerances = a->tolerances;
+  return grade_binary(o);
+}
+
+SceneResult grade_with_folders(const Commands& c, const Assignment* a) {
+  try {
+    if (a && a->unexercised == Unexercised::Refuse) {
+      std::vector<size_t> count(a->parts.size(), 0);
+      add_exercised(*a, grade_folders(c.reference, c.reference, c.work), count);
+      refuse_unexercised(*a, count, "--reference " + c.reference);
+    }
+    return grade_folders(c.reference, c.submission, c.work, a ? a->tolerances : ToleranceOverrides{});
+  } catch (const std::runtime_error& e) {
+    if (dynamic_cast<const InputError*>(&e)) throw;
+    throw InputError(std::string("--reference: ") + e.what());
+  }
+}
+
 int grade(const Commands& c) {
+  const Course course = c.config_file.empty() ? default_course() : load_course(c.config_file);
+  const std::optional<Stage> stage = graded_stage(c, course);
+  const Assignment* a = stage ? &assignment_of(course, *stage) : nullptr;
   const bool folders = !c.reference.empty() || !c.submission.empty();
   const bool binary = !c.scenes.empty() || !c.binary.empty();
   if (!c.build_log.empty()) {
-    if (folders || binary || c.stage.empty()) throw InputError("grade --build-log: give --stage, and no traces or scenes");
-    write_reports(c, make_report({build_failure(c.build_log)}, stage_from_name(c.stage)));
+    if (folders || binary || !stage) throw InputError("grade --build-log: give --stage, and no traces or scenes");
+    write_reports(c, make_report({build_failure(c.build_log)}, stage, course));
     return c.min_score > 0 ? 2 : 0;
   }
   if ((!c.hidden.empty() || c.show_hidden) && !binary) throw InputError("grade: --hidden-scenes and --show-hidden-details go with --scenes DIR --submission-binary PATH");
   if (folders == binary)
     throw InputError("grade: give either --reference DIR --submission DIR (two traces) or --scenes DIR --submission-binary PATH (run the submission)");
   if (folders && (c.reference.empty() || c.submission.empty())) throw InputError("grade: --reference and --submission go together");
-  if (binary && (c.scenes.empty() || c.binary.empty())) throw InputError("grade: --scenes and --submission-binary go together");
+  if (binary && c.binary.empty()) throw InputError("grade: --scenes and --submission-binary go together");
   std::vector<SceneResult> scenes;
-  if (folders) {
-    try {
-      scenes.push_back(grade_folders(c.reference, c.submission, c.work));
-    } catch (const std::runtime_error& e) {
-      if (dynamic_cast<const InputError*>(&e)) throw;
-      throw InputError(std::string("--reference: ") + e.what());
-    }
-  } else {
-    BinaryOptions o;
-    o.scenes = c.scenes, o.hidden = c.hidden, o.show_hidden = c.show_hidden, o.binary = c.binary, o.timeout = c.timeout, o.work = c.work, o.keep = c.keep;
-    scenes = grade_binary(o);
-  }
-  std::optional<Stage> stage;
-  if (!c.stage.empty()) stage = stage_from_name(c.stage);
-  const Report r = make_report(std::move(scenes), stage);
+  if (folders) scenes.push_back(grade_with_folders(c, a));
+  else scenes = grade_with_binary(c, a);
+  const Report r = make_report(std::move(scenes), stage, course);
   write_reports(c, r);
   if (!c.out.empty()) std::printf("grade: %g / %g, written to %s\n", r.score, r.max_score, c.out.c_str());
   return r.score + 1e-9 < c.min_score ? 2 : 0;
+}
+
+int config(const Commands& c) {
+  if (c.config_default->parsed()) {
+    write_text(c.config_out, default_config_text());
+    if (!c.config_out.empty()) std::printf("config: the default written to %s\n", c.config_out.c_str());
+    return 0;
+  }
+  const Course course = load_course(c.checked);
+  std::optional<Stage> stage;
+  if (!c.checked_stage.empty()) stage = stage_from_name(c.checked_stage), (void)assignment_of(course, *stage);
+  ScratchDir scratch("");
+  std::cout << check_course(course, stage, scratch.path);
+  return 0;
 }
 
 int gen(const Commands& c) {
@@ -158,7 +238,7 @@ int gen(const Commands& c) {
   if (!fs::is_directory(c.gen_out, ec)) throw InputError(c.gen_out + ": cannot make this folder for the scenes");
   for (int k = 0; k < c.count; ++k) {
     const uint64_t seed = c.seed + uint64_t(k);
-    write_text(c.gen_out + "/" + to_string(d) + "-" + std::to_string(seed) + ".json", scene_text(seed, d));
+    write_text(c.gen_out + "/" + scene_file_name(seed, d), scene_text(seed, d));
   }
   std::printf("scenes: %s/%s-*.json (%d, seeds %llu to %llu)\n", c.gen_out.c_str(), to_string(d), c.count, (unsigned long long)c.seed,
               (unsigned long long)(c.seed + uint64_t(c.count) - 1));
@@ -168,8 +248,9 @@ int gen(const Commands& c) {
 }  // namespace
 
 std::optional<int> run_commands(const Commands& c) {
-  if (!c.grade->parsed() && !c.gen->parsed()) return std::nullopt;
+  if (!c.grade->parsed() && !c.gen->parsed() && !c.config->parsed()) return std::nullopt;
   try {
+    if (c.config->parsed()) return config(c);
     return c.grade->parsed() ? grade(c) : gen(c);
   } catch (const InputError& e) {
     std::cerr << "pipetrace: error: " << e.what() << "\n";

@@ -46,14 +46,27 @@ constexpr Tolerance kExact{0, 0};
 constexpr double kPngLevels = 1;  // 8-bit levels
 
 const std::vector<NamedTolerance> kTolerances = {
-    {"positions, normals, clip coordinates, boundary values, b0, b1, t, NDC, 1/w, pixel coordinates, xstart, xend, depth at span ends, attributes, E24's vectors and dot products",
+    {"geometry", "positions, normals, clip coordinates, boundary values, b0, b1, t, NDC, 1/w, pixel coordinates, xstart, xend, depth at span ends, attributes, E24's vectors and dot products",
      kGeom, "rounding only: two correct programs differ by about 1e-15 relative; any real mistake moves them far more"},
-    {"fragment depths z and Z (07-depth.json, depth.exr)", kDepth32,
+    {"depth", "fragment depths z and Z (07-depth.json, depth.exr)", kDepth32,
      "the z-buffer holds 32-bit floats (one step is 6e-8 near 1); 1e-6 allows a different order of operations"},
-    {"colours and E24's terms (A, S, I, C, diffuse, specular)", kColour, "linear colours, before rounding to 8 bits"},
-    {"colour.png, in 8-bit levels (0 to 255)", Tolerance{kPngLevels, 0}, "one level: a colour on a rounding boundary may round either way"},
-    {"pixels, scanlines, snapped vertices (1/256 pixel), vertex ids, counts, verdicts, kept", kExact,
+    {"colour", "colours and E24's terms (A, S, I, C, diffuse, specular)", kColour, "linear colours, before rounding to 8 bits"},
+    {"png", "colour.png, in 8-bit levels (0 to 255)", Tolerance{kPngLevels, 0}, "one level: a colour on a rounding boundary may round either way"},
+    {"exact", "pixels, scanlines, snapped vertices (1/256 pixel), vertex ids, counts, verdicts, kept", kExact,
      "decided in integers or words: they must be the same"},
+};
+
+// The tolerances in force while compare_traces runs: kTolerances' values, with a course's
+// overrides in place (by key), indexed as kTolerances is.
+enum ToleranceId : size_t { kGeomId, kDepthId, kColourId, kPngId };
+thread_local std::vector<Tolerance> t_in_force;
+Tolerance in_force(ToleranceId id) { return t_in_force.empty() ? kTolerances[id].tol : t_in_force[id]; }
+struct InForce {
+  explicit InForce(const ToleranceOverrides& o) {
+    t_in_force.clear();
+    for (const NamedTolerance& t : tolerances_in_force(o)) t_in_force.push_back(t.tol);
+  }
+  ~InForce() { t_in_force.clear(); }
 };
 
 // Prose the trace carries for people: never graded.
@@ -62,16 +75,16 @@ const std::set<std::string> kProse = {"why", "V_from", "L_from", "R_from", "N_fr
 Tolerance shade_tol(const std::string& key) {
   static const std::set<std::string> colours = {"colour", "I", "A", "S", "C", "texel", "kd_Ii_max0_NL", "specular", "ka_I_amb", "I_amb", "Ii"};
   static const std::set<std::string> exact = {"polygon", "object", "pixel"};
-  if (colours.count(key)) return kColour;
+  if (colours.count(key)) return in_force(kColourId);
   if (exact.count(key)) return kExact;
-  return kGeom;
+  return in_force(kGeomId);
 }
 Tolerance geom_tol(const std::string& key) {
   static const std::set<std::string> exact = {"polygon", "object", "face", "vertices", "edge", "snapped", "area2", "first", "last",
                                               "scanline", "fragments", "kept", "rejected", "orientation", "x_num", "x_den"};
-  return exact.count(key) ? kExact : kGeom;
+  return exact.count(key) ? kExact : in_force(kGeomId);
 }
-Tolerance depth_tol(const std::string& key) { return key == "z" || key == "Z_before" ? kDepth32 : kExact; }
+Tolerance depth_tol(const std::string& key) { return key == "z" || key == "Z_before" ? in_force(kDepthId) : kExact; }
 using TolFn = Tolerance (*)(const std::string&);
 
 // ---- Untrusted JSON, read carefully ----
@@ -257,7 +270,7 @@ int rotation(const Json& a, const Json& b, const std::function<bool(const Json&,
 
 bool same_geom(const Json& x, const Json& y) {
   Diff d;
-  return !differ(x, y, "", [](const std::string&) { return kGeom; }, "", d);
+  return !differ(x, y, "", [](const std::string&) { return in_force(kGeomId); }, "", d);
 }
 bool same_exact(const Json& x, const Json& y) {
   Diff d;
@@ -1088,7 +1101,7 @@ class Comparer {
       for (int i = 0; i < W_; ++i) {
         if (bad_px(i, j)) continue;
         const float za = a.pixels[(size_t(j) * W_ + i) * 3], zb = b.pixels[(size_t(j) * W_ + i) * 3];
-        if (!close(za, zb, kDepth32)) {
+        if (!close(za, zb, in_force(kDepthId))) {
           fail("depth.buffer", "depth: the final z-buffer (depth.exr) at pixel (" + std::to_string(i) + ", " + std::to_string(j) + "): expected " +
                                    show_pair(Json(double(za)), Json(double(zb))).first + ", got " + show_pair(Json(double(za)), Json(double(zb))).second);
           set_bad_px(i, j);
@@ -1174,7 +1187,7 @@ class Comparer {
         const float* x = &a.pixels[(size_t(j) * W_ + i) * 3];
         const float* y = &b.pixels[(size_t(j) * W_ + i) * 3];
         bool same = true;
-        for (int c = 0; c < 3; ++c) same &= std::fabs(double(x[c]) - double(y[c])) * 255.0 <= kPngLevels + 1e-3;
+        for (int c = 0; c < 3; ++c) same &= std::fabs(double(x[c]) - double(y[c])) * 255.0 <= in_force(kPngId).abs + 1e-3;
         if (!same) {
           auto rgb = [](const float* v) {
             char buf[64];
@@ -1202,6 +1215,13 @@ const CheckInfo* find_check(const std::string& id) {
 }
 
 const std::vector<NamedTolerance>& tolerances() { return kTolerances; }
+
+std::vector<NamedTolerance> tolerances_in_force(const ToleranceOverrides& overrides) {
+  std::vector<NamedTolerance> t = kTolerances;
+  for (NamedTolerance& n : t)
+    if (auto it = overrides.find(n.key); it != overrides.end()) n.tol = it->second;
+  return t;
+}
 
 const char* to_string(Status s) {
   switch (s) {
@@ -1263,7 +1283,8 @@ void hide_details(SceneResult& r) {
 }
 
 SceneResult compare_traces(const TraceFolder& reference, const TraceFolder& submission, const std::string& name,
-                           const std::string& scratch) {
+                           const std::string& scratch, const ToleranceOverrides& overrides) {
+  const InForce guard(overrides);
   SceneResult owed = blank(name);
   Comparer(reference, reference, owed, scratch).run();
   SceneResult r = blank(name);

@@ -8,6 +8,7 @@
 // pipeline order, then draw order.
 #pragma once
 #include <cstddef>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -30,12 +31,17 @@ struct Tolerance {
   double abs = 0, rel = 0;
 };
 struct NamedTolerance {
+  const char* key;  // how a course config names it: "geometry", "depth", "colour", "png", "exact"
   const char* quantity;
   Tolerance tol;
   const char* why;
 };
 // The tolerance of every quantity the grader compares, for the report and the README.
 const std::vector<NamedTolerance>& tolerances();
+// Tolerances a course config sets in place of the defaults, by key (grade/config.h checks the keys).
+using ToleranceOverrides = std::map<std::string, Tolerance>;
+// tolerances() with `overrides` in place.
+std::vector<NamedTolerance> tolerances_in_force(const ToleranceOverrides& overrides);
 
 // Pass: every item compared agreed. Fail: an item diverged, or the reference's trace holds items
 // for this check and none of them could be compared (the submission's file was unreadable, or
@@ -60,6 +66,7 @@ struct SceneResult {
   std::vector<CheckResult> checks;  // one per all_checks(), same order
   std::string first;   // the first divergence, one line; "" when everything compared agreed
   std::vector<std::string> notes;
+  bool hidden = false;  // one of the hidden scenes (--hidden-scenes, or a course's hidden set)
 };
 
 // A scene whose every check fails with `error` (a crash, a timeout, a broken trace).
@@ -69,8 +76,9 @@ SceneResult failed_scene(const std::string& name, const std::string& error, cons
 // what each check owes: CheckResult::exercised). `scratch` is a folder of the grader's
 // own, for private copies of the images. Throws std::runtime_error when the *reference* trace is
 // unreadable (a grader problem); everything wrong with the submission's is in the result.
+// Numbers are compared with `overrides` in place of the default tolerances.
 SceneResult compare_traces(const TraceFolder& reference, const TraceFolder& submission, const std::string& name,
-                           const std::string& scratch);
+                           const std::string& scratch, const ToleranceOverrides& overrides = {});
 
 // A hidden scene's result as students may see it: which parts agree and which diverge, where the
 // scene failed outright (a crash, a timeout), but no numbers, no records, no notes and none of

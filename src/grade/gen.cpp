@@ -234,6 +234,8 @@ Json generate_scene(uint64_t seed, Difficulty d) {
   return scene;
 }
 
+std::string scene_file_name(uint64_t seed, Difficulty d) { return std::string(to_string(d)) + "-" + std::to_string(seed) + ".json"; }
+
 std::string scene_text(uint64_t seed, Difficulty d) {
   const Json scene = generate_scene(seed, d);
   std::string text;

@@ -29,5 +29,7 @@ nlohmann::ordered_json generate_scene(uint64_t seed, Difficulty d);
 // The scene as its file holds it; checked with pipetrace's own loader first (a scene the loader
 // refuses is a bug here: std::logic_error).
 std::string scene_text(uint64_t seed, Difficulty d);
+// The file `gen --count` writes it into: "hard-7.json".
+std::string scene_file_name(uint64_t seed, Difficulty d);
 
 }  // namespace pt::grade

@@ -15,6 +15,9 @@ add_library(pipetrace_grade STATIC
   src/grade/report.cpp
   src/grade/run.cpp
   src/grade/gen.cpp
+  src/grade/config.cpp
+  src/grade/config_default.cpp
+  src/grade/coverage.cpp
   src/grade/cli.cpp
 )
 target_link_libraries(pipetrace_grade PUBLIC pipetrace_core PRIVATE CLI11::CLI11)

@@ -1,21 +1,12 @@
 #include "grade/report.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
 
 namespace pt::grade {
 namespace {
-
-// Out of 10 per assignment; lessons/assignments/<stage>/README.md states the same.
-const std::map<Stage, std::vector<RubricItem>> kRubrics = {
-    {Stage::Cull, {{"cull.normal", 4}, {"cull.verdict", 6}}},
-    {Stage::Clip, {{"clip.project", 1}, {"clip.trivial", 1}, {"clip.crossings", 4}, {"clip.attributes", 1}, {"clip.output", 3}}},
-    {Stage::Screen, {{"screen.divide", 4}, {"screen.viewport", 5}, {"screen.attributes", 1}}},
-    {Stage::Raster, {{"raster.coverage", 6}, {"raster.edges", 2}, {"raster.depth", 1}, {"raster.attributes", 1}}},
-    {Stage::Depth, {{"depth.z", 3}, {"depth.test", 5}, {"depth.buffer", 2}}},
-    {Stage::Shade, {{"shade.terms", 4}, {"shade.values", 3}, {"shade.colour", 3}}},
-};
 
 std::string points(double p) {
   char buf[32];
@@ -62,18 +53,23 @@ std::string xml(const std::string& s) {
   return o;
 }
 
-std::string tolerance_lines_impl() {
+std::string bound(const Tolerance& t) {
+  if (t.abs == 0 && t.rel == 0) return "exact";
+  char buf[96];
+  if (t.rel > 0) std::snprintf(buf, sizeof buf, "|got - expected| <= %g + %g |expected|", t.abs, t.rel);
+  else std::snprintf(buf, sizeof buf, "|got - expected| <= %g", t.abs);
+  return buf;
+}
+
+// A tolerance the course config changed says so, with the default it replaces.
+std::string tolerance_lines_impl(const std::vector<NamedTolerance>& in_force) {
   std::string s;
-  for (const NamedTolerance& t : tolerances()) {
-    s += "  " + std::string(t.quantity) + ": ";
-    if (t.tol.abs == 0 && t.tol.rel == 0) s += "exact";
-    else {
-      char buf[96];
-      if (t.tol.rel > 0) std::snprintf(buf, sizeof buf, "|got - expected| <= %g + %g |expected|", t.tol.abs, t.tol.rel);
-      else std::snprintf(buf, sizeof buf, "|got - expected| <= %g", t.tol.abs);
-      s += buf;
-    }
-    s += " (" + std::string(t.why) + ")\n";
+  for (size_t k = 0; k < in_force.size(); ++k) {
+    const NamedTolerance& t = in_force[k];
+    const Tolerance& d = tolerances()[k].tol;
+    s += "  " + std::string(t.quantity) + ": " + bound(t.tol) + " (" + t.why + ")";
+    if (t.tol.abs != d.abs || t.tol.rel != d.rel) s += " [the course config's \"" + std::string(t.key) + "\"; the default is " + bound(d) + "]";
+    s += "\n";
   }
   return s;
 }
@@ -88,53 +84,93 @@ std::string divergence_before(const SceneResult& s, Stage graded) {
   return "";
 }
 
-}  // namespace
-
-std::string tolerances_text() { return tolerance_lines_impl(); }
-
-const std::vector<RubricItem>& rubric(Stage s) {
-  static const std::vector<RubricItem> none;
-  auto it = kRubrics.find(s);
-  return it == kRubrics.end() ? none : it->second;
+// The test of `item` over the scenes for which `in_set` holds.
+template <class InSet>
+TestResult tally(const RubricItem& item, const Report& r, InSet in_set) {
+  TestResult t;
+  t.check = item.check;
+  t.name = item.check + ": " + find_check(item.check)->title;
+  for (const SceneResult& s : r.scenes) {
+    const CheckResult* c = result_of(s, item.check);
+    if (!in_set(s) || !c || c->status == Status::Skipped) continue;
+    ++t.applicable;
+    const std::string before = r.stage ? divergence_before(s, *r.stage) : "";
+    if (c->status == Status::Pass && !before.empty()) {
+      t.output += "scene " + s.name + ": not compared in full: the submission's trace diverged before the " + stage_name(*r.stage) +
+                  " stage, which runs on the reference's own earlier stages (" + before + ")\n";
+    } else if (c->status == Status::Pass) {
+      ++t.passed;
+      t.output += "scene " + s.name + ": agrees (" + std::to_string(c->compared) + " compared)\n";
+    } else {
+      t.output += "scene " + s.name + ": " + c->message + "\n";
+      if (!s.output.empty() && !s.error.empty()) t.output += "  the submission's output:\n" + s.output + "\n";
+    }
+  }
+  return t;
 }
 
-bool swappable(Stage s) { return kRubrics.count(s) > 0; }
+// `t` scored as its share (`share` of the part's points) by the part's partial credit.
+void score(TestResult& t, const RubricItem& item, double share) {
+  t.max_score = share;
+  if (item.credit == Credit::Fraction) t.score = share * double(t.passed) / double(t.applicable);
+  else t.score = t.passed == t.applicable ? share : 0;
+  if (item.credit == Credit::AllOrNothing && t.passed < t.applicable)
+    t.output += "all or nothing: " + std::to_string(t.passed) + " of " + std::to_string(t.applicable) + " scenes agree, so 0\n";
+}
 
-Report make_report(std::vector<SceneResult> scenes, std::optional<Stage> stage) {
+// The tests of one part: one over every scene, or (`split`) one over the visible scenes and one
+// over the hidden, its points shared among the exercising scenes of both.
+std::vector<TestResult> tests_of(const RubricItem& item, const Report& r, bool split, Visibility hidden) {
+  TestResult all = tally(item, r, [](const SceneResult&) { return true; });
+  if (!all.applicable) {
+    all.score = all.max_score = item.points;
+    all.output = "not exercised by these scenes (the reference's traces hold nothing for it), so full marks\n";
+    return {all};
+  }
+  if (!split) {
+    score(all, item, item.points);
+    return {all};
+  }
+  std::vector<TestResult> out;
+  for (bool h : {false, true}) {
+    TestResult t = tally(item, r, [h](const SceneResult& s) { return s.hidden == h; });
+    if (!t.applicable) continue;
+    t.set = h ? "hidden scenes" : "visible scenes";
+    t.name += " (" + t.set + ")";
+    t.visibility = h ? hidden : Visibility::Visible;
+    score(t, item, item.points * double(t.applicable) / double(all.applicable));
+    out.push_back(std::move(t));
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string tolerances_text(const std::vector<NamedTolerance>& in_force) { return tolerance_lines_impl(in_force); }
+
+const std::vector<RubricItem>& rubric(Stage s) { return assignment_of(default_course(), s).parts; }
+
+Report make_report(std::vector<SceneResult> scenes, std::optional<Stage> stage, const Course& course) {
   Report r;
   r.stage = stage;
   r.scenes = std::move(scenes);
   std::vector<RubricItem> items;
-  if (stage) items = rubric(*stage);
-  else
-    for (const auto& [s, list] : kRubrics) items.insert(items.end(), list.begin(), list.end());
-  for (const RubricItem& item : items) {
-    const CheckInfo* info = find_check(item.check);
-    TestResult t;
-    t.check = item.check;
-    t.name = std::string(item.check) + ": " + info->title;
-    t.max_score = item.points;
-    for (const SceneResult& s : r.scenes) {
-      const CheckResult* c = result_of(s, item.check);
-      if (!c || c->status == Status::Skipped) continue;
-      ++t.applicable;
-      const std::string before = stage ? divergence_before(s, *stage) : "";
-      if (c->status == Status::Pass && !before.empty()) {
-        t.output += "scene " + s.name + ": not compared in full: the submission's trace diverged before the " + stage_name(*stage) +
-                    " stage, which runs on the reference's own earlier stages (" + before + ")\n";
-      } else if (c->status == Status::Pass) {
-        ++t.passed;
-        t.output += "scene " + s.name + ": agrees (" + std::to_string(c->compared) + " compared)\n";
-      } else {
-        t.output += "scene " + s.name + ": " + c->message + "\n";
-        if (!s.output.empty() && !s.error.empty()) t.output += "  the submission's output:\n" + s.output + "\n";
-      }
-    }
-    t.score = t.applicable ? item.points * double(t.passed) / double(t.applicable) : item.points;
-    if (!t.applicable) t.output = "not exercised by these scenes (the reference's traces hold nothing for it), so full marks\n";
-    r.score += t.score, r.max_score += t.max_score;
-    r.tests.push_back(std::move(t));
+  bool split = false;
+  Visibility hidden = Visibility::Visible;
+  if (stage) {
+    const Assignment& a = assignment_of(course, *stage);
+    items = a.parts;
+    r.tolerances = tolerances_in_force(a.tolerances);
+    hidden = a.hidden.visibility;
+    split = hidden != Visibility::Visible && std::any_of(r.scenes.begin(), r.scenes.end(), [](const SceneResult& s) { return s.hidden; });
+  } else {
+    for (const Assignment& a : course.assignments) items.insert(items.end(), a.parts.begin(), a.parts.end());
   }
+  for (const RubricItem& item : items)
+    for (TestResult& t : tests_of(item, r, split, hidden)) {
+      r.score += t.score, r.max_score += t.max_score;
+      r.tests.push_back(std::move(t));
+    }
   return r;
 }
 
@@ -157,11 +193,12 @@ std::string to_text(const Report& r) {
   s += "\nscore: " + points(r.score) + " / " + points(r.max_score) + "\n";
   for (const TestResult& t : r.tests) {
     char line[160];
-    std::snprintf(line, sizeof line, "  %-18s %5s / %-3s (%zu of %zu scenes)\n", t.check.c_str(), points(t.score).c_str(),
+    const std::string label = t.check + (t.set.empty() ? "" : " (" + t.set + ")");
+    std::snprintf(line, sizeof line, "  %-18s %5s / %-3s (%zu of %zu scenes)\n", label.c_str(), points(t.score).c_str(),
                   points(t.max_score).c_str(), t.passed, t.applicable);
     s += line;
   }
-  s += "\ntolerances:\n" + tolerances_text();
+  s += "\ntolerances:\n" + tolerances_text(r.tolerances);
   return s;
 }
 
@@ -171,9 +208,11 @@ ojson to_json(const Report& r) {
   j["stage"] = r.stage ? ojson(stage_name(*r.stage)) : ojson(nullptr);
   j["score"] = r.score, j["max_score"] = r.max_score;
   ojson tests = ojson::array();
-  for (const TestResult& t : r.tests)
+  for (const TestResult& t : r.tests) {
     tests.push_back({{"check", t.check}, {"name", t.name}, {"score", t.score}, {"max_score", t.max_score}, {"passed_scenes", t.passed},
                      {"scenes", t.applicable}, {"output", clean_utf8(t.output)}});
+    if (!t.set.empty()) tests.back()["set"] = t.set, tests.back()["visibility"] = to_string(t.visibility);
+  }
   j["tests"] = tests;
   ojson scenes = ojson::array();
   for (const SceneResult& sc : r.scenes) {
@@ -189,7 +228,7 @@ ojson to_json(const Report& r) {
   }
   j["scenes"] = scenes;
   ojson tol = ojson::array();
-  for (const NamedTolerance& t : tolerances()) tol.push_back({{"quantity", t.quantity}, {"abs", t.tol.abs}, {"rel", t.tol.rel}, {"why", t.why}});
+  for (const NamedTolerance& t : r.tolerances) tol.push_back({{"quantity", t.quantity}, {"abs", t.tol.abs}, {"rel", t.tol.rel}, {"why", t.why}});
   j["tolerances"] = tol;
   return j;
 }
@@ -200,14 +239,14 @@ ojson to_gradescope(const Report& r) {
   j["max_score"] = r.max_score;
   std::string summary = "pipetrace grade" + (r.stage ? std::string(": the ") + stage_name(*r.stage) + " stage" : std::string()) + "\n";
   for (const SceneResult& sc : r.scenes) summary += "scene " + sc.name + ": " + (sc.first.empty() ? "no divergence" : sc.first) + "\n";
-  summary += "\ntolerances:\n" + tolerances_text();
+  summary += "\ntolerances:\n" + tolerances_text(r.tolerances);
   j["output"] = clean_utf8(summary);
   j["visibility"] = "visible";
   j["stdout_visibility"] = "hidden";
   ojson tests = ojson::array();
   for (const TestResult& t : r.tests)
     tests.push_back({{"name", t.name}, {"score", t.score}, {"max_score", t.max_score}, {"status", t.passed == t.applicable ? "passed" : "failed"},
-                     {"output", clean_utf8(t.output)}, {"visibility", "visible"}});
+                     {"output", clean_utf8(t.output)}, {"visibility", to_string(t.visibility)}});
   j["tests"] = tests;
   return j;
 }

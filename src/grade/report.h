@@ -6,20 +6,18 @@
 #include <vector>
 
 #include "grade/compare.h"
+#include "grade/config.h"
 
 namespace pt::grade {
 
-struct RubricItem {
-  const char* check;
-  double points;
-};
-// The rubric of the assignment on stage s (cull, clip, screen, raster, depth or shade): what each
-// part is worth, out of 10. The assignments' READMEs list the same numbers.
+// The parts of the assignment on stage s (cull, clip, screen, raster, depth or shade) in the
+// default config, with their points out of 10. The assignments' READMEs list the same numbers.
 const std::vector<RubricItem>& rubric(Stage s);
-bool swappable(Stage s);
 
-struct TestResult {  // one rubric item over every scene
+struct TestResult {  // one rubric item over every scene (or over the visible or the hidden ones)
   std::string check, name;
+  std::string set;                    // "", or "visible scenes" / "hidden scenes" when the hidden ones have tests of their own
+  Visibility visibility = Visibility::Visible;
   double score = 0, max_score = 0;
   size_t passed = 0, applicable = 0;  // scenes
   std::string output;                 // per scene: its first divergence for this part
@@ -30,15 +28,19 @@ struct Report {
   std::vector<SceneResult> scenes;
   std::vector<TestResult> tests;
   double score = 0, max_score = 0;
+  std::vector<NamedTolerance> tolerances = grade::tolerances();  // in force
 };
 
-// Scores the scenes: a part's points times the fraction of the scenes that exercise it (its
-// check compared something, or the scene failed outright) in which it agreed. A part no scene
-// exercises gets its points, and says so.
-Report make_report(std::vector<SceneResult> scenes, std::optional<Stage> stage);
+// Scores the scenes by `course`: each part of the graded assignment (every assignment's, with
+// no stage) shares its points among the scenes that exercise it (its check compared something,
+// or the scene failed outright): "fraction" gives the share of them that agree, "all_or_nothing"
+// everything or nothing. A part no scene exercises gets its points, and says so. When the
+// assignment's hidden scenes are not "visible", each part is two tests, one per set, its points
+// split by the number of exercising scenes in each (so the total is the same).
+Report make_report(std::vector<SceneResult> scenes, std::optional<Stage> stage, const Course& course = default_course());
 
 // The tolerances, one per line, as every text report ends (and lessons/assignments/README.md quotes).
-std::string tolerances_text();
+std::string tolerances_text(const std::vector<NamedTolerance>& in_force = tolerances());
 
 std::string to_text(const Report& r);
 ojson to_json(const Report& r);

@@ -159,9 +159,6 @@ Outcome run_bounded(const std::vector<std::string>& args, double timeout, const 
   return o;
 }
 
-namespace {
-
-// The scene files of `where` (a folder of *.json, in name order, or one file); `what` names the option.
 std::vector<fs::path> list_scenes(const std::string& where, const std::string& what) {
   std::error_code ec;
   std::vector<fs::path> scenes;
@@ -176,6 +173,8 @@ std::vector<fs::path> list_scenes(const std::string& where, const std::string& w
   return scenes;
 }
 
+namespace {
+
 struct GradedScene {
   fs::path file;
   std::string name;
@@ -186,11 +185,14 @@ struct GradedScene {
 // hidden scene's file name may give it away (gen names its scenes after their seeds).
 std::vector<GradedScene> graded_scenes(const BinaryOptions& opt) {
   std::vector<GradedScene> out;
-  for (const fs::path& f : list_scenes(opt.scenes, "--scenes")) out.push_back({f, scene_name(f), false});
-  if (!opt.hidden.empty()) {
-    int n = 0;
-    for (const fs::path& f : list_scenes(opt.hidden, "--hidden-scenes")) out.push_back({f, "hidden-" + std::to_string(++n), true});
-  }
+  std::vector<std::string> visible = opt.more_scenes, hidden = opt.more_hidden;
+  if (!opt.hidden.empty()) hidden.insert(hidden.begin(), opt.hidden);
+  if (!opt.scenes.empty() || (visible.empty() && hidden.empty())) visible.insert(visible.begin(), opt.scenes);
+  for (const std::string& where : visible)
+    for (const fs::path& f : list_scenes(where, "--scenes")) out.push_back({f, scene_name(f), false});
+  int n = 0;
+  for (const std::string& where : hidden)
+    for (const fs::path& f : list_scenes(where, "--hidden-scenes")) out.push_back({f, "hidden-" + std::to_string(++n), true});
   if (out.size() > 1000) throw InputError("--scenes: more than 1000 scenes; grade with fewer");
   return out;
 }
@@ -235,8 +237,9 @@ std::vector<SceneResult> grade_binary(const BinaryOptions& opt) {
     } else if (std::string why = S.check(); !why.empty()) {
       results.push_back(failed_scene(name, "the submission exited normally but left no finished trace: " + why, out.output));
     } else {
-      results.push_back(compare_traces(R, S, name, scratch.path));
+      results.push_back(compare_traces(R, S, name, scratch.path, opt.tolerances));
     }
+    results.back().hidden = scenes[k].hidden;
     if (scenes[k].hidden && !opt.show_hidden) hide_details(results.back());
     if (!opt.keep.empty()) {
       const std::string dest = opt.keep + "/" + tag;
@@ -251,14 +254,15 @@ std::vector<SceneResult> grade_binary(const BinaryOptions& opt) {
   return results;
 }
 
-SceneResult grade_folders(const std::string& reference, const std::string& submission, const std::string& work) {
+SceneResult grade_folders(const std::string& reference, const std::string& submission, const std::string& work,
+                          const ToleranceOverrides& tolerances) {
   const TraceFolder R(reference, "reference");
   if (std::string why = R.check(); !why.empty()) throw InputError("--reference " + reference + ": " + why);
   const TraceFolder S(submission, "submission", limits_from(reference));
   const std::string name = scene_name(fs::path(submission).filename().empty() ? fs::path(submission).parent_path() : fs::path(submission));
   if (std::string why = S.check(); !why.empty()) return failed_scene(name, "--submission " + submission + ": " + why);
   ScratchDir scratch(work);
-  return compare_traces(R, S, name, scratch.path);
+  return compare_traces(R, S, name, scratch.path, tolerances);
 }
 
 }  // namespace pt::grade

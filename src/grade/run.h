@@ -3,6 +3,7 @@
 // output captured and bounded, the files it may write bounded), and the two traces are compared.
 #pragma once
 #include <cstdint>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,10 @@ struct Outcome {
 Outcome run_bounded(const std::vector<std::string>& argv, double timeout, const std::string& log, uint64_t max_file_bytes,
                     size_t max_output = 8192);
 
+// The scene files of `where` (a folder of *.json, in name order, or one file); `what` names the
+// option (or the config's set) in the error when there are none.
+std::vector<std::filesystem::path> list_scenes(const std::string& where, const std::string& what);
+
 struct BinaryOptions {
   std::string scenes;    // a folder of scene files (*.json), or one scene file
   std::string hidden;    // the same for hidden scenes: graded alike, named hidden-1, hidden-2, ...
@@ -39,11 +44,14 @@ struct BinaryOptions {
   double timeout = 30;   // seconds per scene
   std::string work;      // where the scratch folder goes ("": the system's temporary folder)
   std::string keep;      // keep both traces of every scene here ("": remove them)
+  std::vector<std::string> more_scenes, more_hidden;  // more of each (folders or files), after `scenes` and `hidden`
+  ToleranceOverrides tolerances;  // a course's, in place of the defaults
 };
 std::vector<SceneResult> grade_binary(const BinaryOptions& o);
 
 // Two trace folders already written (`pipetrace trace` made both).
-SceneResult grade_folders(const std::string& reference, const std::string& submission, const std::string& work = "");
+SceneResult grade_folders(const std::string& reference, const std::string& submission, const std::string& work = "",
+                          const ToleranceOverrides& tolerances = {});
 
 // A scratch folder of the grader's own (mode 0700), removed when this goes.
 struct ScratchDir {
