@@ -125,6 +125,9 @@ TEST_CASE("grade: config: hidden scenes' tests carry the config's visibility, th
   CHECK(gs["tests"][1]["max_score"].get<double>() == doctest::Approx(1));
   CHECK(gs["tests"][1]["score"] == 0);
   CHECK(gs["tests"][1]["name"].get<std::string>().find("(hidden scenes)") != std::string::npos);
+  // The summary everyone sees leaves the hidden scene out.
+  CHECK(gs["output"].get<std::string>().find("hidden-1") == std::string::npos);
+  CHECK(gs["output"].get<std::string>().find("1 hidden scenes: in the hidden scenes' tests (after_due_date)") != std::string::npos);
   // All or nothing is per test: the visible scenes' share is lost with b, the hidden one's with hidden-1.
   CHECK(make_report(scenes, Stage::Clip, crossings_course("all_or_nothing", "hidden")).score == 0);
   const std::vector<SceneResult> visible_ok = {crossings_scene("a", true), crossings_scene("hidden-1", false, true)};

@@ -161,7 +161,7 @@ Report make_report(std::vector<SceneResult> scenes, std::optional<Stage> stage, 
     const Assignment& a = assignment_of(course, *stage);
     items = a.parts;
     r.tolerances = tolerances_in_force(a.tolerances);
-    hidden = a.hidden.visibility;
+    hidden = r.hidden_visibility = a.hidden.visibility;
     split = hidden != Visibility::Visible && std::any_of(r.scenes.begin(), r.scenes.end(), [](const SceneResult& s) { return s.hidden; });
   } else {
     for (const Assignment& a : course.assignments) items.insert(items.end(), a.parts.begin(), a.parts.end());
@@ -238,7 +238,13 @@ ojson to_gradescope(const Report& r) {
   j["score"] = r.score;
   j["max_score"] = r.max_score;
   std::string summary = "pipetrace grade" + (r.stage ? std::string(": the ") + stage_name(*r.stage) + " stage" : std::string()) + "\n";
-  for (const SceneResult& sc : r.scenes) summary += "scene " + sc.name + ": " + (sc.first.empty() ? "no divergence" : sc.first) + "\n";
+  // Everyone sees this summary: hidden scenes whose tests are not visible yet are not in it.
+  size_t held_back = 0;
+  for (const SceneResult& sc : r.scenes) {
+    if (sc.hidden && r.hidden_visibility != Visibility::Visible) ++held_back;
+    else summary += "scene " + sc.name + ": " + (sc.first.empty() ? "no divergence" : sc.first) + "\n";
+  }
+  if (held_back) summary += std::to_string(held_back) + " hidden scenes: in the hidden scenes' tests (" + to_string(r.hidden_visibility) + ")\n";
   summary += "\ntolerances:\n" + tolerances_text(r.tolerances);
   j["output"] = clean_utf8(summary);
   j["visibility"] = "visible";

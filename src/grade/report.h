@@ -29,6 +29,7 @@ struct Report {
   std::vector<TestResult> tests;
   double score = 0, max_score = 0;
   std::vector<NamedTolerance> tolerances = grade::tolerances();  // in force
+  Visibility hidden_visibility = Visibility::Visible;             // the hidden scenes' tests'
 };
 
 // Scores the scenes by `course`: each part of the graded assignment (every assignment's, with
