@@ -160,6 +160,44 @@ struct Gen {
     if (rng.chance(0.5)) box({rng.grid(-0.3, 0.3), rng.grid(-0.3, 0.3), D + rng.grid(0.3, 0.8)}, rng.grid(0.6, 1), rng.chance(0.5) ? "gouraud" : "phong");
   }
 
+  // What every medium and hard scene holds for the parts it grades, whatever the dice say
+  // (drawn last, from a stream of their own: the pieces before them are as they were).
+  void guaranteed_pieces() {
+    if (diff == Difficulty::Medium) polygon("behind-eye", {dvec3(rng.grid(-1, 1), rng.grid(-1, 1), -rng.grid(0.5, 2)), in_view(3, 6, 0.7), in_view(3, 6, 0.7)});
+    on_plane();
+    two_planes();
+    curved_phong();
+  }
+
+  // A corner exactly on the top plane, b = w - y = 0 (E11): y = ye and w = (h / D) ze (E10)
+  // are the same double, since ze is on the 1/64 grid and h / D is 3/8, 1/2 or 5/8. One corner
+  // above the plane, one below: the clipper meets b0 = 0 (E13).
+  void on_plane() {
+    const double ze = rng.grid(D + 2, 8), s = h / D;
+    const dvec3 on(rng.grid(-half_w(ze) * 0.5, half_w(ze) * 0.5), s * ze, ze);
+    polygon("on-plane", {on, dvec3(rng.grid(-half_w(ze) * 0.5, half_w(ze) * 0.5), half_h(ze) * 1.5, ze), in_view(ze, ze + 1, 0.5)});
+  }
+
+  // A corner beyond the left and the top planes, the others inside: its edges leave through the
+  // left plane above the top one (y at x = -w is 3/2 of the half-height), so each is cut by the
+  // left plane and then by the top (E13, plane after plane).
+  void two_planes() {
+    const double ze = rng.grid(D + 2, 8), w = half_w(ze), hh = half_h(ze);
+    const dvec3 far_corner(-2 * w, 3 * hh, ze);
+    auto near_centre = [&] { return dvec3(rng.grid(-w * 0.2, w * 0.2), rng.grid(-hh * 0.2, hh * 0.2), ze); };
+    polygon("two-planes", {far_corner, near_centre(), near_centre() + dvec3(0, -hh * 0.5, 0)});
+  }
+
+  // A coarse sphere (an icosahedron), Phong-shaded: between its corners the interpolated normals
+  // are well short of unit length (E22), so a normal left unnormalised changes E24's terms.
+  void curved_phong() {
+    const double ze = rng.grid(5, 9), r = half_h(ze) * rng.grid(0.3, 0.45);
+    const dvec3 at(rng.grid(-half_w(ze) * 0.4, half_w(ze) * 0.4), rng.grid(-half_h(ze) * 0.4, half_h(ze) * 0.4), ze);
+    objects.push_back({{"name", "curved-phong-" + std::to_string(count++)}, {"shading", "phong"}, {"material", material()},
+                       {"transform", Json::array({{{"translate", vec(at)}}})},
+                       {"surface", {{"kind", "sphere"}, {"radius", r}, {"tessellation", 1}}}});
+  }
+
   // Two quads side by side, parallel to the view plane, every edge through a column or row of
   // pixel centres, sharing the middle edge: E17's ties, on both sides of a shared edge.
   void aligned_quads() {
@@ -229,6 +267,10 @@ Json generate_scene(uint64_t seed, Difficulty d) {
                 {"camera", {{"eye", {0, 0, 0}}, {"target", {0, 0, 1}}, {"up", {0, 1, 0}}, {"D", g.D}, {"F", g.F}, {"h", g.h}}},
                 {"shading", "flat"}};
   if (d == Difficulty::Hard && r.chance(0.4)) scene["interpolation"] = "perspective";
+  if (d != Difficulty::Easy) {
+    g.rng = Rng(seed ^ (0xD1B54A32D192ED03ull * (uint64_t(d) + 1)));
+    g.guaranteed_pieces();
+  }
   scene["lights"] = lights;
   scene["objects"] = g.objects;
   return scene;

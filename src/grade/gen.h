@@ -25,6 +25,10 @@ const char* to_string(Difficulty d);
 //   ties), and a polygon drawn twice at the same depth (the depth test's ties); and, by chance,
 //   a polygon across the far plane, slivers, a fan of triangles sharing edges, huge coordinates,
 //   a zero-area polygon, a shaded box cut by the near plane, perspective-correct interpolation.
+// medium and hard, always (drawn last, from a stream of their own): a corner exactly on the top
+//   plane (b = 0), a polygon whose edges the left plane and then the top one cut, a corner
+//   behind the eye, and a coarse Phong-shaded sphere, whose interpolated normals are well short
+//   of unit length (so every part of clip and shade's Phong terms are exercised).
 nlohmann::ordered_json generate_scene(uint64_t seed, Difficulty d);
 // The scene as its file holds it; checked with pipetrace's own loader first (a scene the loader
 // refuses is a bug here: std::logic_error).
