@@ -10,6 +10,7 @@
 #include "grade/config.h"
 #include "grade/coverage.h"
 #include "grade/report.h"
+#include "grade/run.h"
 #include "scene/scene.h"
 
 using namespace pt;
@@ -193,6 +194,24 @@ TEST_CASE("grade: config: a scene set that cannot exercise a part is refused, sa
   const Run cl = pipetrace("grade --config " + quote(s / "course.json") + " --scenes " + quote(s / "inside.json") + " --submission-binary " + quote(kBinary), s);
   CHECK(cl.code == 1);
   CHECK(cl.err.find("--scenes " + s / "inside.json" + ": no scene of this set exercises clip.crossings") != std::string::npos);
+  // So are two trace folders: the reference's is traced, and read off as it is.
+  reference_trace(s / "inside.json", s / "ref");
+  const Run folders = pipetrace("grade --config " + quote(s / "course.json") + " --reference " + quote(s / "ref") + " --submission " + quote(s / "ref"), s);
+  CHECK(folders.code == 1);
+  CHECK(folders.err.find("--reference " + s / "ref" + ": no scene of this set exercises clip.crossings") != std::string::npos);
+  // And `config check` refuses it the same way, before any submission is graded.
+  const Run checked = pipetrace("config check " + quote(s / "course.json"), s);
+  CHECK(checked.code == 1);
+  CHECK(checked.err.find("assignments.clip.visible: no scene of this set exercises clip.crossings") != std::string::npos);
+  // A folder of scenes in "files", with a generated hard scene beside it: both parts exercised.
+  fs::create_directories(s / "scenes");
+  write_file(s / "scenes/inside.json", kInsideTriangle);
+  write_file(s / "mixed.json", clip_course(R"({
+      "parts": {"clip.project": {"points": 1}, "clip.crossings": {"points": 4}},
+      "visible": {"files": ["scenes"], "generate": [{"seed": 1, "difficulty": "hard"}]}})"));
+  const Run mixed = pipetrace("config check " + quote(s / "mixed.json"), s);
+  CHECK(mixed.code == 0);
+  CHECK(mixed.out.find("clip.crossings         4  fraction        exercised by 1 of 2 visible, 0 of 0 hidden scenes") != std::string::npos);
   // With "unexercised": "full_marks" the part gets its points, as without a config.
   write_file(s / "lenient.json", clip_course(R"({
       "parts": {"clip.project": {"points": 1}, "clip.crossings": {"points": 4}},
