@@ -191,10 +191,12 @@ std::string to_text(const Report& r) {
     for (const std::string& n : sc.notes) s += "  note: " + n + "\n";
   }
   s += "\nscore: " + points(r.score) + " / " + points(r.max_score) + "\n";
+  auto label = [](const TestResult& t) { return t.check + (t.set.empty() ? "" : " (" + t.set + ")"); };
+  int width = 18;
+  for (const TestResult& t : r.tests) width = std::max(width, int(label(t).size()));
   for (const TestResult& t : r.tests) {
-    char line[160];
-    const std::string label = t.check + (t.set.empty() ? "" : " (" + t.set + ")");
-    std::snprintf(line, sizeof line, "  %-18s %5s / %-3s (%zu of %zu scenes)\n", label.c_str(), points(t.score).c_str(),
+    char line[200];
+    std::snprintf(line, sizeof line, "  %-*s %5s / %-3s (%zu of %zu scenes)\n", width, label(t).c_str(), points(t.score).c_str(),
                   points(t.max_score).c_str(), t.passed, t.applicable);
     s += line;
   }
