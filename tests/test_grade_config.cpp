@@ -153,6 +153,8 @@ TEST_CASE("grade: config: a bad config is refused naming the file, the JSON path
         "(lessons/assignments/README.md, \"The course config\")");
   CHECK(refusal(clip_course(R"({"parts": {"clip.output": {"points": 3}}, "tolerances": {"exact": {"abs": 1}}})")).find("cannot be changed") !=
         std::string::npos);
+  CHECK(refusal(clip_course(R"({"parts": {"clip.output": {"points": 3}}, "tolerances": {"png": {"abs": 2, "rel": 0.1}}})")) ==
+        "course.json: assignments.clip.tolerances.png.rel: unknown key; the keys here are abs (lessons/assignments/README.md, \"The course config\")");
   CHECK(refusal(clip_course(R"({"parts": {"clip.output": {"points": 3}}, "hidden": {"visibility": "later"}})")) ==
         "course.json: assignments.clip.hidden.visibility: expected one of \"visible\", \"after_due_date\", \"after_published\", \"hidden\", got \"later\"");
   CHECK(refusal(clip_course(R"({"parts": {"clip.output": {"points": 3}}, "visible": {"visibility": "hidden"}})")).find("visible.visibility: unknown key") !=

@@ -180,7 +180,8 @@ ToleranceOverrides tolerance_overrides(const Node& n) {
   for (auto it = n.json().begin(); it != n.json().end(); ++it) {
     const Node t = n[it.key()];
     if (it.key() == "exact") t.fail("cannot be changed: these are decided in integers or words (pixels, verdicts, counts), so they must be the same");
-    t.object({"abs", "rel"});
+    if (it.key() == "png") t.object({"abs"});  // levels of one 8-bit image: a relative part means nothing
+    else t.object({"abs", "rel"});
     if (!t.has("abs")) t.fail("expected { \"abs\": A, \"rel\": R }: |got - expected| <= A + R |expected| (rel may be left out: 0)");
     o[it.key()] = Tolerance{t["abs"].non_negative(), t.has("rel") ? t["rel"].non_negative() : 0.0};
   }
