@@ -82,9 +82,6 @@ std::vector<std::string> submission_command(const std::string& binary, const std
           "0,0," + std::to_string(width) + "," + std::to_string(height), "--snapshot-every", "0", "--no-pictures"};
 }
 
-namespace {
-
-// The scene files of `where` (a folder of *.json, in name order, or one file); `what` names the option.
 std::vector<fs::path> list_scenes(const std::string& where, const std::string& what) {
   std::error_code ec;
   std::vector<fs::path> scenes;
@@ -99,6 +96,8 @@ std::vector<fs::path> list_scenes(const std::string& where, const std::string& w
   return scenes;
 }
 
+namespace {
+
 struct GradedScene {
   fs::path file;
   std::string name;
@@ -109,11 +108,14 @@ struct GradedScene {
 // hidden scene's file name may give it away (gen names its scenes after their seeds).
 std::vector<GradedScene> graded_scenes(const BinaryOptions& opt) {
   std::vector<GradedScene> out;
-  for (const fs::path& f : list_scenes(opt.scenes, "--scenes")) out.push_back({f, scene_name(f), false});
-  if (!opt.hidden.empty()) {
-    int n = 0;
-    for (const fs::path& f : list_scenes(opt.hidden, "--hidden-scenes")) out.push_back({f, "hidden-" + std::to_string(++n), true});
-  }
+  std::vector<std::string> visible = opt.more_scenes, hidden = opt.more_hidden;
+  if (!opt.hidden.empty()) hidden.insert(hidden.begin(), opt.hidden);
+  if (!opt.scenes.empty() || (visible.empty() && hidden.empty())) visible.insert(visible.begin(), opt.scenes);
+  for (const std::string& where : visible)
+    for (const fs::path& f : list_scenes(where, "--scenes")) out.push_back({f, scene_name(f), false});
+  int n = 0;
+  for (const std::string& where : hidden)
+    for (const fs::path& f : list_scenes(where, "--hidden-scenes")) out.push_back({f, "hidden-" + std::to_string(++n), true});
   if (out.size() > 1000) throw InputError("--scenes: more than 1000 scenes; grade with fewer");
   return out;
 }
@@ -191,7 +193,8 @@ std::vector<bool> run_batch(const std::vector<Job>& jobs, const std::string& bin
 
 // The job's result: its trace compared, or why there is none. `finished`: a batch wrote it (its
 // output, all scenes' together, is never shown: a hidden scene's might be in it).
-SceneResult run_job(const Job& j, bool finished, const std::string& binary, const std::string& mine, const RunAs& user, double timeout) {
+SceneResult run_job(const Job& j, bool finished, const std::string& binary, const std::string& mine, const RunAs& user, double timeout,
+                    const ToleranceOverrides& tolerances) {
   Outcome out;
   out.started = out.exited = true;
   if (!finished) {
@@ -203,7 +206,7 @@ SceneResult run_job(const Job& j, bool finished, const std::string& binary, cons
   const TraceFolder R(j.ref, "reference"), S(j.sub, "submission", j.limits);
   if (!(out.exited && out.code == 0)) return failed_scene(j.name, out.describe(timeout), out.output);
   if (std::string why = S.check(); !why.empty()) return failed_scene(j.name, "the submission exited normally but left no finished trace: " + why, out.output);
-  return compare_traces(R, S, j.name, mine);
+  return compare_traces(R, S, j.name, mine, tolerances);
 }
 
 }  // namespace
@@ -237,7 +240,8 @@ std::vector<SceneResult> grade_binary(const BinaryOptions& opt) {
   std::vector<SceneResult> results;
   for (size_t k = 0; k < jobs.size(); ++k) {
     const Job& j = jobs[k];
-    results.push_back(run_job(j, finished[k], binary, mine, user, opt.timeout));
+    results.push_back(run_job(j, finished[k], binary, mine, user, opt.timeout, opt.tolerances));
+    results.back().hidden = scenes[k].hidden;
     if (scenes[k].hidden && !opt.show_hidden) hide_details(results.back());
     if (!opt.keep.empty()) {
       const std::string dest = opt.keep + "/" + j.tag;
@@ -252,14 +256,15 @@ std::vector<SceneResult> grade_binary(const BinaryOptions& opt) {
   return results;
 }
 
-SceneResult grade_folders(const std::string& reference, const std::string& submission, const std::string& work) {
+SceneResult grade_folders(const std::string& reference, const std::string& submission, const std::string& work,
+                          const ToleranceOverrides& tolerances) {
   const TraceFolder R(reference, "reference");
   if (std::string why = R.check(); !why.empty()) throw InputError("--reference " + reference + ": " + why);
   const TraceFolder S(submission, "submission", limits_from(reference));
   const std::string name = scene_name(fs::path(submission).filename().empty() ? fs::path(submission).parent_path() : fs::path(submission));
   if (std::string why = S.check(); !why.empty()) return failed_scene(name, "--submission " + submission + ": " + why);
   ScratchDir scratch(work);
-  return compare_traces(R, S, name, scratch.path);
+  return compare_traces(R, S, name, scratch.path, tolerances);
 }
 
 }  // namespace pt::grade

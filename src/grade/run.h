@@ -3,6 +3,7 @@
 // output captured and bounded, the files it may write bounded), and the two traces are compared.
 #pragma once
 #include <cstdint>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,10 @@ std::vector<std::string> submission_command(const std::string& binary, const std
 // All of a batch's traces (`trace --batch LIST`, LIST's lines SCENE<TAB>OUTDIR) in one run.
 std::vector<std::string> batch_command(const std::string& binary, const std::string& list);
 
+// The scene files of `where` (a folder of *.json, in name order, or one file); `what` names the
+// option (or the config's set) in the error when there are none.
+std::vector<std::filesystem::path> list_scenes(const std::string& where, const std::string& what);
+
 struct BinaryOptions {
   std::string scenes;    // a folder of scene files (*.json), or one scene file
   std::string hidden;    // the same for hidden scenes: graded alike, named hidden-1, hidden-2, ...
@@ -32,11 +37,14 @@ struct BinaryOptions {
   std::string keep;      // keep both traces of every scene here ("": remove them)
   bool batch = false;     // run the submission once for every scene (trace --batch), each scene it fails on again alone
   std::string run_as;    // a grader running as root runs the submission as this user ("": nobody)
+  std::vector<std::string> more_scenes, more_hidden;  // more of each (folders or files), after `scenes` and `hidden`
+  ToleranceOverrides tolerances;  // a course's, in place of the defaults
 };
 std::vector<SceneResult> grade_binary(const BinaryOptions& o);
 
 // Two trace folders already written (`pipetrace trace` made both).
-SceneResult grade_folders(const std::string& reference, const std::string& submission, const std::string& work = "");
+SceneResult grade_folders(const std::string& reference, const std::string& submission, const std::string& work = "",
+                          const ToleranceOverrides& tolerances = {});
 
 // A scratch folder of the grader's own (mode 0700; grade_binary opens it to 0711 for the user it
 // runs the submission as, whose folders in it are that user's, its own in a 0700 one), removed when this goes.
