@@ -15,6 +15,9 @@ src=$2
 build=$3
 work=$(mktemp -d "${TMPDIR:-/tmp}/pipetrace-kit.XXXXXX")
 trap 'rm -rf "$work"' EXIT
+# Passable, not listable: run as root, the grader runs the built pipetrace as nobody, who must
+# reach it.
+chmod 0711 "$work"
 fail() { echo "FAIL ($stage kit): $*"; exit 1; }
 
 [ -d "$build/kits/$stage" ] || fail "$build/kits/$stage does not exist (cmake --build $build --target pipetrace-kit-$stage)"

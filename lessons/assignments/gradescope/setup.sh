@@ -9,7 +9,9 @@
 #
 # The bundle (zip this folder's files with a copy of pipetrace beside them as pipetrace/):
 #   setup.sh, run_autograder, STAGE (the assignment's stage: cull, clip, screen, raster, depth or
-#   shade), hidden-seed (the first seed of the hidden scenes: keep it out of the students' sight).
+#   shade), hidden-seed (the first seed of the hidden scenes: keep it out of the students' sight),
+#   or instead of hidden-seed a course config course.json (its parts, points and scene sets;
+#   lessons/assignments/README.md), which is checked here.
 #
 # Every path can be changed through the environment, so a test can run the bundle elsewhere:
 #   PIPETRACE_STAGE       the stage (default: the file STAGE beside this script)
@@ -41,6 +43,11 @@ if [ "${PIPETRACE_CONFIGURED:-0}" != 1 ]; then
   cmake -S "$src" -B "$build" -DCMAKE_BUILD_TYPE=Release -DPIPETRACE_MUTANTS=OFF >/dev/null
 fi
 cmake --build "$build" -j"$(nproc)" --target pipetrace "pipetrace-kit-$stage"
+# A course config is checked here, when the instructor uploads the bundle, not on the first
+# submission: a mistake in it, or a scene set that leaves a part unexercised, stops the build.
+if [ -f "$here/course.json" ]; then
+  "$build/pipetrace" config check "$here/course.json" --assignment "$stage"
+fi
 # The submission's file starts as the starter: the kit's build configures and builds from day one.
 mkdir -p "$subbuild/student"
 cp "$src/lessons/assignments/$stage/starter.cpp" "$subbuild/student/$stage.cpp"

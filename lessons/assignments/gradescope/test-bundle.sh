@@ -108,8 +108,41 @@ node -e 'const r = JSON.parse(require("fs").readFileSync(process.argv[1], "utf8"
   "$work/noseed/results/results.json"
 echo "no hidden-seed: refused ($(head -1 "$work/noseed.log"))"
 
+# A bundle with a course config instead of hidden-seed: its points (7 here), its partial credit
+# and its scene sets grade, and its hidden scenes' tests are shown after the due date.
+[ "$stage" = clip ] || { echo "FAIL: the course config below is written for clip, and STAGE says $stage"; exit 1; }
+cat > "$work/course.json" <<'JSON'
+{
+  "pipetrace_course": 1,
+  "assignments": {"clip": {
+    "parts": {"clip.crossings": {"points": 4, "partial_credit": "all_or_nothing"}, "clip.output": {"points": 3}},
+    "visible": {"files": ["pipetrace/lessons/05-clipping/scene.json"]},
+    "hidden": {"generate": [{"seed": 77, "count": 1, "difficulty": "hard"}], "visibility": "after_due_date"}
+  }}
+}
+JSON
+course() {
+  local root=$work/$1
+  layout "$root"
+  rm "$root/source/hidden-seed"
+  cp "$work/course.json" "$root/source/course.json"
+  cp "$2" "$root/submission/$stage.cpp"
+  (cd / && AUTOGRADER_ROOT=$root "$root/run_autograder") >"$work/$1.log" 2>&1 || { cat "$work/$1.log"; exit 1; }
+}
+course course-reference "$src/src/pipeline/$stage.cpp"
+node -e 'const r = JSON.parse(require("fs").readFileSync(process.argv[1], "utf8"));
+  const names = r.tests.map(t => t.name + " " + t.max_score + " " + t.visibility).join("; ");
+  if (r.score !== 7 || r.max_score !== 7) throw new Error("expected 7 / 7: " + r.score + " / " + r.max_score + ": " + names);
+  if (!r.tests.some(t => /hidden scenes/.test(t.name) && t.visibility === "after_due_date")) throw new Error("no hidden test shown after the due date: " + names);
+  if (r.tests.some(t => /clip\.(project|trivial|attributes)/.test(t.name))) throw new Error("a part the config leaves out is scored: " + names);
+  console.log("course config, reference: " + r.score + " / " + r.max_score + " (" + names + ")");' "$work/course-reference/results/results.json"
+course course-starter "$src/lessons/assignments/$stage/starter.cpp"
+node -e 'const r = JSON.parse(require("fs").readFileSync(process.argv[1], "utf8"));
+  if (!(r.max_score === 7 && r.score < 7)) throw new Error("the starter: " + r.score + " / " + r.max_score);
+  console.log("course config, starter: " + r.score + " / " + r.max_score);' "$work/course-starter/results/results.json"
+
 submit reference "$src/src/pipeline/$stage.cpp"
 read -r score max first < "$work/reference.result"
 echo "reference: $score / $max"
 [ "$score" = "$max" ] || { echo "FAIL: the reference stage should score full marks"; cat "$work/reference/results/results.json"; exit 1; }
-echo "gradescope bundle: starter low, broken 0, spoiled upstream low, no hidden-seed refused, reference full marks"
+echo "gradescope bundle: starter low, broken 0, spoiled upstream low, no hidden-seed refused, a course config's points, reference full marks"
