@@ -84,7 +84,8 @@ TEST_CASE("grade: a wrong t is the first divergence, named by polygon, plane, ed
   // The submission measured t from the outside end: 2/3, so its first new vertex is (2, 0, 0.5, 1).
   write_trace(s / "sub", {{"clip", oj::array({clip_record(4, 2.0 / 3)})}});
   const SceneResult r = compare(s);
-  CHECK(r.first == "clip: polygon 4, plane right (w-x), edge [0, 1]: expected t = 0.3333, got 0.6667");
+  CHECK(r.first == "clip: polygon 4, plane right (w-x), edge [0, 1]: expected t = 0.3333, got 0.6667 \u2014 t = 1 - 0.3333: measured from the "
+                  "edge's outside end; E13's t = b0 / (b0 - b1) runs from the inside end, where b0 = 1 > 0");
   CHECK(check(r, "clip.crossings").status == Status::Fail);
   CHECK(check(r, "clip.project").status == Status::Pass);
   // The polygon after the plane was never compared: it is failed as not reached, not reported.
@@ -122,13 +123,17 @@ TEST_CASE("grade: raster names the scanline, the polygon and the pixels missing 
   sub17["xstart"] = 12.25, sub17["xend"] = 18.75;  // the same ends: the pixels alone differ
   write_trace(s / "sub", {{"raster", oj::array({span(2, 16, 12, 18), sub17})}}, 32, 32);
   SceneResult r = compare(s);
-  CHECK(r.first == "raster: scanline 17 of polygon 2: pixel 12 MISSING, pixel 19 EXTRA");
+  // E17 with the reference's ends, [12.25, 18.75): centre 12.5 is in it, 19.5 is not.
+  CHECK(r.first == "raster: scanline 17 of polygon 2: pixel 12 MISSING, pixel 19 EXTRA \u2014 pixel 12's centre 12.5 is in [xstart, xend) = "
+                   "[12.25, 18.75); pixel 19's centre 19.5 is right of xend = 18.75: E17 holds pixel i iff xstart <= i + 1/2 < xend");
   CHECK(check(r, "raster.coverage").compared == 1);  // scanline 16
   CHECK(check(r, "raster.edges").status == Status::Fail);  // not reached on scanline 17
 
   SUBCASE("a whole span missing, and the first of two missing pixels") {
     write_trace(s / "sub", {{"raster", oj::array({span(2, 16, 14, 18)})}}, 32, 32);
-    CHECK(compare(s).first == "raster: scanline 16 of polygon 2: pixels 12 to 13 MISSING");
+    CHECK(compare(s).first == "raster: scanline 16 of polygon 2: pixels 12 to 13 MISSING \u2014 pixels 12 to 13 (centres 12.5 to 13.5) are in "
+                              "[xstart, xend) = [12.25, 18.75): E17 holds pixel i iff xstart <= i + 1/2 < xend");
+    // A whole span missing: E17 says no more than the message does.
     write_trace(s / "sub", {{"raster", oj::array({span(2, 16, 12, 18)})}}, 32, 32);
     CHECK(compare(s).first == "raster: scanline 17 of polygon 2: pixels 12 to 18 MISSING (no span in the submission)");
   }
@@ -162,7 +167,9 @@ TEST_CASE("grade: a polygon that diverged is left out of every later stage, and 
   CHECK(r.first == "clip: polygon 1, plane right (w-x), edge [0, 1]: expected t = 0.3333, got 0.5");
   CHECK(check(r, "screen.viewport").status == Status::Pass);  // polygon 0 only: polygon 1's pixel 5 is not reported
   CHECK(check(r, "screen.viewport").compared == 1);
-  CHECK(check(r, "raster.coverage").message == "raster: scanline 3 of polygon 0: pixel 6 EXTRA");
+  // The reference's span on scanline 3 is [1.5, 6.5): pixel 6's centre is exactly on xend.
+  CHECK(check(r, "raster.coverage").message == "raster: scanline 3 of polygon 0: pixel 6 EXTRA \u2014 pixel 6's centre 6.5 is exactly on xend: E17 holds pixel i iff xstart <= i + 1/2 < xend "
+                                               "(the top-left rule: a centre on the left edge is in, one on the right edge out)");
   CHECK(check(r, "raster.coverage").failed == 1);  // polygon 1's scanline 4 is not counted
 }
 
@@ -182,7 +189,8 @@ TEST_CASE("grade: depth reports the z-buffer cleared wrong and the tie E19 break
     write_trace(s / "sub", {{"depth", oj::array({rec(0, {frag(1, 2, 0.5, 0, false), frag(2, 2, 0.5, 0, false)}),
                                                   rec(1, {frag(1, 2, 0.5, 0, false), frag(2, 2, 0.5, 0, false)})})}});
     const SceneResult r = compare(s);
-    CHECK(r.first == "depth: polygon 0, pixel (1, 2): the z-buffer before this fragment: expected 1, got 0 (E19: the z-buffer starts at 1, the far plane)");
+    CHECK(r.first == "depth: polygon 0, pixel (1, 2): the z-buffer before this fragment: expected 1, got 0 \u2014 nothing was kept at this pixel yet "
+                     "(the reference's Z is 1): E19 clears the z-buffer to 1, the far plane, not 0");
     // Both pixels diverged at polygon 0, so polygon 1's fragments there are not compared at all.
     CHECK(check(r, "depth.test").failed == 2);
     CHECK(check(r, "depth.z").compared == 2);
@@ -191,7 +199,8 @@ TEST_CASE("grade: depth reports the z-buffer cleared wrong and the tie E19 break
     write_trace(s / "sub", {{"depth", oj::array({rec(0, {frag(1, 2, 0.5, 1, true), frag(2, 2, 0.5, 1, true)}),
                                                   rec(1, {frag(1, 2, 0.5, 0.5, true), frag(2, 2, 0.5, 0.5, true)})})}});
     const SceneResult r = compare(s);
-    CHECK(r.first == "depth: polygon 1, pixel (1, 2): z = 0.5 against Z = 0.5: expected rejected, got kept (E19: kept iff z < Z)");
+    CHECK(r.first == "depth: polygon 1, pixel (1, 2): z = 0.5 against Z = 0.5: expected rejected, got kept (E19: kept iff z < Z) \u2014 z = Z: on a tie "
+                     "E19 keeps the fragment already there (kept iff z < Z, strictly; z <= Z lets the later polygon win)");
     CHECK(check(r, "depth.test").compared == 2);  // polygon 0's two fragments
   }
   SUBCASE("a depth off by 2e-7 (three float steps) is rounding, one off by 1e-5 is not") {
@@ -212,7 +221,7 @@ TEST_CASE("grade: cull reports the verdict against Np . V, and an edge-on polygo
   write_trace(s / "ref", {{"cull", oj::array({rec(2, "visible")})}});
   write_trace(s / "sub", {{"cull", oj::array({rec(2, "culled")})}});
   SceneResult r = compare(s);
-  CHECK(r.first == "cull: polygon 0: expected verdict visible (Np . V = 2 > 0), got culled");
+  CHECK(r.first == "cull: polygon 0: expected verdict visible (Np . V = 2 > 0), got culled \u2014 your own Np . V = 2 is > 0, yet culled: E9's polygon is visible iff Np . V > 0");
   CHECK(check(r, "cull.normal").status == Status::Pass);
   // Np . V = 1e-12 with |Np| |V| = 2: within 1e-9 of edge-on, so either verdict is accepted.
   write_trace(s / "ref", {{"cull", oj::array({rec(1e-12, "visible")})}});
@@ -297,7 +306,7 @@ TEST_CASE("grade: a part the grader could not compare scores nothing and says wh
   SUBCASE("every polygon diverged upstream") {
     write_trace(s / "sub", {{"cull", oj::array({cull(0, "culled")})}, {"clip", oj::array({clip_record(0, 1.0 / 3)})}});
     const SceneResult r = compare(s);
-    CHECK(r.first == "cull: polygon 0: expected verdict visible (Np . V = 2 > 0), got culled");
+    CHECK(r.first == "cull: polygon 0: expected verdict visible (Np . V = 2 > 0), got culled \u2014 your own Np . V = 2 is > 0, yet culled: E9's polygon is visible iff Np . V > 0");
     const CheckResult& crossings = check(r, "clip.crossings");
     CHECK(crossings.status == Status::Fail);
     CHECK(crossings.message == "not compared: each of the reference's 2 items for it diverged in an earlier stage (first: " + r.first + ")");

@@ -9,6 +9,8 @@
 #include <set>
 #include <stdexcept>
 
+#include "grade/diagnose.h"
+
 namespace pt::grade {
 namespace {
 
@@ -369,6 +371,13 @@ class Comparer {
   bool bad_px(int i, int j) const { return bad_px_[size_t(j) * W_ + i] != 0; }
   void set_bad_px(int i, int j) { bad_px_[size_t(j) * W_ + i] = 1; }
 
+  // What a diagnosis (diagnose.h) reads at a divergence: the field, both values, their records.
+  static Divergence divergence(const char* check, const Diff& d, const Json* r, const Json* s) {
+    Divergence v;
+    v.check = check, v.path = d.path, v.expected = d.expected, v.got = d.got, v.ref = r, v.sub = s;
+    return v;
+  }
+
   void all_checks_of(Stage s, const std::function<void(CheckResult&)>& f) {
     for (CheckResult& c : res_.checks)
       if (find_check(c.id)->stage == s) f(c);
@@ -482,6 +491,7 @@ class Comparer {
     const Json* rclip = records(ref_, rman_, Stage::Clip);
     const Json* sclip = records(sub_, sman_, Stage::Clip);
     const Index rpassed = rclip ? by_polygon(*rclip) : Index{}, spassed = sclip ? by_polygon(*sclip) : Index{};
+    const auto [agreeing, inverted] = inverted_verdicts(*R, sub);
     for (const Json& r : *R) {
       const auto p = as_int(field(&r, "polygon"));
       if (!p) continue;
@@ -495,7 +505,8 @@ class Comparer {
       const Json& s = *it->second;
       bool good = true;
       Diff d;
-      if (differ_in(r, s, {"P0", "Np", "V", "Np_dot_V", "orientation"}, geom_tol, d)) fail("cull.normal", at + ": " + d.text()), good = false;
+      if (differ_in(r, s, {"P0", "Np", "V", "Np_dot_V", "orientation"}, geom_tol, d))
+        fail("cull.normal", with_diagnosis(at + ": " + d.text(), divergence("cull.normal", d, &r, &s))), good = false;
       else ok("cull.normal");
       const std::string rv = as_str(field(&r, "verdict")), sv = as_str(field(&s, "verdict"));
       if (rv != sv) {
@@ -507,7 +518,9 @@ class Comparer {
           continue;
         }
         const double nv = field(&r, "Np_dot_V") && field(&r, "Np_dot_V")->is_number() ? field(&r, "Np_dot_V")->get<double>() : 0;
-        fail("cull.verdict", at + ": expected verdict " + rv + " (Np . V = " + num(nv) + (nv > 0 ? " > 0" : " <= 0") + "), got " + (sv.empty() ? "none" : sv));
+        Divergence v = divergence("cull.verdict", {"verdict", field(&r, "verdict"), field(&s, "verdict")}, &r, &s);
+        v.polygons = agreeing, v.inverted = inverted;
+        fail("cull.verdict", with_diagnosis(at + ": expected verdict " + rv + " (Np . V = " + num(nv) + (nv > 0 ? " > 0" : " <= 0") + "), got " + (sv.empty() ? "none" : sv), v));
         good = false;
       } else if (rclip && sclip && (rpassed.count(*p) != 0) != (spassed.count(*p) != 0)) {
         fail("cull.verdict", at + ": the verdict is " + rv + ", yet the polygon " + (spassed.count(*p) ? "was" : "was not") +
@@ -518,6 +531,21 @@ class Comparer {
       }
       if (!good) bad_.insert(*p);
     }
+  }
+  // For cull.verdict's diagnosis: the polygons whose Np . V agrees (and is not edge-on), and how
+  // many of them got the opposite verdict.
+  static std::pair<size_t, size_t> inverted_verdicts(const Json& R, const Index& sub) {
+    size_t n = 0, inverted = 0;
+    for (const Json& r : R) {
+      const auto p = as_int(field(&r, "polygon"));
+      const auto it = p ? sub.find(*p) : sub.end();
+      Diff d;
+      if (it == sub.end() || edge_on(r) || differ_in(r, *it->second, {"Np_dot_V"}, geom_tol, d)) continue;
+      const std::string rv = as_str(field(&r, "verdict")), sv = as_str(field(it->second, "verdict"));
+      if ((rv != "visible" && rv != "culled") || (sv != "visible" && sv != "culled")) continue;
+      ++n, inverted += rv != sv;
+    }
+    return {n, inverted};
   }
   static bool edge_on(const Json& r) {
     const Json *np = field(&r, "Np"), *v = field(&r, "V"), *d = field(&r, "Np_dot_V");
@@ -562,7 +590,7 @@ class Comparer {
     Diff d;
     if (differ_in(r, s, {"vertices", "eye", "clip", "boundaries"}, geom_tol, d)) {
       const char* what = d.path.rfind("clip", 0) == 0 ? " (clip coordinates, E10)" : d.path.rfind("boundaries", 0) == 0 ? " (boundary values, E11)" : "";
-      fail("clip.project", at + ": " + d.text() + what);
+      fail("clip.project", with_diagnosis(at + ": " + d.text() + what, divergence("clip.project", d, &r, &s)));
       const std::string v = as_str(field(&r, "verdict"));
       if (v == "accept" || v == "reject") unreached({"clip.trivial"}, at);
       if (has_crossings(r, "t")) unreached({"clip.crossings"}, at);
@@ -600,7 +628,7 @@ class Comparer {
       if (!a && !b) continue;
       const std::string where = at + ", plane " + kPlanes[k] + " (" + kPlaneB[k] + ")";
       const size_t before = check("clip.crossings").failed;
-      if (!crossings(array_or_empty(field(a, "crossings")), array_or_empty(field(b, "crossings")), where)) {
+      if (!crossings(array_or_empty(field(a, "crossings")), array_or_empty(field(b, "crossings")), where, rpoly)) {
         if (check("clip.crossings").failed > before && has_crossings(r, "attributes")) unreached({"clip.attributes"}, where);
         unreached({"clip.output"}, where);
         return false;
@@ -623,7 +651,8 @@ class Comparer {
 
   // One plane's crossings: matched by their new vertex, so the order a clipper walks the edges in
   // does not matter; then b0, b1, t and the attributes of each.
-  bool crossings(const Json& a, const Json& b, const std::string& where) {
+  // `before`: the reference's polygon before this plane, whose corners the edges name.
+  bool crossings(const Json& a, const Json& b, const std::string& where, const Json* before) {
     std::vector<int> match(a.size(), -1);
     std::vector<bool> used(b.size(), false);
     for (size_t k = 0; k < a.size(); ++k)
@@ -644,7 +673,9 @@ class Comparer {
       }
       Diff d;
       if (!differ_in(a[k], b[m], {"b0", "b1", "t", "vertex"}, geom_tol, d)) d = {"vertex", field(&a[k], "vertex"), field(&b[m], "vertex"), false};
-      fail("clip.crossings", where + ", edge " + edge(a[k]) + ": " + crossing_text(d));
+      Divergence v = divergence("clip.crossings", d, &a[k], &b[m]);
+      v.before = before;
+      fail("clip.crossings", with_diagnosis(where + ", edge " + edge(a[k]) + ": " + crossing_text(d), v));
       return false;
     }
     for (size_t m = 0; m < b.size(); ++m)
@@ -659,7 +690,7 @@ class Comparer {
       const Json& y = b[size_t(match[k])];
       Diff d;
       if (differ_in(x, y, {"b0", "b1", "t"}, geom_tol, d)) {
-        fail("clip.crossings", where + ", edge " + edge(x) + ": " + crossing_text(d));
+        fail("clip.crossings", with_diagnosis(where + ", edge " + edge(x) + ": " + crossing_text(d), divergence("clip.crossings", d, &x, &y)));
         return false;
       }
       ok("clip.crossings");
@@ -752,13 +783,16 @@ class Comparer {
       const std::string corner = at + ", corner " + std::to_string(k);
       Diff d;
       if (differ_in(x, y, {"ndc", "inv_w"}, geom_tol, d)) {
-        fail("screen.divide", corner + ": " + d.text() + (d.path == "ndc" ? " (E14: xs = x/w, ys = y/w, zs = z/w)" : " (1/w)"));
+        fail("screen.divide", with_diagnosis(corner + ": " + d.text() + (d.path == "ndc" ? " (E14: xs = x/w, ys = y/w, zs = z/w)" : " (1/w)"),
+                                             divergence("screen.divide", d, &x, &y)));
         unreached({"screen.viewport"}, corner);
         if (field(&x, "attributes")) unreached({"screen.attributes"}, corner);
         return false;
       }
       if (differ_in(x, y, {"pixel"}, geom_tol, d)) {
-        fail("screen.viewport", corner + ": " + d.text() + " (E15: px = (xs + 1)/2 W, py = (1 - ys)/2 H)");
+        Divergence v = divergence("screen.viewport", d, &x, &y);
+        v.width = W_, v.height = H_;
+        fail("screen.viewport", with_diagnosis(corner + ": " + d.text() + " (E15: px = (xs + 1)/2 W, py = (1 - ys)/2 H)", v));
         if (field(&x, "attributes")) unreached({"screen.attributes"}, corner);
         return false;
       }
@@ -853,13 +887,13 @@ class Comparer {
         }
       if (rb == b.end()) {
         auto [f, l] = range(ra->second);
-        fail("raster.coverage", at + ": " + interval_text(f, l, "MISSING") + " (no span in the submission)");
+        fail("raster.coverage", coverage_diagnosed(at + ": " + interval_text(f, l, "MISSING") + " (no span in the submission)", ra->second, nullptr, {{f, l}}, {}));
         rest({"raster.edges", "raster.depth", "raster.attributes"});
         return false;
       }
       if (ra == a.end()) {
         auto [f, l] = range(rb->second);
-        fail("raster.coverage", at + ": " + interval_text(f, l, "EXTRA") + " (the reference has no span there)");
+        fail("raster.coverage", coverage_diagnosed(at + ": " + interval_text(f, l, "EXTRA") + " (the reference has no span there)", nullptr, rb->second, {}, {{f, l}}));
         return false;
       }
       auto [f0, l0] = range(ra->second);
@@ -869,14 +903,14 @@ class Comparer {
         std::string what;
         for (auto [x0, x1] : missing) what += (what.empty() ? "" : ", ") + interval_text(x0, x1, "MISSING");
         for (auto [x0, x1] : extra) what += (what.empty() ? "" : ", ") + interval_text(x0, x1, "EXTRA");
-        fail("raster.coverage", at + ": " + what);
+        fail("raster.coverage", coverage_diagnosed(at + ": " + what, ra->second, rb->second, missing, extra));
         rest({"raster.edges", "raster.depth", "raster.attributes"});
         return false;
       }
       ok("raster.coverage");
       Diff d;
       if (differ_in(*ra->second, *rb->second, {"xstart", "xend"}, geom_tol, d)) {
-        fail("raster.edges", at + ": " + d.text() + " (E16)");
+        fail("raster.edges", with_diagnosis(at + ": " + d.text() + " (E16)", divergence("raster.edges", d, ra->second, rb->second)));
         rest({"raster.depth", "raster.attributes"});
         return false;
       }
@@ -894,6 +928,13 @@ class Comparer {
       if (field(ra->second, "at_xstart")) ok("raster.attributes");
     }
     return true;
+  }
+
+  using Intervals = std::vector<std::pair<int64_t, int64_t>>;
+  std::string coverage_diagnosed(const std::string& message, const Json* r, const Json* s, const Intervals& missing, const Intervals& extra) {
+    Divergence v;
+    v.check = "raster.coverage", v.ref = r, v.sub = s, v.missing = missing, v.extra = extra, v.width = W_;
+    return with_diagnosis(message, v);
   }
 
   // What raster passed on is what the depth stage received: its fragments.
@@ -1010,7 +1051,10 @@ class Comparer {
           set_bad_px(q->first, q->second), polygon_ok = false;
           continue;
         }
-        if (!fragment(f, *g->second, px)) {
+        const Json* span = nullptr;
+        if (auto ps = rspans.find(*p); ps != rspans.end())
+          if (auto row = ps->second.find(q->second); row != ps->second.end()) span = row->second;
+        if (!fragment(f, *g->second, px, span, as_str(field(&r, "eq")) == "E19")) {
           set_bad_px(q->first, q->second), polygon_ok = false;
           continue;
         }
@@ -1042,10 +1086,12 @@ class Comparer {
     final_depth();
   }
 
-  bool fragment(const Json& a, const Json& b, const std::string& px) {
+  // One fragment (E18, E19); `span` is the reference's span it is on, `tested` whether the
+  // reference applied E19 to this polygon (not E18 alone).
+  bool fragment(const Json& a, const Json& b, const std::string& px, const Json* span, bool tested) {
     Diff d;
     if (differ_in(a, b, {"z"}, depth_tol, d)) {
-      fail("depth.z", px + ": " + d.text() + " (E18: z interpolated linearly in screen space)");
+      fail("depth.z", with_diagnosis(px + ": " + d.text() + " (E18: z interpolated linearly in screen space)", depth_divergence(d, a, b, span)));
       unreached({"depth.test"}, px);
       return false;
     }
@@ -1053,8 +1099,8 @@ class Comparer {
     const Json* za = field(&a, "Z_before");
     const Json* zb = field(&b, "Z_before");
     if (differ_in(a, b, {"Z_before"}, depth_tol, d)) {
-      fail("depth.test", px + ": the z-buffer before this fragment: " + d.text().substr(d.text().find("expected")) +
-                             (za && za->is_number() && za->get<double>() == 1.0 ? " (E19: the z-buffer starts at 1, the far plane)" : ""));
+      fail("depth.test", with_diagnosis(px + ": the z-buffer before this fragment: " + d.text().substr(d.text().find("expected")),
+                                        divergence("depth.test", d, &a, &b)));
       return false;
     }
     const Json* ka = field(&a, "kept");
@@ -1064,12 +1110,26 @@ class Comparer {
       const std::string z = field(&a, "z") ? show(*field(&a, "z"), 9) : "?";
       const std::string Z = za ? show(*za, 9) : "?";
       (void)zb;
-      fail("depth.test", px + ": z = " + z + " against Z = " + Z + ": expected " + (kept ? "kept" : "rejected") + ", got " +
-                             (kept ? "rejected" : "kept") + " (E19: kept iff z < Z)");
+      Divergence v = divergence("depth.test", {"kept", ka, kb}, &a, &b);
+      v.depth_test = tested;
+      fail("depth.test", with_diagnosis(px + ": z = " + z + " against Z = " + Z + ": expected " + (kept ? "kept" : "rejected") + ", got " +
+                                            (kept ? "rejected" : "kept") + " (E19: kept iff z < Z)", v));
       return false;
     }
     ok("depth.test");
     return true;
+  }
+
+  // depth.z's diagnosis also reads the span's ends, E10's P (for 1/ze, E14 undone) and the buffer's format.
+  Divergence depth_divergence(const Diff& d, const Json& a, const Json& b, const Json* span) {
+    Divergence v = divergence("depth.z", d, &a, &b);
+    v.span = span;
+    v.depth_format = as_str(header(ref_, Stage::Depth, "format"));
+    const Json* P = header(ref_, Stage::Clip, "P");
+    if (P && P->is_array() && P->size() == 4 && numeric_array((*P)[2]) && numeric_array((*P)[3]) && (*P)[2].size() == 4 && (*P)[3].size() == 4 &&
+        (*P)[2][2].get<double>() != 0)
+      v.far_ratio = (*P)[3][2].get<double>() / (*P)[2][2].get<double>();
+    return v;
   }
 
   void final_depth() {
@@ -1115,7 +1175,7 @@ class Comparer {
         continue;
       }
       Diff d;
-      if (differ(r, *it->second, "", shade_tol, "", d)) fail("shade.terms", at + ": " + d.text());
+      if (differ(r, *it->second, "", shade_tol, "", d)) fail("shade.terms", with_diagnosis(at + ": " + d.text(), divergence("shade.terms", d, &r, it->second)));
       else ok("shade.terms");
     }
     const Fragments sf = shade_fragments(sub_);
@@ -1140,7 +1200,7 @@ class Comparer {
       }
       if (field(&f, "values")) ok("shade.values");
       if (differ_in(f, *g->second, {"reflection"}, shade_tol, d)) {
-        fail("shade.terms", at + ": " + d.text() + " (E24 at this pixel)");
+        fail("shade.terms", with_diagnosis(at + ": " + d.text() + " (E24 at this pixel)", divergence("shade.terms", d, &f, g->second)));
         unreached({"shade.colour"}, at);
         set_bad_px(q->first, q->second);
         continue;

@@ -12,6 +12,7 @@
 add_library(pipetrace_grade STATIC
   src/grade/folder.cpp
   src/grade/compare.cpp
+  src/grade/diagnose.cpp
   src/grade/report.cpp
   src/grade/run.cpp
   src/grade/gen.cpp
