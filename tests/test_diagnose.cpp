@@ -276,6 +276,20 @@ TEST_CASE("diagnose depth: perspective-correct depth, depth at the pixel's edge"
   const Diagnosis g = c.run();
   CHECK(g.rule == "depth.at-the-left-edge");
   CHECK(has(g.text, "E18 at x = 1, the pixel's left edge"));
+  SUBCASE("the depth starter's za everywhere is za, not E18 at the left edge, though the clamp takes that to za too") {
+    // The span x = 0.4 .. 4.4, zs = 0.2 .. 0.6; pixel 0: E18 at its centre 0.5 is 0.2 + 0.1 / 4 * 0.4
+    // = 0.21; at its left edge x = 0, left of xstart, 0.16 is clamped to za = 0.2.
+    const oj off = {{"xstart", 0.4}, {"xend", 4.4}, {"z", {0.2, 0.6}}};
+    Case z("depth.z", "z", double(float(0.21)), double(float(0.2)));
+    z.r = {{"pixel", {0, 5}}};
+    z.d.span = &off, z.d.far_ratio = 0.5, z.d.depth_format = "float32";
+    CHECK(z.run().rule == "depth.za-everywhere");
+    z.r = {{"pixel", {1, 5}}};  // pixel 1, centre 1.5: E18 gives 0.2 + 1.1 / 4 * 0.4 = 0.31
+    z.e = double(float(0.31));
+    CHECK(z.run().rule == "depth.za-everywhere");
+    z.g = double(float(0.2 + 1e-5));  // not za
+    CHECK(z.run().rule == "");
+  }
 }
 
 TEST_CASE("diagnose depth: the buffer cleared wrong, a tie kept, the test turned round") {
@@ -309,10 +323,15 @@ TEST_CASE("diagnose shade: N not of length 1, a vector turned round, a negative 
   // 0.99 (0, 0.6, 0.8) = (0, 0.594, 0.792).
   Case c("shade.terms", "reflection.N", oj{0, 0.6, 0.8}, oj{0, 0.594, 0.792});
   Diagnosis g = c.run();
-  CHECK(g.rule == "shade.N-not-unit");
+  CHECK(g.rule == "shade.not-unit");
   CHECK(has(g.text, "|N| = 0.99: E22 normalises the interpolated normal before E24"));
   Case flat("shade.terms", "N", oj{0, 0, 1}, oj{0, 0, 2});
-  CHECK(has(flat.run().text, "|N| = 2: E24 takes a unit normal"));
+  CHECK(flat.run().text == "|N| = 2: N is not normalised; E24 takes unit vectors");
+  // V = eye - P = (0, 3, 4), left at length 5.
+  Case v("shade.terms", "lights[0].V", oj{0, 0.6, 0.8}, oj{0, 3, 4});
+  CHECK(v.run().text == "|V| = 5: V is not normalised; E24 takes unit vectors");
+  v.g = {3, 0, 4};
+  CHECK(v.run().text == "|V| = 5: E24 takes unit vectors");
   Case values("shade.values", "values.N", oj{0, 0.6, 0.8}, oj{0, 0.594, 0.792});  // the interpolated N is not unit
   CHECK(values.run().rule == "");
   Case turned("shade.terms", "reflection.N", oj{0, 0.6, 0.8}, oj{0.6, 0, 0.8});  // unit, another direction
@@ -322,7 +341,7 @@ TEST_CASE("diagnose shade: N not of length 1, a vector turned round, a negative 
   CHECK(has(l.run().text, "L is turned round"));
   Case r("shade.terms", "reflection.lights[1].R", oj{0.6, 0, 0.8}, oj{-0.6, 0, -0.8});
   CHECK(has(r.run().text, "R is turned round"));
-  Case near_l("shade.terms", "lights[0].L", oj{0.6, 0, 0.8}, oj{-0.6, 0, -0.79});
+  Case near_l("shade.terms", "lights[0].L", oj{0.6, 0, 0.8}, oj{-0.8, 0, -0.6});  // unit, but not -L
   CHECK(near_l.run().rule == "");
 
   Case dif("shade.terms", "lights[0].kd_Ii_max0_NL", oj{0, 0, 0}, oj{-0.1, -0.1, -0.1});

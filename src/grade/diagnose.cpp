@@ -371,11 +371,14 @@ std::optional<SpanZ> span_z(const Divergence& d) {
 }
 double clamp_to_ends(double z, const SpanZ& s) { return std::clamp(z, std::min(s.za, s.zb), std::max(s.za, s.zb)); }
 
-// got is `value` as the buffer stores it, and expected is clearly not.
-bool is_stored(const Divergence& d, double value) {
+// got is `value` as the buffer stores it, and expected is clearly not. A value at either end of
+// the span is left out: a submission that gives every pixel za (the depth starter) would
+// otherwise match any formula whose clamp lands on za.
+bool is_stored(const Divergence& d, const SpanZ& s, double value) {
   auto e = number(d.expected), g = number(d.got);
   auto q = quantize(value, d.depth_format);
-  return e && g && q && std::fabs(*g - *q) <= 2e-7 && std::fabs(*e - *q) > 1e-6;
+  auto qa = quantize(s.za, d.depth_format), qb = quantize(s.zb, d.depth_format);
+  return e && g && q && std::fabs(*g - *q) <= 2e-7 && std::fabs(*e - *q) > 1e-6 && std::fabs(*q - *qa) > 1e-6 && std::fabs(*q - *qb) > 1e-6;
 }
 
 // E26's weighting applied to zs: 1/ze at the ends, by E14 backwards, is proportional to 1 - zs (F - D)/F.
@@ -389,7 +392,7 @@ std::optional<double> perspective_z(const Divergence& d) {
 }
 bool depth_perspective(const Divergence& d) {
   auto z = perspective_z(d);
-  return z && is_stored(d, *z);
+  return z && is_stored(d, *span_z(d), *z);
 }
 std::string depth_perspective_says(const Divergence&) {
   return "this is the span's ends weighted by 1/ze, as E26 weights colours: zs is linear in screen space already (E18), "
@@ -398,11 +401,22 @@ std::string depth_perspective_says(const Divergence&) {
 
 bool depth_at_left_edge(const Divergence& d) {
   auto s = span_z(d);
-  return s && is_stored(d, clamp_to_ends(s->za + (s->i - s->xa) / (s->xb - s->xa) * (s->zb - s->za), *s));
+  return s && is_stored(d, *s, clamp_to_ends(s->za + (s->i - s->xa) / (s->xb - s->xa) * (s->zb - s->za), *s));
 }
 std::string depth_at_left_edge_says(const Divergence& d) {
   const double i = span_z(d)->i;
   return "this is E18 at x = " + fmt(i, 17) + ", the pixel's left edge: a fragment's depth is taken at its centre, i + 1/2 = " + fmt(i + 0.5, 17);
+}
+
+// z is the span's depth at xstart at a pixel whose centre is clearly past it.
+bool depth_is_za(const Divergence& d) {
+  auto s = span_z(d);
+  auto e = number(d.expected), g = number(d.got);
+  auto qa = s ? quantize(s->za, d.depth_format) : std::nullopt;
+  return s && e && g && qa && *g == *qa && std::fabs(*e - *qa) > 1e-6 && s->i + 0.5 > s->xa && s->za != s->zb;
+}
+std::string depth_is_za_says(const Divergence&) {
+  return "this is za, the span's depth at xstart: E18 interpolates between za at xstart and zb at xend, at the pixel's centre";
 }
 
 bool cleared_not_far(const Divergence& d) {
@@ -446,14 +460,20 @@ std::string nearer_rejected_says(const Divergence& d) {
 
 // ---- shade: E22, E24, E25 ----
 
-bool n_not_unit(const Divergence& d) {
+// E24's vectors N, L, V and R are unit vectors; the reference's is, the submission's is not.
+bool not_unit(const Divergence& d) {
+  const std::string v = leaf(d.path);
   auto e = vec(d.expected, 3), g = vec(d.got, 3);
-  return (d.path == "N" || d.path == "reflection.N") && e && g && std::fabs(norm(*e) - 1) <= 1e-9 && std::fabs(norm(*g) - 1) > 1e-6;
+  return (v == "N" || v == "L" || v == "V" || v == "R") && d.path.rfind("values.", 0) != 0 && e && g && std::fabs(norm(*e) - 1) <= 1e-9 &&
+         std::fabs(norm(*g) - 1) > 1e-6;
 }
-std::string n_not_unit_says(const Divergence& d) {
-  const std::string len = "|N| = " + fmt(norm(*vec(d.got, 3)), 3);
+std::string not_unit_says(const Divergence& d) {
+  const std::string v = leaf(d.path);
+  const Vec e = *vec(d.expected, 3), g = *vec(d.got, 3);
+  const std::string len = "|" + v + "| = " + fmt(norm(g), 3);
   if (d.path == "reflection.N") return len + ": E22 normalises the interpolated normal before E24";
-  return len + ": E24 takes a unit normal (E25: the face normal, normalised)";
+  const bool along = norm(g) > 0 && near(g, scaled(e, norm(g)));
+  return len + (along ? ": " + v + " is not normalised; E24 takes unit vectors" : ": E24 takes unit vectors");
 }
 
 bool shade_turned_round(const Divergence& d) {
@@ -514,11 +534,12 @@ const std::vector<DiagnosisRule> kRules = {
     {"raster.edges", "raster.x-off-the-centres", x_off_centre_holds, x_off_centre_says},
     {"depth.z", "depth.perspective-correct", depth_perspective, depth_perspective_says},
     {"depth.z", "depth.at-the-left-edge", depth_at_left_edge, depth_at_left_edge_says},
+    {"depth.z", "depth.za-everywhere", depth_is_za, depth_is_za_says},
     {"depth.test", "depth.cleared-not-to-far", cleared_not_far, cleared_not_far_says},
     {"depth.test", "depth.tie-kept", tie_kept, tie_kept_says},
     {"depth.test", "depth.farther-kept", farther_kept, farther_kept_says},
     {"depth.test", "depth.nearer-rejected", nearer_rejected, nearer_rejected_says},
-    {"shade.terms", "shade.N-not-unit", n_not_unit, n_not_unit_says},
+    {"shade.terms", "shade.not-unit", not_unit, not_unit_says},
     {"shade.terms", "shade.vector-turned-round", shade_turned_round, shade_turned_round_says},
     {"shade.terms", "shade.diffuse-negative", diffuse_negative, diffuse_negative_says},
     {"shade.terms", "shade.specular-behind", specular_behind, specular_behind_says},

@@ -4,9 +4,10 @@
 # built as a submission (pipetrace-mutant-NN-STAGE-what, by the target pipetrace_mutants); a
 # patch that no longer applies leaves its mutant unbuilt, and this run fails naming it. The
 # grader must catch every one at its own stage: on some scene the first
-# divergence is "STAGE: ..." (one line), no scene's is at another stage, and the score is below
-# full marks. The reference itself, graded as a submission, must score full marks in every
-# stage, and the starters the bundles' test does not build must run and score low.
+# divergence is "STAGE: ..." (one line), no scene's is at another stage, the score is below
+# full marks, and the first divergence is diagnosed as the bug (the table below). The reference
+# itself, graded as a submission, must score full marks in every stage, and the starters the
+# bundles' test does not build must run and score low.
 #   run.sh PIPETRACE BUILD_DIR
 # Prints a table: each mutant, where it was caught and why, its score; and the time taken.
 set -euo pipefail
@@ -48,6 +49,21 @@ else
   echo "reference: $got / $max (every stage's rubric), no divergence"
 fi
 
+# The diagnosis each planted bug's first divergence must get (src/grade/diagnose.cpp: the
+# sentence after the dash), as a part of it: the bug its patch header names, in the equation's words.
+declare -A diagnosis=(
+  [01-cull-flipped-winding]="Np is turned round: the winding is flipped"
+  [02-clip-after-divide]="these are the clip coordinates divided by w = "
+  [03-clip-wrong-t]="measured from the edge's outside end; E13's t = b0 / (b0 - b1) runs from the inside end"
+  [04-screen-y-not-flipped]="y is not flipped; E15's py = (1 - ys)/2 H"
+  [05-raster-span-end-off-by-one]="is right of your xend = "
+  [06-raster-fill-rule]="(the top-left rule: a centre on the left edge is in, one on the right edge out)"
+  [07-depth-cleared-to-zero]="E19 clears the z-buffer to 1, the far plane, not 0"
+  [08-depth-less-equal]="z = Z: on a tie E19 keeps the fragment already there"
+  [09-depth-perspective-correct]="weighted by 1/ze, as E26 weights colours"
+  [10-shade-light-reversed]="L is turned round: E24's L is the unit vector from the surface point towards the light"
+)
+
 printf '\n%-34s %-7s %-6s %s\n' "mutant" "caught" "score" "first divergence (one scene's)"
 : > "$work/firsts.txt"
 caught=0
@@ -75,6 +91,14 @@ for file in "$src"/tests/mutants/[0-9][0-9]-*.patch; do
     failed=1
   else
     caught=$((caught + 1))
+  fi
+  want=${diagnosis[$name]:-}
+  if [ -z "$want" ]; then
+    echo "FAIL: $name has no expected diagnosis in tests/mutants/run.sh's table: add the part of the sentence its bug must get"
+    failed=1
+  elif ! grep -qF -- " — " <<<"$one" || ! grep -qF -- "$want" <<<"${one#* — }"; then
+    echo "FAIL: $name's first divergence is not diagnosed as expected (\"$want\" after the dash): $one"
+    failed=1
   fi
 done
 
