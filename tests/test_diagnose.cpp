@@ -47,7 +47,7 @@ TEST_CASE("diagnose: the message gets the diagnosis after a dash, and stays as i
   CHECK(with_diagnosis("cull: polygon 0: Np: ...", n.d) == "cull: polygon 0: Np: ...");
 }
 
-TEST_CASE("diagnose cull: Np turned round, normalised; V turned round") {
+TEST_CASE("diagnose cull: Np turned round or normalised, V turned round") {
   Case c("cull.normal", "Np", oj{-1, 2, 3}, oj{1, -2, -3});
   Diagnosis g = c.run();
   CHECK(g.rule == "cull.Np-turned-round");
@@ -191,7 +191,7 @@ TEST_CASE("diagnose screen: not divided, inv_w = w, y not flipped, width and hei
   CHECK(s.run().rule == "");
 }
 
-TEST_CASE("diagnose raster: the pixels against E17's [xstart, xend)") {
+TEST_CASE("diagnose raster: the pixels against the span E17 gives, from xstart to xend") {
   Divergence d;
   d.check = "raster.coverage", d.width = 64;
   SUBCASE("centres exactly on both edges: the top-left rule") {

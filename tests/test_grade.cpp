@@ -103,6 +103,13 @@ TEST_CASE("grade: a wrong t is the first divergence, named by polygon, plane, ed
     write_trace(s / "sub", {{"clip", oj::array({clip_record(4, 1.0 / 3 + 1e-12)})}});
     CHECK(compare(s).first == "");
   }
+  SUBCASE("t right, the vertex from the outside end: B + t (A - B) = (2, 0, 0.5, 1)") {
+    oj rec = clip_record(4, 1.0 / 3);
+    rec["planes"][0]["crossings"][0]["vertex"] = {2, 0, 0.5, 1};
+    write_trace(s / "sub", {{"clip", oj::array({rec})}});
+    CHECK(compare(s).first == "clip: polygon 4, plane right (w-x), edge [0, 1]: vertex: expected [1, 0, 0.5, 1], got [2, 0, 0.5, 1] \u2014 t agrees, yet "
+                              "the new vertex is P1 + t (P0 - P1), from the outside end: E13's vertex is P0 + t (P1 - P0), P0 the inside end");
+  }
   SUBCASE("a crossing left out") {
     oj rec = clip_record(4, 1.0 / 3);
     rec["planes"][0]["crossings"].erase(1);

@@ -628,7 +628,7 @@ class Comparer {
       if (!a && !b) continue;
       const std::string where = at + ", plane " + kPlanes[k] + " (" + kPlaneB[k] + ")";
       const size_t before = check("clip.crossings").failed;
-      if (!crossings(array_or_empty(field(a, "crossings")), array_or_empty(field(b, "crossings")), where, rpoly)) {
+      if (!crossings(array_or_empty(field(a, "crossings")), array_or_empty(field(b, "crossings")), where, rpoly, spoly)) {
         if (check("clip.crossings").failed > before && has_crossings(r, "attributes")) unreached({"clip.attributes"}, where);
         unreached({"clip.output"}, where);
         return false;
@@ -651,8 +651,8 @@ class Comparer {
 
   // One plane's crossings: matched by their new vertex, so the order a clipper walks the edges in
   // does not matter; then b0, b1, t and the attributes of each.
-  // `before`: the reference's polygon before this plane, whose corners the edges name.
-  bool crossings(const Json& a, const Json& b, const std::string& where, const Json* before) {
+  // `before`, `sbefore`: the polygons before this plane, whose corners the edges name.
+  bool crossings(const Json& a, const Json& b, const std::string& where, const Json* before, const Json* sbefore) {
     std::vector<int> match(a.size(), -1);
     std::vector<bool> used(b.size(), false);
     for (size_t k = 0; k < a.size(); ++k)
@@ -674,7 +674,8 @@ class Comparer {
       Diff d;
       if (!differ_in(a[k], b[m], {"b0", "b1", "t", "vertex"}, geom_tol, d)) d = {"vertex", field(&a[k], "vertex"), field(&b[m], "vertex"), false};
       Divergence v = divergence("clip.crossings", d, &a[k], &b[m]);
-      v.before = before;
+      // The edges name the same corners only where both polygons start at the same one.
+      if (before && sbefore && same_geom(*before, *sbefore)) v.before = before;
       fail("clip.crossings", with_diagnosis(where + ", edge " + edge(a[k]) + ": " + crossing_text(d), v));
       return false;
     }

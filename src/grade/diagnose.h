@@ -30,7 +30,7 @@ struct Divergence {
   const ojson* sub = nullptr;
   // What some checks' rules need besides:
   int width = 0, height = 0;        // screen.viewport: the image (E15)
-  const ojson* before = nullptr;    // clip.crossings: the reference's polygon before this plane (E13's P0, P1)
+  const ojson* before = nullptr;    // clip.crossings: the polygon before this plane (E13's P0, P1), where both traces agree on it corner by corner
   std::vector<std::pair<int64_t, int64_t>> missing, extra;  // raster.coverage: the pixels, as intervals
   const ojson* span = nullptr;      // depth.z: the reference's span the fragment is on (06-raster.json)
   double far_ratio = 0;             // depth.z: (F - D) / F, from E10's P (P[3][2] / P[2][2]); 0 when unknown
