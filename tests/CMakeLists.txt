@@ -84,7 +84,7 @@ add_test(NAME trace.schema.self_test
 
 # The grader (issue 5). Its unit tests (test_grade.cpp) need the grade library.
 target_link_libraries(pipetrace_tests PRIVATE pipetrace_grade)
-# The mutation test: ten planted bugs (tests/mutants/*.patch, applied to today's stages at
+# The mutation test: eleven planted bugs (tests/mutants/*.patch, applied to today's stages at
 # configure time) and four starters, built as submissions (one compile and one link each: see
 # src/grade/grade.cmake), then graded; and the two example bundles, each building sample
 # submissions into its slot. The three build into this build folder, so they

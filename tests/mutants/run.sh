@@ -21,7 +21,7 @@ start=$(date +%s.%N)
 # One scene, a hard generated one: it has every case a classic bug needs to show (polygons
 # across the side planes and the near plane with a corner behind the eye, edges through pixel
 # centres for the fill rule, a polygon drawn twice at the same depth, tilted polygons, lights).
-# Each more scene would cost every one of the 15 runs another start of the submission.
+# Each more scene would cost every one of the 16 runs another start of the submission.
 mkdir -p "$work/scenes"
 "$pipetrace" gen --seed 1 --difficulty hard -o "$work/scenes/hard-1.json" >/dev/null
 
@@ -62,6 +62,7 @@ declare -A diagnosis=(
   [08-depth-less-equal]="z = Z: on a tie E19 keeps the fragment already there"
   [09-depth-perspective-correct]="weighted by 1/ze, as E26 weights colours"
   [10-shade-light-reversed]="L is turned round: E24's L is the unit vector from the surface point towards the light"
+  [11-shade-phong-not-normalised]=": E22 normalises the interpolated normal before E24"
 )
 
 printf '\n%-34s %-7s %-6s %s\n' "mutant" "caught" "score" "first divergence (one scene's)"
