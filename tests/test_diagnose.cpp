@@ -184,9 +184,9 @@ TEST_CASE("diagnose screen: not divided, inv_w = w, y not flipped, width and hei
   s.d.width = 8, s.d.height = 4;
   g = s.run();
   CHECK(g.rule == "screen.width-height-swapped");
-  CHECK(has(g.text, "px is scaled by the height 4"));
+  CHECK(g.text == "px is scaled by the height H = 4: E15 scales px by the width, W = 8");
   s.g = {6, 2};
-  CHECK(has(s.run().text, "py is scaled by the width 8"));
+  CHECK(s.run().text == "py is scaled by the width W = 8: E15 scales py by the height, H = 4");
   s.d.width = 4;  // a square image: nothing to swap
   CHECK(s.run().rule == "");
 }

@@ -243,8 +243,8 @@ std::string sides_swapped_says(const Divergence& d) {
   auto e = vec(d.expected), g = vec(d.got);
   const bool x = !near((*g)[0], (*e)[0]);
   const std::string W = std::to_string(d.width), H = std::to_string(d.height);
-  return std::string(x ? "px is scaled by the height " + H : "py is scaled by the width " + W) +
-         ": E15's px = (xs + 1)/2 W with W = " + W + ", py = (1 - ys)/2 H with H = " + H;
+  return x ? "px is scaled by the height H = " + H + ": E15 scales px by the width, W = " + W
+           : "py is scaled by the width W = " + W + ": E15 scales py by the height, H = " + H;
 }
 
 // ---- raster: E16, E17 ----
