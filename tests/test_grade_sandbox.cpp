@@ -124,7 +124,10 @@ TEST_CASE("grade: a grader running as root runs the submitted build as nobody, w
   const std::string seen = quote(open + "/seen.txt");
   const std::string body = "id -u >> " + seen + "\nid -G >> " + seen + "\ntry() { if \"$@\" >/dev/null 2>&1; then echo \"could $*\" >> " + seen +
                            "; fi; }\ntry cat \"$2\"\ntry ls .\ntry cat " + quote(s / "hidden/hard-7.json") + "\ntry cat " + quote(secret) +
-                           "\ntry ls ..\ntry ls ../grader\ntry cat ../grader/output-0-one.txt\necho written > sub-wrote.txt || exit 9";
+                           "\ntry ls ..\ntry ls ../grader\ntry cat ../grader/output-0-one.txt\n"
+                           // The hidden scene's folder, by its name, while the visible scene runs: not made yet.
+                           "case \"$2\" in */one.json) try cat ../box-1-hidden-1/hidden-1.json ;; esac\n"
+                           "echo written > sub-wrote.txt || exit 9";
   const auto r = grade_body(s, body, 60, s / "hidden");
   REQUIRE(r.size() == 2);
   CHECK(r[0].first == "");
@@ -162,4 +165,17 @@ TEST_CASE("grade: a grader running as root runs the submitted build as nobody, w
   fs::copy_file(s / "submission.sh", s / "closed/submission.sh");
   o.binary = s / "closed/submission.sh";
   CHECK(refusal(o).find("who cannot run it: the user nobody cannot pass through the folder " + s.str() + "/closed (mode 0700)") != std::string::npos);
+}
+
+TEST_CASE("grade: a submitted build that points its trace folder at the reference's trace fails the scene") {
+  // Its folder's parent is the grader's scratch, where the reference's traces are, by a name it
+  // can work out: a symlink there would have the grader compare the reference with itself.
+  Scratch s("grade-sandbox-link");
+  const std::string body = "out=; prev=; for a in \"$@\"; do [ \"$prev\" = -o ] && out=$a; prev=$a; done\n"
+                           "box=$(basename \"$(dirname \"$out\")\")\n"
+                           "ln -s \"../grader/reference-${box#box-}\" \"$out\" && exit 0\nexit 9";
+  const auto r = grade_body(s, body);
+  REQUIRE(r.size() == 1);
+  CHECK(r[0].error.find("is a symlink") != std::string::npos);
+  for (const CheckResult& c : r[0].checks) CHECK(c.status != Status::Pass);
 }

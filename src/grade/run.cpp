@@ -186,8 +186,14 @@ std::vector<bool> run_batch(const std::vector<Job>& jobs, const std::string& bin
   uint64_t max = 0;
   for (const Job& j : jobs) max = std::max(max, 2 * j.limits.max_json_bytes);
   run_bounded(batch_command(binary, list), timeout * double(jobs.size()), mine + "/output-batch.txt", max, 8192, Confinement{box, user});
+  // The batch could write in every job's folder: one it swapped for a symlink is not finished
+  // (the trace folder's own check sees only the link at its end).
   std::vector<bool> done;
-  for (const Job& j : jobs) done.push_back(TraceFolder(j.sub, "submission", j.limits).check().empty());
+  for (const Job& j : jobs) {
+    struct stat st {};
+    const bool real = ::lstat(j.box.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
+    done.push_back(real && TraceFolder(j.sub, "submission", j.limits).check().empty());
+  }
   return done;
 }
 
@@ -232,15 +238,24 @@ std::vector<SceneResult> grade_binary(const BinaryOptions& opt) {
   make_private_folder(mine, RunAs{});
   if (user.drop) ::chmod(scratch.path.c_str(), 0711);  // its user may pass through, not list
   if (opt.batch) make_box(batch_box, user, opt);
-  std::vector<Job> jobs;
-  for (size_t k = 0; k < scenes.size(); ++k) jobs.push_back(prepare(scenes[k], k, opt.batch ? batch_box : scratch.path, mine, user, opt));
-  // A batch that crashed or hung on a scene costs only that scene: the ones without a finished
-  // trace run again on their own.
-  const std::vector<bool> finished = opt.batch ? run_batch(jobs, binary, batch_box, mine, user, opt.timeout) : std::vector<bool>(jobs.size(), false);
+  // A job is prepared (its folder made, its scene copied in) just before its own run and
+  // removed after it, and the visible scenes run before the hidden ones: no run can reach a
+  // scene it is not tracing, except what earlier runs of visible scenes left (in /tmp, say).
+  // --batch runs the visible scenes only: a hidden scene is always traced alone.
+  std::vector<Job> batched;
+  std::vector<bool> finished;
+  if (opt.batch) {
+    for (size_t k = 0; k < scenes.size() && !scenes[k].hidden; ++k) batched.push_back(prepare(scenes[k], k, batch_box, mine, user, opt));
+    // A batch that crashed or hung on a scene costs only that scene: the ones without a
+    // finished trace run again on their own, in a fresh folder.
+    if (!batched.empty()) finished = run_batch(batched, binary, batch_box, mine, user, opt.timeout);
+  }
   std::vector<SceneResult> results;
-  for (size_t k = 0; k < jobs.size(); ++k) {
-    const Job& j = jobs[k];
-    results.push_back(run_job(j, finished[k], binary, mine, user, opt.timeout, opt.tolerances));
+  for (size_t k = 0; k < scenes.size(); ++k) {
+    const bool in_batch = k < batched.size();
+    if (in_batch && !finished[k]) fs::remove_all(batched[k].box, ec), fs::remove_all(batched[k].ref, ec);
+    const Job j = in_batch && finished[k] ? batched[k] : prepare(scenes[k], k, scratch.path, mine, user, opt);
+    results.push_back(run_job(j, in_batch && finished[k], binary, mine, user, opt.timeout, opt.tolerances));
     results.back().hidden = scenes[k].hidden;
     if (scenes[k].hidden && !opt.show_hidden) hide_details(results.back());
     if (!opt.keep.empty()) {
@@ -253,6 +268,7 @@ std::vector<SceneResult> grade_binary(const BinaryOptions& opt) {
     fs::remove_all(j.ref, ec);
     fs::remove_all(j.box, ec);  // never follows symlinks: a link the submission left is removed, not its target
   }
+  if (opt.batch) fs::remove_all(batch_box, ec);
   return results;
 }
 
