@@ -2,6 +2,7 @@
 // ended with it, and, when the grader is root, as an unprivileged user who cannot read the
 // hidden scenes or the grader's files. Each submission is a shell script that does something a
 // hostile build might, then runs the real pipetrace so that its trace is good.
+#include <fcntl.h>
 #include <doctest/doctest.h>
 #include <pwd.h>
 #include <sys/stat.h>
@@ -178,4 +179,17 @@ TEST_CASE("grade: a submitted build that points its trace folder at the referenc
   REQUIRE(r.size() == 1);
   CHECK(r[0].error.find("is a symlink") != std::string::npos);
   for (const CheckResult& c : r[0].checks) CHECK(c.status != Status::Pass);
+}
+
+TEST_CASE("grade: the submitted build inherits no open file of the grader's but its output") {
+  Scratch s("grade-sandbox-fds");
+  const std::string open = open_folder(s);
+  // A file the grader holds open without close-on-exec, as a library might.
+  const int leaked = ::open((s / "leaked.txt").c_str(), O_WRONLY | O_CREAT, 0600);
+  REQUIRE(leaked > 2);
+  // ls lists its own descriptors: 0, 1 and 2, and 3, the folder it reads.
+  const auto r = grade_body(s, "ls /proc/self/fd > " + quote(open + "/fds.txt"));
+  ::close(leaked);
+  REQUIRE(r.size() == 1);
+  CHECK(slurp(open + "/fds.txt") == "0\n1\n2\n3\n");
 }

@@ -5,6 +5,7 @@
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/resource.h>
+#include <sys/syscall.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -46,6 +47,8 @@ std::vector<char*> pointers(const std::vector<std::string>& v) {
   return p;
 }
 
+constexpr rlim_t kMaxProcesses = 512;
+
 [[noreturn]] void child_fails(const char* msg) {
   (void)!::write(2, msg, std::strlen(msg));
   ::_exit(127);
@@ -56,10 +59,16 @@ std::vector<char*> pointers(const std::vector<std::string>& v) {
 [[noreturn]] void become_submission(char* const* argv, char* const* envp, int in, int out, uint64_t max_file_bytes, const Confinement& where) {
   ::setpgid(0, 0);
   ::dup2(in, 0), ::dup2(out, 1), ::dup2(out, 2);
+  // Nothing else the grader has open (or a library opened without O_CLOEXEC) reaches it.
+  if (::syscall(SYS_close_range, 3u, ~0u, 0u) != 0) child_fails("pipetrace grade: cannot close the grader's files for the submission\n");
   struct rlimit fsize = {rlim_t(max_file_bytes), rlim_t(max_file_bytes)};
   struct rlimit core = {0, 0};
   ::setrlimit(RLIMIT_FSIZE, &fsize);
   ::setrlimit(RLIMIT_CORE, &core);
+  // A fork bomb stops at kMaxProcesses of the unprivileged user's (threads count: pipetrace
+  // itself starts one per core); the grader then ends them all.
+  struct rlimit procs = {kMaxProcesses, kMaxProcesses};
+  if (where.user.drop && ::setrlimit(RLIMIT_NPROC, &procs) != 0) child_fails("pipetrace grade: cannot limit the submission's processes\n");
   if (!where.cwd.empty() && ::chdir(where.cwd.c_str()) != 0) child_fails("pipetrace grade: cannot enter the submission's folder\n");
   if (where.user.drop) {
     // Groups first: once the user is not root it may not change them.
