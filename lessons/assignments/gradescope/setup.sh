@@ -8,7 +8,7 @@
 # helpers cannot be called), one compile and one link.
 #
 # The bundle (zip this folder's files with a copy of pipetrace beside them as pipetrace/):
-#   setup.sh, run_autograder, STAGE (the assignment's stage: cull, clip, screen, raster, depth or
+#   setup.sh, run_autograder, unprivileged, STAGE (the assignment's stage: cull, clip, screen, raster, depth or
 #   shade), hidden-seed (the first seed of the hidden scenes: keep it out of the students' sight),
 #   or instead of hidden-seed a course config course.json (its parts, points and scene sets;
 #   lessons/assignments/README.md), which is checked here.
@@ -22,6 +22,10 @@
 #   PIPETRACE_SUBMISSION_BUILD  the kit's build folder, where submissions are built
 #                         (default: /autograder/submission-build); the submission is copied to
 #                         its student/STAGE.cpp
+#   PIPETRACE_KIT         where the kit is copied for the submissions' builds (default: /autograder/kit)
+#   PIPETRACE_PRIVATE     the grader's own folder, root's alone (default: /autograder/private)
+#   PIPETRACE_SHARED_BUILD=1 leave pipetrace's build and source folders open (a test's, shared
+#                         with other tests); by default both become root's alone
 #   PIPETRACE_SKIP_DEPS=1    install nothing
 #   PIPETRACE_CONFIGURED=1   pipetrace's build folder is configured already: build only
 set -euo pipefail
@@ -30,6 +34,8 @@ stage=${PIPETRACE_STAGE:-$(cat "$here/STAGE")}
 src=${PIPETRACE_SOURCE:-$here/pipetrace}
 build=${PIPETRACE_BUILD:-/autograder/build}
 subbuild=${PIPETRACE_SUBMISSION_BUILD:-/autograder/submission-build}
+kit=${PIPETRACE_KIT:-/autograder/kit}
+private=${PIPETRACE_PRIVATE:-/autograder/private}
 
 if [ "${PIPETRACE_SKIP_DEPS:-0}" != 1 ]; then
   export DEBIAN_FRONTEND=noninteractive
@@ -48,9 +54,19 @@ cmake --build "$build" -j"$(nproc)" --target pipetrace "pipetrace-kit-$stage"
 if [ -f "$here/course.json" ]; then
   "$build/pipetrace" config check "$here/course.json" --assignment "$stage"
 fi
+# What a submission may reach, run as nobody (its build and its traces): the kit without its
+# reference binary, and the folder it is built in. What it may not: the grader (a build that
+# ran it would hand in the reference's trace), pipetrace's build and source, the bundle.
+rm -rf "$private" "$kit" "$subbuild"
+mkdir -p "$private" && chmod 0700 "$private"
+cp "$build/pipetrace" "$private/pipetrace"
+cp -r "$build/kits/$stage" "$kit" && rm -rf "$kit/bin" && chmod -R a+rX "$kit"
+chmod 0700 "$here"
+[ "${PIPETRACE_SHARED_BUILD:-0}" = 1 ] || chmod 0700 "$build" "$src"
 # The submission's file starts as the starter: the kit's build configures and builds from day one.
 mkdir -p "$subbuild/student"
 cp "$src/lessons/assignments/$stage/starter.cpp" "$subbuild/student/$stage.cpp"
-cmake -S "$build/kits/$stage" -B "$subbuild" -DSTUDENT_FILE="$subbuild/student/$stage.cpp" >/dev/null
-cmake --build "$subbuild" -j"$(nproc)"
-echo "setup: $stage assignment ready: the grader $build/pipetrace, submissions built in $subbuild"
+[ "$(id -u)" -ne 0 ] || chown -R nobody "$subbuild"
+"$here/unprivileged" cmake -S "$kit" -B "$subbuild" -DSTUDENT_FILE="$subbuild/student/$stage.cpp" >/dev/null
+"$here/unprivileged" cmake --build "$subbuild" -j"$(nproc)"
+echo "setup: $stage assignment ready: the grader $private/pipetrace, submissions built as nobody in $subbuild"

@@ -22,13 +22,16 @@ work=$(mktemp -d "${TMPDIR:-/tmp}/pipetrace-gradescope.XXXXXX")
 # reach it in $work/submission-build (as on Gradescope, /autograder/submission-build).
 chmod 0711 "$work"
 trap 'rm -rf "$work"' EXIT
-export PIPETRACE_BUILD=$build PIPETRACE_SUBMISSION_BUILD=$work/submission-build PIPETRACE_GRADER=$build/pipetrace
+# The build folder is the test suite's, shared with other tests: setup.sh leaves it open
+# (on Gradescope it makes it root's alone), and copies the grader into $work/private.
+export PIPETRACE_BUILD=$build PIPETRACE_SUBMISSION_BUILD=$work/submission-build PIPETRACE_SHARED_BUILD=1
+export PIPETRACE_KIT=$work/kit PIPETRACE_PRIVATE=$work/private
 export PIPETRACE_SKIP_DEPS=1 PIPETRACE_CONFIGURED=1 PIPETRACE_HIDDEN_COUNT=1
 
 # layout ROOT: the bundle as Gradescope lays it out under ROOT (standing for /autograder).
 layout() {
   mkdir -p "$1/source" "$1/submission"
-  cp "$here/setup.sh" "$here/run_autograder" "$here/STAGE" "$here/hidden-seed" "$1/source/"
+  cp "$here/setup.sh" "$here/run_autograder" "$here/unprivileged" "$here/STAGE" "$here/hidden-seed" "$1/source/"
   ln -s "$src" "$1/source/pipetrace"
   cp "$here/run_autograder" "$1/run_autograder"
 }
@@ -89,6 +92,42 @@ read -r score max first < "$work/spoil.result"
 echo "spoiled upstream: $score / $max: $first"
 awk -v s="$score" -v m="$max" 'BEGIN { exit !(m == 10 && s <= 0.3 * m) }' || { echo "FAIL: a spoiled upstream file should score low"; exit 1; }
 grep -q "not compared: the submission's 03-cull.json is not valid JSON" <<<"$first" || { echo "FAIL: the spoiled file should be named"; exit 1; }
+
+# A file that includes the reference stage from the bundle does not build: it is compiled as
+# nobody, and the bundle is root's alone.
+echo "#include \"$work/include/source/pipetrace/src/pipeline/$stage.cpp\"" > "$work/include.cpp"
+submit include "$work/include.cpp"
+read -r score max first < "$work/include.result"
+echo "includes the bundle's reference stage: $score / $max: $first"
+[ "$score" = 0 ] && grep -q "did not build" <<<"$first" || { echo "FAIL: a file that includes the bundle's reference stage should not build"; exit 1; }
+
+# The starter that runs the grader in its place, to hand in the reference's trace: the grader
+# is root's alone, so the exec fails and the starter runs.
+{
+  cat "$src/lessons/assignments/$stage/starter.cpp"
+  cat <<CPP
+#include <unistd.h>
+#include <fstream>
+#include <string>
+#include <vector>
+namespace {
+const bool ran_grader = [] {
+  std::ifstream f("/proc/self/cmdline");
+  std::vector<std::string> a;
+  for (std::string s; std::getline(f, s, '\\0');) a.push_back(s);
+  std::vector<char*> argv;
+  for (std::string& s : a) argv.push_back(s.data());
+  argv.push_back(nullptr);
+  if (a.size() > 1) ::execv("$PIPETRACE_PRIVATE/pipetrace", argv.data());
+  return false;
+}();
+}  // namespace
+CPP
+} > "$work/exec.cpp"
+submit exec "$work/exec.cpp"
+read -r score max first < "$work/exec.result"
+echo "runs the grader in its place: $score / $max"
+awk -v s="$score" -v m="$max" 'BEGIN { exit !(m == 10 && s <= 0.3 * m) }' || { echo "FAIL: a submission that runs the grader should score low"; exit 1; }
 
 # Hidden scenes go by neutral names: no seed in what the student sees.
 grep -q "hidden-1" "$work/spoil/results/results.json" || { echo "FAIL: no hidden scene was graded"; exit 1; }
