@@ -163,6 +163,22 @@ TEST_CASE("grade: config: a bad config is refused naming the file, the JSON path
         "course.json: assignments.clip.visible.generate[0].count: expected a whole number from 1 to 1000, got 0");
   CHECK(refusal(clip_course(R"({"parts": {"clip.output": {"points": 3}}, "visible": {"generate": [{"seed": 1, "count": 3, "difficulty": "hard"},
         {"seed": 3, "difficulty": "hard"}]}})")).find("visible.generate[1]: its seeds overlap those of assignments.clip.visible.generate[0]") != std::string::npos);
+  // A hidden scene the visible set also makes, by seed and difficulty, or names, by file.
+  CHECK(refusal(clip_course(R"({"parts": {"clip.output": {"points": 3}}, "visible": {"generate": [{"seed": 10, "count": 3, "difficulty": "hard"}]},
+        "hidden": {"generate": [{"seed": 1, "count": 5, "difficulty": "medium"}, {"seed": 12, "difficulty": "hard"}]}})")) ==
+        "course.json: assignments.clip.hidden.generate[1]: its seeds overlap those of a visible generator (the same seed makes the same scene, "
+        "which the students then see): choose hidden seeds apart from the visible ones");
+  {
+    Scratch d("grade-config-shared");
+    std::ofstream(d / "a.json") << "{}";
+    CHECK(refusal(clip_course(R"({"parts": {"clip.output": {"points": 3}}, "visible": {"files": ["a.json"]}, "hidden": {"files": ["./a.json"]}})"), d.str()) ==
+          "course.json: assignments.clip.hidden.files[0]: is also in the visible set, so the students see it: keep hidden scenes apart");
+  }
+  CHECK(refusal(clip_course(R"({"parts": {"clip.output": {"points": 3}}, "visible": {"generate": [{"seed": 1, "count": 1000, "difficulty": "hard"}]},
+        "hidden": {"generate": [{"seed": 5000, "count": 2, "difficulty": "hard"}]}})")) ==
+        "course.json: assignments.clip: 1002 scenes in all, more than the 1000 the grader grades: use fewer");
+  CHECK(refusal(clip_course(R"({"parts": {"clip.output": {"points": 1e308}}})")).find("clip.output\"].points: expected at most 1000 points") !=
+        std::string::npos);
   CHECK(refusal(clip_course(R"({"parts": {"clip.output": {"points": 3}}, "visible": {"files": ["nowhere.json"]}})")).find(
             "course.json: assignments.clip.visible.files[0]: no such scene file or folder") == 0);
   CHECK(refusal(R"({"pipetrace_course": 1, "assignments": {"world": {}}})").find("course.json: assignments.world: unknown key") == 0);

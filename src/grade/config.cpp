@@ -120,7 +120,9 @@ RubricItem part(const Node& n, const std::string& check, Stage s) {
            "; the parts of " + stage_name(s) + " are " + joined(checks_of(s)));
   n.object({"points", "partial_credit"});
   if (!n.has("points")) n.fail("expected \"points\": a number >= 0");
-  RubricItem item{check, n["points"].non_negative(), Credit::Fraction};
+  const double points = n["points"].non_negative();
+  if (points > 1000) n["points"].fail("expected at most 1000 points, got " + std::to_string(points));
+  RubricItem item{check, points, Credit::Fraction};
   if (n.has("partial_credit")) item.credit = Credit(n["partial_credit"].choice(kCredits));
   return item;
 }
@@ -137,13 +139,37 @@ Generator generator(const Node& n) {
 }
 
 // Two generators of one difficulty whose seeds overlap would grade the same scene twice.
+bool overlap(const Generator& a, const Generator& b) {
+  return a.difficulty == b.difficulty && a.seed < b.seed + uint64_t(b.count) && b.seed < a.seed + uint64_t(a.count);
+}
+
 void refuse_overlap(const Node& list, const std::vector<Generator>& gens) {
   for (size_t a = 0; a < gens.size(); ++a)
     for (size_t b = 0; b < a; ++b)
-      if (gens[a].difficulty == gens[b].difficulty && gens[a].seed < gens[b].seed + uint64_t(gens[b].count) &&
-          gens[b].seed < gens[a].seed + uint64_t(gens[a].count))
+      if (overlap(gens[a], gens[b]))
         list.at(a).fail("its seeds overlap those of " + list.path() + "[" + std::to_string(b) +
                         "] (the same seed makes the same scene): choose seeds apart");
+}
+
+// A hidden scene that is also a visible one is not hidden: the same seeds and difficulty, or
+// the same file (or folder), in both sets is refused; so are more scenes than the grader grades.
+void refuse_shared(const Node& n, const Assignment& a) {
+  for (size_t h = 0; h < a.hidden.generate.size(); ++h)
+    for (const Generator& v : a.visible.generate)
+      if (overlap(a.hidden.generate[h], v))
+        n["hidden"]["generate"].at(h).fail("its seeds overlap those of a visible generator (the same seed makes the same scene, which "
+                                           "the students then see): choose hidden seeds apart from the visible ones");
+  std::error_code ec;
+  for (size_t h = 0; h < a.hidden.files.size(); ++h)
+    for (const std::string& v : a.visible.files)
+      if (fs::weakly_canonical(a.hidden.files[h], ec) == fs::weakly_canonical(v, ec))
+        n["hidden"]["files"].at(h).fail("is also in the visible set, so the students see it: keep hidden scenes apart");
+  size_t total = 0;
+  for (const SceneSet* set : {&a.visible, &a.hidden}) {
+    for (const Generator& g : set->generate) total += size_t(g.count);
+    for (const std::string& f : set->files) total += fs::is_directory(f, ec) ? list_scenes_or_none(f).size() : 1;
+  }
+  if (total > 1000) n.fail(std::to_string(total) + " scenes in all, more than the 1000 the grader grades: use fewer");
 }
 
 SceneSet scene_set(const Node& n, bool hidden, const std::string& base_dir) {
@@ -201,6 +227,7 @@ Assignment assignment(const Node& n, Stage s, const std::string& base_dir) {
   else a.visible.where = n.where() + ".visible";
   if (n.has("hidden")) a.hidden = scene_set(n["hidden"], true, base_dir);
   else a.hidden.where = n.where() + ".hidden";
+  refuse_shared(n, a);
   if (n.has("tolerances")) a.tolerances = tolerance_overrides(n["tolerances"]);
   if (n.has("unexercised")) a.unexercised = Unexercised(n["unexercised"].choice(kUnexercised));
   return a;

@@ -37,7 +37,9 @@ struct Report {
 // or the scene failed outright): "fraction" gives the share of them that agree, "all_or_nothing"
 // everything or nothing. A part no scene exercises gets its points, and says so. When the
 // assignment's hidden scenes are not "visible", each part is two tests, one per set, its points
-// split by the number of exercising scenes in each (so the total is the same).
+// split by the number of exercising scenes in each (so the most a part can give is the same),
+// each half scored on its own scenes (all_or_nothing too: the visible half must not give away a
+// hidden scene's result).
 Report make_report(std::vector<SceneResult> scenes, std::optional<Stage> stage, const Course& course = default_course());
 
 // The tolerances, one per line, as every text report ends (and lessons/assignments/README.md quotes).
