@@ -2,20 +2,22 @@
 # build/kits/STAGE/, a folder an instructor hands to students (or makes the Classroom template
 # repository): the starter, the headers the stage needs, every other stage prebuilt into one
 # static library, the reference pipetrace (stripped) for gen, trace and grade, the lessons of
-# that stage, the viewer, and a CMakeLists.txt that builds the student's pipetrace. It holds
-# nothing that computes the student's stage:
+# that stage, the viewer, and a CMakeLists.txt that builds the student's pipetrace. Nothing a
+# student's file can build on computes the student's stage:
 #   - the library is every object of pipetrace except the stage's own, linked into one object
-#     (ld -r) so that the helpers that do the stage's graded work (kKitHelpers below) can be made
-#     local to it: the other stages still call them, a student's file cannot link to them;
-#   - headers that hold such a helper inline are left out (kKitHeaders below);
-#   - the reference binary has no symbol table.
+#     (ld -r) so that the helpers that do the stage's graded work (PIPETRACE_KIT_HELPERS_STAGE)
+#     can be made local to it: the other stages still call them, a student's file cannot;
+#   - headers that hold such a helper inline are left out (PIPETRACE_KIT_HEADERS_STAGE);
+#   - the reference binary (a program to run: it is the reference) has no symbol table.
 # Included by the top-level CMakeLists.txt after grade.cmake (it needs pipetrace_cli).
 
 # Per stage: the symbols (mangled, wildcards) made local to the library, and headers left out.
 # shade: E24, the reflection model (the world stage's Gouraud lighting and the pictures keep it).
 set(PIPETRACE_KIT_HELPERS_shade "_ZN2pt7reflect*")
-# cull: E9, Newell's normal, inline in pipeline/newell.h (cull.cpp writes its own).
+# cull: E9, Newell's normal, inline in pipeline/newell.h (cull.cpp writes its own), left out
+# with its header; local too, where a build kept a copy out of line (a debug build's weak symbol).
 set(PIPETRACE_KIT_HEADERS_cull "pipeline/newell.h")
+set(PIPETRACE_KIT_HELPERS_cull "_ZN2pt13newell_normal*")
 # Lessons a kit carries besides its assignment's folder and lessons/reference.
 set(PIPETRACE_KIT_LESSONS_cull 01-pipeline 03-normals 04-culling)
 set(PIPETRACE_KIT_LESSONS_clip 01-pipeline 05-clipping)
@@ -51,14 +53,15 @@ function(pipetrace_kit stage)
             -DOUT=${CMAKE_BINARY_DIR}/kits/${stage} -DOBJCOPY=${PIPETRACE_OBJCOPY}
             "-DHEADERS_LEFT_OUT=${PIPETRACE_KIT_HEADERS_${stage}}" "-DLESSONS=${PIPETRACE_KIT_LESSONS_${stage}}"
             -DCXX_ID=${CMAKE_CXX_COMPILER_ID} -DCXX_VERSION=${CMAKE_CXX_COMPILER_VERSION}
-            -DARCH=${CMAKE_SYSTEM_PROCESSOR} -DVERSION=${PROJECT_VERSION}
+            -DARCH=${CMAKE_SYSTEM_PROCESSOR} -DVERSION=${PROJECT_VERSION} -DTRACING=$<BOOL:${PIPETRACE_TRACING}>
             -P ${PROJECT_SOURCE_DIR}/lessons/assignments/kit/layout.cmake
     DEPENDS ${lib} pipetrace
     VERBATIM
     COMMENT "pipetrace kit for ${stage}: build/kits/${stage}")
 endfunction()
 
-if(PIPETRACE_OBJCOPY)
+# A kit's library must link with a plain compiler: not one built with the sanitizers' runtimes.
+if(PIPETRACE_OBJCOPY AND NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize=")
   foreach(stage IN LISTS PIPETRACE_SWAPPABLE_STAGES)
     pipetrace_kit(${stage})
   endforeach()
@@ -66,6 +69,6 @@ if(PIPETRACE_OBJCOPY)
   foreach(stage IN LISTS PIPETRACE_SWAPPABLE_STAGES)
     add_dependencies(pipetrace-kits pipetrace-kit-${stage})
   endforeach()
-else()
+elseif(NOT PIPETRACE_OBJCOPY)
   message(WARNING "no objcopy (binutils): the student kits (pipetrace-kit-STAGE) are not defined")
 endif()

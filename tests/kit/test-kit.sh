@@ -44,6 +44,7 @@ nm --defined-only -g "$object" | awk '$2 ~ /^[TDBR]$/ { print $3 }' | sort -u > 
 [ -s "$work/stage-symbols" ] || fail "the reference $stage.cpp's object defines no symbol: the test cannot check anything"
 helpers=()
 [ "$stage" = shade ] && helpers=(_ZN2pt7reflect)
+[ "$stage" = cull ] && helpers=(_ZN2pt13newell_normal)
 nm --defined-only -g "$kit/lib/libpipetrace-$stage.a" 2>/dev/null | awk '$2 ~ /^[TDBRW]$/ { print $3 }' | sort -u > "$work/lib-symbols"
 [ -s "$work/lib-symbols" ] || fail "the kit's library defines nothing: nm cannot read it"
 common=$(comm -12 "$work/stage-symbols" "$work/lib-symbols" | head -5)
