@@ -152,6 +152,8 @@ TEST_CASE("grade: a grader running as root runs the submitted build as nobody, w
   BinaryOptions o;
   o.scenes = s / "scenes", o.binary = s / "submission.sh", o.work = s.str(), o.run_as = "no-such-user-pt16";
   CHECK(refusal(o).rfind("--run-as no-such-user-pt16: no such user", 0) == 0);
+  o.run_as = "root";
+  CHECK(refusal(o) == "--run-as root: that is root; the submission must run as an unprivileged user");
   o.run_as = "", o.hidden = s / "hidden";
   ::chmod((s / "hidden").c_str(), 0755);
   CHECK(refusal(o).find("who can read " + s.str() + "/hidden/hard-7.json;") != std::string::npos);

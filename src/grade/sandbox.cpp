@@ -43,6 +43,8 @@ RunAs run_as_user(const std::string& user) {
     throw InputError("--run-as " + user + ": no such user on this machine; give an existing unprivileged user (nobody, or a number)");
   }
   if (r.uid == 0) throw InputError("--run-as " + name + ": that is root; the submission must run as an unprivileged user");
+  // Group 0 reads what root's group may: root's files are not all 0700.
+  if (r.gid == 0) throw InputError("--run-as " + name + ": its group is root's (gid 0); the submission must run as an unprivileged user and group");
   return r;
 }
 
