@@ -246,3 +246,29 @@ TEST_CASE("grade: config: the example course config is valid and its scene sets 
   const std::string text = check_course(c, std::nullopt, s.str());  // throws if a part is left unexercised
   CHECK(text.find("clip.crossings         4  all_or_nothing  exercised by 3 of 3 visible, 3 of 3 hidden scenes") != std::string::npos);
 }
+
+TEST_CASE("grade: config: what a student kit carries of an assignment is its scoring, read back the same, and none of its scenes") {
+  const Course c = parse_course(clip_course(R"({"parts": {"clip.crossings": {"points": 4, "partial_credit": "all_or_nothing"}, "clip.output": {"points": 2.5}},
+      "visible": {"generate": [{"seed": 31, "difficulty": "hard"}]}, "hidden": {"generate": [{"seed": 4242, "count": 2, "difficulty": "hard"}]},
+      "tolerances": {"geometry": {"abs": 2e-8, "rel": 1e-8}, "png": {"abs": 2}}, "unexercised": "full_marks"})"),
+                                "course.json", ".");
+  const std::string text = student_config_text(assignment_of(c, Stage::Clip));
+  CHECK(text.find("4242") == std::string::npos);
+  CHECK(text.find("generate") == std::string::npos);
+  const Course kit = parse_course(text, "kit.json", ".");
+  const Assignment& a = assignment_of(kit, Stage::Clip);
+  REQUIRE(a.parts.size() == 2);
+  CHECK(a.parts[0].check == "clip.crossings");
+  CHECK(a.parts[0].points == 4);
+  CHECK(a.parts[0].credit == Credit::AllOrNothing);
+  CHECK(a.parts[1].check == "clip.output");
+  CHECK(a.parts[1].points == 2.5);
+  CHECK(a.parts[1].credit == Credit::Fraction);
+  CHECK(a.visible.empty());
+  CHECK(a.hidden.empty());
+  CHECK(a.unexercised == Unexercised::FullMarks);
+  REQUIRE(a.tolerances.count("geometry") == 1);
+  CHECK(a.tolerances.at("geometry").abs == 2e-8);
+  CHECK(a.tolerances.at("geometry").rel == 1e-8);
+  CHECK(a.tolerances.at("png").abs == 2);
+}

@@ -25,6 +25,7 @@ struct Commands {
   CLI::App* config = nullptr;
   CLI::App* config_default = nullptr;
   CLI::App* config_check = nullptr;
+  CLI::App* config_student = nullptr;
   // grade
   std::string reference, submission, scenes, hidden, binary, work, keep, run_as, stage, format = "text", out, config_file;
   bool show_hidden = false, batch = false;
@@ -79,6 +80,12 @@ CommandsPtr add_commands(CLI::App& app) {
   k->require_subcommand(1);
   c->config_default = k->add_subcommand("default", "write the built-in default config (today's points, no scene sets of its own) to start from");
   c->config_default->add_option("-o,--out", c->config_out, "the file to write (default: standard output)");
+  c->config_student = k->add_subcommand("student", "write what a student kit carries of one assignment: its parts, points, partial credit and "
+                                                   "tolerances, without scene sets (pipetrace-kit-STAGE with -DPIPETRACE_KIT_COURSE)");
+  c->config_student->add_option("file", c->checked, "the course config")->required();
+  c->config_student->add_option("--assignment", c->checked_stage, "the assignment")->required()
+      ->check(CLI::IsMember({"cull", "clip", "screen", "raster", "depth", "shade"}));
+  c->config_student->add_option("-o,--out", c->config_out, "the file to write (default: standard output)");
   c->config_check = k->add_subcommand("check", "validate a course config, make its scene sets and show how many scenes exercise each part");
   c->config_check->add_option("file", c->checked, "the course config")->required();
   c->config_check->add_option("--assignment", c->checked_stage, "only this assignment")
@@ -223,6 +230,10 @@ int config(const Commands& c) {
     return 0;
   }
   const Course course = load_course(c.checked);
+  if (c.config_student->parsed()) {
+    write_text(c.config_out, student_config_text(assignment_of(course, *stage_from_name(c.checked_stage))));
+    return 0;
+  }
   std::optional<Stage> stage;
   if (!c.checked_stage.empty()) stage = stage_from_name(c.checked_stage), (void)assignment_of(course, *stage);
   ScratchDir scratch("");

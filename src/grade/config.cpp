@@ -281,6 +281,20 @@ const Course& default_course() {
   return c;
 }
 
+std::string student_config_text(const Assignment& a) {
+  ojson parts = ojson::object();
+  for (const RubricItem& item : a.parts) parts[item.check] = {{"points", item.points}, {"partial_credit", to_string(item.credit)}};
+  ojson tol = ojson::object();
+  for (const auto& [key, t] : a.tolerances) {
+    tol[key] = {{"abs", t.abs}};
+    if (key != "png") tol[key]["rel"] = t.rel;
+  }
+  ojson assignment = {{"parts", parts}, {"unexercised", a.unexercised == Unexercised::Refuse ? "refuse" : "full_marks"}};
+  if (!tol.empty()) assignment["tolerances"] = tol;
+  const ojson course = {{"pipetrace_course", 1}, {"assignments", {{stage_name(a.stage), assignment}}}};
+  return course.dump(2) + "\n";
+}
+
 const Assignment& assignment_of(const Course& c, Stage s) {
   if (const Assignment* a = c.find(s)) return *a;
   std::vector<std::string> names;

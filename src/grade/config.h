@@ -70,6 +70,11 @@ const Course& default_course();
 Course parse_course(const std::string& text, const std::string& file, const std::string& base_dir);
 Course load_course(const std::string& path);
 
+// What of assignment `a` a student kit carries (its Classroom workflow and grade.sh score with
+// it): its parts, their points and partial credit, its tolerances, what an unexercised part
+// gets; no scene set (the kit grades on scenes of its own, and the hidden ones are the staff's).
+std::string student_config_text(const Assignment& a);
+
 // The assignment on stage s, or an InputError saying which assignments the course has.
 const Assignment& assignment_of(const Course& c, Stage s);
 

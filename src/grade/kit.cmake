@@ -26,6 +26,11 @@ set(PIPETRACE_KIT_LESSONS_raster 01-pipeline 07-raster)
 set(PIPETRACE_KIT_LESSONS_depth 01-pipeline 08-zbuffer)
 set(PIPETRACE_KIT_LESSONS_shade 01-pipeline 09-gouraud 10-phong 11-perspective)
 
+# A course config (lessons/assignments/README.md) whose points, partial credit and tolerances
+# the kits' grade.sh and Classroom workflows score with, as the Gradescope bundle does with it;
+# only that part of it goes into a kit (pipetrace config student), never its scene sets.
+set(PIPETRACE_KIT_COURSE "" CACHE FILEPATH "a course config for the student kits' scoring (empty: the default points)")
+
 find_program(PIPETRACE_OBJCOPY NAMES objcopy DOC "binutils' objcopy, which hides a kit's helpers and strips its reference binary")
 
 function(pipetrace_kit stage)
@@ -54,6 +59,7 @@ function(pipetrace_kit stage)
             "-DHEADERS_LEFT_OUT=${PIPETRACE_KIT_HEADERS_${stage}}" "-DLESSONS=${PIPETRACE_KIT_LESSONS_${stage}}"
             -DCXX_ID=${CMAKE_CXX_COMPILER_ID} -DCXX_VERSION=${CMAKE_CXX_COMPILER_VERSION}
             -DARCH=${CMAKE_SYSTEM_PROCESSOR} -DVERSION=${PROJECT_VERSION} -DTRACING=$<BOOL:${PIPETRACE_TRACING}>
+            -DCOURSE=${PIPETRACE_KIT_COURSE}
             -P ${PROJECT_SOURCE_DIR}/lessons/assignments/kit/layout.cmake
     DEPENDS ${lib} pipetrace
     VERBATIM

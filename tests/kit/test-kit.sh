@@ -105,4 +105,28 @@ if [ -n "$call" ]; then
     { cat "$kit/build/grade/build.log"; fail "the file that calls the hidden helper failed, but not for that reason"; }
   echo "hidden helper: a $stage.cpp that calls it does not build ($(grep -m1 -oE "undefined reference to .pt::reflect|newell_normal.* (is not a member|was not declared)[^;]*" "$kit/build/grade/build.log"))"
 fi
+# A kit laid out with a course config (PIPETRACE_KIT_COURSE) scores with its points and partial
+# credit, in grade.sh and in the workflow, and carries none of its scene sets.
+if [ "$stage" = clip ]; then
+  cat > "$work/course.json" <<'JSON'
+{"pipetrace_course": 1, "assignments": {"clip": {
+  "parts": {"clip.crossings": {"points": 4, "partial_credit": "all_or_nothing"}, "clip.output": {"points": 3}},
+  "hidden": {"generate": [{"seed": 4242, "count": 2, "difficulty": "hard"}], "visibility": "hidden"},
+  "visible": {"generate": [{"seed": 31, "difficulty": "hard"}]}}}}
+JSON
+  compiler=$(sed -n 's/^compiler: \([^ ]*\) \([^ ]*\) .*/\1;\2/p' "$kit/PLATFORM")
+  cmake -DSTAGE=clip -DSOURCE="$src" -DLIB="$build/kit-work/clip/libpipetrace-clip.a" -DREFERENCE="$build/pipetrace" -DOUT="$work/course-kit" \
+        -DOBJCOPY=objcopy -DHEADERS_LEFT_OUT= "-DLESSONS=01-pipeline;05-clipping" -DCXX_ID="${compiler%;*}" -DCXX_VERSION="${compiler#*;}" \
+        -DARCH="$(uname -m)" -DVERSION=0 -DTRACING=1 -DCOURSE="$work/course.json" -P "$src/lessons/assignments/kit/layout.cmake" > "$work/layout.log" 2>&1 ||
+    { cat "$work/layout.log"; fail "the kit with a course config was not laid out"; }
+  ! grep -qE '"(hidden|visible|generate)"|4242' "$work/course-kit/course.json" || fail "the kit's course.json carries the course's scene sets"
+  yml=$work/course-kit/.github/workflows/classroom.yml
+  got=$(sed -n 's/^ *command: \.\/grade\.sh part \(.*\)$/\1/p' "$yml" | tr '\n' ' ')
+  [ "$got" = "clip.crossings clip.output " ] || fail "the workflow of the kit with a course config grades: $got"
+  [ "$(awk '/max-score:/ { s += $2 } END { print s }' "$yml")" = 7 ] || fail "the workflow of the kit with a course config is not worth 7 points"
+  cp "$reference" "$work/course-kit/clip.cpp"
+  PIPETRACE_SCENES=1 "$work/course-kit/grade.sh" run > "$work/course-grade.log" 2>&1 || { cat "$work/course-grade.log"; fail "the reference does not pass with the course config"; }
+  grep -q '^score: 7 / 7' "$work/course-kit/build/grade/report.txt" || fail "the reference's score with the course config: $(grep '^score:' "$work/course-kit/build/grade/report.txt")"
+  echo "course config: the kit's workflow and grade.sh score clip.crossings (4, all or nothing) and clip.output (3): the reference 7 / 7"
+fi
 echo "$stage kit: reference full marks, starter not, nothing of the stage inside"

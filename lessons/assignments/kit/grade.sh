@@ -37,6 +37,8 @@ esac
 mkdir -p "$out"
 rm -f "$out"/report.txt "$out"/report.json "$out"/junit.xml
 reports=(--text "$out/report.txt" --json "$out/report.json" --junit "$out/junit.xml")
+# The course's points, partial credit and tolerances, when the kit carries them (course.json).
+[ -f "$here/course.json" ] && reports+=(--config "$here/course.json")
 if [ "${2:-}" != --no-build ]; then
   built=false
   if [ ! -f "$submission" ]; then

@@ -1,6 +1,6 @@
 # Lays out a student kit (src/grade/kit.cmake runs this with cmake -P). Inputs: STAGE, SOURCE
 # (pipetrace's tree), LIB (every stage but STAGE, one library), REFERENCE (pipetrace), OUT, OBJCOPY,
-# HEADERS_LEFT_OUT, LESSONS, CXX_ID, CXX_VERSION, ARCH, VERSION.
+# HEADERS_LEFT_OUT, LESSONS, CXX_ID, CXX_VERSION, ARCH, VERSION, TRACING, COURSE (a course config, or "").
 cmake_minimum_required(VERSION 3.25)
 set(kit ${SOURCE}/lessons/assignments/kit)
 file(REMOVE_RECURSE ${OUT})
@@ -72,8 +72,19 @@ configure_file(${kit}/CMakeLists.txt.in ${OUT}/CMakeLists.txt @ONLY)
 configure_file(${kit}/README.md.in ${OUT}/README.md @ONLY)
 file(COPY ${kit}/grade.sh DESTINATION ${OUT} FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
 
+# The course's scoring of this assignment, if it has its own (its scene sets stay out).
+set(config)
+if(COURSE)
+  execute_process(COMMAND ${OUT}/bin/pipetrace-reference config student ${COURSE} --assignment ${STAGE} -o ${OUT}/course.json
+                  RESULT_VARIABLE written ERROR_VARIABLE said)
+  if(NOT written EQUAL 0)
+    message(FATAL_ERROR "PIPETRACE_KIT_COURSE=${COURSE}: ${said}")
+  endif()
+  set(config --config ${OUT}/course.json)
+endif()
+
 # GitHub Classroom: one test per part of the rubric, with its points, read off the reference.
-execute_process(COMMAND ${OUT}/bin/pipetrace-reference grade --build-log ${kit}/README.md.in --stage ${STAGE} --format json
+execute_process(COMMAND ${OUT}/bin/pipetrace-reference grade --build-log ${kit}/README.md.in --stage ${STAGE} ${config} --format json
                 OUTPUT_VARIABLE report RESULT_VARIABLE graded)
 string(JSON parts LENGTH "${report}" tests)
 set(STEPS "")
