@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Runs this bundle in Gradescope's own layout, in folders standing for /autograder: run_autograder
-# copied to ROOT/run_autograder, the bundle to ROOT/source/ (pipetrace/ in it: the source tree),
+# Runs this bundle in Gradescope's own layout, in folders standing for /autograder: the zip that
+# tools/gradescope-bundle writes unpacked in ROOT/source/ (pipetrace/ in it: the source tree),
+# its run_autograder copied to ROOT/run_autograder,
 # the submission to ROOT/submission/, the result read from ROOT/results/results.json, each run
 # started from / (so nothing is found beside the script by accident). Four sample submissions:
 # the starter (must score low), a file that does not compile (0, saying why), the reference stage
@@ -28,12 +29,14 @@ export PIPETRACE_BUILD=$build PIPETRACE_SUBMISSION_BUILD=$work/submission-build 
 export PIPETRACE_KIT=$work/kit PIPETRACE_PRIVATE=$work/private
 export PIPETRACE_SKIP_DEPS=1 PIPETRACE_CONFIGURED=1 PIPETRACE_HIDDEN_COUNT=1
 
-# layout ROOT: the bundle as Gradescope lays it out under ROOT (standing for /autograder).
+# The zip an instructor uploads (tools/gradescope-bundle: these scripts, STAGE, hidden-seed and
+# pipetrace's committed tree), and layout ROOT: it as Gradescope lays it out under ROOT
+# (standing for /autograder).
+"$src/tools/gradescope-bundle" --stage "$stage" --hidden-seed "$seed" -o "$work/bundle.zip"
 layout() {
   mkdir -p "$1/source" "$1/submission"
-  cp "$here/setup.sh" "$here/run_autograder" "$here/unprivileged" "$here/STAGE" "$here/hidden-seed" "$1/source/"
-  ln -s "$src" "$1/source/pipetrace"
-  cp "$here/run_autograder" "$1/run_autograder"
+  (cd "$1/source" && cmake -E tar xf "$work/bundle.zip")
+  cp "$1/source/run_autograder" "$1/run_autograder"
 }
 layout "$work/setup"
 (cd / && "$work/setup/source/setup.sh")
