@@ -92,3 +92,28 @@ TEST_CASE("grade: --batch runs the submitted build once, and a scene it crashes 
   for (std::string line; std::getline(calls, line);) got.push_back(fs::path(line).filename().string());
   CHECK(got == std::vector<std::string>{"--batch", "b-bad.json", "c-good.json"});
 }
+
+TEST_CASE("grade: --batch traces the hidden scenes in a batch of their own, after every visible scene is done") {
+  Scratch s("grade-batch-hidden");
+  fs::create_directories(s / "scenes");
+  fs::create_directories(s / "hidden");
+  ::chmod((s / "hidden").c_str(), 0700);
+  const std::string triangle = R"({"pipetrace": 1, "image": {"width": 8, "height": 8},
+    "objects": [{"vertices": [[-1, -1, 3], [0, 1, 3], [1, -1, 3]], "faces": [[0, 1, 2]]}]})";
+  for (const char* name : {"scenes/a.json", "scenes/b.json", "hidden/h1.json", "hidden/h2.json"}) put(s / name, triangle);
+  fs::create_directories(s / "open");
+  ::chmod((s / "open").c_str(), 0777);
+  put(s / "open/calls.txt", "", 0666);
+  // Each run logs the scenes it was given (a batch: its list's scene names).
+  const std::string script = s / "logs.sh";
+  put(script, "#!/bin/sh\nif [ \"$2\" = --batch ]; then\n  names=$(cut -f1 \"$3\" | xargs -n1 basename | tr '\\n' ' ')\n  echo \"batch: $names\" >> " +
+                  quote(s / "open/calls.txt") + "\nfi\nexec " + quote(kBinary) + " \"$@\"\n",
+      0755);
+  BinaryOptions o;
+  o.scenes = s / "scenes", o.hidden = s / "hidden", o.binary = script, o.work = s.str(), o.batch = true;
+  const auto r = grade_binary(o);
+  REQUIRE(r.size() == 4);
+  for (const SceneResult& x : r) CHECK(x.first == "");
+  CHECK(r[2].hidden);
+  CHECK(slurp(s / "open/calls.txt") == "batch: a.json b.json \nbatch: hidden-1.json hidden-2.json \n");
+}

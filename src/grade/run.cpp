@@ -234,41 +234,46 @@ std::vector<SceneResult> grade_binary(const BinaryOptions& opt) {
   // The grader's own files (the reference's traces, the submission's output) in a folder only
   // it may enter; beside it, a folder for each run of the submission, only its user may enter
   // (with --batch, one for the batch holding one for each scene).
-  const std::string mine = scratch.path + "/grader", batch_box = scratch.path + "/batch";
+  const std::string mine = scratch.path + "/grader";
   make_private_folder(mine, RunAs{});
   if (user.drop) ::chmod(scratch.path.c_str(), 0711);  // its user may pass through, not list
-  if (opt.batch) make_box(batch_box, user, opt);
-  // A job is prepared (its folder made, its scene copied in) just before its own run and
-  // removed after it, and the visible scenes run before the hidden ones: no run can reach a
-  // scene it is not tracing, except what earlier runs of visible scenes left (in /tmp, say).
-  // --batch runs the visible scenes only: a hidden scene is always traced alone.
-  std::vector<Job> batched;
-  std::vector<bool> finished;
-  if (opt.batch) {
-    for (size_t k = 0; k < scenes.size() && !scenes[k].hidden; ++k) batched.push_back(prepare(scenes[k], k, batch_box, mine, user, opt));
-    // A batch that crashed or hung on a scene costs only that scene: the ones without a
-    // finished trace run again on their own, in a fresh folder.
-    if (!batched.empty()) finished = run_batch(batched, binary, batch_box, mine, user, opt.timeout);
-  }
+  // A job is prepared (its folder made, its scene copied in) just before its run and removed
+  // after it, and every visible scene is done before any hidden one is prepared: no run can
+  // reach a hidden scene but that scene's own (or, with --batch, its batch's, all hidden, whose
+  // output is never shown), except what earlier runs left (in /tmp, say), and earlier runs
+  // are of visible scenes or of hidden ones whose details are not shown.
   std::vector<SceneResult> results;
-  for (size_t k = 0; k < scenes.size(); ++k) {
-    const bool in_batch = k < batched.size();
-    if (in_batch && !finished[k]) fs::remove_all(batched[k].box, ec), fs::remove_all(batched[k].ref, ec);
-    const Job j = in_batch && finished[k] ? batched[k] : prepare(scenes[k], k, scratch.path, mine, user, opt);
-    results.push_back(run_job(j, in_batch && finished[k], binary, mine, user, opt.timeout, opt.tolerances));
-    results.back().hidden = scenes[k].hidden;
-    if (scenes[k].hidden && !opt.show_hidden) hide_details(results.back());
-    if (!opt.keep.empty()) {
-      const std::string dest = opt.keep + "/" + j.tag;
-      fs::remove_all(dest, ec);
-      fs::create_directories(dest, ec);
-      fs::rename(j.ref, dest + "/reference", ec);
-      fs::rename(j.sub, dest + "/submission", ec);
+  const size_t visible = size_t(std::find_if(scenes.begin(), scenes.end(), [](const GradedScene& g) { return g.hidden; }) - scenes.begin());
+  for (const auto& [first, last] : {std::pair{size_t(0), visible}, std::pair{visible, scenes.size()}}) {
+    // --batch: the group in one run, its timeout theirs together, each in a folder of the
+    // batch's; a scene it left without a finished trace runs again on its own, in a fresh folder.
+    const std::string batch_box = scratch.path + (first == 0 ? "/batch-visible" : "/batch-hidden");
+    std::vector<Job> batched;
+    std::vector<bool> finished;
+    if (opt.batch && first < last) {
+      make_box(batch_box, user, opt);
+      for (size_t k = first; k < last; ++k) batched.push_back(prepare(scenes[k], k, batch_box, mine, user, opt));
+      finished = run_batch(batched, binary, batch_box, mine, user, opt.timeout);
     }
-    fs::remove_all(j.ref, ec);
-    fs::remove_all(j.box, ec);  // never follows symlinks: a link the submission left is removed, not its target
+    for (size_t k = first; k < last; ++k) {
+      const bool done = opt.batch && finished[k - first];
+      if (opt.batch && !done) fs::remove_all(batched[k - first].box, ec), fs::remove_all(batched[k - first].ref, ec);
+      const Job j = done ? batched[k - first] : prepare(scenes[k], k, scratch.path, mine, user, opt);
+      results.push_back(run_job(j, done, binary, mine, user, opt.timeout, opt.tolerances));
+      results.back().hidden = scenes[k].hidden;
+      if (scenes[k].hidden && !opt.show_hidden) hide_details(results.back());
+      if (!opt.keep.empty()) {
+        const std::string dest = opt.keep + "/" + j.tag;
+        fs::remove_all(dest, ec);
+        fs::create_directories(dest, ec);
+        fs::rename(j.ref, dest + "/reference", ec);
+        fs::rename(j.sub, dest + "/submission", ec);
+      }
+      fs::remove_all(j.ref, ec);
+      fs::remove_all(j.box, ec);  // never follows symlinks: a link the submission left is removed, not its target
+    }
+    fs::remove_all(batch_box, ec);
   }
-  if (opt.batch) fs::remove_all(batch_box, ec);
   return results;
 }
 

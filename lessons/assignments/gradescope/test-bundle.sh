@@ -78,13 +78,18 @@ echo "broken: $score / $max: $first"
 #include <fstream>
 #include <string>
 namespace {
+// Every trace folder of this run: -o's, or with --batch each line's after its tab.
 struct Spoil {
   ~Spoil() {
     std::ifstream args("/proc/self/cmdline");
-    std::string a, out;
-    for (bool next = false; std::getline(args, a, '\0'); next = a == "-o")
-      if (next) out = a;
-    if (!out.empty()) std::ofstream(out + "/03-cull.json") << "not json";
+    std::string a, list;
+    for (std::string last; std::getline(args, a, '\0'); last = a) {
+      if (last == "-o") std::ofstream(a + "/03-cull.json") << "not json";
+      if (last == "--batch") list = a;
+    }
+    std::ifstream lines(list);
+    for (std::string line; std::getline(lines, line);)
+      if (line.find('\t') != std::string::npos) std::ofstream(line.substr(line.find('\t') + 1) + "/03-cull.json") << "not json";
   }
 } spoil;
 }  // namespace

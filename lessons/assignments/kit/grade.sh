@@ -60,7 +60,7 @@ mkdir -p "$scenes"
 cp "$here/lessons/01-pipeline/scene.json" "$scenes/lesson-01.json"
 "$grader" gen --seed 500 --count "${PIPETRACE_SCENES:-2}" --difficulty medium -o "$scenes" >/dev/null
 "$grader" gen --seed 600 --count "${PIPETRACE_SCENES:-2}" --difficulty hard -o "$scenes" >/dev/null
-"$grader" grade --scenes "$scenes" --submission-binary "$build/pipetrace" --stage "$stage" --timeout 60 \
+"$grader" grade --scenes "$scenes" --submission-binary "$build/pipetrace" --batch --stage "$stage" --timeout 60 \
   "${reports[@]}" -o /dev/null
 status=$?
 cat "$out/report.txt" 2>/dev/null
