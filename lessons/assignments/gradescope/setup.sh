@@ -40,9 +40,10 @@ private=${PIPETRACE_PRIVATE:-/autograder/private}
 if [ "${PIPETRACE_SKIP_DEPS:-0}" != 1 ]; then
   export DEBIAN_FRONTEND=noninteractive
   apt-get update -qq
-  # nodejs: pipetrace's CMake project looks for it (its trace-schema tests), though the grader never runs it.
+  # nodejs: pipetrace's CMake project looks for it (its trace-schema tests), though the grader never
+  # runs it; patch: CMake plants the gallery's bugs with it when it configures (else it warns).
   apt-get install -y -qq --no-install-recommends cmake g++ make pkg-config libglm-dev nlohmann-json3-dev \
-    libopenimageio-dev doctest-dev libcli11-dev libtinyobjloader-dev libcpp-httplib-dev nodejs
+    libopenimageio-dev doctest-dev libcli11-dev libtinyobjloader-dev libcpp-httplib-dev nodejs patch
 fi
 
 if [ "${PIPETRACE_CONFIGURED:-0}" != 1 ]; then
