@@ -172,7 +172,12 @@ TEST_CASE("grade: config: a bad config is refused naming the file, the JSON path
     Scratch d("grade-config-shared");
     std::ofstream(d / "a.json") << "{}";
     CHECK(refusal(clip_course(R"({"parts": {"clip.output": {"points": 3}}, "visible": {"files": ["a.json"]}, "hidden": {"files": ["./a.json"]}})"), d.str()) ==
-          "course.json: assignments.clip.hidden.files[0]: is also in the visible set, so the students see it: keep hidden scenes apart");
+          "course.json: assignments.clip.hidden.files[0]: holds a.json, which is also in the visible set, so the students see it: keep hidden scenes apart");
+    // A hidden file inside a visible folder is the same scene too.
+    fs::create_directories(d / "visible");
+    std::ofstream(d / "visible/b.json") << "{}";
+    CHECK(refusal(clip_course(R"({"parts": {"clip.output": {"points": 3}}, "visible": {"files": ["visible"]}, "hidden": {"files": ["visible/b.json"]}})"), d.str()) ==
+          "course.json: assignments.clip.hidden.files[0]: holds b.json, which is also in the visible set, so the students see it: keep hidden scenes apart");
   }
   CHECK(refusal(clip_course(R"({"parts": {"clip.output": {"points": 3}}, "visible": {"generate": [{"seed": 1, "count": 1000, "difficulty": "hard"}]},
         "hidden": {"generate": [{"seed": 5000, "count": 2, "difficulty": "hard"}]}})")) ==

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "grade/run.h"
@@ -159,15 +160,20 @@ void refuse_shared(const Node& n, const Assignment& a) {
       if (overlap(a.hidden.generate[h], v))
         n["hidden"]["generate"].at(h).fail("its seeds overlap those of a visible generator (the same seed makes the same scene, which "
                                            "the students then see): choose hidden seeds apart from the visible ones");
+  // By the scene files themselves (a folder's, or the file), so a hidden file inside a visible
+  // folder is caught as the same file named twice is.
+  std::set<fs::path> seen;
   std::error_code ec;
+  for (const std::string& v : a.visible.files)
+    for (const fs::path& f : list_scenes_or_none(v)) seen.insert(fs::weakly_canonical(f, ec));
   for (size_t h = 0; h < a.hidden.files.size(); ++h)
-    for (const std::string& v : a.visible.files)
-      if (fs::weakly_canonical(a.hidden.files[h], ec) == fs::weakly_canonical(v, ec))
-        n["hidden"]["files"].at(h).fail("is also in the visible set, so the students see it: keep hidden scenes apart");
+    for (const fs::path& f : list_scenes_or_none(a.hidden.files[h]))
+      if (seen.count(fs::weakly_canonical(f, ec)))
+        n["hidden"]["files"].at(h).fail("holds " + f.filename().string() + ", which is also in the visible set, so the students see it: keep hidden scenes apart");
   size_t total = 0;
   for (const SceneSet* set : {&a.visible, &a.hidden}) {
     for (const Generator& g : set->generate) total += size_t(g.count);
-    for (const std::string& f : set->files) total += fs::is_directory(f, ec) ? list_scenes_or_none(f).size() : 1;
+    for (const std::string& f : set->files) total += list_scenes_or_none(f).size();
   }
   if (total > 1000) n.fail(std::to_string(total) + " scenes in all, more than the 1000 the grader grades: use fewer");
 }
