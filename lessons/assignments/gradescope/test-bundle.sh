@@ -60,16 +60,25 @@ submit() {
   ' "$root/results/results.json" > "$work/$1.result"
 }
 
+# low NAME WHAT: NAME's result scored at most 3 of 10, else the test fails saying WHAT.
+low() {
+  read -r score max first < "$work/$1.result"
+  awk -v s="$score" -v m="$max" 'BEGIN { exit !(m == 10 && s <= 0.3 * m) }' || { echo "FAIL: $2 should score low ($score / $max)"; exit 1; }
+}
+# unbuilt NAME WHAT: NAME's result scored 0, saying the submission did not build.
+unbuilt() {
+  read -r score max first < "$work/$1.result"
+  [ "$score" = 0 ] && grep -q "did not build" <<<"$first" || { echo "FAIL: $2 should not build, scoring 0 and saying so"; exit 1; }
+}
+
 submit starter "$src/lessons/assignments/$stage/starter.cpp"
-read -r score max first < "$work/starter.result"
+low starter "the starter"
 echo "starter: $score / $max: $first"
-awk -v s="$score" -v m="$max" 'BEGIN { exit !(m == 10 && s <= 0.3 * m) }' || { echo "FAIL: the starter should score low"; exit 1; }
 
 printf '#include "pipeline/stages.h"\nthis does not compile;\n' > "$work/broken.cpp"
 submit broken "$work/broken.cpp"
-read -r score max first < "$work/broken.result"
+unbuilt broken "a file that does not compile"
 echo "broken: $score / $max: $first"
-[ "$score" = 0 ] && grep -q "did not build" <<<"$first" || { echo "FAIL: a file that does not compile should score 0 and say so"; exit 1; }
 
 # The reference stage, which on the way out (its trace written) overwrites the trace's cull file.
 {
@@ -96,18 +105,16 @@ struct Spoil {
 CPP
 } > "$work/spoil.cpp"
 submit spoil "$work/spoil.cpp"
-read -r score max first < "$work/spoil.result"
+low spoil "a spoiled upstream file"
 echo "spoiled upstream: $score / $max: $first"
-awk -v s="$score" -v m="$max" 'BEGIN { exit !(m == 10 && s <= 0.3 * m) }' || { echo "FAIL: a spoiled upstream file should score low"; exit 1; }
 grep -q "not compared: the submission's 03-cull.json is not valid JSON" <<<"$first" || { echo "FAIL: the spoiled file should be named"; exit 1; }
 
 # A file that includes the reference stage from the bundle does not build: it is compiled as
 # nobody, and the bundle is root's alone.
 echo "#include \"$work/include/source/pipetrace/src/pipeline/$stage.cpp\"" > "$work/include.cpp"
 submit include "$work/include.cpp"
-read -r score max first < "$work/include.result"
+unbuilt include "a file that includes the bundle's reference stage"
 echo "includes the bundle's reference stage: $score / $max: $first"
-[ "$score" = 0 ] && grep -q "did not build" <<<"$first" || { echo "FAIL: a file that includes the bundle's reference stage should not build"; exit 1; }
 
 # The starter that runs the grader in its place, to hand in the reference's trace: the grader
 # is root's alone, so the exec fails and the starter runs.
@@ -133,9 +140,8 @@ const bool ran_grader = [] {
 CPP
 } > "$work/exec.cpp"
 submit exec "$work/exec.cpp"
-read -r score max first < "$work/exec.result"
+low exec "a submission that runs the grader"
 echo "runs the grader in its place: $score / $max"
-awk -v s="$score" -v m="$max" 'BEGIN { exit !(m == 10 && s <= 0.3 * m) }' || { echo "FAIL: a submission that runs the grader should score low"; exit 1; }
 
 # Hidden scenes go by neutral names: no seed in what the student sees.
 grep -q "hidden-1" "$work/spoil/results/results.json" || { echo "FAIL: no hidden scene was graded"; exit 1; }
