@@ -44,15 +44,19 @@ TEST_CASE("bench --accuracy: an unlit square filling the view has no error in an
   CHECK(slurp(s / "out/accuracy.svg").find("<svg") == 0);
 }
 
-TEST_CASE("bench --accuracy: 5 timed runs per setting unless --runs says, whatever plain bench's default") {
+TEST_CASE("bench --accuracy: 9 timed runs per setting, as every bench, unless --runs says") {
   Scratch s("accuracy-runs");
   write(s / "tiny.json", R"({"pipetrace": 1, "image": {"width": 4, "height": 4}, "camera": {"D": 1, "F": 10, "h": 1},
     "shading": "none", "objects": [{"vertices": [[-9, -9, 2], [-9, 9, 2], [9, 9, 2]], "faces": [[0, 1, 2]]}]})");
-  for (const auto& [given, expected] : std::vector<std::pair<std::string, int>>{{"", 5}, {" --runs 9", 9}, {" --runs 2", 2}}) {
+  for (const auto& [given, expected] : std::vector<std::pair<std::string, int>>{{"", 9}, {" --runs 5", 5}, {" --runs 2", 2}}) {
     CAPTURE(given);
     Run r = pipetrace("bench --accuracy " + quote(s / "tiny.json") + " -o " + quote(s / "out") + " --reference-rays 1" + given, s);
     REQUIRE_MESSAGE(r.code == 0, r.err);
-    CHECK(read_json(s / "out/accuracy.json")["runs"] == expected);
+    auto j = read_json(s / "out/accuracy.json");
+    CHECK(j["runs"] == expected);
+    CHECK(j["timing"]["runs"] == expected);
+    CHECK(j["timing"]["threads"] == 1);
+    CHECK(r.out.find("of " + std::to_string(expected) + " timed runs") != std::string::npos);
   }
 }
 
@@ -76,18 +80,48 @@ TEST_CASE("bench --accuracy: a lit sphere, its tessellation and the Pareto front
   CHECK(by_id["tessellation-2"]["error"]["rmse_mean"] > by_id["tessellation-32"]["error"]["rmse_mean"]);
   CHECK(by_id["tessellation-2"]["polygons"] == 80);     // 20 f^2
   CHECK(by_id["tessellation-32"]["polygons"] == 20480);
-  // Pareto: a setting is on the front iff no other is at most as slow and as wrong, and better
-  // in one; recomputed here from the table.
+  // Pareto: a setting is on the front iff no other is as fast and as right, and better in one;
+  // as fast: their ranges of run times meet; faster: its slowest run beat the other's fastest.
+  // Recomputed here from the table.
   for (auto& a : j["settings"]) {
     bool beaten = false;
+    const double amin = a["time_range_ms"]["total"][0], amax = a["time_range_ms"]["total"][1], ea = a["error"]["rmse_mean"];
     for (auto& b : j["settings"]) {
       if (a["id"] == b["id"]) continue;
-      const double ta = a["time_ms"]["total"], tb = b["time_ms"]["total"], ea = a["error"]["rmse_mean"], eb = b["error"]["rmse_mean"];
-      beaten = beaten || (tb <= ta && eb <= ea && (tb < ta || eb < ea));
+      const double bmin = b["time_range_ms"]["total"][0], bmax = b["time_range_ms"]["total"][1], eb = b["error"]["rmse_mean"];
+      const bool faster = bmax < amin, as_fast = faster || (bmin <= amax && amin <= bmax);
+      beaten = beaten || (as_fast && eb <= ea && (faster || eb < ea));
     }
     INFO(a["id"]);
     CHECK(a["pareto"] == !beaten);
   }
+}
+
+TEST_CASE("bench --accuracy: the table names the baseline's knobs and times it first and last") {
+  Scratch s("accuracy-baseline");
+  write(s / "sphere.json", R"({"pipetrace": 1, "image": {"width": 24, "height": 18}, "camera": {"D": 1, "F": 10, "h": 0.5},
+    "shading": "gouraud", "objects": [{"surface": {"kind": "sphere", "radius": 1, "tessellation": 3},
+    "transform": [{"translate": [0, 0, 3]}]}]})");
+  Run r = pipetrace("bench --accuracy " + quote(s / "sphere.json") + " -o " + quote(s / "out") + " --runs 3 --reference-rays 1", s);
+  REQUIRE_MESSAGE(r.code == 0, r.err);
+  // The scene says gouraud and tessellation 3; the rest are the scene format's defaults (affine is
+  // the lecture's interpolation, E20).
+  CHECK(r.out.find("baseline: shading gouraud, interpolation affine, arithmetic exact, samples 1, tessellation 3, "
+                   "depth float32") != std::string::npos);
+  CHECK(r.out.find("baseline       timed first") != std::string::npos);
+  CHECK(r.out.find("baseline       timed last") != std::string::npos);
+  auto j = read_json(s / "out/accuracy.json");
+  CHECK(j["pipetrace_accuracy"] == 2);
+  CHECK(j["timing"]["order"].get<std::string>().find("interleaved") == 0);
+  const auto& last = j["baseline_timed_last"];
+  CHECK(last["time_ms"]["total"].get<double>() > 0);
+  for (const auto& set : j["settings"])
+    for (const auto& [stage, ms] : set["time_ms"].items()) {
+      INFO(set["id"] << " " << stage);
+      const auto& range = set["time_range_ms"][stage];
+      CHECK(range[0].get<double>() <= ms.get<double>());
+      CHECK(ms.get<double>() <= range[1].get<double>());
+    }
 }
 
 TEST_CASE("bench --accuracy: needs an output folder") {

@@ -13,6 +13,8 @@
 #include "accuracy/reference.h"
 #include "frame/image_io.h"
 #include "pipeline/pipeline.h"
+#include "bench/timing.h"
+#include "pipeline/parallel.h"
 #include "trace/recorder.h"
 #include "scene/knobs.h"
 
@@ -23,16 +25,13 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-}
-
 struct Setting {
   std::string id, knob, value;
   bool baseline = false;
-  size_t polygons = 0;
-  std::array<double, kStageCount + 1> ms{};  // per stage, then the whole run (resolve included)
+  Scene scene;
+  Plan plan;
+  Timing timing;
+  RunResult run;  // the last timed run's outputs: its image is the one measured
   AccuracyError error;
   bool pareto = false;
 };
@@ -55,33 +54,37 @@ std::vector<Setting> settings_for(const Scene& scene, std::vector<std::string>& 
         out.push_back(s);
       }
   }
+  for (Setting& s : out) {
+    s.scene = scene;
+    if (!s.baseline) set_knob(s.scene, s.knob, s.value);
+  }
   return out;
 }
 
-// Renders the setting once to warm up, then `runs` times, untraced; keeps the medians and the last run.
-RunResult time_setting(const Scene& scene, const Plan& plan, int runs, Setting& s) {
-  std::array<std::vector<double>, kStageCount + 1> t;
-  Recorder warm;
-  RunResult last = run_pipeline(scene, plan, warm);  // untimed: first touches of memory are not the setting's cost
-  for (int r = 0; r < runs; ++r) {
-    Recorder off;
-    const auto t0 = Clock::now();
-    last = run_pipeline(scene, plan, off);
-    const double total = seconds_since(t0);
-    for (int k = 0; k < kStageCount; ++k) t[k].push_back(last.seconds[k]);
-    t[kStageCount].push_back(total);
+// Every setting by bench/timing.h's one method, and the baseline once more after the last, so
+// that the two baseline figures show the noise floor: a setting whose spread overlaps the
+// baseline's costs the same, whatever its median says. Returns the baseline's second timing.
+Timing time_settings(std::vector<Setting>& all, const TimingMethod& method) {
+  std::vector<Contender> c(all.size() + 1);
+  for (size_t i = 0; i <= all.size(); ++i) {
+    const Setting& s = all[i < all.size() ? i : 0];
+    c[i].scene = &s.scene, c[i].plan = &s.plan;
   }
-  for (int k = 0; k <= kStageCount; ++k) s.ms[k] = median(t[k]) * 1e3;
-  return last;
+  time_interleaved(c, method);
+  for (size_t i = 0; i < all.size(); ++i) all[i].timing = c[i].timing, all[i].run = std::move(c[i].result);
+  return c.back().timing;
 }
 
-// Not beaten on both time and error: no other setting at most as slow and as wrong, and
-// better in one of the two.
+// Not beaten on both time and error: no other setting as fast and as right, and better in one
+// of the two. Times count as different only where their ranges (fastest to slowest run) do not overlap: a
+// median ahead within the noise is no win.
 void mark_pareto(std::vector<Setting>& all) {
   for (Setting& a : all) {
     a.pareto = std::none_of(all.begin(), all.end(), [&](const Setting& b) {
-      const double ta = a.ms[kStageCount], tb = b.ms[kStageCount], ea = a.error.rmse_mean, eb = b.error.rmse_mean;
-      return &a != &b && tb <= ta && eb <= ea && (tb < ta || eb < ea);
+      const bool faster = b.timing.total.faster_than(a.timing.total);
+      const bool as_fast = faster || b.timing.total.overlaps(a.timing.total);
+      const double ea = a.error.rmse_mean, eb = b.error.rmse_mean;
+      return &a != &b && as_fast && eb <= ea && (faster || eb < ea);
     });
   }
 }
@@ -93,9 +96,17 @@ void write_error_image(const std::string& path, const ReferenceImage& ref, const
   write_rgb_png(path, img.width, img.height, e);
 }
 
+// Milliseconds per stage and for the whole run: the medians, and beside them their ranges.
+ojson time_json(const Timing& t) {
+  ojson ms, range;
+  auto put = [&](const char* name, const Spread& s) { ms[name] = s.median * 1e3, range[name] = {s.min * 1e3, s.max * 1e3}; };
+  put("total", t.total);
+  for (int k = 0; k < kStageCount; ++k) put(stage_name(Stage(k)), t.stage[k]);
+  return {{"time_ms", ms}, {"time_range_ms", range}};
+}
+
 ojson setting_json(const Setting& s) {
-  ojson ms = {{"total", s.ms[kStageCount]}};
-  for (int k = 0; k < kStageCount; ++k) ms[stage_name(Stage(k))] = s.ms[k];
+  const ojson times = time_json(s.timing);
   const AccuracyError& e = s.error;
   const auto& h = e.highlight;
   ojson err = {{"rmse", {e.rmse[0], e.rmse[1], e.rmse[2]}},
@@ -106,8 +117,9 @@ ojson setting_json(const Setting& s) {
                {"depth_order_wrong", e.depth_order_wrong},
                {"highlight", {{"reference", h.reference.value}, {"rendered", h.rendered.value}, {"difference", h.difference},
                               {"reference_at", {h.reference.x, h.reference.y}}, {"rendered_at", {h.rendered.x, h.rendered.y}}}}};
-  return {{"id", s.id}, {"knob", s.knob}, {"value", s.value}, {"baseline", s.baseline}, {"polygons", s.polygons},
-          {"time_ms", ms}, {"error", err}, {"pareto", s.pareto}, {"image", s.id + ".png"}, {"error_image", "error-" + s.id + ".png"}};
+  return {{"id", s.id}, {"knob", s.knob}, {"value", s.value}, {"baseline", s.baseline}, {"polygons", s.scene.polygon_count()},
+          {"time_ms", times["time_ms"]},
+          {"time_range_ms", times["time_range_ms"]}, {"error", err}, {"pareto", s.pareto}, {"image", s.id + ".png"}, {"error_image", "error-" + s.id + ".png"}};
 }
 
 ojson metrics_json(int k) {
@@ -125,20 +137,40 @@ ojson baseline_json(const Scene& scene) {
   return b;
 }
 
-void print_table(const std::vector<Setting>& all) {
-  std::printf("%-14s %-12s %9s %9s %8s %8s %7s %6s %9s %s\n", "knob", "value", "polygons", "ms", "rmse", "max", "cover", "order",
-              "highlight", "pareto");
+// "shading gouraud, interpolation perspective, ...": what the baseline row is.
+std::string baseline_words(const Scene& scene) {
+  std::string out;
+  for (const std::string& knob : knob_names()) out += (out.empty() ? "" : ", ") + knob + " " + knob_value(scene, knob);
+  return out;
+}
+
+void print_row(const char* knob, const char* value, size_t polygons, const Timing& t, const AccuracyError* e, bool pareto) {
+  char range[48];
+  std::snprintf(range, sizeof range, "(%.3f-%.3f)", t.total.min * 1e3, t.total.max * 1e3);
+  std::printf("%-14s %-12s %9zu %9.3f %17s", knob, value, polygons, t.total.median * 1e3, range);
+  if (e)
+    std::printf(" %8.5f %8.4f %7lld %6lld %+9.4f %s", e->rmse_mean, e->max_abs_mean, (long long)e->coverage_wrong,
+                (long long)e->depth_order_wrong, e->highlight.difference, pareto ? "*" : "");
+  std::printf("\n");
+}
+
+void print_table(const std::vector<Setting>& all, const Timing& baseline_end) {
+  std::printf("baseline: %s; every other row changes one knob from it\n", baseline_words(all[0].scene).c_str());
+  std::printf("%-14s %-12s %9s %9s %17s %8s %8s %7s %6s %9s %s\n", "knob", "value", "polygons", "ms", "(fastest-slowest)", "rmse", "max",
+              "cover", "order", "highlight", "pareto");
   for (const Setting& s : all)
-    std::printf("%-14s %-12s %9zu %9.3f %8.5f %8.4f %7lld %6lld %+9.4f %s\n", s.knob.c_str(), s.value.c_str(), s.polygons, s.ms[kStageCount],
-                s.error.rmse_mean, s.error.max_abs_mean, (long long)s.error.coverage_wrong, (long long)s.error.depth_order_wrong,
-                s.error.highlight.difference, s.pareto ? "*" : "");
+    print_row(s.knob.c_str(), s.baseline ? "timed first" : s.value.c_str(), s.scene.polygon_count(), s.timing, &s.error, s.pareto);
+  print_row("baseline", "timed last", all[0].scene.polygon_count(), baseline_end, nullptr, false);
+  std::printf("The baseline timed first and last shows the noise floor. pareto *: no other setting is as fast and as\n"
+              "right and better in one; a time counts as faster only when its slowest run beat the other's fastest.\n");
 }
 
 }  // namespace
 
 int run_accuracy_bench(const Scene& base, const std::string& dir, const AccuracyBenchOptions& o) {
-  std::printf("pipetrace bench --accuracy: %s, %d x %d, median of %d runs per setting\n", base.file.c_str(), base.image_width(),
-              base.image_height(), o.runs);
+  const TimingMethod method{o.runs, 1};
+  std::printf("pipetrace bench --accuracy: %s, %d x %d\ntiming: %s\n", base.file.c_str(), base.image_width(), base.image_height(),
+              describe(method).c_str());
   auto t0 = Clock::now();
   const ReferenceImage ref = ray_cast(base, o.reference_rays);
   const double ref_seconds = seconds_since(t0);
@@ -148,27 +180,28 @@ int run_accuracy_bench(const Scene& base, const std::string& dir, const Accuracy
 
   std::vector<std::string> skipped;
   std::vector<Setting> all = settings_for(base, skipped);
+  for (Setting& s : all) s.plan = make_plan(s.scene, PlanOptions{o.full_plan});
+  const Timing baseline_end = time_settings(all, method);
   for (Setting& s : all) {
-    Scene scene = base;
-    if (!s.baseline) set_knob(scene, s.knob, s.value);
-    s.polygons = scene.polygon_count();
-    const Plan plan = make_plan(scene, PlanOptions{o.full_plan});
-    const RunResult run = time_setting(scene, plan, o.runs, s);
-    const Rendered img = rendered_from(scene, run, scene.sample_side());
-    s.error = compare(ref, img, scene);
+    const Rendered img = rendered_from(s.scene, s.run, s.scene.sample_side());
+    s.error = compare(ref, img, s.scene);
     write_rgb_png(dir + "/" + s.id + ".png", img.width, img.height, img.rgb);
     write_error_image(dir + "/error-" + s.id + ".png", ref, img);
   }
   mark_pareto(all);
-  print_table(all);
+  print_table(all, baseline_end);
   for (const std::string& why : skipped) std::printf("left out: %s\n", why.c_str());
 
   ojson list = ojson::array();
   for (const Setting& s : all) list.push_back(setting_json(s));
-  ojson j = {{"pipetrace_accuracy", 1},
+  ojson j = {{"pipetrace_accuracy", 2},
              {"scene_file", std::filesystem::path(base.file).filename().string()},
              {"image", {{"width", base.image_width()}, {"height", base.image_height()}}},
              {"runs", o.runs},
+             {"timing", {{"method", describe(method)}, {"runs", method.runs}, {"warmups", method.warmups},
+                         {"threads", pipeline_threads()}, {"buffers", "reused from run to run"},
+                         {"order", "interleaved round by round: the baseline first, then every setting, then the baseline again"}}},
+             {"baseline_timed_last", time_json(baseline_end)},
              {"reference", {{"method", "ray cast of the smooth surfaces (spheres exactly, Bezier patches by Newton's method, polygons as planes), E24 at the true normal"},
                             {"rays_per_pixel", o.reference_rays * o.reference_rays},
                             {"seconds", ref_seconds},

@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <chrono>
-#include <ctime>
 #include <cstdio>
 #include <filesystem>
 #include <thread>
 
+#include <unistd.h>
+
+#include "bench/timing.h"
 #include "pipeline/parallel.h"
 #include "pipeline/pipeline.h"
 #include "pipeline/transforms.h"
@@ -14,28 +16,6 @@
 
 namespace pt {
 namespace {
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-}
-
-// Per-stage medians (and the total's) over `runs` runs; `dir` empty means tracing off.
-std::array<double, kStageCount + 1> measure(const Scene& scene, const Plan& plan, int runs, const std::string& dir) {
-  std::array<std::vector<double>, kStageCount + 1> t;
-  for (int r = 0; r < runs; ++r) {
-    TraceFilter everything;
-    everything.snapshot_every = 0;  // only the final z-buffer: snapshots measure the disk, not us
-    Recorder rec = dir.empty() ? Recorder() : Recorder(dir, everything);
-    RunResult res = run_pipeline(scene, plan, rec);
-    double total = 0;
-    for (int s = 0; s < kStageCount; ++s) t[s].push_back(res.seconds[s]), total += res.seconds[s];
-    t[kStageCount].push_back(total);
-  }
-  std::array<double, kStageCount + 1> m{};
-  for (int s = 0; s <= kStageCount; ++s) m[s] = median(t[s]);
-  return m;
-}
 
 // ---- bench --scaling
 
@@ -51,68 +31,44 @@ constexpr int kLlvmpipeSize = 1024;
 constexpr size_t kManyTriangles = 500'000;
 constexpr int kRunsForMany = 5;
 
-struct Timing {
-  std::array<double, kStageCount> stage{};  // median seconds per stage
-  double total = 0;                         // median wall time of the whole run_pipeline call
-  double cpu = 0;                           // median CPU time of the process in that call, all threads
-  size_t fragments = 0;                     // pixels written by the raster stage (span pixels)
-};
-
-double cpu_seconds() {
-  timespec t{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
-}
-
 size_t span_pixels(const RasterOut& raster) {
   size_t n = 0;
   for (const Span& s : raster.spans) n += size_t(s.last - s.first + 1);
   return n;
 }
 
-// Untraced runs of the same scene and plan: only the pipeline is timed, the scene is built.
-Timing time_untraced(const Scene& scene, const Plan& plan, int runs) {
-  std::array<std::vector<double>, kStageCount> stage;
-  std::vector<double> total, cpu;
-  Timing out;
-  Recorder off;
-  RunResult result;  // kept from run to run, as a renderer keeps its buffers between frames
-  for (int r = 0; r <= runs; ++r) {  // run 0 warms up (allocates and first touches the buffers), not counted
-    const auto t0 = std::chrono::steady_clock::now();
-    const double c0 = cpu_seconds();
-    run_pipeline(scene, plan, off, result);
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (r == 0) {
-      out.fragments = span_pixels(result.stages.raster);
-      continue;
-    }
-    total.push_back(seconds);
-    cpu.push_back(cpu_seconds() - c0);
-    for (int s = 0; s < kStageCount; ++s) stage[s].push_back(result.seconds[s]);
-  }
-  out.total = median(total);
-  out.cpu = median(cpu);
-  for (int s = 0; s < kStageCount; ++s) out.stage[s] = median(stage[s]);
-  return out;
+// One row's figures: the pipeline's timing (bench/timing.h) and the fragments it wrote.
+struct RowTiming {
+  Timing timing;
+  size_t fragments = 0;  // pixels written by the raster stage (span pixels)
+};
+
+RowTiming time_untraced(const Scene& scene, const Plan& plan, int runs) {
+  std::vector<Contender> one(1);
+  one[0].scene = &scene, one[0].plan = &plan;
+  time_interleaved(one, TimingMethod{runs, 1});
+  return {one[0].timing, span_pixels(one[0].result.stages.raster)};
 }
 
 void print_header(const ScalingOptions& o) {
   std::printf("pipetrace bench --scaling: an icosphere of radius 1, its centre 3 units in front of the eye (D = 1, F = 10,\n"
               "h = 0.5), Gouraud-lit by one point light and ambient (ks > 0), depth-tested; untraced, draw calls only (each\n"
-              "scene and plan is built before timing); per row the median of %d runs after one warm-up run (%d for more than\n"
-              "%zu triangles); %u hardware threads. llvmpipe: Mesa's rasterizer, one thread, 1024 x 1024 (issue 6).\n\n",
-              o.runs, std::min(o.runs, kRunsForMany), kManyTriangles, std::thread::hardware_concurrency());
+              "scene and plan is built before timing); %u hardware threads. llvmpipe: Mesa's rasterizer, one thread, 1024 x 1024 (issue 6).\n"
+              "timing, per row: %s (%d runs for more than %zu triangles)\n\n",
+              std::thread::hardware_concurrency(), describe(TimingMethod{o.runs, 1}).c_str(), std::min(o.runs, kRunsForMany), kManyTriangles);
   std::printf("%5s %9s %4s %3s", "size", "triangles", "cull", "thr");
   for (int s = 0; s < kStageCount; ++s) std::printf(" %7s", stage_name(Stage(s)));
   std::printf(" %8s %7s %8s %7s %9s %8s %6s\n", "total ms", "cpu ms", "Mtri/s", "Mfrag/s", "fragments", "llvmpipe", "ratio");
 }
 
-void print_row(int size, size_t triangles, bool cull, int threads, const Timing& t, double llvmpipe_ms) {
+void print_row(int size, size_t triangles, bool cull, int threads, const RowTiming& row, double llvmpipe_ms) {
+  const Timing& t = row.timing;
+  const double total = t.total.median;
   std::printf("%5d %9zu %4s %3d", size, triangles, cull ? "on" : "off", threads);
-  for (double s : t.stage) std::printf(" %7.2f", s * 1e3);
-  std::printf(" %8.2f %7.2f %7.2f %8.1f %9zu", t.total * 1e3, t.cpu * 1e3, triangles / t.total / 1e6, t.fragments / t.total / 1e6,
-              t.fragments);
-  if (llvmpipe_ms > 0) std::printf(" %8.1f %6.2f\n", llvmpipe_ms, t.total * 1e3 / llvmpipe_ms);
+  for (const Spread& s : t.stage) std::printf(" %7.2f", s.median * 1e3);
+  std::printf(" %8.2f %7.2f %7.2f %8.1f %9zu", total * 1e3, t.cpu.median * 1e3, triangles / total / 1e6, row.fragments / total / 1e6,
+              row.fragments);
+  if (llvmpipe_ms > 0) std::printf(" %8.1f %6.2f\n", llvmpipe_ms, total * 1e3 / llvmpipe_ms);
   else std::printf(" %8s %6s\n", "-", "-");
   std::fflush(stdout);
 }
@@ -120,17 +76,28 @@ void print_row(int size, size_t triangles, bool cull, int threads, const Timing&
 }  // namespace
 
 int run_bench(const Scene& scene, const Plan& plan, int runs) {
-  std::printf("pipetrace bench: %s, %d x %d, %zu polygons, median of %d runs\n", scene.file.c_str(), scene.width,
-              scene.height, scene.polygon_count(), runs);
-  auto off = measure(scene, plan, runs, "");
-  // Traced runs record everything in memory (records and snapshots go to a scratch folder).
-  auto tmp = std::filesystem::temp_directory_path() / "pipetrace-bench";
+  const TimingMethod method{runs, 1};
+  std::printf("pipetrace bench: %s, %d x %d, %zu polygons\ntiming: %s\n", scene.file.c_str(), scene.width, scene.height,
+              scene.polygon_count(), describe(method).c_str());
+  // Traced runs record everything (records, and the final z-buffer) into a scratch folder.
+  auto tmp = std::filesystem::temp_directory_path() / ("pipetrace-bench-" + std::to_string(getpid()));
   std::filesystem::create_directories(tmp);
-  auto on = measure(scene, plan, runs, tmp.string());
+  std::vector<Contender> c(2);
+  c[0].scene = c[1].scene = &scene, c[0].plan = c[1].plan = &plan;
+  c[1].trace_dir = tmp.string();
+  time_interleaved(c, method);
   std::filesystem::remove_all(tmp);
-  std::printf("%-8s %12s %12s\n", "stage", "untraced ms", "traced ms");
-  for (int s = 0; s <= kStageCount; ++s)
-    std::printf("%-8s %12.3f %12.3f\n", s < kStageCount ? stage_name(Stage(s)) : "total", off[s] * 1e3, on[s] * 1e3);
+  std::printf("%-8s %12s %17s %12s %17s\n", "stage", "untraced ms", "(range)", "traced ms", "(range)");
+  auto cell = [](const Spread& s) {
+    char q[48];
+    std::snprintf(q, sizeof q, "(%.3f-%.3f)", s.min * 1e3, s.max * 1e3);
+    std::printf(" %12.3f %17s", s.median * 1e3, q);
+  };
+  for (int s = 0; s <= kStageCount; ++s) {
+    std::printf("%-8s", s < kStageCount ? stage_name(Stage(s)) : "total");
+    for (const Contender& k : c) cell(s < kStageCount ? k.timing.stage[s] : k.timing.total);
+    std::printf("\n");
+  }
   return 0;
 }
 

@@ -2,6 +2,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/timing.h"
 #include "plan/plan.h"
 #include "scene/scene.h"
 
@@ -15,7 +16,7 @@ int run_bench(const Scene& scene, const Plan& plan, int runs);
 // backface culling on and off, at each image size. Untraced; prints each stage's median time,
 // triangles and fragments per second, and Mesa llvmpipe's time on the same scene beside it.
 struct ScalingOptions {
-  int runs = 9;
+  int runs = TimingMethod{}.runs;
   std::vector<int> sizes{1024};  // square images, one row group per size
 };
 // `sizes` as given on the command line ("256,512,1024"; empty for the default); InputError if bad.

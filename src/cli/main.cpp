@@ -17,6 +17,7 @@
 #include "cli/view.h"
 #include "grade/cli.h"
 #include "robust/hard_cases.h"
+#include "pipeline/parallel.h"
 #include "pipeline/pipeline.h"
 #include "scene/load.h"
 #include "scene/knobs.h"
@@ -49,7 +50,7 @@ long long parse_int(const std::string& s, const std::string& option) {
 // kDefaultSnapshots of them: a 2k-polygon scene would spend most of its trace writing a
 // thousand snapshots nobody steps through one by one (--snapshot-every 1 still does).
 constexpr size_t kDefaultSnapshots = 200;
-constexpr int kBenchRuns = 9;  // bench SCENE's runs per measurement unless --runs says
+constexpr int kBenchRuns = TimingMethod{}.runs;  // every bench's timed runs unless --runs says
 int default_snapshot_every(size_t polygons) { return int(std::max<size_t>(1, (polygons + kDefaultSnapshots - 1) / kDefaultSnapshots)); }
 
 TraceFilter make_filter(const std::string& stages, const std::string& polygons, const std::string& window, int every) {
@@ -163,6 +164,10 @@ int main(int argc, char** argv) {
   bench->add_option("--runs", runs, "runs per measurement, the median shown (default: " + std::to_string(kBenchRuns) +
                                       "; --scaling " + std::to_string(ScalingOptions{}.runs) + ", --accuracy " +
                                       std::to_string(AccuracyBenchOptions{}.runs) + ")")->check(CLI::Range(1, 1000));
+  int bench_threads = 0;
+  bench->add_option("--threads", bench_threads, "threads the stages may use when timing a SCENE (default 1: the work's own cost, not "
+                                                "the cost of sharing it out; --scaling times 1 thread and then every thread)")
+      ->check(CLI::Range(1, 64));
   bool scaling = false;
   std::string sizes;
   bench->add_flag("--scaling", scaling, "instead of SCENE: the speed benchmark, icospheres of 1k to 1M triangles, culling on and off");
@@ -217,6 +222,7 @@ int main(int argc, char** argv) {
       bool knobs = full || accuracy;
       for (const auto& [name, value] : knob) knobs |= !value.empty();
       if (knobs) throw InputError("bench --scaling: its scenes are fixed (the issue's); --accuracy, --full-plan and knobs such as --shading go with a SCENE file");
+      if (bench_threads) throw InputError("bench --scaling: it times 1 thread and then every thread (PIPETRACE_THREADS sets how many); --threads goes with a SCENE file");
       return run_scaling_bench(scaling_options(runs ? runs : ScalingOptions{}.runs, sizes));
     }
     if (bench->parsed() && scene_path.empty()) throw InputError("bench: give a SCENE file, or --scaling for the built-in sphere series");
@@ -233,6 +239,7 @@ int main(int argc, char** argv) {
     if (trace->parsed() && (scene_path.empty() || out_dir.empty())) throw InputError("trace: give SCENE and -o DIR (or --batch LIST)");
     Scene scene = load_scene(scene_path);
     apply_knobs(scene, knob);
+    if (bench->parsed()) set_pipeline_threads(bench_threads ? bench_threads : 1);
     if (accuracy) {
       if (out_dir.empty()) throw InputError("bench --accuracy: give the output folder with -o DIR");
       prepare_output(out_dir);

@@ -1,0 +1,78 @@
+#include "bench/timing.h"
+
+#include <algorithm>
+#include <chrono>
+#include <ctime>
+
+#include "pipeline/parallel.h"
+#include "trace/recorder.h"
+
+namespace pt {
+namespace {
+
+double cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
+struct Samples {
+  std::array<std::vector<double>, kStageCount> stage;
+  std::vector<double> total, cpu;
+};
+
+// One run of one contender; with `into`, its times are kept.
+void run_once(Contender& c, Samples* into) {
+  TraceFilter everything;
+  everything.snapshot_every = 0;  // only the final z-buffer
+  Recorder rec = c.trace_dir.empty() ? Recorder() : Recorder(c.trace_dir, everything);
+  const double c0 = cpu_seconds();
+  const auto t0 = std::chrono::steady_clock::now();
+  run_pipeline(*c.scene, *c.plan, rec, c.result);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double cpu = cpu_seconds() - c0;
+  if (!into) return;
+  into->total.push_back(wall);
+  into->cpu.push_back(cpu);
+  for (int s = 0; s < kStageCount; ++s) into->stage[s].push_back(c.result.seconds[s]);
+}
+
+}  // namespace
+
+std::string describe(const TimingMethod& m) {
+  const int threads = pipeline_threads();
+  return "median and range (fastest-slowest) of " + std::to_string(m.runs) + " timed runs, after " + std::to_string(m.warmups) +
+         " untimed warm-up run" + (m.warmups == 1 ? "" : "s") +
+         " each; several contenders are interleaved round by round, each timed run right after an untimed one of its own; " +
+         std::to_string(threads) + " thread" + (threads == 1 ? "" : "s") +
+         "; each one's buffers reused from run to run; the clock covers the pipeline's stages (and the resolve "
+         "of several samples), not loading, planning or writing";
+}
+
+Spread spread_of(std::vector<double> v) {
+  if (v.empty()) return {};
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return {n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]), v.front(), v.back()};
+}
+
+void time_interleaved(std::vector<Contender>& contenders, const TimingMethod& m) {
+  for (Contender& c : contenders)
+    for (int r = 0; r < m.warmups; ++r) run_once(c, nullptr);
+  std::vector<Samples> samples(contenders.size());
+  for (int r = 0; r < m.runs; ++r)
+    for (size_t i = 0; i < contenders.size(); ++i) {
+      // Right after another contender, the caches hold its data: one untimed run first, so the
+      // timed one starts as a renderer's next frame does, whatever ran before it.
+      if (contenders.size() > 1) run_once(contenders[i], nullptr);
+      run_once(contenders[i], &samples[i]);
+    }
+  for (size_t i = 0; i < contenders.size(); ++i) {
+    Timing& t = contenders[i].timing;
+    t.total = spread_of(samples[i].total);
+    t.cpu = spread_of(samples[i].cpu);
+    for (int s = 0; s < kStageCount; ++s) t.stage[s] = spread_of(samples[i].stage[s]);
+  }
+}
+
+}  // namespace pt

@@ -1,0 +1,62 @@
+// The one way every bench command times the pipeline (bench, bench --accuracy, bench --scaling),
+// so that one piece of work gets one time whichever command measures it:
+// - each contender (a scene and plan, traced or not) keeps its own buffers from run to run, as a
+//   renderer keeps them between frames: a fresh RunResult per run would time the allocator and
+//   the kernel's first touch of every page instead of the stages, and more so for whichever
+//   contender runs first (glibc raises its mmap threshold as big blocks are freed);
+// - every contender runs `warmups` untimed rounds first, then `runs` timed rounds, interleaved
+//   round by round (A B C ... A B C ...), so that drift in the machine's speed (clock, other
+//   programs) falls on every contender alike rather than on whichever ran first or last; and
+//   each timed run follows an untimed run of its own, so that it finds its own data in the
+//   caches (as a renderer's next frame does) rather than whatever the one before left there;
+// - the clock covers one run_pipeline call (every stage, and the resolve of several samples);
+//   the scene, the plan and, when traced, making the recorder happen before it starts;
+// - each figure is reported as the median over the timed runs and its spread, the range from the
+//   fastest run to the slowest: two runs of a bench agree within it (the runs' middle half,
+//   tighter, does not cover what changes from one run of the bench to the next).
+#pragma once
+#include <array>
+#include <string>
+#include <vector>
+
+#include "pipeline/pipeline.h"
+
+namespace pt {
+
+struct TimingMethod {
+  int runs = 9;     // timed rounds
+  int warmups = 1;  // untimed rounds before them
+};
+// One sentence for a bench's header: what was timed and how (threads included).
+std::string describe(const TimingMethod& method);
+
+// A figure over the timed runs: its median and range.
+struct Spread {
+  double median = 0, min = 0, max = 0;
+  bool overlaps(const Spread& o) const { return min <= o.max && o.min <= max; }
+  // Faster beyond the noise: its slowest run beat the other's fastest.
+  bool faster_than(const Spread& o) const { return max < o.min; }
+};
+Spread spread_of(std::vector<double> samples);
+
+struct Timing {
+  std::array<Spread, kStageCount> stage;  // seconds per stage (RunResult::seconds)
+  Spread total;                           // seconds of the whole run_pipeline call
+  Spread cpu;                             // the process's CPU seconds in that call, all threads
+};
+
+// One thing to time. `trace_dir` empty: untraced; else each run records everything into it
+// (no z-buffer snapshots but the last: those would time the disk).
+struct Contender {
+  const Scene* scene = nullptr;
+  const Plan* plan = nullptr;
+  std::string trace_dir;
+  RunResult result;  // the last run's outputs, refilled by the next run
+  Timing timing;     // filled by time_interleaved
+};
+
+// Times every contender by the method above; fills each one's `timing` and leaves its last run's
+// outputs in `result`.
+void time_interleaved(std::vector<Contender>& contenders, const TimingMethod& method);
+
+}  // namespace pt
