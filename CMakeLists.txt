@@ -27,6 +27,7 @@ add_library(pipetrace_core STATIC
   src/scene/obj.cpp
   src/scene/animation.cpp
   src/scene/sphere.cpp
+  src/scene/bench_sphere.cpp
   src/frame/resolve.cpp
   src/scene/bezier.cpp
   src/scene/surfaces.cpp

@@ -3,6 +3,7 @@
 #include <vector>
 
 #include "plan/plan.h"
+#include "scene/bench_sphere.h"  // the scene of one row
 #include "scene/scene.h"
 
 namespace pt {
@@ -21,7 +22,4 @@ struct ScalingOptions {
 // `sizes` as given on the command line ("256,512,1024"; empty for the default); InputError if bad.
 ScalingOptions scaling_options(int runs, const std::string& sizes);
 int run_scaling_bench(const ScalingOptions& options);
-
-// The scene of one row: an icosphere of `frequency` (20 f^2 triangles) on a size x size image.
-Scene bench_sphere_scene(int frequency, bool cull, int size);
 }  // namespace pt
