@@ -70,6 +70,22 @@ target_link_libraries(pipetrace PRIVATE pipetrace_core CLI11::CLI11 PkgConfig::H
 target_compile_definitions(pipetrace PRIVATE PIPETRACE_WEB_DIR="${PROJECT_SOURCE_DIR}/web")
 target_compile_options(pipetrace PRIVATE -Wall -Wextra)
 
+# bench --scaling's comparator (issue 17): the same scene drawn by Mesa's llvmpipe through
+# OSMesa (Debian: libosmesa6-dev, in tools/deps). Without it, bench says llvmpipe was not measured.
+pkg_check_modules(OSMESA IMPORTED_TARGET osmesa)
+if(OSMESA_FOUND)
+  add_executable(pipetrace-llvmpipe src/llvmpipe/main.cpp src/llvmpipe/options.cpp src/llvmpipe/context.cpp
+                 src/llvmpipe/camera.cpp src/llvmpipe/lighting.cpp src/llvmpipe/draw.cpp)
+  target_link_libraries(pipetrace-llvmpipe PRIVATE pipetrace_core PkgConfig::OSMESA)
+  # libOSMesa exports every GL call itself, the buffer-object ones too: no loader needed.
+  target_compile_definitions(pipetrace-llvmpipe PRIVATE GL_GLEXT_PROTOTYPES)
+  target_compile_options(pipetrace-llvmpipe PRIVATE -Wall -Wextra)
+  add_dependencies(pipetrace pipetrace-llvmpipe)  # bench --scaling runs it from pipetrace's folder
+else()
+  message(STATUS "OSMesa not found: pipetrace-llvmpipe is not built, bench --scaling will not measure llvmpipe "
+                 "(install libosmesa6-dev and reconfigure)")
+endif()
+
 # The grader (issue 5), and pipetrace with a student's stage swapped in (PIPETRACE_STUDENT_STAGE).
 include(src/grade/grade.cmake)
 # The student kits (issue 16): every stage but one, prebuilt, with that stage's starter.
