@@ -29,6 +29,7 @@ add_library(pipetrace_core STATIC
   src/scene/sphere.cpp
   src/scene/bench_sphere.cpp
   src/frame/resolve.cpp
+  src/frame/covered.cpp
   src/scene/bezier.cpp
   src/scene/surfaces.cpp
   src/scene/teapot.cpp
@@ -65,7 +66,8 @@ target_compile_options(pipetrace_core PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(pipetrace_core PUBLIC glm::glm nlohmann_json::nlohmann_json
                       tinyobjloader::tinyobjloader_double PkgConfig::OIIO Threads::Threads)
 
-add_executable(pipetrace src/cli/main.cpp src/cli/bench.cpp src/cli/explain.cpp src/cli/view.cpp src/cli/frames.cpp src/cli/output.cpp src/cli/batch.cpp)
+add_executable(pipetrace src/cli/main.cpp src/cli/bench.cpp src/cli/explain.cpp src/cli/view.cpp src/cli/frames.cpp src/cli/output.cpp src/cli/batch.cpp
+               src/cli/llvmpipe.cpp)
 target_link_libraries(pipetrace PRIVATE pipetrace_core CLI11::CLI11 PkgConfig::HTTPLIB)
 target_compile_definitions(pipetrace PRIVATE PIPETRACE_WEB_DIR="${PROJECT_SOURCE_DIR}/web")
 target_compile_options(pipetrace PRIVATE -Wall -Wextra)

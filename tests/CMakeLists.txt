@@ -8,6 +8,12 @@ target_compile_definitions(pipetrace_tests PRIVATE
   PIPETRACE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   PIPETRACE_BINARY="$<TARGET_FILE:pipetrace>")
 add_dependencies(pipetrace_tests pipetrace)
+# bench --scaling's llvmpipe comparator, where OSMesa was found (empty: not built).
+if(TARGET pipetrace-llvmpipe)
+  target_compile_definitions(pipetrace_tests PRIVATE PIPETRACE_LLVMPIPE_BINARY="$<TARGET_FILE:pipetrace-llvmpipe>")
+else()
+  target_compile_definitions(pipetrace_tests PRIVATE PIPETRACE_LLVMPIPE_BINARY="")
+endif()
 # A CTest entry that runs no doctest case fails: a ';' in a case's name splits it in CMake's
 # lists, and the entry then matched nothing and passed without checking anything.
 doctest_discover_tests(pipetrace_tests PROPERTIES FAIL_REGULAR_EXPRESSION "test cases: +0 [|]")

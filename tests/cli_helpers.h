@@ -39,10 +39,10 @@ struct Run {
   std::string out, err;
 };
 
-// Runs `pipetrace ARGS`, capturing stdout and stderr into files in `logs`.
-Run pipetrace(const std::string& args, const Scratch& logs) {
+// Runs `BINARY ARGS`, capturing stdout and stderr into files in `logs`.
+Run run_binary(const std::string& binary, const std::string& args, const Scratch& logs) {
   const std::string out = logs / "stdout.txt", err = logs / "stderr.txt";
-  const std::string cmd = quote(kBinary) + " " + args + " > " + quote(out) + " 2> " + quote(err);
+  const std::string cmd = quote(binary) + " " + args + " > " + quote(out) + " 2> " + quote(err);
   const int status = std::system(cmd.c_str());
   Run r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
@@ -52,6 +52,9 @@ Run pipetrace(const std::string& args, const Scratch& logs) {
   fs::remove(err);
   return r;
 }
+
+// Runs `pipetrace ARGS`, capturing stdout and stderr into files in `logs`.
+Run pipetrace(const std::string& args, const Scratch& logs) { return run_binary(kBinary, args, logs); }
 
 nlohmann::json read_json(const std::string& path) {
   std::ifstream in(path);

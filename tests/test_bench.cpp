@@ -15,13 +15,13 @@ namespace {
 
 struct Row {
   int size = 0, threads = 0;
-  long triangles = 0, fragments = 0;
+  long triangles = 0, fragments = 0, covered = 0;
   bool cull = false;
-  std::string llvmpipe, ratio;
+  std::string llvmpipe, ratio, llvmpipe_covered, agree;
 };
 
 // Rows of the table: size, triangles, cull, threads, 8 stages, total, cpu, Mtri/s, Mfrag/s,
-// fragments, llvmpipe, ratio (19 fields, the first a number).
+// fragments, llvmpipe, ratio, covered, llvm cov, agree (22 fields, the first a number).
 std::vector<Row> rows(const std::string& out) {
   std::vector<Row> r;
   std::istringstream lines(out);
@@ -29,8 +29,9 @@ std::vector<Row> rows(const std::string& out) {
     std::istringstream in(line);
     std::vector<std::string> f;
     for (std::string w; in >> w;) f.push_back(w);
-    if (f.size() != 19 || f[0].find_first_not_of("0123456789") != std::string::npos) continue;
-    r.push_back({std::stoi(f[0]), std::stoi(f[3]), std::stol(f[1]), std::stol(f[16]), f[2] == "on", f[17], f[18]});
+    if (f.size() != 22 || f[0].find_first_not_of("0123456789") != std::string::npos) continue;
+    r.push_back({std::stoi(f[0]), std::stoi(f[3]), std::stol(f[1]), std::stol(f[16]), std::stol(f[19]), f[2] == "on", f[17], f[18],
+                 f[20], f[21]});
   }
   return r;
 }
@@ -41,13 +42,22 @@ TEST_CASE("bench --scaling: the sphere series, culling on and off, with fragment
   Scratch s("bench-scaling");
   Run r = pipetrace("bench --scaling --sizes 64 --runs 1", s);
   REQUIRE_MESSAGE(r.code == 0, r.err);
+  const bool measured = !std::string(PIPETRACE_LLVMPIPE_BINARY).empty();
+  CHECK(r.out.find(measured ? "llvmpipe: Mesa's llvmpipe (OSMesa) drawing the same scene" : "llvmpipe: not measured (pipetrace-llvmpipe was not built") !=
+        std::string::npos);
+  CHECK(r.out.find("(issue 6)") == std::string::npos);  // the quoted constants are gone
   const std::vector<Row> table = rows(r.out);
   // 20 f^2 triangles for f = 7, 22, 71, 224; each with culling on and off, on one thread and
   // (where the machine has more) on all.
   std::map<std::pair<long, bool>, long> one_thread;
   for (const Row& row : table) {
     CHECK(row.size == 64);
-    CHECK(row.llvmpipe == "-");  // llvmpipe was timed at 1024 x 1024 only
+    // llvmpipe measured on every row where its comparator was built, and agreeing on the pixels.
+    CHECK((row.llvmpipe != "-") == measured);
+    CHECK(row.agree == (measured ? "yes" : "-"));
+    if (measured) CHECK(std::stod(row.llvmpipe) > 0);
+    // One sphere: every covered pixel got a front fragment, and without culling a back one too.
+    CHECK(row.covered * (row.cull ? 1 : 2) == row.fragments);
     if (row.threads == 1) one_thread[{row.triangles, row.cull}] = row.fragments;
   }
   for (long f : {7, 22, 71, 224})

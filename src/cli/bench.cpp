@@ -5,8 +5,11 @@
 #include <ctime>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <thread>
 
+#include "frame/covered.h"
+#include "cli/llvmpipe.h"
 #include "pipeline/parallel.h"
 #include "pipeline/pipeline.h"
 #include "pipeline/transforms.h"
@@ -39,14 +42,10 @@ std::array<double, kStageCount + 1> measure(const Scene& scene, const Plan& plan
 
 // ---- bench --scaling
 
-// The issue's sphere series: frequencies giving about 1k, 10k, 100k and 1M triangles (20 f^2),
-// with Mesa llvmpipe's time for the same draw calls, one thread, 1024 x 1024 (from the issue).
-struct SeriesRow {
-  int frequency;
-  double llvmpipe_cull_ms, llvmpipe_nocull_ms;
-};
-constexpr SeriesRow kSeries[] = {{7, 3.1, 4.6}, {22, 5.2, 10.1}, {71, 10.5, 24.7}, {224, 48.7, 85.5}};
-constexpr int kLlvmpipeSize = 1024;
+// The issue's sphere series: frequencies giving about 1k, 10k, 100k and 1M triangles (20 f^2).
+// llvmpipe is measured on each row in the same run (cli/llvmpipe.h), never quoted.
+constexpr int kSeries[] = {7, 22, 71, 224};
+
 // A 1M-triangle run takes long enough that a few runs give a steady median.
 constexpr size_t kManyTriangles = 500'000;
 constexpr int kRunsForMany = 5;
@@ -96,24 +95,44 @@ Timing time_untraced(const Scene& scene, const Plan& plan, int runs) {
   return out;
 }
 
-void print_header(const ScalingOptions& o) {
+void print_header(const ScalingOptions& o, const std::optional<std::string>& llvmpipe) {
   std::printf("pipetrace bench --scaling: an icosphere of radius 1, its centre 3 units in front of the eye (D = 1, F = 10,\n"
               "h = 0.5), Gouraud-lit by one point light and ambient (ks > 0), depth-tested; untraced, draw calls only (each\n"
               "scene and plan is built before timing); per row the median of %d runs after one warm-up run (%d for more than\n"
-              "%zu triangles); %u hardware threads. llvmpipe: Mesa's rasterizer, one thread, 1024 x 1024 (issue 6).\n\n",
+              "%zu triangles); %u hardware threads.\n",
               o.runs, std::min(o.runs, kRunsForMany), kManyTriangles, std::thread::hardware_concurrency());
+  if (llvmpipe)
+    std::printf("llvmpipe: Mesa's llvmpipe (OSMesa) drawing the same scene right after pipetrace, LP_NUM_THREADS = thr,\n"
+                "the same runs (glClear + glDrawElements + glFinish); ratio = pipetrace total / llvmpipe; covered: pixels\n"
+                "covered by pipetrace and by llvmpipe, agreeing within rim/16 + 2 (src/frame/covered.cpp). Comparator:\n"
+                "%s\n\n",
+                llvmpipe->c_str());
+  else
+    std::printf("llvmpipe: not measured (pipetrace-llvmpipe was not built: install libosmesa6-dev and rebuild)\n\n");
   std::printf("%5s %9s %4s %3s", "size", "triangles", "cull", "thr");
   for (int s = 0; s < kStageCount; ++s) std::printf(" %7s", stage_name(Stage(s)));
-  std::printf(" %8s %7s %8s %7s %9s %8s %6s\n", "total ms", "cpu ms", "Mtri/s", "Mfrag/s", "fragments", "llvmpipe", "ratio");
+  std::printf(" %8s %7s %8s %7s %9s %8s %6s %8s %8s %5s\n", "total ms", "cpu ms", "Mtri/s", "Mfrag/s", "fragments", "llvmpipe",
+              "ratio", "covered", "llvm cov", "agree");
 }
 
-void print_row(int size, size_t triangles, bool cull, int threads, const Timing& t, double llvmpipe_ms) {
+// llvmpipe's columns: its median, the ratio, both covered-pixel counts and whether they agree.
+void print_llvmpipe(const Timing& t, const Coverage& ours, const std::optional<LlvmpipeRun>& llvm) {
+  if (!llvm || !llvm->error.empty()) {
+    std::printf(" %8s %6s %8ld %8s %5s\n", "-", "-", ours.covered, "-", "-");
+    return;
+  }
+  const bool agree = coverage_agrees(ours, llvm->covered_pixels);
+  std::printf(" %8.2f %6.2f %8ld %8ld %5s\n", llvm->median_ms, t.total * 1e3 / llvm->median_ms, ours.covered,
+              llvm->covered_pixels, agree ? "yes" : "NO");
+}
+
+void print_row(int size, size_t triangles, bool cull, int threads, const Timing& t, const Coverage& ours,
+               const std::optional<LlvmpipeRun>& llvm) {
   std::printf("%5d %9zu %4s %3d", size, triangles, cull ? "on" : "off", threads);
   for (double s : t.stage) std::printf(" %7.2f", s * 1e3);
   std::printf(" %8.2f %7.2f %7.2f %8.1f %9zu", t.total * 1e3, t.cpu * 1e3, triangles / t.total / 1e6, t.fragments / t.total / 1e6,
               t.fragments);
-  if (llvmpipe_ms > 0) std::printf(" %8.1f %6.2f\n", llvmpipe_ms, t.total * 1e3 / llvmpipe_ms);
-  else std::printf(" %8s %6s\n", "-", "-");
+  print_llvmpipe(t, ours, llvm);
   std::fflush(stdout);
 }
 
@@ -159,14 +178,16 @@ ScalingOptions scaling_options(int runs, const std::string& sizes) {
 }
 
 int run_scaling_bench(const ScalingOptions& options) {
-  print_header(options);
-  // One thread, as llvmpipe was timed, and then every thread the machine has.
+  const std::optional<std::string> llvmpipe = find_llvmpipe();
+  print_header(options, llvmpipe);
+  // One thread, and then every thread the machine has; llvmpipe on as many (LP_NUM_THREADS).
   std::vector<int> thread_counts{1};
   if (pipeline_threads() > 1) thread_counts.push_back(pipeline_threads());
+  std::string renderer;
   for (int size : options.sizes)
-    for (const SeriesRow& row : kSeries)
+    for (int frequency : kSeries)
       for (bool cull : {true, false}) {
-        const Scene scene = bench_sphere_scene(row.frequency, cull, size);
+        const Scene scene = bench_sphere_scene(frequency, cull, size);
         Plan plan = make_plan(scene);
         // The issue's scene is depth-tested, as llvmpipe's is. The planner would leave the test
         // out for one closed convex object with culling (seed 000) where it can prove the
@@ -174,13 +195,21 @@ int run_scaling_bench(const ScalingOptions& options) {
         plan.depth_test = true;
         const size_t triangles = scene.polygon_count();
         const int runs = triangles > kManyTriangles ? std::min(options.runs, kRunsForMany) : options.runs;
-        const double llvmpipe = size == kLlvmpipeSize ? (cull ? row.llvmpipe_cull_ms : row.llvmpipe_nocull_ms) : 0.0;
+        // The covered pixels, from one more run outside the timed ones (any thread count draws the same image).
+        Recorder off;
+        const Coverage ours = coverage(run_pipeline(scene, plan, off).frame);
         for (int threads : thread_counts) {
           set_pipeline_threads(threads);
-          print_row(size, triangles, cull, threads, time_untraced(scene, plan, runs), llvmpipe);
+          const Timing t = time_untraced(scene, plan, runs);
+          std::optional<LlvmpipeRun> llvm;
+          if (llvmpipe) llvm = run_llvmpipe(*llvmpipe, frequency, cull, size, runs, threads);
+          if (llvm && !llvm->error.empty()) std::fprintf(stderr, "pipetrace bench: llvmpipe not measured: %s\n", llvm->error.c_str());
+          if (llvm && llvm->error.empty()) renderer = llvm->renderer;
+          print_row(size, triangles, cull, threads, t, ours, llvm);
         }
       }
   set_pipeline_threads(0);
+  if (!renderer.empty()) std::printf("\nllvmpipe's GL_RENDERER: %s\n", renderer.c_str());
   return 0;
 }
 

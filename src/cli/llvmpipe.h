@@ -1,0 +1,23 @@
+// bench --scaling's llvmpipe column: runs the comparator pipetrace-llvmpipe (src/llvmpipe/) as a
+// child process on one bench row and reads its line of JSON.
+#pragma once
+#include <optional>
+#include <string>
+
+namespace pt {
+
+// Where pipetrace-llvmpipe is: $PIPETRACE_LLVMPIPE if set, else beside this executable
+// (/proc/self/exe's folder); nullopt when it is not there (built without OSMesa).
+std::optional<std::string> find_llvmpipe();
+
+struct LlvmpipeRun {
+  double median_ms = 0, min_ms = 0, max_ms = 0;  // the timed draws (glClear + glDrawElements + glFinish)
+  long covered_pixels = 0;
+  std::string renderer;  // GL_RENDERER
+  std::string error;     // empty when it ran; else what went wrong, and the times are not set
+};
+
+// Runs `exe` on bench_sphere_scene(frequency, cull, size) with LP_NUM_THREADS = threads.
+LlvmpipeRun run_llvmpipe(const std::string& exe, int frequency, bool cull, int size, int runs, int threads);
+
+}  // namespace pt
