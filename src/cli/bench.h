@@ -4,6 +4,7 @@
 
 #include "bench/timing.h"
 #include "plan/plan.h"
+#include "scene/bench_sphere.h"  // the scene of one row
 #include "scene/scene.h"
 
 namespace pt {
@@ -22,7 +23,4 @@ struct ScalingOptions {
 // `sizes` as given on the command line ("256,512,1024"; empty for the default); InputError if bad.
 ScalingOptions scaling_options(int runs, const std::string& sizes);
 int run_scaling_bench(const ScalingOptions& options);
-
-// The scene of one row: an icosphere of `frequency` (20 f^2 triangles) on a size x size image.
-Scene bench_sphere_scene(int frequency, bool cull, int size);
 }  // namespace pt
