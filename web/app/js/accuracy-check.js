@@ -69,17 +69,51 @@ function checkMetrics(m) {
   return out;
 }
 
-function checkTime(t, at) {
+// A time's range, [fastest, slowest] in ms, around its median (null when there is no median).
+function checkRange(r, median, at) {
+  need(isVec(r, 2) && r.every(nonNeg) && r[0] <= r[1],
+    `${at} must be [fastest, slowest], two numbers 0 or more with the fastest first (it is ${quote(r)}); run pipetrace bench --accuracy again`);
+  need(median === null || (r[0] <= median && median <= r[1]),
+    `${at} is ${quote(r)}, which does not hold the median ${quote(median)}; the median lies between the fastest and the slowest run`);
+  return [r[0], r[1]];
+}
+
+// time_ms (the medians) and time_range_ms (fastest and slowest run) of a setting or of the
+// baseline timed last: the total is needed in both, a stage's time may be missing, and a stage's
+// range is checked only against a median that is there.
+function checkTime(owner, at) {
+  const t = own(owner, "time_ms"), r = own(owner, "time_range_ms");
   need(isObj(t), `${at}.time_ms must be an object`);
+  need(isObj(r), `${at}.time_range_ms must be an object of [fastest, slowest] per time (pipetrace_accuracy 2 writes one)`);
   const total = own(t, "total");
   need(isNum(total) && total > 0, `${at}.time_ms.total must be a number above 0 (it is ${quote(total)})`);
-  const stages = {};
+  const stages = {}, ranges = {};
   for (const s of STAGES) {
-    const v = own(t, s);
+    const v = own(t, s), range = own(r, s);
     need(v === undefined || nonNeg(v), `${at}.time_ms.${s} must be a number, 0 or more (it is ${quote(v)})`);
     stages[s] = v === undefined ? null : v;
+    ranges[s] = range === undefined ? null : checkRange(range, stages[s], `${at}.time_range_ms.${s}`);
   }
-  return { total, stages };
+  need(own(r, "total") !== undefined, `${at}.time_range_ms.total is missing: every time needs its fastest and slowest run`);
+  return { total, stages, range: checkRange(own(r, "total"), total, `${at}.time_range_ms.total`), ranges };
+}
+
+// How the times were taken: every field may be missing, those present have their type.
+function checkTiming(t) {
+  if (t === undefined) return {};
+  need(isObj(t), `${WHERE}: timing must be an object (method, runs, warmups, threads, buffers, order)`);
+  const out = {};
+  for (const key of ["method", "buffers", "order"]) {
+    const v = own(t, key);
+    need(v === undefined || text(v), `${WHERE}: timing.${key} must be text (it is ${quote(v)})`);
+    if (v !== undefined) out[key] = v;
+  }
+  for (const [key, least] of [["runs", 1], ["warmups", 0], ["threads", 1]]) {
+    const v = own(t, key);
+    need(v === undefined || (isInt(v) && v >= least), `${WHERE}: timing.${key} must be a whole number, ${least} or more (it is ${quote(v)})`);
+    if (v !== undefined) out[key] = v;
+  }
+  return out;
 }
 
 function checkError(e, at) {
@@ -129,16 +163,28 @@ function checkSetting(s, k) {
   need(typeof pareto === "boolean", `${at}.pareto must be true or false`);
   return {
     id, knob, value, baseline, polygons, pareto,
-    time: checkTime(own(s, "time_ms"), at),
+    time: checkTime(s, at),
     error: checkError(own(s, "error"), at),
     image: needImage(own(s, "image"), `settings[${k}].image`),
     errorImage: needImage(own(s, "error_image"), `settings[${k}].error_image`),
   };
 }
 
+// The baseline timed again after every other setting (the noise floor); null when not given.
+function checkLast(b) {
+  if (b === undefined) return null;
+  const at = `${WHERE}: baseline_timed_last`;
+  need(isObj(b), `${at} must be an object with time_ms and time_range_ms`);
+  return checkTime(b, at);
+}
+
 export function checkAccuracy(a) {
   need(isObj(a), `${WHERE}: not a JSON object`);
-  need(own(a, "pipetrace_accuracy") === 1, `${WHERE}: not a pipetrace accuracy study of format version 1 (pipetrace_accuracy is not 1)`);
+  const version = own(a, "pipetrace_accuracy");
+  need(version !== 1, `${WHERE}: pipetrace_accuracy is 1, a study made by an older pipetrace (it has no fastest and slowest runs); ` +
+    "run pipetrace bench --accuracy again to make one the viewer reads");
+  need(version === 2, `${WHERE}: not a pipetrace accuracy study of format version 2 (pipetrace_accuracy is ${quote(version)}); ` +
+    "run pipetrace bench --accuracy again");
   const scene = own(a, "scene_file");
   need(text(scene), `${WHERE}: scene_file must be text`);
   const image = own(a, "image");
@@ -161,14 +207,28 @@ export function checkAccuracy(a) {
     reference: checkReference(own(a, "reference")),
     baseline: checkBaseline(own(a, "baseline")),
     metrics: checkMetrics(own(a, "metrics")),
+    timing: checkTiming(own(a, "timing")),
+    baselineLast: checkLast(own(a, "baseline_timed_last")),
     settings,
   };
 }
 
-// The settings no other setting beats on both time and error (one at least as good on both and
-// better on one): what the pareto flags should say. Returns the ids of those whose flag disagrees.
+// Is b faster than a, or as fast? Times are compared by their ranges, not their medians: b is
+// faster only when its slowest run beat a's fastest, as fast when it is faster or the ranges
+// meet. A median ahead inside the other's spread is noise, not a win.
+export function compareTimes(b, a) {
+  const faster = b.range[1] < a.range[0];
+  return { faster, asFast: faster || (b.range[0] <= a.range[1] && a.range[0] <= b.range[1]) };
+}
+
+// The settings no other setting beats (one as fast and as right, and better in one: faster, or
+// less error): what the pareto flags should say. Returns the ids of those whose flag disagrees.
 export function paretoMismatches(settings) {
-  const beaten = (s) => settings.some((o) => o !== s && o.time.total <= s.time.total && o.error.rmse_mean <= s.error.rmse_mean &&
-    (o.time.total < s.time.total || o.error.rmse_mean < s.error.rmse_mean));
+  const beats = (b, a) => {
+    const { faster, asFast } = compareTimes(b.time, a.time);
+    const ea = a.error.rmse_mean, eb = b.error.rmse_mean;
+    return asFast && eb <= ea && (faster || eb < ea);
+  };
+  const beaten = (s) => settings.some((o) => o !== s && beats(o, s));
   return settings.filter((s) => s.pareto === beaten(s)).map((s) => s.id);
 }
