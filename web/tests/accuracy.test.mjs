@@ -14,23 +14,36 @@ import os from "node:os";
 import path from "node:path";
 import { chromium } from "playwright-core";
 import { ARTEFACTS, CHROMIUM_ARGS, ROOT, shot, startServer } from "./browser.mjs";
+import { checkAccuracy, paretoMismatches } from "../app/js/accuracy-check.js";
 
 const FIXTURE = path.join(ROOT, "web/tests/fixtures/accuracy");
 const study = JSON.parse(fs.readFileSync(path.join(FIXTURE, "accuracy.json"), "utf8"));
 const byId = new Map(study.settings.map((s) => [s.id, s]));
 
 // Worked out by hand from the fixture's numbers (see web/README.md for the axis rules):
-// times 2.1 .. 24 ms are more than 10x apart, so time is on a log scale from 2 (the 1-2-5 number
-// at or below 2.1) to 50 (at or above 24); errors up to 0.06 with a step of 0.02 (0.06 / 5 = 0.012,
-// rounded up to 1-2-5) give 0 .. 0.06.
+// the bars run from 2.0 ms (shading-flat's fastest run) to 26 ms (samples-4's slowest), more
+// than 10x apart, so time is on a log scale from 2 (the 1-2-5 number at or below 2.0) to 50 (at
+// or above 26); errors up to 0.06 with a step of 0.02 (0.06 / 5 = 0.012, rounded up to 1-2-5)
+// give 0 .. 0.06.
 const X_LOG = { lo: 2, hi: 50 };
 const Y_LIN = { lo: 0, hi: 0.06 };
 const X_TICKS = ["2", "5", "10", "20", "50"];
 const Y_TICKS = ["0", "0.02", "0.04", "0.06"];
-// The front, by hand: sorted by time, each of these has less error than every faster setting.
-// interpolation-affine (3.1 ms, 0.041) and arithmetic-float (3.4, 0.031) lose to the baseline
-// (3.0, 0.030), tessellation-16 (9.5, 0.022) to shading-phong (4.5, 0.018).
-const FRONT = ["shading-flat", "depth-unorm16", "baseline", "shading-phong", "samples-4"];
+// The front, by hand, by the range rule (b beats a when b is as fast, its range meeting a's or
+// wholly before it, with no more error, and faster or with less error):
+// - depth-unorm16 (median 2.9, runs 2.7-3.2, error 0.045): its median is ahead of the
+//   baseline's (3.0, runs 2.85-3.3, 0.030), but the ranges meet (2.85 <= 3.2), so it is not
+//   faster, only as fast, and the baseline has less error: beaten, pareto false. (By the medians
+//   alone it would be on the front: nothing both faster and as right.)
+// - interpolation-affine (3.1, 2.95-3.5, 0.041): meets the baseline's range; beaten by it.
+// - arithmetic-float (3.4, 3.3-3.6, 0.031): its fastest run equals the baseline's slowest, 3.3:
+//   the ranges meet at that end, so the baseline (0.030 < 0.031) beats it.
+// - tessellation-16 (9.5, 9.1-10.4, 0.022): shading-phong's slowest run, 4.8, beats its fastest,
+//   9.1, and 0.018 <= 0.022: beaten.
+// - shading-flat (2.0-2.2) meets no range and nothing is faster; the baseline meets only
+//   settings with more error; shading-phong is beaten by nothing with error <= 0.018 that is as
+//   fast; samples-4 has the least error of all: these four are the front.
+const FRONT = ["shading-flat", "baseline", "shading-phong", "samples-4"];
 // By hand: the ids by RMSE mean, smallest first, and by total time.
 const BY_RMSE = ["samples-4", "shading-phong", "tessellation-16", "baseline", "arithmetic-float", "interpolation-affine", "depth-unorm16", "shading-flat"];
 const BY_TIME = ["shading-flat", "depth-unorm16", "baseline", "interpolation-affine", "arithmetic-float", "shading-phong", "tessellation-16", "samples-4"];
@@ -78,6 +91,28 @@ after(async () => {
   if (tmp) fs.rmSync(tmp, { recursive: true, force: true });
 });
 
+// The Pareto rule on made-up settings, worked out by hand. Each is [id, median, fastest,
+// slowest, error, the flag the rule gives].
+const ruleCase = ([id, median, lo, hi, e, pareto]) => ({ id, pareto, time: { total: median, range: [lo, hi] }, error: { rmse_mean: e } });
+test("the Pareto rule compares times by their ranges, worked out by hand", () => {
+  const flags = (list) => paretoMismatches(list.map(ruleCase));
+  // a's median (1.0) is ahead of b's (1.1), but a's runs 0.9-1.3 meet b's 1.0-1.2: b is as fast
+  // and has less error, so b beats a. c (1.4-1.6) is slower than b for certain (1.2 < 1.4) with
+  // the same error: beaten. d meets a (1.25 <= 1.3) and c, with less error than either, so it
+  // beats them too; b is faster than d (1.2 < 1.25) but has more error: d stays.
+  const sets = [["a", 1.0, 0.9, 1.3, 0.02, false], ["b", 1.1, 1.0, 1.2, 0.01, true], ["c", 1.5, 1.4, 1.6, 0.01, false],
+    ["d", 1.3, 1.25, 1.5, 0.005, true]];
+  assert.deepEqual(flags(sets), []);
+  // By the medians alone a would be on the front (nothing is faster): flagged so, it disagrees.
+  assert.deepEqual(flags(sets.map((c) => (c[0] === "a" ? [...c.slice(0, 5), true] : c))), ["a"]);
+  // Ranges that meet with the same error: neither beats the other, both stay; ranges that only
+  // touch (2 = 2) meet too.
+  assert.deepEqual(flags([["p", 1.5, 1, 2, 0.03, true], ["q", 2.2, 2, 2.5, 0.03, true]]), []);
+  assert.deepEqual(flags([["p", 1.5, 1, 2, 0.03, false], ["q", 2.2, 2, 2.5, 0.02, true]]), []);
+  // Apart (2 < 2.01): the faster one with the same error wins.
+  assert.deepEqual(flags([["p", 1.5, 1, 2, 0.03, true], ["q", 2.2, 2.01, 2.5, 0.03, false]]), []);
+});
+
 const translate = (t) => {
   const m = /^translate\(([-0-9.e]+) ([-0-9.e]+)\)$/.exec(t);
   assert.ok(m, t);
@@ -92,13 +127,9 @@ test("the plot: one point per setting on the axes worked out by hand, the Pareto
   assert.equal(await page.locator("#message").isHidden(), true);
   assert.equal(await page.locator("#acc-plot").getAttribute("data-x-scale"), "log");
 
-  // The fixture's flags say what the hand-worked front says (and a second method agrees: no
-  // other setting is at least as fast and as accurate).
+  // The fixture's flags say what the hand-worked front says, and the viewer's check agrees.
   assert.deepEqual(study.settings.filter((s) => s.pareto).map((s) => s.id).sort(), [...FRONT].sort());
-  for (const s of study.settings) {
-    const beaten = study.settings.some((o) => o !== s && o.time_ms.total <= s.time_ms.total && o.error.rmse_mean <= s.error.rmse_mean);
-    assert.equal(!beaten, s.pareto, s.id);
-  }
+  assert.deepEqual(paretoMismatches(checkAccuracy(study).settings), []);
 
   const area = await page.locator("#acc-plot rect.plot-area").evaluate((r) => ["x", "y", "width", "height"].map((k) => Number(r.getAttribute(k))));
   const [X0, Y0, W, H] = area;
@@ -112,6 +143,45 @@ test("the plot: one point per setting on the axes worked out by hand, the Pareto
   for (const p of points) near(translate(p.t), at(byId.get(p.id)), p.id);
   // The extremes by hand: shading-flat (2.1 ms, 0.06) at the top, samples-4 (24 ms) near the right.
   near(translate(points.find((p) => p.id === "shading-flat").t), [X0 + (W * Math.log(1.05)) / Math.log(25), Y0], "shading-flat");
+
+  // Each point's bar, fastest to slowest run, through the same axis, in the point's colour.
+  const xAt = (ms) => X0 + (W * Math.log(ms / X_LOG.lo)) / Math.log(X_LOG.hi / X_LOG.lo);
+  const bars = await page.locator("#acc-plot g.range").evaluateAll((n) => n.map((g) => ({ id: g.dataset.id, stroke: g.getAttribute("stroke"),
+    lines: [...g.querySelectorAll("line")].map((l) => ["x1", "x2", "y1", "y2"].map((k) => Number(l.getAttribute(k)))) })));
+  assert.equal(bars.length, study.settings.length);
+  for (const b of bars) {
+    const s = byId.get(b.id), [lo, hi] = s.time_range_ms.total, y = at(s)[1];
+    const [bar, end0, end1] = b.lines;
+    near([bar[0], bar[2]], [xAt(lo), y], `${b.id}'s bar starts at its fastest run`);
+    near([bar[1], bar[3]], [xAt(hi), y], `${b.id}'s bar ends at its slowest run`);
+    near([end0[0], end1[0]], [xAt(lo), xAt(hi)], `${b.id}'s end ticks`);
+    assert.ok(end0[2] < y && end0[3] > y && end1[2] < y && end1[3] > y, `${b.id}'s end ticks cross the bar`);
+    assert.equal(b.stroke, points.find((p) => p.id === b.id).fill, `${b.id}'s bar has its point's colour`);
+    assert.ok(bar[0] >= X0 - 0.02 && bar[1] <= X0 + W + 0.02, `${b.id}'s bar is inside the axis`);
+  }
+  // Two bars by hand, with the plot area at x 84, width 612, y 22, height 330:
+  // shading-flat from 2.0 ms, the axis's left end, to 2.2 ms: 84 + 612 ln(1.1) / ln(25) = 102.12,
+  // at the top (0.06); samples-4 from 23 ms, 84 + 612 ln(11.5) / ln(25) = 548.36, to 26 ms,
+  // 84 + 612 ln(13) / ln(25) = 571.67, at 22 + 330 (1 - 0.012 / 0.06) = 286.
+  assert.deepEqual(area, [84, 22, 612, 330]);
+  const bar = (id) => bars.find((b) => b.id === id).lines[0];
+  near([bar("shading-flat")[0], bar("shading-flat")[1]], [84, 102.12], "shading-flat's bar");
+  assert.equal(bar("shading-flat")[2], 22);
+  near([bar("samples-4")[0], bar("samples-4")[1]], [548.36, 571.67], "samples-4's bar");
+  assert.equal(bar("samples-4")[2], 286);
+  // Under the marks: the bars come first in the SVG.
+  assert.ok(await page.locator("#acc-plot").evaluate((p) =>
+    p.querySelector(".ranges").compareDocumentPosition(p.querySelector(".points")) === 4)); // Node.DOCUMENT_POSITION_FOLLOWING
+  // The baseline timed last: hollow, 2.8 to 3.4 ms with its median 3.05, just below the baseline.
+  const last = await page.locator("#acc-plot g.baseline-last").evaluate((g) => ({
+    bar: ["x1", "x2", "y1"].map((k) => Number(g.querySelector("line.bar").getAttribute(k))),
+    median: ["cx", "cy"].map((k) => Number(g.querySelector("circle.median").getAttribute(k))), title: g.querySelector("title").textContent }));
+  near([last.bar[0], last.bar[1]], [xAt(2.8), xAt(3.4)], "the baseline timed last's bar");
+  near([last.median[0], last.median[1]], [xAt(3.05), last.bar[2]], "the baseline timed last's median");
+  const baseY = at(byId.get("baseline"))[1];
+  assert.ok(last.bar[2] > baseY && last.bar[2] < baseY + 20, `the baseline timed last sits just below the baseline (${last.bar[2]}, ${baseY})`);
+  assert.match(last.title, /timed again after every other setting: 3\.05 ms \(2\.8-3\.4\)/);
+  assert.match(await page.locator("#acc-plot .axis-title").first().textContent(), /the median .*bars: fastest to slowest run; log scale/);
 
   // A colour and a shape per knob: the same within a knob, a different pair for every knob.
   const knobs = new Map();
@@ -148,7 +218,7 @@ test("the plot: one point per setting on the axes worked out by hand, the Pareto
   // Hovering, or focusing, a point says its knob, value, time and errors.
   await page.hover('#acc-plot g.point[data-id="shading-flat"]');
   const hover = await page.locator("#acc-readout").textContent();
-  for (const part of ["shading = flat", "2.1 ms", "RMSE 0.06 (R 0.055, G 0.065, B 0.06)", "max 0.53", "coverage wrong 41 px", "highlight -0.33", "Pareto"])
+  for (const part of ["shading = flat", "2.1 ms (2-2.2)", "RMSE 0.06 (R 0.055, G 0.065, B 0.06)", "max 0.53", "coverage wrong 41 px", "highlight -0.33", "Pareto"])
     assert.ok(hover.includes(part), `${part} in ${hover}`);
   await page.focus('#acc-plot g.point[data-id="tessellation-16"]');
   const focus = await page.locator("#acc-readout").textContent();
@@ -170,13 +240,36 @@ test("the table shows every setting's numbers as the JSON has them and sorts by 
     const numbers = { total: s.time_ms.total, rmse: e.rmse_mean, "rmse-r": e.rmse[0], "rmse-g": e.rmse[1], "rmse-b": e.rmse[2], max: e.max_mean,
       coverage: e.coverage_wrong, "depth-order": e.depth_order_wrong, highlight: e.highlight.difference, polygons: s.polygons };
     for (const st of ["world", "eye", "cull", "clip", "screen", "raster", "depth", "shade"]) numbers[`ms-${st}`] = s.time_ms[st];
-    for (const [col, v] of Object.entries(numbers))
-      assert.deepEqual(cells[s.id][col], [String(v), String(Number(v.toPrecision(6)))], `${s.id} ${col}`);
+    const six = (v) => String(Number(v.toPrecision(6)));
+    for (const [col, v] of Object.entries(numbers)) {
+      // The total has its fastest and slowest run beside it: "3 (2.85-3.3)".
+      const [lo, hi] = s.time_range_ms.total;
+      const words = col === "total" ? `${six(v)} (${six(lo)}-${six(hi)})` : six(v);
+      assert.deepEqual(cells[s.id][col], [String(v), words], `${s.id} ${col}`);
+    }
     assert.equal(cells[s.id].knob[1], s.knob);
     assert.equal(cells[s.id].value[1], String(s.value));
     assert.equal(cells[s.id].pareto[1], s.pareto ? "yes" : "no");
     assert.equal(Object.keys(cells[s.id]).length, Object.keys(numbers).length + 3, s.id);
   }
+  // Two by hand, and the baseline timed last in a row of its own under the settings.
+  assert.equal(cells.baseline.total[1], "3 (2.85-3.3)");
+  assert.equal(cells["samples-4"].total[1], "24 (23-26)");
+  const last = page.locator('#acc-table tfoot tr[data-key="baseline-timed-last"]');
+  assert.equal(await last.locator("th").textContent(), "baseline, timed last");
+  assert.equal(await last.locator('td[data-col="total"]').textContent(), "3.05 (2.8-3.4)");
+  assert.equal(await last.locator('td[data-col="ms-shade"]').textContent(), "1");
+  assert.equal(await last.locator('td[data-col="value"]').textContent(), "timed last");
+
+  // The facts: how the times were taken (the file's sentence and the threads), the baseline's
+  // knobs by name, and its two timings.
+  const fact = (k) => page.locator(`#acc-facts [data-fact="${k}"]`).textContent();
+  const runs = await fact("runs");
+  assert.ok(runs.startsWith(study.timing.method), runs);
+  assert.match(runs, /; 1 thread;/);
+  assert.equal(await fact("baseline"), "baseline: shading gouraud, interpolation perspective, arithmetic exact, samples 1, tessellation 8, depth float32");
+  assert.equal(await fact("baseline-last"), "the baseline timed first 3 ms (2.85-3.3), timed again after every other setting 3.05 ms (2.8-3.4)");
+
   const order = () => page.locator("#acc-table tbody tr").evaluateAll((n) => n.map((tr) => tr.dataset.key));
   assert.deepEqual(await order(), study.settings.map((s) => s.id));
 
@@ -228,6 +321,12 @@ async function expectSelected(p, id) {
     assert.equal(await p.locator(`#acc-image-${k}`).evaluate((img) => img.naturalWidth), study.image.width, k);
   assert.equal(await p.locator("#acc-selected-title").textContent(), s.baseline ? "baseline" : `${s.knob} = ${s.value}`);
   assert.equal(await p.locator('#acc-selected-facts [data-fact="rmse"] .num').first().getAttribute("title"), String(s.error.rmse_mean));
+  // The time with its range, and each stage's: "3 ms (2.85-3.3) ...; world 0.05 (0.045-0.06), ...".
+  const time = await p.locator('#acc-selected-facts [data-fact="time"]').textContent();
+  const six = (v) => String(Number(v.toPrecision(6)));
+  const r = s.time_range_ms;
+  assert.ok(time.startsWith(`${six(s.time_ms.total)} ms (${six(r.total[0])}-${six(r.total[1])})`), time);
+  assert.ok(time.includes(`world ${six(s.time_ms.world)} (${six(r.world[0])}-${six(r.world[1])})`), time);
 }
 
 test("clicking a point or a row selects it: its picture beside the reference and its error picture, in the address and restored on load", async () => {
@@ -282,13 +381,31 @@ test("a hostile or broken accuracy.json shows a message, runs nothing and reads 
     duplicate: (a) => { a.settings[4].id = a.settings[0].id; },
     wrongtype: (a) => { a.settings[5].time_ms.total = "2.9"; },
     list: (a) => { a.settings = { 0: a.settings[0] }; },
-    version: (a) => { a.pipetrace_accuracy = 2; },
+    version: (a) => { a.pipetrace_accuracy = 1; },
+    future: (a) => { a.pipetrace_accuracy = 3; },
+    backwards: (a) => { a.settings[2].time_range_ms.total = [2, 1]; },
+    rangetext: (a) => { a.settings[3].time_range_ms.total = "2.95-3.5"; },
+    outside: (a) => { a.settings[1].time_range_ms.total = [2.15, 2.2]; },
+    norange: (a) => { delete a.settings[0].time_range_ms; },
+    stagerange: (a) => { a.settings[4].time_range_ms.raster = [1.3, "1.5"]; },
+    last: (a) => { a.baseline_timed_last.time_range_ms.total = [3.1, 3.4]; },
+    threads: (a) => { a.timing.threads = "1"; },
+    method: (a) => { a.timing.method = { evil: true }; },
   };
   const expect = {
     passwd: /settings\[1\]\.image must be a PNG file name.*"\.\.\/\.\.\/etc\/passwd\.png"/, errorimage: /settings\[3\]\.error_image must be a PNG file name/,
     reference: /reference\.image must be a PNG file name/, scriptid: /settings\[2\]\.id must be lower-case letters/,
     duplicate: /settings\[4\]\.id "baseline" is used twice/, wrongtype: /settings\[5\]\.time_ms\.total must be a number above 0 \(it is "2\.9"\)/,
-    list: /settings must be a list/, version: /not a pipetrace accuracy study of format version 1/, notjson: /accuracy\.json: not valid JSON/,
+    list: /settings must be a list/, notjson: /accuracy\.json: not valid JSON/,
+    version: /pipetrace_accuracy is 1, a study made by an older pipetrace.*run pipetrace bench --accuracy again/,
+    future: /not a pipetrace accuracy study of format version 2 \(pipetrace_accuracy is 3\)/,
+    backwards: /settings\[2\]\.time_range_ms\.total must be \[fastest, slowest\].*\(it is \[2,1\]\)/,
+    rangetext: /settings\[3\]\.time_range_ms\.total must be \[fastest, slowest\].*\(it is "2\.95-3\.5"\)/,
+    outside: /settings\[1\]\.time_range_ms\.total is \[2\.15,2\.2\], which does not hold the median 2\.1/,
+    norange: /settings\[0\]\.time_range_ms must be an object/,
+    stagerange: /settings\[4\]\.time_range_ms\.raster must be \[fastest, slowest\]/,
+    last: /baseline_timed_last\.time_range_ms\.total is \[3\.1,3\.4\], which does not hold the median 3\.05/,
+    threads: /timing\.threads must be a whole number, 1 or more \(it is "1"\)/, method: /timing\.method must be text/,
   };
   const write = (name, text) => {
     fs.mkdirSync(path.join(dir, "hostile", name), { recursive: true });

@@ -1,11 +1,14 @@
 // The accuracy study's scatter plot (SVG): error (RMSE, mean of R, G, B) against time per frame,
-// one point per setting, coloured and shaped by its knob, the baseline ringed, and the Pareto
+// one point per setting at its median time, coloured and shaped by its knob, with a bar from its
+// fastest to its slowest run under it, the baseline ringed (and its second timing, after every
+// other setting, as a hollow bar just below it: the noise floor), and the Pareto
 // front (the settings no other beats on both) as a step line: from each front point the line
 // runs right at its error to the next point's time, then down to it. Read as: with this much
 // time, this is the least error any setting reaches.
 //
 // The axes (web/README.md says the same, and the accuracy test recomputes them from it):
-// time is on a log scale when the largest time is more than 10 times the smallest, from the
+// time runs over every bar, from the fastest run of any setting to the slowest. It is on a log
+// scale when the slowest is more than 10 times the fastest, from the
 // largest 1-2-5 number (1, 2, 5 times a power of ten) at or below the smallest time to the
 // smallest one at or above the largest; else linear from and to multiples of a 1-2-5 step about
 // a fifth of the range. Error is linear from 0 to the first multiple of a 1-2-5 step about a
@@ -119,15 +122,41 @@ export function marker(style) {
 export function legendSwatch(style, what) {
   const box = svg("svg", { class: "swatch-svg", viewBox: "-10 -10 20 20", width: "18", height: "18", "aria-hidden": "true" });
   if (what === "front") box.append(svg("path", { class: "pareto-front", d: "M-9,-5H2V6" }));
+  else if (what === "range") box.append(svg("path", { class: "range-swatch", d: "M-9,0H9M-9,-4V4M9,-4V4" }));
+  else if (what === "last") box.append(svg("path", { class: "last-swatch", d: "M-9,0H9M-9,-4V4M9,-4V4" }), svg("circle", { class: "last-swatch", r: "3.5" }));
   else if (what === "baseline") box.append(svg("circle", { class: "baseline-ring", r: "8" }));
   else box.append(marker(style));
   return box;
 }
 
+const TICK = 4; // half the height of a bar's end ticks
+const BELOW = 11; // the baseline timed last sits this far below the baseline's point
+
+// A bar from fastest to slowest at height y: a thin line with a tick at each end.
+function rangeBar(cls, x0, x1, y, attrs) {
+  return svg("g", { class: cls, ...attrs },
+    svg("line", { class: "bar", x1: x0, x2: x1, y1: y, y2: y }),
+    svg("line", { class: "end", x1: x0, x2: x0, y1: r2(y - TICK), y2: r2(y + TICK) }),
+    svg("line", { class: "end", x1: x1, x2: x1, y1: r2(y - TICK), y2: r2(y + TICK) }));
+}
+
+// The baseline timed again after every other setting: its bar, hollow, just below the baseline's
+// point (the same error; set apart only so both can be seen), and a hollow circle at its median.
+function lastBar(last, base, x, y) {
+  const at = r2(y(base.error.rmse_mean) + BELOW);
+  const words = `the baseline timed again after every other setting: ${fmt(last.total)} ms (${fmt(last.range[0])}-${fmt(last.range[1])})`;
+  const g = rangeBar("baseline-last", x(last.range[0]), x(last.range[1]), at, { "data-median": String(last.total) });
+  g.append(svg("circle", { class: "median", cx: x(last.total), cy: at, r: "3.5" }), svg("title", {}, words));
+  return g;
+}
+
 // The plot. settings: checked settings; styles: knobStyles(settings); describe(s): a point's words;
-// onPick(id) selects a setting; onHover(id | null) says which point the pointer or focus is on.
-export function accuracyPlot({ settings, styles, describe, onPick, onHover }) {
-  const xa = timeAxis(settings.map((s) => s.time.total));
+// last: the baseline timed last (its time, or null); onPick(id) selects a setting; onHover(id |
+// null) says which point the pointer or focus is on.
+export function accuracyPlot({ settings, styles, describe, last, onPick, onHover }) {
+  const base = settings.find((s) => s.baseline);
+  const shownLast = last && base ? last : null;
+  const xa = timeAxis([...settings, ...(shownLast ? [{ time: shownLast }] : [])].flatMap((s) => s.time.range));
   const ya = errorAxis(settings.map((s) => s.error.rmse_mean));
   const x = (v) => r2(place(xa, v, AREA.x, AREA.x + AREA.w));
   const y = (v) => r2(place(ya, v, AREA.y + AREA.h, AREA.y));
@@ -144,7 +173,7 @@ export function accuracyPlot({ settings, styles, describe, onPick, onHover }) {
       svg("line", { x1: left - 5, x2: left, y1: y(v), y2: y(v) }),
       svg("text", { x: left - 8, y: y(v) + 4, "text-anchor": "end" }, fmt(v)))),
     svg("text", { class: "axis-title", x: AREA.x + AREA.w / 2, y: VIEW.h - 14, "text-anchor": "middle" },
-      `time per frame, ms (total of all stages${xa.log ? "; log scale" : ""})`),
+      `time per frame, ms: the median (total of all stages); bars: fastest to slowest run${xa.log ? "; log scale" : ""}`),
     svg("text", { class: "axis-title", x: 16, y: AREA.y + AREA.h / 2, "text-anchor": "middle", transform: `rotate(-90 16 ${AREA.y + AREA.h / 2})` },
       "error: RMSE, mean of R, G, B"));
 
@@ -155,6 +184,12 @@ export function accuracyPlot({ settings, styles, describe, onPick, onHover }) {
     steps.push(`${x(s.time.total)},${y(s.error.rmse_mean)}`);
   });
   const line = front.length ? svg("polyline", { class: "pareto-front", points: steps.join(" "), "data-ids": front.map((s) => s.id).join(" ") }) : null;
+
+  // The bars go under every mark, so no bar hides a point.
+  const bars = svg("g", { class: "ranges" },
+    settings.map((s) => rangeBar("range", x(s.time.range[0]), x(s.time.range[1]), y(s.error.rmse_mean),
+      { "data-id": s.id, stroke: styles.get(s.knob).colour })),
+    shownLast ? lastBar(shownLast, base, x, y) : null);
 
   const points = new Map();
   const layer = svg("g", { class: "points" });
@@ -185,7 +220,7 @@ export function accuracyPlot({ settings, styles, describe, onPick, onHover }) {
     "aria-label": `error against time, one point per setting${xa.log ? "; time on a log scale" : ""}`,
     "data-x-scale": xa.log ? "log" : "linear" },
   svg("rect", { class: "plot-area", x: AREA.x, y: AREA.y, width: AREA.w, height: AREA.h }),
-  axes, line, layer);
+  axes, bars, line, layer);
 
   return {
     node,

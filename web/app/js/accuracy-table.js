@@ -1,5 +1,6 @@
 // The accuracy study's table: one row per setting (its knob, value, time per stage, errors,
-// whether it is on the Pareto front), sorted by a click on a column's header (again: the other
+// whether it is on the Pareto front; the total with its fastest and slowest run beside it), and
+// under them the baseline timed again after every other setting (the noise floor). Sorted by a click on a column's header (again: the other
 // way). Each row starts with a button that selects the setting, so the keyboard reaches every row.
 import { el } from "./dom.js";
 import { num } from "./format.js";
@@ -16,16 +17,19 @@ const byValue = (a, b) => {
 
 const numberCell = (v) => num(v);
 const textCell = (v) => (typeof v === "number" ? num(v) : el("span", {}, String(v)));
+// The median, and beside it the range it comes from: "3 (2.85-3.3)".
+const totalCell = (t) => [num(t.total), " (", num(t.range[0]), "-", num(t.range[1]), ")"];
 
 // The columns: key (for data-col and sorting), head, group (the header row above), title, get(s).
 function columns(study) {
   const m = study.metrics;
   const ms = `time per frame in ms, the median of ${study.runs} run${study.runs === 1 ? "" : "s"}`;
+  const range = "; in brackets the fastest and the slowest run";
   return [
     { key: "knob", head: "knob", get: (s) => s.knob, cell: textCell },
     { key: "value", head: "value", get: (s) => s.value, cell: textCell },
     { key: "polygons", head: "polygons", get: (s) => s.polygons, cell: numberCell, title: "polygons drawn" },
-    { key: "total", head: "total", group: "time, ms", get: (s) => s.time.total, cell: numberCell, title: `total ${ms}` },
+    { key: "total", head: "total", group: "time, ms", get: (s) => s.time.total, cell: (v, s) => totalCell(s.time), title: `total ${ms}${range}` },
     ...STAGES.map((st) => ({ key: `ms-${st}`, head: st, group: "time, ms", get: (s) => s.time.stages[st], cell: numberCell, title: `${st} stage: ${ms}` })),
     { key: "rmse", head: "mean", group: "RMSE", get: (s) => s.error.rmse_mean, cell: numberCell, title: m.rmse },
     ...["R", "G", "B"].map((c, k) => ({ key: `rmse-${c.toLowerCase()}`, head: c, group: "RMSE", get: (s) => s.error.rmse[k], cell: numberCell, title: m.rmse })),
@@ -38,6 +42,20 @@ function columns(study) {
   ];
 }
 
+// The baseline timed last, as a row under the settings (not sorted with them, not selectable):
+// its times in their columns, and in place of the errors what it is. Null when there is none.
+function lastRow(study, cols) {
+  const base = study.settings.find((s) => s.baseline);
+  if (!study.baselineLast || !base) return null;
+  const row = { ...base, value: "timed last", time: study.baselineLast };
+  const timed = cols.filter((c) => c.group === "time, ms" || ["knob", "value", "polygons"].includes(c.key));
+  return el("tfoot", {}, el("tr", { "data-key": "baseline-timed-last", class: "baseline-last" },
+    el("th", { scope: "row" }, "baseline, timed last"),
+    timed.map((c) => el("td", { "data-col": c.key }, c.cell(c.get(row), row))),
+    el("td", { class: "range-note", colspan: String(cols.length - timed.length) },
+      "the baseline timed again after every other setting: how far its two times differ is the noise")));
+}
+
 // study: checked accuracy.json; onSelect(id).
 export function accuracyTable({ study, onSelect }) {
   const cols = columns(study);
@@ -48,7 +66,7 @@ export function accuracyTable({ study, onSelect }) {
       el("th", { scope: "row" }, button),
       cols.map((c) => {
         const v = c.get(s);
-        return el("td", { "data-col": c.key, class: c.key === "highlight" && v < 0 ? "negative" : null }, c.cell(v));
+        return el("td", { "data-col": c.key, class: c.key === "highlight" && v < 0 ? "negative" : null }, c.cell(v, s));
       }));
     tr.addEventListener("click", (e) => {
       if (!e.target.closest("button, a, input")) onSelect(s.id);
@@ -56,6 +74,7 @@ export function accuracyTable({ study, onSelect }) {
     return { s, order, tr, button };
   });
   const tbody = el("tbody", {}, rows.map((r) => r.tr));
+  const tfoot = lastRow(study, cols);
 
   // The sort: a column's key and +1 (up) or -1 (down); none at first (the file's order).
   let sort = { key: null, dir: 1 };
@@ -87,7 +106,7 @@ export function accuracyTable({ study, onSelect }) {
   }
 
   const table = el("table", { class: "records accuracy-table", id: "acc-table" },
-    el("caption", {}, "Every setting (click a header to sort, a row to select it)"), thead, tbody);
+    el("caption", {}, "Every setting (click a header to sort, a row to select it)"), thead, tbody, tfoot);
   return {
     node: el("div", { class: "table-wrap" }, table),
     // The ids in the order the rows are shown.

@@ -13,10 +13,24 @@ const $ = (id) => document.getElementById(id);
 
 const label = (s) => (s.baseline ? "baseline" : `${s.knob} = ${s.value}`);
 
+// "3 ms (2.85-3.3)": a median and, beside it, the fastest and slowest run.
+export const timeWords = (t) => `${fmt(t.total)} ms (${fmt(t.range[0])}-${fmt(t.range[1])})`;
+
+// "shading gouraud, interpolation perspective, ...": the baseline's knobs by name.
+const baselineWords = (study) => study.baseline.map((b) => `${b.knob} ${typeof b.value === "number" ? fmt(b.value) : b.value}`).join(", ");
+
+// How the times were taken: the file's sentence, the threads, the buffers and the order.
+function timingWords(study) {
+  const t = study.timing;
+  const runs = `the median of ${study.runs} run${study.runs === 1 ? "" : "s"} per setting, and the fastest and slowest`;
+  return [t.method || runs, t.threads !== undefined ? `${t.threads} thread${t.threads === 1 ? "" : "s"}` : null,
+    t.buffers ? `buffers ${t.buffers}` : null, t.order || null].filter(Boolean).join("; ");
+}
+
 // A point's or a row's words: its knob, value, time and errors.
 function describe(s) {
   const e = s.error;
-  return `${label(s)}: ${fmt(s.time.total)} ms; RMSE ${fmt(e.rmse_mean)} (R ${fmt(e.rmse[0])}, G ${fmt(e.rmse[1])}, B ${fmt(e.rmse[2])}); ` +
+  return `${label(s)}: ${timeWords(s.time)}; RMSE ${fmt(e.rmse_mean)} (R ${fmt(e.rmse[0])}, G ${fmt(e.rmse[1])}, B ${fmt(e.rmse[2])}); ` +
     `max ${fmt(e.max_mean)}; coverage wrong ${fmt(e.coverage_wrong)} px; depth order wrong ${fmt(e.depth_order_wrong)} px; ` +
     `highlight ${fmt(e.highlight.difference)}${s.pareto ? "; on the Pareto front" : ""}`;
 }
@@ -41,15 +55,22 @@ function facts(study) {
     el("dl", { class: "kv", id: "acc-facts" },
       el("dt", {}, "scene"), el("dd", { "data-fact": "scene" }, study.sceneFile || "—"),
       el("dt", {}, "image"), el("dd", { "data-fact": "image" }, `${study.width} × ${study.height} pixels`),
-      el("dt", {}, "timing"), el("dd", { "data-fact": "runs" }, `the median of ${study.runs} run${study.runs === 1 ? "" : "s"} per setting`),
+      el("dt", {}, "timing"), el("dd", { "data-fact": "runs" }, timingWords(study)),
       el("dt", {}, "reference"), el("dd", { "data-fact": "reference" }, r.method, ", ", num(r.rays), " rays per pixel, made in ", num(r.seconds), " s"),
-      el("dt", {}, "baseline"), el("dd", { "data-fact": "baseline" }, study.baseline.length
-        ? study.baseline.map((b, k) => [k ? " · " : "", el("span", { class: "knob" }, b.knob), " ", typeof b.value === "number" ? num(b.value) : b.value])
-        : "—"),
+      el("dt", {}, "baseline"), el("dd", { "data-fact": "baseline" }, study.baseline.length ? `baseline: ${baselineWords(study)}` : "—"),
+      lastFacts(study),
       el("dt", {}, "settings"), el("dd", { "data-fact": "settings" },
         `${study.settings.length}: each changes one knob of the baseline and is compared with the reference`)),
     metrics.length ? el("details", { class: "about" }, el("summary", {}, "What the errors mean"),
       el("dl", { class: "kv" }, metrics.map((k) => [el("dt", {}, k), el("dd", {}, study.metrics[k])]))) : null);
+}
+
+// The baseline's two timings side by side: how far apart they are is the noise floor.
+function lastFacts(study) {
+  const base = study.settings.find((s) => s.baseline);
+  if (!study.baselineLast || !base) return null;
+  return [el("dt", {}, "noise floor"), el("dd", { "data-fact": "baseline-last" },
+    `the baseline timed first ${timeWords(base.time)}, timed again after every other setting ${timeWords(study.baselineLast)}`)];
 }
 
 function legend(study, styles) {
@@ -58,6 +79,9 @@ function legend(study, styles) {
   return el("ul", { class: "acc-legend", id: "acc-legend", "aria-label": "legend" },
     [...styles].map(([knob, style]) => el("li", { "data-knob": knob }, legendSwatch(style), `${knob} (${counts.get(knob)})`)),
     study.settings.some((s) => s.baseline) ? el("li", {}, legendSwatch(null, "baseline"), "the baseline") : null,
+    el("li", {}, legendSwatch(null, "range"), "fastest to slowest run"),
+    study.baselineLast && study.settings.some((s) => s.baseline)
+      ? el("li", { id: "acc-legend-last" }, legendSwatch(null, "last"), "the baseline timed again last (drawn just below it)") : null,
     study.settings.some((s) => s.pareto) ? el("li", {}, legendSwatch(null, "front"), "Pareto front: the least error for the time") : null);
 }
 
@@ -95,6 +119,14 @@ function figure(kind, caption, W, H) {
   };
 }
 
+// A time in full: the median and range of the total, then each stage's median and range.
+function timeDetails(t) {
+  const range = (r) => (r ? [" (", num(r[0]), "-", num(r[1]), ")"] : []);
+  const stages = STAGES.filter((st) => t.stages[st] !== null);
+  return [num(t.total), " ms", ...range(t.range), ", the median (in brackets the fastest and slowest run)",
+    stages.length ? ["; ", stages.map((st, k) => [k ? ", " : "", `${st} `, num(t.stages[st]), ...range(t.ranges[st])])] : null];
+}
+
 // The selected setting: its picture, the reference, its error picture and all its numbers.
 function selectionPanel(study) {
   const W = study.width, H = study.height;
@@ -117,10 +149,8 @@ function selectionPanel(study) {
       reference.set(imageURL(study.base, study.reference.image), study.reference.image,
         `the ray-cast reference (${study.reference.image}); the mark: its brightest highlight`, h.reference_at);
       error.set(imageURL(study.base, s.errorImage), s.errorImage, `|this setting − reference| per pixel, × 4 (${s.errorImage})`, null);
-      const stages = STAGES.filter((st) => s.time.stages[st] !== null);
       clear(numbers).append(
-        el("dt", {}, "time"), el("dd", { "data-fact": "time" }, num(s.time.total), " ms", stages.length ? [" (",
-          stages.map((st, k) => [k ? ", " : "", `${st} `, num(s.time.stages[st])]), ")"] : null),
+        el("dt", {}, "time"), el("dd", { "data-fact": "time" }, timeDetails(s.time)),
         el("dt", {}, "RMSE"), el("dd", { "data-fact": "rmse" }, num(e.rmse_mean), " mean of R, G, B ", vec(e.rmse)),
         el("dt", {}, "max"), el("dd", { "data-fact": "max" }, num(e.max_mean), " mean of R, G, B ", vec(e.max)),
         el("dt", {}, "coverage wrong"), el("dd", { "data-fact": "coverage" }, num(e.coverage_wrong), " pixels"),
@@ -165,7 +195,7 @@ export function showAccuracy(study) {
     const s = byId.get(id) || byId.get(selected);
     readout.textContent = s ? `${id && id !== selected ? "" : "Selected: "}${describe(s)}` : "";
   };
-  const plot = accuracyPlot({ settings, styles, describe, onPick: (id) => select(id), onHover: showReadout });
+  const plot = accuracyPlot({ settings, styles, describe, last: study.baselineLast, onPick: (id) => select(id), onHover: showReadout });
   const table = accuracyTable({ study, onSelect: (id) => select(id) });
   const panel = selectionPanel(study);
   const warning = el("p", { class: "note warn", id: "acc-warning", role: "status", hidden: true });
