@@ -84,14 +84,41 @@ Axis time_axis(const std::vector<double>& t) {
   return {std::max(0.0, lo - pad), hi + pad, kLeft, kW - kRight, false};
 }
 
+// [fastest, slowest] of a time's total, in ms; the median at both ends where no range is given.
+std::pair<double, double> total_range(const ojson& times) {
+  const double median = times["time_ms"]["total"].get<double>();
+  const ojson* r = times.contains("time_range_ms") ? &times["time_range_ms"] : nullptr;
+  if (!r || !r->contains("total") || !(*r)["total"].is_array() || (*r)["total"].size() != 2) return {median, median};
+  return {(*r)["total"][0].get<double>(), (*r)["total"][1].get<double>()};
+}
+
+// A bar from x0 to x1 at y, with a tick at each end: a time's fastest to slowest run.
+std::string range_bar(double x0, double x1, double y, const std::string& stroke, const char* dash) {
+  std::ostringstream s;
+  s << "<path d=\"M" << x0 << " " << y << " H" << x1 << "\" stroke=\"" << stroke << "\" stroke-width=\"1.3\"" << dash << "/>"
+    << "<path d=\"M" << x0 << " " << y - 4 << " V" << y + 4 << " M" << x1 << " " << y - 4 << " V" << y + 4 << "\" stroke=\"" << stroke
+    << "\" stroke-width=\"1.3\"/>";
+  return s.str();
+}
+
 }  // namespace
 
 void write_accuracy_svg(const std::string& path, const ojson& acc) {
   const ojson& settings = acc.at("settings");
-  std::vector<double> times, errors;
-  for (const ojson& s : settings) times.push_back(s["time_ms"]["total"].get<double>()), errors.push_back(s["error"]["rmse_mean"].get<double>());
+  std::vector<double> times, errors, ends;
+  std::vector<std::pair<double, double>> ranges;
+  for (const ojson& s : settings) {
+    times.push_back(s["time_ms"]["total"].get<double>()), errors.push_back(s["error"]["rmse_mean"].get<double>());
+    ranges.push_back(total_range(s));
+    ends.push_back(ranges.back().first), ends.push_back(ranges.back().second);
+  }
   if (times.empty()) return;
-  const Axis x = time_axis(times);
+  // The baseline timed again after every other setting: its bar too, so the axis holds it.
+  const bool has_last = acc.contains("baseline_timed_last");
+  const std::pair<double, double> last = has_last ? total_range(acc["baseline_timed_last"]) : std::pair<double, double>{};
+  if (has_last) ends.push_back(last.first), ends.push_back(last.second);
+  // The time axis covers every bar's ends, not only the medians.
+  const Axis x = time_axis(ends);
   const double emax = std::max(*std::max_element(errors.begin(), errors.end()), 1e-9);
   const Axis y{0, emax * 1.1, kH - kBottom, kTop, false};
   std::ostringstream o;
@@ -105,7 +132,8 @@ void write_accuracy_svg(const std::string& path, const ojson& acc) {
     o << "<line x1=\"" << kLeft << "\" x2=\"" << kW - kRight << "\" y1=\"" << y(e) << "\" y2=\"" << y(e) << "\" stroke=\"#eee\"/>"
       << "<text x=\"" << kLeft - 6 << "\" y=\"" << y(e) + 4 << "\" text-anchor=\"end\">" << num(e) << "</text>\n";
   o << "<rect x=\"" << kLeft << "\" y=\"" << kTop << "\" width=\"" << kW - kRight - kLeft << "\" height=\"" << kH - kBottom - kTop << "\" fill=\"none\" stroke=\"#000\"/>\n";
-  o << "<text x=\"" << (kLeft + kW - kRight) / 2 << "\" y=\"" << kH - 18 << "\" text-anchor=\"middle\">time per frame, ms (median" << (x.log ? ", log scale" : "") << ")</text>\n";
+  o << "<text x=\"" << (kLeft + kW - kRight) / 2 << "\" y=\"" << kH - 18 << "\" text-anchor=\"middle\">time per frame, ms: the median; bars: fastest to slowest run" << (x.log ? " (log scale)" : "")
+    << "</text>\n";
   o << "<text transform=\"translate(20 " << (kTop + kH - kBottom) / 2 << ") rotate(-90)\" text-anchor=\"middle\">error: RMSE against the reference</text>\n";
   // The Pareto front: its points in time order, joined by steps (each is the best error so far).
   std::vector<std::pair<double, double>> front;
@@ -116,6 +144,14 @@ void write_accuracy_svg(const std::string& path, const ojson& acc) {
     o << "<path d=\"M" << x(front[0].first) << " " << y(front[0].second);
     for (size_t i = 1; i < front.size(); ++i) o << " H" << x(front[i].first) << " V" << y(front[i].second);
     o << "\" fill=\"none\" stroke=\"#444\" stroke-dasharray=\"5 3\"/>\n";
+  }
+  // The bars under the marks, in each knob's colour; the baseline timed last dashed, just below it.
+  for (size_t i = 0; i < settings.size(); ++i) {
+    o << range_bar(x(ranges[i].first), x(ranges[i].second), y(errors[i]), style_of(settings[i]["knob"]).colour, "") << "\n";
+    if (has_last && settings[i].value("baseline", false))
+      o << range_bar(x(last.first), x(last.second), y(errors[i]) + 11, "#000000", " stroke-dasharray=\"3 2\"") << "<circle cx=\""
+        << x(acc["baseline_timed_last"]["time_ms"]["total"].get<double>()) << "\" cy=\"" << y(errors[i]) + 11
+        << "\" r=\"3\" fill=\"white\" stroke=\"#000000\"/>\n";
   }
   for (size_t i = 0; i < settings.size(); ++i) {
     const ojson& s = settings[i];
@@ -130,6 +166,14 @@ void write_accuracy_svg(const std::string& path, const ojson& acc) {
   }
   o << "<path d=\"M" << kW - kRight + 12 << " " << ly << " H" << kW - kRight + 28 << "\" stroke=\"#444\" stroke-dasharray=\"5 3\"/><text x=\""
     << kW - kRight + 32 << "\" y=\"" << ly + 4 << "\">Pareto front</text>\n";
+  ly += 20;
+  o << range_bar(kW - kRight + 12, kW - kRight + 28, ly, "#444444", "") << "<text x=\"" << kW - kRight + 32 << "\" y=\"" << ly + 4
+    << "\">fastest to slowest run</text>\n";
+  if (has_last) {
+    ly += 20;
+    o << range_bar(kW - kRight + 12, kW - kRight + 28, ly, "#000000", " stroke-dasharray=\"3 2\"") << "<text x=\"" << kW - kRight + 32
+      << "\" y=\"" << ly + 4 << "\">baseline timed last</text>\n";
+  }
   o << "</svg>\n";
   std::ofstream(path) << o.str();
 }
