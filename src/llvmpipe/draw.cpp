@@ -58,10 +58,7 @@ DrawTimes time_draws(const Mesh& mesh, int runs) {
     const double t = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     if (r > 0) ms.push_back(t);  // draw 0 is the warm-up
   }
-  std::sort(ms.begin(), ms.end());
-  const size_t n = ms.size();
-  const double median = n % 2 ? ms[n / 2] : 0.5 * (ms[n / 2 - 1] + ms[n / 2]);
-  return {median, ms.front(), ms.back()};
+  return spread_of(ms);
 }
 
 long covered_pixels(int width, int height) {

@@ -2,6 +2,7 @@
 #pragma once
 #include <GL/gl.h>
 
+#include "bench/timing.h"
 #include "scene/scene.h"
 
 namespace pt::llvmpipe {
@@ -22,9 +23,7 @@ class Mesh {
   GLsizei count_ = 0;
 };
 
-struct DrawTimes {
-  double median = 0, min = 0, max = 0;  // milliseconds
-};
+using DrawTimes = Spread;  // milliseconds, as bench/timing.h reports pipetrace's runs
 
 // glClear + draw + glFinish, once untimed (warm-up: llvmpipe compiles its shaders then) and
 // then `runs` times, each timed on its own.
