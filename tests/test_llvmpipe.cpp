@@ -15,6 +15,8 @@
 namespace {
 
 const std::string kLlvmpipe = PIPETRACE_LLVMPIPE_BINARY;
+// Built without OSMesa: these cases are reported skipped, never passed (tools/deps installs it).
+const bool kNotBuilt = kLlvmpipe.empty();
 
 // The nearest any face plane of the icosphere comes to its centre: the sphere of that radius
 // lies inside the polyhedron, as the polyhedron lies inside the unit sphere it is inscribed in.
@@ -34,11 +36,7 @@ double disc_pixels(double rho, int size) { return std::tan(std::asin(rho / 3)) /
 
 }  // namespace
 
-TEST_CASE("bench llvmpipe: the comparator covers the sphere's disc, as pipetrace does") {
-  if (kLlvmpipe.empty()) {
-    MESSAGE("pipetrace-llvmpipe was not built (no OSMesa): install libosmesa6-dev and rebuild");
-    return;
-  }
+TEST_CASE("bench llvmpipe: the comparator covers the sphere's disc, as pipetrace does" * doctest::skip(kNotBuilt)) {
   Scratch s("bench-llvmpipe");
   const Run r = run_binary(kLlvmpipe, "--frequency 7 --cull on --size 256 --runs 1", s);
   REQUIRE_MESSAGE(r.code == 0, r.err);
@@ -69,8 +67,7 @@ TEST_CASE("bench llvmpipe: the comparator covers the sphere's disc, as pipetrace
   CHECK(pt::coverage_agrees(ours, llvm));
 }
 
-TEST_CASE("bench llvmpipe: a bad command line is refused with exit code 2 and the usage") {
-  if (kLlvmpipe.empty()) return;  // not built: nothing to run
+TEST_CASE("bench llvmpipe: a bad command line is refused with exit code 2 and the usage" * doctest::skip(kNotBuilt)) {
   Scratch s("bench-llvmpipe-bad");
   for (const char* args : {"--frequency 0 --cull on --size 256 --runs 1", "--frequency 7 --cull maybe --size 256 --runs 1",
                            "--frequency 7 --cull on --size 256", "--frequency 7 --cull on --size 256 --runs 1 --size 64",
