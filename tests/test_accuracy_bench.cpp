@@ -5,6 +5,7 @@
 #include <cmath>
 #include <map>
 #include <regex>
+#include <sstream>
 
 #include "cli_helpers.h"
 
@@ -159,4 +160,37 @@ TEST_CASE("lesson 13: every number its README quotes is what bench --accuracy me
     CHECK(std::abs(value - std::stod(quoted)) <= ulp / 2 + 1e-12);
   }
   CHECK(checked >= 15);
+
+  // The quoted table (tools/lesson13-numbers writes it): a row per setting, and the baseline timed
+  // last. Its errors and polygon counts are every machine's; its times are not checked.
+  const size_t from = text.find("<!-- accuracy table -->"), to = text.find("<!-- end of accuracy table -->");
+  REQUIRE(from != std::string::npos);
+  REQUIRE(to > from);
+  std::istringstream table(text.substr(from, to - from));
+  int rows = 0;
+  for (std::string line; std::getline(table, line);) {
+    std::vector<std::string> cell;
+    std::stringstream parts(line);
+    for (std::string c; std::getline(parts, c, '|');) {
+      const size_t a = c.find_first_not_of(' ');
+      cell.push_back(a == std::string::npos ? "" : c.substr(a, c.find_last_not_of(' ') - a + 1));
+    }
+    if (cell.size() < 11 || cell[1] == "knob" || cell[1].find("---") == 0) continue;
+    INFO("table row: " << line);
+    if (cell[2] == "timed last") {
+      CHECK(cell[1] == "baseline");
+      continue;
+    }
+    const std::string id = cell[2] == "timed first" ? "baseline" : cell[1] + "-" + cell[2];
+    REQUIRE(by_id.count(id));
+    const auto& e = by_id[id]["error"];
+    CHECK(std::stol(cell[3]) == by_id[id]["polygons"].get<long>());
+    CHECK(std::abs(std::stod(cell[5]) - e["rmse_mean"].get<double>()) <= 0.5e-5 + 1e-12);
+    CHECK(std::abs(std::stod(cell[6]) - e["max_mean"].get<double>()) <= 0.5e-4 + 1e-12);
+    CHECK(std::stol(cell[7]) == e["coverage_wrong"].get<long>());
+    CHECK(std::stol(cell[8]) == e["depth_order_wrong"].get<long>());
+    CHECK(std::abs(std::stod(cell[9]) - e["highlight"]["difference"].get<double>()) <= 0.5e-4 + 1e-12);
+    ++rows;
+  }
+  CHECK(rows == int(by_id.size()));
 }

@@ -81,6 +81,16 @@ TEST_CASE("bench --scaling: the sphere series, culling on and off, with fragment
     if (row.threads > 1) CHECK(row.fragments == one_thread[{row.triangles, row.cull}]);
 }
 
+TEST_CASE("bench --scaling: the sphere series with --no-llvmpipe times pipetrace alone") {
+  Scratch s("bench-scaling-alone");
+  Run r = pipetrace("bench --scaling --no-llvmpipe --sizes 16 --runs 1", s);
+  REQUIRE_MESSAGE(r.code == 0, r.err);
+  CHECK(r.out.find("llvmpipe: not measured (--no-llvmpipe)") != std::string::npos);
+  const auto all = rows(r.out);
+  CHECK(all.size() >= 8);
+  for (const Row& row : all) CHECK(row.llvmpipe == "-");
+}
+
 TEST_CASE("bench --scaling: bad options are refused with the fix") {
   Scratch s("bench-scaling-bad");
   Run tiny = pipetrace("bench --scaling --sizes 8", s);
@@ -95,6 +105,9 @@ TEST_CASE("bench --scaling: bad options are refused with the fix") {
   Run both = pipetrace("bench --scaling " + quote(std::string(PIPETRACE_SOURCE_DIR) + "/lessons/01-pipeline/scene.json"), s);
   CHECK(both.code == 1);
   CHECK(both.err.find("not both") != std::string::npos);
+  Run scene_only = pipetrace("bench --no-llvmpipe " + quote(std::string(PIPETRACE_SOURCE_DIR) + "/lessons/01-pipeline/scene.json"), s);
+  CHECK(scene_only.code == 1);
+  CHECK(scene_only.err.find("--no-llvmpipe goes with --scaling") != std::string::npos);
   Run none = pipetrace("bench", s);
   CHECK(none.code == 1);
   CHECK(none.err.find("--scaling") != std::string::npos);

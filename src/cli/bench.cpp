@@ -64,7 +64,8 @@ void print_header(const ScalingOptions& o, const std::optional<std::string>& llv
                 "%s\n\n",
                 llvmpipe->c_str());
   else
-    std::printf("llvmpipe: not measured (pipetrace-llvmpipe was not built: install libosmesa6-dev and rebuild)\n\n");
+    std::printf("llvmpipe: not measured (%s)\n\n", o.llvmpipe ? "pipetrace-llvmpipe was not built: install libosmesa6-dev and rebuild"
+                                                              : "--no-llvmpipe");
   std::printf("%5s %9s %4s %3s", "size", "triangles", "cull", "thr");
   for (int s = 0; s < kStageCount; ++s) std::printf(" %7s", stage_name(Stage(s)));
   std::printf(" %8s %7s %8s %7s %9s %8s %6s %8s %8s %5s\n", "total ms", "cpu ms", "Mtri/s", "Mfrag/s", "fragments", "llvmpipe",
@@ -146,7 +147,7 @@ ScalingOptions scaling_options(int runs, const std::string& sizes) {
 }
 
 int run_scaling_bench(const ScalingOptions& options) {
-  const std::optional<std::string> llvmpipe = find_llvmpipe();
+  const std::optional<std::string> llvmpipe = options.llvmpipe ? find_llvmpipe() : std::nullopt;
   print_header(options, llvmpipe);
   // One thread, and then every thread the machine has; llvmpipe on as many (LP_NUM_THREADS).
   std::vector<int> thread_counts{1};

@@ -19,6 +19,7 @@ int run_bench(const Scene& scene, const Plan& plan, int runs);
 struct ScalingOptions {
   int runs = TimingMethod{}.runs;
   std::vector<int> sizes{1024};  // square images, one row group per size
+  bool llvmpipe = true;          // false: pipetrace alone (tools/bench-tracing-overhead)
 };
 // `sizes` as given on the command line ("256,512,1024"; empty for the default); InputError if bad.
 ScalingOptions scaling_options(int runs, const std::string& sizes);

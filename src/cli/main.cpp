@@ -171,6 +171,8 @@ int main(int argc, char** argv) {
   bool scaling = false;
   std::string sizes;
   bench->add_flag("--scaling", scaling, "instead of SCENE: the speed benchmark, icospheres of 1k to 1M triangles, culling on and off");
+  bool no_llvmpipe = false;
+  bench->add_flag("--no-llvmpipe", no_llvmpipe, "with --scaling: time pipetrace alone, without Mesa's llvmpipe beside each row");
   bench->add_option("--sizes", sizes, "with --scaling: the square image sizes, e.g. 256,512,1024 (default 1024)");
   // The accuracy knobs (scene/knobs.h), each overriding the scene's own setting.
   std::map<std::string, std::string> knob;
@@ -216,14 +218,16 @@ int main(int argc, char** argv) {
       if (ij.size() != 2) throw InputError("--pixel: expected I,J, e.g. --pixel 12,7");
       return explain_pixel(trace_dir, int(parse_int(ij[0], "--pixel")), int(parse_int(ij[1], "--pixel")), as_json);
     }
-    if (bench->parsed() && (scaling || !sizes.empty())) {  // the scenes, built in code
-      if (!scaling) throw InputError("bench: --sizes goes with --scaling");
+    if (bench->parsed() && (scaling || !sizes.empty() || no_llvmpipe)) {  // the scenes, built in code
+      if (!scaling) throw InputError(std::string("bench: ") + (sizes.empty() ? "--no-llvmpipe" : "--sizes") + " goes with --scaling");
       if (!scene_path.empty()) throw InputError("bench: give either a SCENE file or --scaling, not both");
       bool knobs = full || accuracy;
       for (const auto& [name, value] : knob) knobs |= !value.empty();
       if (knobs) throw InputError("bench --scaling: its scenes are fixed (the issue's); --accuracy, --full-plan and knobs such as --shading go with a SCENE file");
       if (bench_threads) throw InputError("bench --scaling: it times 1 thread and then every thread (PIPETRACE_THREADS sets how many); --threads goes with a SCENE file");
-      return run_scaling_bench(scaling_options(runs ? runs : ScalingOptions{}.runs, sizes));
+      ScalingOptions options = scaling_options(runs ? runs : ScalingOptions{}.runs, sizes);
+      options.llvmpipe = !no_llvmpipe;
+      return run_scaling_bench(options);
     }
     if (bench->parsed() && scene_path.empty()) throw InputError("bench: give a SCENE file, or --scaling for the built-in sphere series");
     if (trace->parsed() && !batch.empty()) {
