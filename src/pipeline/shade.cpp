@@ -74,12 +74,15 @@ class Shader {
   [[gnu::always_inline]] PolygonShading polygon(uint32_t k, ojson* terms = nullptr) const {
     const uint32_t id = screen_.ids[k];
     const Object& obj = scene_.objects[world_.topology.object[id]];
-    PolygonShading ps{objects_[world_.topology.object[id]], {}, {}};
+    PolygonShading ps{how(k), {}, {}};
     if (ps.how.model == Model::Flat)
       ps.flat = reflect(scene_, obj.material, world_.centroids[id], world_.face_normals[id], scene_.camera.eye, terms);
     if (!ps.how.per_pixel) ps.colour = ps.how.model == Model::Flat ? ps.flat.I(obj.material.colour) : obj.material.colour;
     return ps;
   }
+
+  // How polygon k of the screen stage's list is shaded: its object's way.
+  [[gnu::always_inline]] const ObjectShading& how(uint32_t k) const { return objects_[world_.topology.object[screen_.ids[k]]]; }
 
   // The colour of span si's fragment at pixel column i, ps being its polygon's; with `trace`,
   // everything that went in.
@@ -228,32 +231,30 @@ void trace_window(const Shader& shader, const RasterOut& raster, const ScreenOut
   log.set("window_fragments", fragments);
 }
 
-// The pixels of span si that it won (E19), into the frame. Gouraud's intensity, the common
-// case, is E21 written out here with the very operations interpolate_at does, on I alone.
-// Inlined by force: called once per span (see cull.cpp's facing).
-[[gnu::always_inline]] inline void shade_span(const Shader& shader, const PolygonShading& ps, const RasterOut& raster, uint32_t si, const int32_t* owner,
-                float* rgb) {
-  const Span& s = raster.spans[si];
-  const bool gouraud = ps.how.model == Model::Gouraud && !ps.how.material->texture && !raster.perspective;
-  const double* a = gouraud ? &raster.attributes[size_t(si) * 2 * raster.stride] + raster.layout.I : nullptr;
-  const double* b = gouraud ? a + raster.stride : nullptr;
+// The pixels of span si that it won (E19), in the general case: Shader::colour at each.
+[[gnu::noinline]] void shade_span(const Shader& shader, const PolygonShading& ps, const Span& s, uint32_t si, const int32_t* owner,
+                                  float* rgb) {
+  for (int32_t i = s.first; i <= s.last; ++i)
+    if (owner[i] == int32_t(si)) {
+      const dvec3 c = shader.colour(ps, si, i, nullptr);
+      rgb[3 * i] = float(c.r), rgb[3 * i + 1] = float(c.g), rgb[3 * i + 2] = float(c.b);
+    }
+}
+
+// Gouraud's intensity, the common case: E21 at each pixel that the span won, written out here
+// with the very operations interpolate_at does, on I alone (a and b: I at the span's two ends).
+[[gnu::always_inline]] inline void shade_gouraud_span(const Span& s, uint32_t si, const double* a, const double* b, const int32_t* owner,
+                                                      float* rgb) {
   for (int32_t i = s.first; i <= s.last; ++i) {
     if (owner[i] != int32_t(si)) continue;  // a nearer fragment won this pixel
-    dvec3 c;
-    if (gouraud) {
-      const double xs = i + 0.5, wa = s.xb - xs, wb = xs - s.xa, d = s.xb - s.xa;
-      c = dvec3((a[0] * wa + b[0] * wb) / d, (a[1] * wa + b[1] * wb) / d, (a[2] * wa + b[2] * wb) / d);
-    } else {
-      c = shader.colour(ps, si, i, nullptr);
-    }
-    rgb[3 * i] = float(c.r), rgb[3 * i + 1] = float(c.g), rgb[3 * i + 2] = float(c.b);
+    const double xs = i + 0.5, wa = s.xb - xs, wb = xs - s.xa, d = s.xb - s.xa;
+    rgb[3 * i] = float((a[0] * wa + b[0] * wb) / d), rgb[3 * i + 1] = float((a[1] * wa + b[1] * wb) / d),
+                 rgb[3 * i + 2] = float((a[2] * wa + b[2] * wb) / d);
   }
 }
 
-// The rows of one band: the background where no fragment won, then each span's pixels that
-// it won, span by span in draw order.
-void shade_rows(const Shader& shader, const dvec3& background, const RasterOut& raster, const DepthOut& depth, RowBand band,
-                Frame& f) {
+// The background where no fragment won, and the depth of every pixel, in the band's rows.
+void fill_background(const dvec3& background, const DepthOut& depth, RowBand band, Frame& f) {
   const float bg[3] = {float(background.r), float(background.g), float(background.b)};
   for (int y = 0; y < f.height; ++y) {
     if (!band.owns(y)) continue;
@@ -264,14 +265,36 @@ void shade_rows(const Shader& shader, const dvec3& background, const RasterOut& 
       if (owner[i] < 0) rgb[3 * i] = bg[0], rgb[3 * i + 1] = bg[1], rgb[3 * i + 2] = bg[2];
     std::copy_n(&depth.z[row], f.width, &f.depth[row]);
   }
+}
+
+// The rows of one band: the background, then each span's pixels that it won, span by span in
+// draw order. What the loop reads of the raster and the frame is copied into locals first: the
+// general case calls out (Shader::colour carries the traced branches and is not inlined), and
+// across a call the compiler must reload whatever it reaches through a reference, at every span
+// (7 ms of 16 in the shade stage at 1M triangles); locals it keeps in registers.
+void shade_rows(const Shader& shader, const dvec3& background, const RasterOut& raster, const DepthOut& depth, RowBand band,
+                Frame& f) {
+  fill_background(background, depth, band, f);
+  const Span* spans = raster.spans.data();
+  const size_t count = raster.spans.size(), width = size_t(f.width), stride = size_t(raster.stride);
+  const double* intensity = raster.attributes.data() + raster.layout.I;  // span si's I: [2 si stride], [(2 si + 1) stride]
+  const int32_t* owner = depth.owner.data();
+  float* rgb = f.rgb.data();
   uint32_t current = UINT32_MAX;  // the polygon `ps` is for: spans come polygon by polygon
   PolygonShading ps;
-  for (uint32_t si = 0; si < raster.spans.size(); ++si) {
-    const Span& s = raster.spans[si];
+  bool gouraud = false;
+  for (uint32_t si = 0; si < count; ++si) {
+    const Span& s = spans[si];
     if (!band.owns(s.y)) continue;
-    if (s.polygon != current) ps = shader.polygon(s.polygon), current = s.polygon;
-    const size_t row = size_t(s.y) * f.width;
-    shade_span(shader, ps, raster, si, &depth.owner[row], &f.rgb[3 * row]);
+    if (s.polygon != current) {  // a Gouraud polygon needs no more than its object's way
+      const ObjectShading& how = shader.how(s.polygon);
+      gouraud = how.model == Model::Gouraud && !how.material->texture && !raster.perspective;
+      if (!gouraud) ps = shader.polygon(s.polygon);
+      current = s.polygon;
+    }
+    const size_t row = size_t(s.y) * width;
+    if (gouraud) shade_gouraud_span(s, si, intensity + 2 * si * stride, intensity + (2 * si + 1) * stride, owner + row, rgb + 3 * row);
+    else shade_span(shader, ps, s, si, owner + row, rgb + 3 * row);
   }
 }
 
