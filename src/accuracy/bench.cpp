@@ -170,7 +170,7 @@ void print_table(const std::vector<Setting>& all, const Timing& baseline_end) {
 int run_accuracy_bench(const Scene& base, const std::string& dir, const AccuracyBenchOptions& o) {
   const TimingMethod method{o.runs, 1};
   std::printf("pipetrace bench --accuracy: %s, %d x %d\ntiming: %s\n", base.file.c_str(), base.image_width(), base.image_height(),
-              describe(method).c_str());
+              describe(method, pipeline_threads()).c_str());
   auto t0 = Clock::now();
   const ReferenceImage ref = ray_cast(base, o.reference_rays);
   const double ref_seconds = seconds_since(t0);
@@ -198,7 +198,7 @@ int run_accuracy_bench(const Scene& base, const std::string& dir, const Accuracy
              {"scene_file", std::filesystem::path(base.file).filename().string()},
              {"image", {{"width", base.image_width()}, {"height", base.image_height()}}},
              {"runs", o.runs},
-             {"timing", {{"method", describe(method)}, {"runs", method.runs}, {"warmups", method.warmups},
+             {"timing", {{"method", describe(method, pipeline_threads())}, {"runs", method.runs}, {"warmups", method.warmups},
                          {"threads", pipeline_threads()}, {"buffers", "reused from run to run"},
                          {"order", "interleaved round by round: the baseline first, then every setting, then the baseline again"}}},
              {"baseline_timed_last", time_json(baseline_end)},

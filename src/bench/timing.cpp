@@ -4,7 +4,6 @@
 #include <chrono>
 #include <ctime>
 
-#include "pipeline/parallel.h"
 #include "trace/recorder.h"
 
 namespace pt {
@@ -39,14 +38,17 @@ void run_once(Contender& c, Samples* into) {
 
 }  // namespace
 
-std::string describe(const TimingMethod& m) {
-  const int threads = pipeline_threads();
-  return "median and range (fastest-slowest) of " + std::to_string(m.runs) + " timed runs, after " + std::to_string(m.warmups) +
-         " untimed warm-up run" + (m.warmups == 1 ? "" : "s") +
-         " each; several contenders are interleaved round by round, each timed run right after an untimed one of its own; " +
-         std::to_string(threads) + " thread" + (threads == 1 ? "" : "s") +
-         "; each one's buffers reused from run to run; the clock covers the pipeline's stages (and the resolve "
-         "of several samples), not loading, planning or writing";
+namespace {
+// "3 runs", "1 run".
+std::string count(int n, const char* what) { return std::to_string(n) + " " + what + (n == 1 ? "" : "s"); }
+}  // namespace
+
+std::string describe(const TimingMethod& m, int threads) {
+  const std::string on = threads > 0 ? count(threads, "thread") : "threads as each row says";
+  return "median and range (fastest-slowest) of " + count(m.runs, "timed run") + ", after " + count(m.warmups, "untimed warm-up run") +
+         " each; when several things are timed, they take turns round by round, each timed run right after an untimed one of "
+         "its own; " + on + "; each one's buffers reused from run to run; the clock covers the pipeline's stages (and the "
+         "resolve of several samples), not loading, planning or writing";
 }
 
 Spread spread_of(std::vector<double> v) {

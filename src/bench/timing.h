@@ -27,8 +27,9 @@ struct TimingMethod {
   int runs = 9;     // timed rounds
   int warmups = 1;  // untimed rounds before them
 };
-// One sentence for a bench's header: what was timed and how (threads included).
-std::string describe(const TimingMethod& method);
+// One sentence for a bench's header: what was timed and how, on `threads` threads (0: as each
+// row of the table says).
+std::string describe(const TimingMethod& method, int threads);
 
 // A figure over the timed runs: its median and range.
 struct Spread {

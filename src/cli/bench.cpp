@@ -56,7 +56,7 @@ void print_header(const ScalingOptions& o, const std::optional<std::string>& llv
               "h = 0.5), Gouraud-lit by one point light and ambient (ks > 0), depth-tested; untraced, draw calls only (each\n"
               "scene and plan is built before timing); %u hardware threads.\n"
               "timing, per row: %s (%d runs for more than %zu triangles)\n",
-              std::thread::hardware_concurrency(), describe(TimingMethod{o.runs, 1}).c_str(), std::min(o.runs, kRunsForMany), kManyTriangles);
+              std::thread::hardware_concurrency(), describe(TimingMethod{o.runs, 1}, 0).c_str(), std::min(o.runs, kRunsForMany), kManyTriangles);
   if (llvmpipe)
     std::printf("llvmpipe: Mesa's llvmpipe (OSMesa) drawing the same scene right after pipetrace, LP_NUM_THREADS = thr,\n"
                 "the same runs (glClear + glDrawElements + glFinish); ratio = pipetrace total / llvmpipe; covered: pixels\n"
@@ -99,7 +99,7 @@ void print_row(int size, size_t triangles, bool cull, int threads, const RowTimi
 int run_bench(const Scene& scene, const Plan& plan, int runs) {
   const TimingMethod method{runs, 1};
   std::printf("pipetrace bench: %s, %d x %d, %zu polygons\ntiming: %s\n", scene.file.c_str(), scene.width, scene.height,
-              scene.polygon_count(), describe(method).c_str());
+              scene.polygon_count(), describe(method, pipeline_threads()).c_str());
   // Traced runs record everything (records, and the final z-buffer) into a scratch folder.
   auto tmp = std::filesystem::temp_directory_path() / ("pipetrace-bench-" + std::to_string(getpid()));
   std::filesystem::create_directories(tmp);
