@@ -3,6 +3,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <regex>
 #include <sstream>
@@ -168,6 +169,12 @@ TEST_CASE("lesson 13: every number its README quotes is what bench --accuracy me
   REQUIRE(to > from);
   std::istringstream table(text.substr(from, to - from));
   int rows = 0;
+  struct Quoted {
+    std::string id;
+    double low, high, rmse;
+    bool pareto;
+  };
+  std::vector<Quoted> quoted;
   for (std::string line; std::getline(table, line);) {
     std::vector<std::string> cell;
     std::stringstream parts(line);
@@ -190,7 +197,22 @@ TEST_CASE("lesson 13: every number its README quotes is what bench --accuracy me
     CHECK(std::stol(cell[7]) == e["coverage_wrong"].get<long>());
     CHECK(std::stol(cell[8]) == e["depth_order_wrong"].get<long>());
     CHECK(std::abs(std::stod(cell[9]) - e["highlight"]["difference"].get<double>()) <= 0.5e-4 + 1e-12);
+    double median = 0, low = 0, high = 0;
+    REQUIRE(std::sscanf(cell[4].c_str(), "%lf (%lf-%lf)", &median, &low, &high) == 3);
+    quoted.push_back({id, low, high, e["rmse_mean"].get<double>(), cell[10] == "*"});
     ++rows;
   }
   CHECK(rows == int(by_id.size()));
+  // The table's pareto column follows from its own spreads and the errors (which are every
+  // machine's): no other row as fast (spreads meet) or faster (wholly below), as right, and
+  // better in one.
+  for (const Quoted& a : quoted) {
+    bool beaten = false;
+    for (const Quoted& b : quoted) {
+      const bool faster = b.high < a.low, as_fast = faster || (b.low <= a.high && a.low <= b.high);
+      beaten = beaten || (&a != &b && as_fast && b.rmse <= a.rmse && (faster || b.rmse < a.rmse));
+    }
+    INFO(a.id);
+    CHECK(a.pareto == !beaten);
+  }
 }

@@ -4,6 +4,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <sstream>
 #include <string>
@@ -17,11 +18,12 @@ struct Row {
   int size = 0, threads = 0;
   long triangles = 0, fragments = 0, covered = 0;
   bool cull = false;
-  std::string llvmpipe, ratio, llvmpipe_covered, agree;
+  std::string llvmpipe, ratio, llvmpipe_covered, agree, total, spread;
 };
 
-// Rows of the table: size, triangles, cull, threads, 8 stages, total, cpu, Mtri/s, Mfrag/s,
-// fragments, llvmpipe, ratio, covered, llvm cov, agree (22 fields, the first a number).
+// Rows of the table: size, triangles, cull, threads, 8 stages, total, (spread), cpu, Mtri/s,
+// Mfrag/s, fragments, llvmpipe, (spread), ratio, covered, llvm cov, agree (24 fields, the first
+// a number).
 std::vector<Row> rows(const std::string& out) {
   std::vector<Row> r;
   std::istringstream lines(out);
@@ -29,9 +31,9 @@ std::vector<Row> rows(const std::string& out) {
     std::istringstream in(line);
     std::vector<std::string> f;
     for (std::string w; in >> w;) f.push_back(w);
-    if (f.size() != 22 || f[0].find_first_not_of("0123456789") != std::string::npos) continue;
-    r.push_back({std::stoi(f[0]), std::stoi(f[3]), std::stol(f[1]), std::stol(f[16]), std::stol(f[19]), f[2] == "on", f[17], f[18],
-                 f[20], f[21]});
+    if (f.size() != 24 || f[0].find_first_not_of("0123456789") != std::string::npos) continue;
+    r.push_back({std::stoi(f[0]), std::stoi(f[3]), std::stol(f[1]), std::stol(f[17]), std::stol(f[21]), f[2] == "on", f[18], f[20],
+                 f[22], f[23], f[12], f[13]});
   }
   return r;
 }
@@ -56,6 +58,11 @@ TEST_CASE("bench --scaling: the sphere series, culling on and off, with fragment
     CHECK((row.llvmpipe != "-") == measured);
     CHECK(row.agree == (measured ? "yes" : "-"));
     if (measured) CHECK(std::stod(row.llvmpipe) > 0);
+    // The total's spread "(low-high)" holds its median.
+    double low = 0, high = 0;
+    REQUIRE(std::sscanf(row.spread.c_str(), "(%lf-%lf)", &low, &high) == 2);
+    CHECK(low <= std::stod(row.total));
+    CHECK(std::stod(row.total) <= high);
     // One sphere: every covered pixel got a front fragment, and without culling a back one too.
     CHECK(row.covered * (row.cull ? 1 : 2) == row.fragments);
     if (row.threads == 1) one_thread[{row.triangles, row.cull}] = row.fragments;

@@ -44,8 +44,8 @@ TEST_CASE("bench llvmpipe: the comparator covers the sphere's disc, as pipetrace
   CHECK(j["renderer"].get<std::string>().find("llvmpipe") != std::string::npos);
   CHECK(j["triangles"] == 980);
   CHECK(j["runs"] == 1);
-  CHECK(j["ms"]["min"] <= j["ms"]["median"]);
-  CHECK(j["ms"]["median"] <= j["ms"]["max"]);
+  CHECK(j["ms"]["low"] <= j["ms"]["median"]);
+  CHECK(j["ms"]["median"] <= j["ms"]["high"]);
   const long llvm = j["covered_pixels"];
   // The unit sphere's outline: 1/sqrt(8) / 0.5 * 128 = 90.51 pixels in radius. The icosphere's
   // outline lies between that disc and the one of its inner sphere (the nearest face plane,

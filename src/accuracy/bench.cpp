@@ -15,7 +15,6 @@
 #include "pipeline/pipeline.h"
 #include "bench/timing.h"
 #include "pipeline/parallel.h"
-#include "trace/recorder.h"
 #include "scene/knobs.h"
 
 namespace pt {
@@ -75,18 +74,18 @@ Timing time_settings(std::vector<Setting>& all, const TimingMethod& method) {
   return c.back().timing;
 }
 
-// Not beaten on both time and error: no other setting as fast and as right, and better in one
-// of the two. Times count as different only where their ranges (fastest to slowest run) do not overlap: a
-// median ahead within the noise is no win.
+// Not beaten on both time and error (bench/spread.h's pareto_front), on the milliseconds
+// accuracy.json holds, so that a reader of the file re-derives the very same flags.
 void mark_pareto(std::vector<Setting>& all) {
-  for (Setting& a : all) {
-    a.pareto = std::none_of(all.begin(), all.end(), [&](const Setting& b) {
-      const bool faster = b.timing.total.faster_than(a.timing.total);
-      const bool as_fast = faster || b.timing.total.overlaps(a.timing.total);
-      const double ea = a.error.rmse_mean, eb = b.error.rmse_mean;
-      return &a != &b && as_fast && eb <= ea && (faster || eb < ea);
-    });
+  std::vector<Spread> ms;
+  std::vector<double> error;
+  for (const Setting& s : all) {
+    const Spread& t = s.timing.total;
+    ms.push_back({t.median * 1e3, t.low * 1e3, t.high * 1e3});
+    error.push_back(s.error.rmse_mean);
   }
+  const std::vector<bool> front = pareto_front(ms, error);
+  for (size_t i = 0; i < all.size(); ++i) all[i].pareto = front[i];
 }
 
 void write_error_image(const std::string& path, const ReferenceImage& ref, const Rendered& img) {
@@ -96,10 +95,10 @@ void write_error_image(const std::string& path, const ReferenceImage& ref, const
   write_rgb_png(path, img.width, img.height, e);
 }
 
-// Milliseconds per stage and for the whole run: the medians, and beside them their ranges.
+// Milliseconds per stage and for the whole run: the medians, and beside them their spreads.
 ojson time_json(const Timing& t) {
   ojson ms, range;
-  auto put = [&](const char* name, const Spread& s) { ms[name] = s.median * 1e3, range[name] = {s.min * 1e3, s.max * 1e3}; };
+  auto put = [&](const char* name, const Spread& s) { ms[name] = s.median * 1e3, range[name] = {s.low * 1e3, s.high * 1e3}; };
   put("total", t.total);
   for (int k = 0; k < kStageCount; ++k) put(stage_name(Stage(k)), t.stage[k]);
   return {{"time_ms", ms}, {"time_range_ms", range}};
@@ -145,9 +144,7 @@ std::string baseline_words(const Scene& scene) {
 }
 
 void print_row(const char* knob, const char* value, size_t polygons, const Timing& t, const AccuracyError* e, bool pareto) {
-  char range[48];
-  std::snprintf(range, sizeof range, "(%.3f-%.3f)", t.total.min * 1e3, t.total.max * 1e3);
-  std::printf("%-14s %-12s %9zu %9.3f %17s", knob, value, polygons, t.total.median * 1e3, range);
+  std::printf("%-14s %-12s %9zu %9.3f %17s", knob, value, polygons, t.total.median * 1e3, range_text(t.total, 1e3).c_str());
   if (e)
     std::printf(" %8.5f %8.4f %7lld %6lld %+9.4f %s", e->rmse_mean, e->max_abs_mean, (long long)e->coverage_wrong,
                 (long long)e->depth_order_wrong, e->highlight.difference, pareto ? "*" : "");
@@ -156,13 +153,13 @@ void print_row(const char* knob, const char* value, size_t polygons, const Timin
 
 void print_table(const std::vector<Setting>& all, const Timing& baseline_end) {
   std::printf("baseline: %s; every other row changes one knob from it\n", baseline_words(all[0].scene).c_str());
-  std::printf("%-14s %-12s %9s %9s %17s %8s %8s %7s %6s %9s %s\n", "knob", "value", "polygons", "ms", "(fastest-slowest)", "rmse", "max",
+  std::printf("%-14s %-12s %9s %9s %17s %8s %8s %7s %6s %9s %s\n", "knob", "value", "polygons", "ms", "(spread)", "rmse", "max",
               "cover", "order", "highlight", "pareto");
   for (const Setting& s : all)
     print_row(s.knob.c_str(), s.baseline ? "timed first" : s.value.c_str(), s.scene.polygon_count(), s.timing, &s.error, s.pareto);
   print_row("baseline", "timed last", all[0].scene.polygon_count(), baseline_end, nullptr, false);
   std::printf("The baseline timed first and last shows the noise floor. pareto *: no other setting is as fast and as\n"
-              "right and better in one; a time counts as faster only when its slowest run beat the other's fastest.\n");
+              "right and better in one; a time counts as faster only when its whole spread lies below the other's.\n");
 }
 
 }  // namespace

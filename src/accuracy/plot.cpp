@@ -84,7 +84,7 @@ Axis time_axis(const std::vector<double>& t) {
   return {std::max(0.0, lo - pad), hi + pad, kLeft, kW - kRight, false};
 }
 
-// [fastest, slowest] of a time's total, in ms; the median at both ends where no range is given.
+// [low, high] of a time's total (its spread), in ms; the median at both ends where no range is given.
 std::pair<double, double> total_range(const ojson& times) {
   const double median = times["time_ms"]["total"].get<double>();
   const ojson* r = times.contains("time_range_ms") ? &times["time_range_ms"] : nullptr;
@@ -92,7 +92,7 @@ std::pair<double, double> total_range(const ojson& times) {
   return {(*r)["total"][0].get<double>(), (*r)["total"][1].get<double>()};
 }
 
-// A bar from x0 to x1 at y, with a tick at each end: a time's fastest to slowest run.
+// A bar from x0 to x1 at y, with a tick at each end: the spread of a time's runs.
 std::string range_bar(double x0, double x1, double y, const std::string& stroke, const char* dash) {
   std::ostringstream s;
   s << "<path d=\"M" << x0 << " " << y << " H" << x1 << "\" stroke=\"" << stroke << "\" stroke-width=\"1.3\"" << dash << "/>"
@@ -132,7 +132,7 @@ void write_accuracy_svg(const std::string& path, const ojson& acc) {
     o << "<line x1=\"" << kLeft << "\" x2=\"" << kW - kRight << "\" y1=\"" << y(e) << "\" y2=\"" << y(e) << "\" stroke=\"#eee\"/>"
       << "<text x=\"" << kLeft - 6 << "\" y=\"" << y(e) + 4 << "\" text-anchor=\"end\">" << num(e) << "</text>\n";
   o << "<rect x=\"" << kLeft << "\" y=\"" << kTop << "\" width=\"" << kW - kRight - kLeft << "\" height=\"" << kH - kBottom - kTop << "\" fill=\"none\" stroke=\"#000\"/>\n";
-  o << "<text x=\"" << (kLeft + kW - kRight) / 2 << "\" y=\"" << kH - 18 << "\" text-anchor=\"middle\">time per frame, ms: the median; bars: fastest to slowest run" << (x.log ? " (log scale)" : "")
+  o << "<text x=\"" << (kLeft + kW - kRight) / 2 << "\" y=\"" << kH - 18 << "\" text-anchor=\"middle\">time per frame, ms: the median; bars: the spread of the runs" << (x.log ? " (log scale)" : "")
     << "</text>\n";
   o << "<text transform=\"translate(20 " << (kTop + kH - kBottom) / 2 << ") rotate(-90)\" text-anchor=\"middle\">error: RMSE against the reference</text>\n";
   // The Pareto front: its points in time order, joined by steps (each is the best error so far).
@@ -168,7 +168,7 @@ void write_accuracy_svg(const std::string& path, const ojson& acc) {
     << kW - kRight + 32 << "\" y=\"" << ly + 4 << "\">Pareto front</text>\n";
   ly += 20;
   o << range_bar(kW - kRight + 12, kW - kRight + 28, ly, "#444444", "") << "<text x=\"" << kW - kRight + 32 << "\" y=\"" << ly + 4
-    << "\">fastest to slowest run</text>\n";
+    << "\">the spread of the runs</text>\n";
   if (has_last) {
     ly += 20;
     o << range_bar(kW - kRight + 12, kW - kRight + 28, ly, "#000000", " stroke-dasharray=\"3 2\"") << "<text x=\"" << kW - kRight + 32

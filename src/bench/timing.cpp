@@ -45,29 +45,30 @@ std::string count(int n, const char* what) { return std::to_string(n) + " " + wh
 
 std::string describe(const TimingMethod& m, int threads) {
   const std::string on = threads > 0 ? count(threads, "thread") : "threads as each row says";
-  return "median and range (fastest-slowest) of " + count(m.runs, "timed run") + ", after " + count(m.warmups, "untimed warm-up run") +
+  return "median and spread (the range of the runs, from 5 runs on without the fastest and the slowest) of " +
+         count(m.runs, "timed run") + ", after " + count(m.warmups, "untimed warm-up run") +
          " each; when several things are timed, they take turns round by round, each timed run right after an untimed one of "
          "its own; " + on + "; each one's buffers reused from run to run; the clock covers the pipeline's stages (and the "
          "resolve of several samples), not loading, planning or writing";
 }
 
-Spread spread_of(std::vector<double> v) {
-  if (v.empty()) return {};
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return {n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]), v.front(), v.back()};
-}
-
 void time_interleaved(std::vector<Contender>& contenders, const TimingMethod& m) {
-  for (Contender& c : contenders)
-    for (int r = 0; r < m.warmups; ++r) run_once(c, nullptr);
+  for (size_t i = 0; i < contenders.size(); ++i)
+    for (int r = 0; r < m.warmups; ++r) {
+      run_once(contenders[i], nullptr);
+      if (m.on_run) m.on_run(i, false);
+    }
   std::vector<Samples> samples(contenders.size());
   for (int r = 0; r < m.runs; ++r)
     for (size_t i = 0; i < contenders.size(); ++i) {
       // Right after another contender, the caches hold its data: one untimed run first, so the
       // timed one starts as a renderer's next frame does, whatever ran before it.
-      if (contenders.size() > 1) run_once(contenders[i], nullptr);
+      if (contenders.size() > 1) {
+        run_once(contenders[i], nullptr);
+        if (m.on_run) m.on_run(i, false);
+      }
       run_once(contenders[i], &samples[i]);
+      if (m.on_run) m.on_run(i, true);
     }
   for (size_t i = 0; i < contenders.size(); ++i) {
     Timing& t = contenders[i].timing;

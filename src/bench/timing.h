@@ -11,14 +11,14 @@
 //   caches (as a renderer's next frame does) rather than whatever the one before left there;
 // - the clock covers one run_pipeline call (every stage, and the resolve of several samples);
 //   the scene, the plan and, when traced, making the recorder happen before it starts;
-// - each figure is reported as the median over the timed runs and its spread, the range from the
-//   fastest run to the slowest: two runs of a bench agree within it (the runs' middle half,
-//   tighter, does not cover what changes from one run of the bench to the next).
+// - each figure is reported as the median over the timed runs and its spread (bench/spread.h).
 #pragma once
 #include <array>
+#include <functional>
 #include <string>
 #include <vector>
 
+#include "bench/spread.h"
 #include "pipeline/pipeline.h"
 
 namespace pt {
@@ -26,19 +26,13 @@ namespace pt {
 struct TimingMethod {
   int runs = 9;     // timed rounds
   int warmups = 1;  // untimed rounds before them
+  // Told after every run: which contender, and whether it was timed (tests/test_timing.cpp
+  // checks the order with it).
+  std::function<void(size_t contender, bool timed)> on_run;
 };
 // One sentence for a bench's header: what was timed and how, on `threads` threads (0: as each
 // row of the table says).
 std::string describe(const TimingMethod& method, int threads);
-
-// A figure over the timed runs: its median and range.
-struct Spread {
-  double median = 0, min = 0, max = 0;
-  bool overlaps(const Spread& o) const { return min <= o.max && o.min <= max; }
-  // Faster beyond the noise: its slowest run beat the other's fastest.
-  bool faster_than(const Spread& o) const { return max < o.min; }
-};
-Spread spread_of(std::vector<double> samples);
 
 struct Timing {
   std::array<Spread, kStageCount> stage;  // seconds per stage (RunResult::seconds)

@@ -1,7 +1,6 @@
 #include "cli/bench.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
@@ -14,8 +13,7 @@
 #include "frame/covered.h"
 #include "pipeline/parallel.h"
 #include "pipeline/pipeline.h"
-#include "pipeline/transforms.h"
-#include "scene/sphere.h"
+#include "scene/bench_sphere.h"
 
 namespace pt {
 namespace {
@@ -55,12 +53,14 @@ void print_header(const ScalingOptions& o, const std::optional<std::string>& llv
   std::printf("pipetrace bench --scaling: an icosphere of radius 1, its centre 3 units in front of the eye (D = 1, F = 10,\n"
               "h = 0.5), Gouraud-lit by one point light and ambient (ks > 0), depth-tested; untraced, draw calls only (each\n"
               "scene and plan is built before timing); %u hardware threads.\n"
-              "timing, per row: %s (%d runs for more than %zu triangles)\n",
-              std::thread::hardware_concurrency(), describe(TimingMethod{o.runs, 1}, 0).c_str(), std::min(o.runs, kRunsForMany), kManyTriangles);
+              "timing, per row: %s (%d %s for more than %zu triangles)\n",
+              std::thread::hardware_concurrency(), describe(TimingMethod{o.runs, 1}, 0).c_str(), std::min(o.runs, kRunsForMany),
+              std::min(o.runs, kRunsForMany) == 1 ? "run" : "runs", kManyTriangles);
   if (llvmpipe)
     std::printf("llvmpipe: Mesa's llvmpipe (OSMesa) drawing the same scene right after pipetrace, LP_NUM_THREADS = thr,\n"
-                "the same runs (glClear + glDrawElements + glFinish); ratio = pipetrace total / llvmpipe; covered: pixels\n"
-                "covered by pipetrace and by llvmpipe, agreeing within rim/16 + 2 (src/frame/covered.cpp). Comparator:\n"
+                "the same runs (glClear + glDrawElements + glFinish); LP_NUM_THREADS = 1 is one rasterizer thread beside\n"
+                "the one that draws; ratio = pipetrace total / llvmpipe (medians); covered: pixels covered by pipetrace and\n"
+                "by llvmpipe, agreeing within rim/16 + 2 (src/frame/covered.cpp). Comparator:\n"
                 "%s\n\n",
                 llvmpipe->c_str());
   else
@@ -68,18 +68,19 @@ void print_header(const ScalingOptions& o, const std::optional<std::string>& llv
                                                               : "--no-llvmpipe");
   std::printf("%5s %9s %4s %3s", "size", "triangles", "cull", "thr");
   for (int s = 0; s < kStageCount; ++s) std::printf(" %7s", stage_name(Stage(s)));
-  std::printf(" %8s %7s %8s %7s %9s %8s %6s %8s %8s %5s\n", "total ms", "cpu ms", "Mtri/s", "Mfrag/s", "fragments", "llvmpipe",
-              "ratio", "covered", "llvm cov", "agree");
+  std::printf(" %8s %15s %7s %8s %7s %9s %8s %15s %6s %8s %8s %5s\n", "total ms", "(spread)", "cpu ms", "Mtri/s", "Mfrag/s",
+              "fragments", "llvmpipe", "(spread)", "ratio", "covered", "llvm cov", "agree");
 }
 
 // llvmpipe's columns: its median, the ratio, both covered-pixel counts and whether they agree.
 void print_llvmpipe(double total, const Coverage& ours, const std::optional<LlvmpipeRun>& llvm) {
   if (!llvm || !llvm->error.empty()) {
-    std::printf(" %8s %6s %8ld %8s %5s\n", "-", "-", ours.covered, "-", "-");
+    std::printf(" %8s %15s %6s %8ld %8s %5s\n", "-", "-", "-", ours.covered, "-", "-");
     return;
   }
   const bool agree = coverage_agrees(ours, llvm->covered_pixels);
-  std::printf(" %8.2f %6.2f %8ld %8ld %5s\n", llvm->median_ms, total * 1e3 / llvm->median_ms, ours.covered,
+  const Spread ms{llvm->median_ms, llvm->low_ms, llvm->high_ms};
+  std::printf(" %8.2f %15s %6.2f %8ld %8ld %5s\n", ms.median, range_text(ms, 1, 2).c_str(), total * 1e3 / ms.median, ours.covered,
               llvm->covered_pixels, agree ? "yes" : "NO");
 }
 
@@ -88,8 +89,8 @@ void print_row(int size, size_t triangles, bool cull, int threads, const RowTimi
   const double total = t.total.median;
   std::printf("%5d %9zu %4s %3d", size, triangles, cull ? "on" : "off", threads);
   for (const Spread& s : t.stage) std::printf(" %7.2f", s.median * 1e3);
-  std::printf(" %8.2f %7.2f %7.2f %8.1f %9zu", total * 1e3, t.cpu.median * 1e3, triangles / total / 1e6, row.fragments / total / 1e6,
-              row.fragments);
+  std::printf(" %8.2f %15s %7.2f %7.2f %8.1f %9zu", total * 1e3, range_text(t.total, 1e3, 2).c_str(), t.cpu.median * 1e3,
+              triangles / total / 1e6, row.fragments / total / 1e6, row.fragments);
   print_llvmpipe(total, row.covered, llvm);
   std::fflush(stdout);
 }
@@ -108,12 +109,8 @@ int run_bench(const Scene& scene, const Plan& plan, int runs) {
   c[1].trace_dir = tmp.string();
   time_interleaved(c, method);
   std::filesystem::remove_all(tmp);
-  std::printf("%-8s %12s %17s %12s %17s\n", "stage", "untraced ms", "(range)", "traced ms", "(range)");
-  auto cell = [](const Spread& s) {
-    char q[48];
-    std::snprintf(q, sizeof q, "(%.3f-%.3f)", s.min * 1e3, s.max * 1e3);
-    std::printf(" %12.3f %17s", s.median * 1e3, q);
-  };
+  std::printf("%-8s %12s %17s %12s %17s\n", "stage", "untraced ms", "(spread)", "traced ms", "(spread)");
+  auto cell = [](const Spread& s) { std::printf(" %12.3f %17s", s.median * 1e3, range_text(s, 1e3).c_str()); };
   for (int s = 0; s <= kStageCount; ++s) {
     std::printf("%-8s", s < kStageCount ? stage_name(Stage(s)) : "total");
     for (const Contender& k : c) cell(s < kStageCount ? k.timing.stage[s] : k.timing.total);

@@ -4,7 +4,6 @@
 
 #include "bench/timing.h"
 #include "plan/plan.h"
-#include "scene/bench_sphere.h"  // the scene of one row
 #include "scene/scene.h"
 
 namespace pt {

@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -57,7 +58,7 @@ LlvmpipeRun parse(const std::string& out) {
   LlvmpipeRun r;
   try {
     const nlohmann::json j = nlohmann::json::parse(out);
-    r.median_ms = j.at("ms").at("median"), r.min_ms = j.at("ms").at("min"), r.max_ms = j.at("ms").at("max");
+    r.median_ms = j.at("ms").at("median"), r.low_ms = j.at("ms").at("low"), r.high_ms = j.at("ms").at("high");
     r.covered_pixels = j.at("covered_pixels");
     r.renderer = j.at("renderer");
   } catch (const std::exception& e) {
@@ -69,8 +70,13 @@ LlvmpipeRun parse(const std::string& out) {
 }  // namespace
 
 std::optional<std::string> find_llvmpipe() {
-  if (const char* given = std::getenv("PIPETRACE_LLVMPIPE"); given && *given) return std::string(given);
   std::error_code ec;
+  if (const char* given = std::getenv("PIPETRACE_LLVMPIPE"); given && *given) {
+    if (std::filesystem::is_regular_file(given, ec)) return std::string(given);
+    std::fprintf(stderr, "pipetrace bench: PIPETRACE_LLVMPIPE is \"%s\", which is not a file: llvmpipe is not measured "
+                         "(unset it to use the comparator beside pipetrace)\n", given);
+    return std::nullopt;
+  }
   const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
   if (ec) return std::nullopt;
   const auto beside = self.parent_path() / "pipetrace-llvmpipe";

@@ -11,7 +11,7 @@ namespace pt {
 std::optional<std::string> find_llvmpipe();
 
 struct LlvmpipeRun {
-  double median_ms = 0, min_ms = 0, max_ms = 0;  // the timed draws (glClear + glDrawElements + glFinish)
+  double median_ms = 0, low_ms = 0, high_ms = 0;  // the timed draws (glClear + glDrawElements + glFinish): bench/spread.h
   long covered_pixels = 0;
   std::string renderer;  // GL_RENDERER
   std::string error;     // empty when it ran; else what went wrong, and the times are not set

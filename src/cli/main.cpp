@@ -50,7 +50,7 @@ long long parse_int(const std::string& s, const std::string& option) {
 // kDefaultSnapshots of them: a 2k-polygon scene would spend most of its trace writing a
 // thousand snapshots nobody steps through one by one (--snapshot-every 1 still does).
 constexpr size_t kDefaultSnapshots = 200;
-constexpr int kBenchRuns = TimingMethod{}.runs;  // every bench's timed runs unless --runs says
+const int kBenchRuns = TimingMethod{}.runs;  // every bench's timed runs unless --runs says
 int default_snapshot_every(size_t polygons) { return int(std::max<size_t>(1, (polygons + kDefaultSnapshots - 1) / kDefaultSnapshots)); }
 
 TraceFilter make_filter(const std::string& stages, const std::string& polygons, const std::string& window, int every) {

@@ -8,7 +8,7 @@
 // outline edge moves by at most sqrt(2)/256 pixel. A pixel changes sides only if its centre
 // is that close to the outline: a band of area 2 sqrt(2)/256 L ~ L/90 around an outline L
 // pixels long. The outline is in general position (a sphere's, not lined up with the grid), so
-// about L/90 centres fall in the band; the tolerance is about six times that, L/16, where the rim
+// about L/90 centres fall in the band; the tolerance is about five times that, L/16, where the rim
 // count (about 0.9 L for a disc) stands for L, plus 2 for centres lying exactly on an outline
 // edge, which the two fill rules (y down in pipetrace, up in GL) may decide differently.
 #include "frame/covered.h"

@@ -2,7 +2,7 @@
 #pragma once
 #include <GL/gl.h>
 
-#include "bench/timing.h"
+#include "bench/spread.h"
 #include "scene/scene.h"
 
 namespace pt::llvmpipe {
@@ -23,7 +23,7 @@ class Mesh {
   GLsizei count_ = 0;
 };
 
-using DrawTimes = Spread;  // milliseconds, as bench/timing.h reports pipetrace's runs
+using DrawTimes = Spread;  // milliseconds; the spread of bench/spread.h, as for pipetrace's runs
 
 // glClear + draw + glFinish, once untimed (warm-up: llvmpipe compiles its shaders then) and
 // then `runs` times, each timed on its own.

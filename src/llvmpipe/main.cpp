@@ -52,7 +52,7 @@ nlohmann::json run(const Options& o) {
   nlohmann::json out = {{"renderer", gl.renderer()},
                         {"threads", nullptr},
                         {"triangles", mesh.triangles()},
-                        {"ms", {{"median", t.median}, {"min", t.min}, {"max", t.max}}},
+                        {"ms", {{"median", t.median}, {"low", t.low}, {"high", t.high}}},
                         {"runs", o.runs},
                         {"covered_pixels", covered_pixels(scene.width, scene.height)}};
   if (threads && *threads) out["threads"] = std::atoi(threads);

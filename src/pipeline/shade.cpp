@@ -69,8 +69,8 @@ class Shader {
   }
 
   // What polygon k of the screen stage's list needs at every pixel; with `terms`, E25's terms.
-  // Made afresh when asked (E25 for a flat one), the same every time. Inlined by force: asked
-  // once per polygon, and a call each cost the untraced run ~10 ns a polygon (11 ms at 1M).
+  // Made afresh when asked (E25 for a flat one), the same every time. Inlined by force: it is
+  // asked once per polygon that is not Gouraud-shaded, and a call would cost more than its work.
   [[gnu::always_inline]] PolygonShading polygon(uint32_t k, ojson* terms = nullptr) const {
     const uint32_t id = screen_.ids[k];
     const Object& obj = scene_.objects[world_.topology.object[id]];
@@ -268,10 +268,10 @@ void fill_background(const dvec3& background, const DepthOut& depth, RowBand ban
 }
 
 // The rows of one band: the background, then each span's pixels that it won, span by span in
-// draw order. What the loop reads of the raster and the frame is copied into locals first: the
-// general case calls out (Shader::colour carries the traced branches and is not inlined), and
-// across a call the compiler must reload whatever it reaches through a reference, at every span
-// (7 ms of 16 in the shade stage at 1M triangles); locals it keeps in registers.
+// draw order. A Gouraud polygon's spans need only its object's way of shading and the span's
+// two intensities; the polygon's whole PolygonShading (E25's terms and all) is made only for the
+// other models, whose spans go through Shader::colour. What the loop reads of the raster and the
+// frame is taken into locals first, so the one call in it cannot make the compiler reload them.
 void shade_rows(const Shader& shader, const dvec3& background, const RasterOut& raster, const DepthOut& depth, RowBand band,
                 Frame& f) {
   fill_background(background, depth, band, f);

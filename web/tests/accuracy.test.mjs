@@ -144,7 +144,7 @@ test("the plot: one point per setting on the axes worked out by hand, the Pareto
   // The extremes by hand: shading-flat (2.1 ms, 0.06) at the top, samples-4 (24 ms) near the right.
   near(translate(points.find((p) => p.id === "shading-flat").t), [X0 + (W * Math.log(1.05)) / Math.log(25), Y0], "shading-flat");
 
-  // Each point's bar, fastest to slowest run, through the same axis, in the point's colour.
+  // Each point's bar, over its spread, through the same axis, in the point's colour.
   const xAt = (ms) => X0 + (W * Math.log(ms / X_LOG.lo)) / Math.log(X_LOG.hi / X_LOG.lo);
   const bars = await page.locator("#acc-plot g.range").evaluateAll((n) => n.map((g) => ({ id: g.dataset.id, stroke: g.getAttribute("stroke"),
     lines: [...g.querySelectorAll("line")].map((l) => ["x1", "x2", "y1", "y2"].map((k) => Number(l.getAttribute(k)))) })));
@@ -181,7 +181,7 @@ test("the plot: one point per setting on the axes worked out by hand, the Pareto
   const baseY = at(byId.get("baseline"))[1];
   assert.ok(last.bar[2] > baseY && last.bar[2] < baseY + 20, `the baseline timed last sits just below the baseline (${last.bar[2]}, ${baseY})`);
   assert.match(last.title, /timed again after every other setting: 3\.05 ms \(2\.8-3\.4\)/);
-  assert.match(await page.locator("#acc-plot .axis-title").first().textContent(), /the median .*bars: fastest to slowest run; log scale/);
+  assert.match(await page.locator("#acc-plot .axis-title").first().textContent(), /the median .*bars: the spread of the runs; log scale/);
 
   // A colour and a shape per knob: the same within a knob, a different pair for every knob.
   const knobs = new Map();
@@ -388,6 +388,7 @@ test("a hostile or broken accuracy.json shows a message, runs nothing and reads 
     outside: (a) => { a.settings[1].time_range_ms.total = [2.15, 2.2]; },
     norange: (a) => { delete a.settings[0].time_range_ms; },
     stagerange: (a) => { a.settings[4].time_range_ms.raster = [1.3, "1.5"]; },
+    zerolow: (a) => { a.settings[0].time_range_ms.total = [0, 3.3]; },
     last: (a) => { a.baseline_timed_last.time_range_ms.total = [3.1, 3.4]; },
     threads: (a) => { a.timing.threads = "1"; },
     method: (a) => { a.timing.method = { evil: true }; },
@@ -399,11 +400,13 @@ test("a hostile or broken accuracy.json shows a message, runs nothing and reads 
     list: /settings must be a list/, notjson: /accuracy\.json: not valid JSON/,
     version: /pipetrace_accuracy is 1, a study made by an older pipetrace.*run pipetrace bench --accuracy again/,
     future: /not a pipetrace accuracy study of format version 2 \(pipetrace_accuracy is 3\)/,
-    backwards: /settings\[2\]\.time_range_ms\.total must be \[fastest, slowest\].*\(it is \[2,1\]\)/,
-    rangetext: /settings\[3\]\.time_range_ms\.total must be \[fastest, slowest\].*\(it is "2\.95-3\.5"\)/,
+    backwards: /settings\[2\]\.time_range_ms\.total must be \[low, high\].*\(it is \[2,1\]\)/,
+    rangetext: /settings\[3\]\.time_range_ms\.total must be \[low, high\].*\(it is "2\.95-3\.5"\)/,
     outside: /settings\[1\]\.time_range_ms\.total is \[2\.15,2\.2\], which does not hold the median 2\.1/,
     norange: /settings\[0\]\.time_range_ms must be an object/,
-    stagerange: /settings\[4\]\.time_range_ms\.raster must be \[fastest, slowest\]/,
+    stagerange: /settings\[4\]\.time_range_ms\.raster must be \[low, high\]/,
+    // A total's spread starting at 0 would put 0 on the logarithmic time axis.
+    zerolow: /settings\[0\]\.time_range_ms\.total must be \[low, high\], two numbers above 0.*\(it is \[0,3\.3\]\)/,
     last: /baseline_timed_last\.time_range_ms\.total is \[3\.1,3\.4\], which does not hold the median 3\.05/,
     threads: /timing\.threads must be a whole number, 1 or more \(it is "1"\)/, method: /timing\.method must be text/,
   };

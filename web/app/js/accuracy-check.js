@@ -69,22 +69,23 @@ function checkMetrics(m) {
   return out;
 }
 
-// A time's range, [fastest, slowest] in ms, around its median (null when there is no median).
-function checkRange(r, median, at) {
-  need(isVec(r, 2) && r.every(nonNeg) && r[0] <= r[1],
-    `${at} must be [fastest, slowest], two numbers 0 or more with the fastest first (it is ${quote(r)}); run pipetrace bench --accuracy again`);
+// A time's spread, [low, high] in ms, around its median (null when there is no median); a
+// total's low end must be above 0, as the total is (the time axis is logarithmic).
+function checkRange(r, median, at, positive = false) {
+  need(isVec(r, 2) && r.every(nonNeg) && r[0] <= r[1] && (!positive || r[0] > 0),
+    `${at} must be [low, high], two numbers ${positive ? "above 0" : "0 or more"} with low first (it is ${quote(r)}); run pipetrace bench --accuracy again`);
   need(median === null || (r[0] <= median && median <= r[1]),
-    `${at} is ${quote(r)}, which does not hold the median ${quote(median)}; the median lies between the fastest and the slowest run`);
+    `${at} is ${quote(r)}, which does not hold the median ${quote(median)}; the median lies within its spread`);
   return [r[0], r[1]];
 }
 
-// time_ms (the medians) and time_range_ms (fastest and slowest run) of a setting or of the
+// time_ms (the medians) and time_range_ms (their spreads) of a setting or of the
 // baseline timed last: the total is needed in both, a stage's time may be missing, and a stage's
 // range is checked only against a median that is there.
 function checkTime(owner, at) {
   const t = own(owner, "time_ms"), r = own(owner, "time_range_ms");
   need(isObj(t), `${at}.time_ms must be an object`);
-  need(isObj(r), `${at}.time_range_ms must be an object of [fastest, slowest] per time (pipetrace_accuracy 2 writes one)`);
+  need(isObj(r), `${at}.time_range_ms must be an object of [low, high] per time (pipetrace_accuracy 2 writes one)`);
   const total = own(t, "total");
   need(isNum(total) && total > 0, `${at}.time_ms.total must be a number above 0 (it is ${quote(total)})`);
   const stages = {}, ranges = {};
@@ -94,8 +95,8 @@ function checkTime(owner, at) {
     stages[s] = v === undefined ? null : v;
     ranges[s] = range === undefined ? null : checkRange(range, stages[s], `${at}.time_range_ms.${s}`);
   }
-  need(own(r, "total") !== undefined, `${at}.time_range_ms.total is missing: every time needs its fastest and slowest run`);
-  return { total, stages, range: checkRange(own(r, "total"), total, `${at}.time_range_ms.total`), ranges };
+  need(own(r, "total") !== undefined, `${at}.time_range_ms.total is missing: every time needs its spread`);
+  return { total, stages, range: checkRange(own(r, "total"), total, `${at}.time_range_ms.total`, true), ranges };
 }
 
 // How the times were taken: every field may be missing, those present have their type.
@@ -181,7 +182,7 @@ function checkLast(b) {
 export function checkAccuracy(a) {
   need(isObj(a), `${WHERE}: not a JSON object`);
   const version = own(a, "pipetrace_accuracy");
-  need(version !== 1, `${WHERE}: pipetrace_accuracy is 1, a study made by an older pipetrace (it has no fastest and slowest runs); ` +
+  need(version !== 1, `${WHERE}: pipetrace_accuracy is 1, a study made by an older pipetrace (it has no spreads of the runs); ` +
     "run pipetrace bench --accuracy again to make one the viewer reads");
   need(version === 2, `${WHERE}: not a pipetrace accuracy study of format version 2 (pipetrace_accuracy is ${quote(version)}); ` +
     "run pipetrace bench --accuracy again");
@@ -213,8 +214,8 @@ export function checkAccuracy(a) {
   };
 }
 
-// Is b faster than a, or as fast? Times are compared by their ranges, not their medians: b is
-// faster only when its slowest run beat a's fastest, as fast when it is faster or the ranges
+// Is b faster than a, or as fast? Times are compared by their spreads, not their medians: b is
+// faster only when its whole spread lies below a's, as fast when it is faster or the spreads
 // meet. A median ahead inside the other's spread is noise, not a win.
 export function compareTimes(b, a) {
   const faster = b.range[1] < a.range[0];

@@ -1,14 +1,14 @@
 // The accuracy study's scatter plot (SVG): error (RMSE, mean of R, G, B) against time per frame,
-// one point per setting at its median time, coloured and shaped by its knob, with a bar from its
-// fastest to its slowest run under it, the baseline ringed (and its second timing, after every
+// one point per setting at its median time, coloured and shaped by its knob, with a bar over the
+// spread of its runs under it, the baseline ringed (and its second timing, after every
 // other setting, as a hollow bar just below it: the noise floor), and the Pareto
 // front (the settings no other beats on both) as a step line: from each front point the line
 // runs right at its error to the next point's time, then down to it. Read as: with this much
 // time, this is the least error any setting reaches.
 //
 // The axes (web/README.md says the same, and the accuracy test recomputes them from it):
-// time runs over every bar, from the fastest run of any setting to the slowest. It is on a log
-// scale when the slowest is more than 10 times the fastest, from the
+// time runs over every bar, from the lowest end of any to the highest. It is on a log scale
+// when the highest is more than 10 times the lowest, from the
 // largest 1-2-5 number (1, 2, 5 times a power of ten) at or below the smallest time to the
 // smallest one at or above the largest; else linear from and to multiples of a 1-2-5 step about
 // a fifth of the range. Error is linear from 0 to the first multiple of a 1-2-5 step about a
@@ -132,7 +132,7 @@ export function legendSwatch(style, what) {
 const TICK = 4; // half the height of a bar's end ticks
 const BELOW = 11; // the baseline timed last sits this far below the baseline's point
 
-// A bar from fastest to slowest at height y: a thin line with a tick at each end.
+// A bar over a spread at height y: a thin line with a tick at each end.
 function rangeBar(cls, x0, x1, y, attrs) {
   return svg("g", { class: cls, ...attrs },
     svg("line", { class: "bar", x1: x0, x2: x1, y1: y, y2: y }),
@@ -173,7 +173,7 @@ export function accuracyPlot({ settings, styles, describe, last, onPick, onHover
       svg("line", { x1: left - 5, x2: left, y1: y(v), y2: y(v) }),
       svg("text", { x: left - 8, y: y(v) + 4, "text-anchor": "end" }, fmt(v)))),
     svg("text", { class: "axis-title", x: AREA.x + AREA.w / 2, y: VIEW.h - 14, "text-anchor": "middle" },
-      `time per frame, ms: the median (total of all stages); bars: fastest to slowest run${xa.log ? "; log scale" : ""}`),
+      `time per frame, ms: the median (total of all stages); bars: the spread of the runs${xa.log ? "; log scale" : ""}`),
     svg("text", { class: "axis-title", x: 16, y: AREA.y + AREA.h / 2, "text-anchor": "middle", transform: `rotate(-90 16 ${AREA.y + AREA.h / 2})` },
       "error: RMSE, mean of R, G, B"));
 

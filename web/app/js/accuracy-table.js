@@ -1,5 +1,5 @@
 // The accuracy study's table: one row per setting (its knob, value, time per stage, errors,
-// whether it is on the Pareto front; the total with its fastest and slowest run beside it), and
+// whether it is on the Pareto front; the total with its spread beside it), and
 // under them the baseline timed again after every other setting (the noise floor). Sorted by a click on a column's header (again: the other
 // way). Each row starts with a button that selects the setting, so the keyboard reaches every row.
 import { el } from "./dom.js";
@@ -24,7 +24,7 @@ const totalCell = (t) => [num(t.total), " (", num(t.range[0]), "-", num(t.range[
 function columns(study) {
   const m = study.metrics;
   const ms = `time per frame in ms, the median of ${study.runs} run${study.runs === 1 ? "" : "s"}`;
-  const range = "; in brackets the fastest and the slowest run";
+  const range = "; in brackets the spread of the runs (their range, from 5 runs on without the fastest and the slowest)";
   return [
     { key: "knob", head: "knob", get: (s) => s.knob, cell: textCell },
     { key: "value", head: "value", get: (s) => s.value, cell: textCell },

@@ -13,7 +13,7 @@ const $ = (id) => document.getElementById(id);
 
 const label = (s) => (s.baseline ? "baseline" : `${s.knob} = ${s.value}`);
 
-// "3 ms (2.85-3.3)": a median and, beside it, the fastest and slowest run.
+// "3 ms (2.85-3.3)": a median and, beside it, the spread of the runs.
 export const timeWords = (t) => `${fmt(t.total)} ms (${fmt(t.range[0])}-${fmt(t.range[1])})`;
 
 // "shading gouraud, interpolation perspective, ...": the baseline's knobs by name.
@@ -22,7 +22,7 @@ const baselineWords = (study) => study.baseline.map((b) => `${b.knob} ${typeof b
 // How the times were taken: the file's sentence, the threads, the buffers and the order.
 function timingWords(study) {
   const t = study.timing;
-  const runs = `the median of ${study.runs} run${study.runs === 1 ? "" : "s"} per setting, and the fastest and slowest`;
+  const runs = `the median of ${study.runs} run${study.runs === 1 ? "" : "s"} per setting, and the spread of the runs`;
   return [t.method || runs, t.threads !== undefined ? `${t.threads} thread${t.threads === 1 ? "" : "s"}` : null,
     t.buffers ? `buffers ${t.buffers}` : null, t.order || null].filter(Boolean).join("; ");
 }
@@ -79,7 +79,7 @@ function legend(study, styles) {
   return el("ul", { class: "acc-legend", id: "acc-legend", "aria-label": "legend" },
     [...styles].map(([knob, style]) => el("li", { "data-knob": knob }, legendSwatch(style), `${knob} (${counts.get(knob)})`)),
     study.settings.some((s) => s.baseline) ? el("li", {}, legendSwatch(null, "baseline"), "the baseline") : null,
-    el("li", {}, legendSwatch(null, "range"), "fastest to slowest run"),
+    el("li", {}, legendSwatch(null, "range"), "the spread of the runs"),
     study.baselineLast && study.settings.some((s) => s.baseline)
       ? el("li", { id: "acc-legend-last" }, legendSwatch(null, "last"), "the baseline timed again last (drawn just below it)") : null,
     study.settings.some((s) => s.pareto) ? el("li", {}, legendSwatch(null, "front"), "Pareto front: the least error for the time") : null);
@@ -123,7 +123,7 @@ function figure(kind, caption, W, H) {
 function timeDetails(t) {
   const range = (r) => (r ? [" (", num(r[0]), "-", num(r[1]), ")"] : []);
   const stages = STAGES.filter((st) => t.stages[st] !== null);
-  return [num(t.total), " ms", ...range(t.range), ", the median (in brackets the fastest and slowest run)",
+  return [num(t.total), " ms", ...range(t.range), ", the median (in brackets the spread of the runs)",
     stages.length ? ["; ", stages.map((st, k) => [k ? ", " : "", `${st} `, num(t.stages[st]), ...range(t.ranges[st])])] : null];
 }
 
