@@ -54,6 +54,7 @@ add_library(pipetrace_core STATIC
   src/robust/hard_cases.cpp
   src/accuracy/reference.cpp
   src/accuracy/metrics.cpp
+  src/bench/spread.cpp
   src/bench/timing.cpp
   src/accuracy/bench.cpp
   src/accuracy/plot.cpp

@@ -277,7 +277,8 @@ void shade_rows(const Shader& shader, const dvec3& background, const RasterOut& 
   fill_background(background, depth, band, f);
   const Span* spans = raster.spans.data();
   const size_t count = raster.spans.size(), width = size_t(f.width), stride = size_t(raster.stride);
-  const double* intensity = raster.attributes.data() + raster.layout.I;  // span si's I: [2 si stride], [(2 si + 1) stride]
+  const double* attributes = raster.attributes.data();  // span si's values: [2 si stride], [(2 si + 1) stride]
+  const size_t I = size_t(std::max(raster.layout.I, 0));  // read only where the plan carries I
   const int32_t* owner = depth.owner.data();
   float* rgb = f.rgb.data();
   uint32_t current = UINT32_MAX;  // the polygon `ps` is for: spans come polygon by polygon
@@ -293,7 +294,10 @@ void shade_rows(const Shader& shader, const dvec3& background, const RasterOut& 
       current = s.polygon;
     }
     const size_t row = size_t(s.y) * width;
-    if (gouraud) shade_gouraud_span(s, si, intensity + 2 * si * stride, intensity + (2 * si + 1) * stride, owner + row, rgb + 3 * row);
+    if (gouraud) {
+      const double* a = attributes + 2 * si * stride + I;
+      shade_gouraud_span(s, si, a, a + stride, owner + row, rgb + 3 * row);
+    }
     else shade_span(shader, ps, s, si, owner + row, rgb + 3 * row);
   }
 }
