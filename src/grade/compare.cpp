@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "grade/diagnose.h"
+#include "pipeline/transforms.h"
 
 namespace pt::grade {
 namespace {
@@ -322,9 +323,6 @@ std::vector<std::pair<int64_t, int64_t>> minus(int64_t a0, int64_t a1, int64_t b
   return out;
 }
 
-const char* const kPlanes[6] = {"left", "right", "bottom", "top", "near", "far"};
-const char* const kPlaneB[6] = {"w+x", "w-x", "w+y", "w-y", "z", "w-z"};
-
 std::string stage_file(Stage s) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%02d-%s.json", int(s) + 1, stage_name(s));
@@ -636,10 +634,10 @@ class Comparer {
     const Json* rpoly = field(&r, "clip");
     const Json* spoly = field(&s, "clip");
     for (int k = 0; k < 6; ++k) {
-      const Json* a = rp.count(kPlanes[k]) ? rp[kPlanes[k]] : nullptr;
-      const Json* b = sp.count(kPlanes[k]) ? sp[kPlanes[k]] : nullptr;
+      const Json* a = rp.count(kPlaneNames[k]) ? rp[kPlaneNames[k]] : nullptr;
+      const Json* b = sp.count(kPlaneNames[k]) ? sp[kPlaneNames[k]] : nullptr;
       if (!a && !b) continue;
-      const std::string where = at + ", plane " + kPlanes[k] + " (" + kPlaneB[k] + ")";
+      const std::string where = at + ", plane " + kPlaneNames[k] + " (" + kBoundaryNames[k] + ")";
       const size_t before = check("clip.crossings").failed;
       if (!crossings(array_or_empty(field(a, "crossings")), array_or_empty(field(b, "crossings")), where, rpoly, spoly)) {
         if (check("clip.crossings").failed > before && has_crossings(r, "attributes")) unreached({"clip.attributes"}, where);

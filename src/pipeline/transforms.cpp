@@ -7,6 +7,7 @@
 namespace pt {
 
 const char* const kPlaneNames[6] = {"left", "right", "bottom", "top", "near", "far"};
+const char* const kBoundaryNames[6] = {"w+x", "w-x", "w+y", "w-y", "z", "w-z"};
 
 dmat4 translation(dvec3 t) {
   dmat4 m(1.0);

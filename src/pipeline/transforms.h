@@ -57,6 +57,8 @@ inline uint8_t outside_bits(const dvec4& p) {
                  (p.w - p.z < 0) << 5);
 }
 extern const char* const kPlaneNames[6];
+// Each plane's boundary value as boundaries() computes it: w+x, w-x, w+y, w-y, z, w-z (E11).
+extern const char* const kBoundaryNames[6];
 
 // Matrices and vectors for the trace: matrices row by row, as the lecture writes them.
 ojson rows(const dmat4& m);
