@@ -83,9 +83,9 @@ TEST_CASE("timing: every bench states its method, its threads (1 unless --thread
   const std::string scene = quote(std::string(PIPETRACE_SOURCE_DIR) + "/lessons/01-pipeline/scene.json");
   Run plain = pipetrace("bench " + scene + " --runs 2", s);
   REQUIRE_MESSAGE(plain.code == 0, plain.err);
-  CHECK(plain.out.find("timing: median and spread (the range of the runs, from 5 runs on without the fastest and the slowest) of 2 timed runs") != std::string::npos);
+  CHECK(plain.out.find("timing: median and spread (range of the runs, from 5 on without the fastest and slowest) of 2 timed runs after 1 warm-up;") != std::string::npos);
   CHECK(plain.out.find("; 1 thread;") != std::string::npos);
-  CHECK(plain.out.find("buffers reused") != std::string::npos);
+  CHECK(plain.out.find("buffers kept from run to run") != std::string::npos);
   Run two = pipetrace("bench " + scene + " --runs 1 --threads 2", s);
   REQUIRE_MESSAGE(two.code == 0, two.err);
   CHECK(two.out.find("; 2 threads;") != std::string::npos);

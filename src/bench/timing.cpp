@@ -43,13 +43,13 @@ namespace {
 std::string count(int n, const char* what) { return std::to_string(n) + " " + what + (n == 1 ? "" : "s"); }
 }  // namespace
 
+// Short enough for a file's one-line field (the viewer takes at most 400 characters of text).
 std::string describe(const TimingMethod& m, int threads) {
   const std::string on = threads > 0 ? count(threads, "thread") : "threads as each row says";
-  return "median and spread (the range of the runs, from 5 runs on without the fastest and the slowest) of " +
-         count(m.runs, "timed run") + ", after " + count(m.warmups, "untimed warm-up run") +
-         " each; when several things are timed, they take turns round by round, each timed run right after an untimed one of "
-         "its own; " + on + "; each one's buffers reused from run to run; the clock covers the pipeline's stages (and the "
-         "resolve of several samples), not loading, planning or writing";
+  return "median and spread (range of the runs, from 5 on without the fastest and slowest) of " + count(m.runs, "timed run") +
+         " after " + count(m.warmups, "warm-up") + "; things timed together take turns round by round, each timed run after an "
+         "untimed one of its own; " + on + "; buffers kept from run to run; the clock covers the stages (and any resolve), not "
+         "loading, planning or writing";
 }
 
 void time_interleaved(std::vector<Contender>& contenders, const TimingMethod& m) {
