@@ -60,7 +60,7 @@ TEST_CASE("timing: interleaved contenders are each timed and keep their own last
   c[0].scene = &scene, c[0].plan = &plan;
   c[1].scene = &flat, c[1].plan = &flat_plan;
   std::string order;  // u: an untimed run (warm-ups too), T: a timed one; then the contender
-  pt::time_interleaved(c, pt::TimingMethod{3, 1, [&](size_t k, bool timed) { order += (timed ? "T" : "u") + std::to_string(k) + " "; }});
+  pt::time_interleaved(c, pt::TimingMethod{3, 1}, [&](size_t k, bool timed) { order += (timed ? "T" : "u") + std::to_string(k) + " "; });
   // Each warmed up once, then three rounds: in each, every contender's untimed run and then its
   // timed one, A before B.
   CHECK(order == "u0 u1 u0 T0 u1 T1 u0 T0 u1 T1 u0 T0 u1 T1 ");

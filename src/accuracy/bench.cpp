@@ -80,8 +80,7 @@ void mark_pareto(std::vector<Setting>& all) {
   std::vector<Spread> ms;
   std::vector<double> error;
   for (const Setting& s : all) {
-    const Spread& t = s.timing.total;
-    ms.push_back({t.median * 1e3, t.low * 1e3, t.high * 1e3});
+    ms.push_back(scaled(s.timing.total, 1e3));
     error.push_back(s.error.rmse_mean);
   }
   const std::vector<bool> front = pareto_front(ms, error);
@@ -98,7 +97,10 @@ void write_error_image(const std::string& path, const ReferenceImage& ref, const
 // Milliseconds per stage and for the whole run: the medians, and beside them their spreads.
 ojson time_json(const Timing& t) {
   ojson ms, range;
-  auto put = [&](const char* name, const Spread& s) { ms[name] = s.median * 1e3, range[name] = {s.low * 1e3, s.high * 1e3}; };
+  auto put = [&](const char* name, const Spread& s) {
+    const Spread m = scaled(s, 1e3);
+    ms[name] = m.median, range[name] = {m.low, m.high};
+  };
   put("total", t.total);
   for (int k = 0; k < kStageCount; ++k) put(stage_name(Stage(k)), t.stage[k]);
   return {{"time_ms", ms}, {"time_range_ms", range}};

@@ -12,6 +12,8 @@ Spread spread_of(std::vector<double> v) {
   return {n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]), v[trim], v[n - 1 - trim]};
 }
 
+Spread scaled(const Spread& s, double k) { return {s.median * k, s.low * k, s.high * k}; }
+
 std::string range_text(const Spread& s, double scale, int decimals) {
   char text[64];
   std::snprintf(text, sizeof text, "(%.*f-%.*f)", decimals, s.low * scale, decimals, s.high * scale);

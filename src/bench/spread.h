@@ -16,6 +16,7 @@ struct Spread {
   bool faster_than(const Spread& o) const { return high < o.low; }
 };
 Spread spread_of(std::vector<double> samples);
+Spread scaled(const Spread& s, double k);  // every figure times k (1e3: seconds as milliseconds)
 // "(1.402-1.486)": the spread times `scale` (1e3: seconds as milliseconds).
 std::string range_text(const Spread& s, double scale, int decimals = 3);
 

@@ -52,11 +52,11 @@ std::string describe(const TimingMethod& m, int threads) {
          "loading, planning or writing";
 }
 
-void time_interleaved(std::vector<Contender>& contenders, const TimingMethod& m) {
+void time_interleaved(std::vector<Contender>& contenders, const TimingMethod& m, const RunObserver& on_run) {
   for (size_t i = 0; i < contenders.size(); ++i)
     for (int r = 0; r < m.warmups; ++r) {
       run_once(contenders[i], nullptr);
-      if (m.on_run) m.on_run(i, false);
+      if (on_run) on_run(i, false);
     }
   std::vector<Samples> samples(contenders.size());
   for (int r = 0; r < m.runs; ++r)
@@ -65,10 +65,10 @@ void time_interleaved(std::vector<Contender>& contenders, const TimingMethod& m)
       // timed one starts as a renderer's next frame does, whatever ran before it.
       if (contenders.size() > 1) {
         run_once(contenders[i], nullptr);
-        if (m.on_run) m.on_run(i, false);
+        if (on_run) on_run(i, false);
       }
       run_once(contenders[i], &samples[i]);
-      if (m.on_run) m.on_run(i, true);
+      if (on_run) on_run(i, true);
     }
   for (size_t i = 0; i < contenders.size(); ++i) {
     Timing& t = contenders[i].timing;

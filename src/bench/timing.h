@@ -26,10 +26,10 @@ namespace pt {
 struct TimingMethod {
   int runs = 9;     // timed rounds
   int warmups = 1;  // untimed rounds before them
-  // Told after every run: which contender, and whether it was timed (tests/test_timing.cpp
-  // checks the order with it).
-  std::function<void(size_t contender, bool timed)> on_run;
 };
+// Told after every run: which contender, and whether it was timed (tests/test_timing.cpp checks
+// the order with it).
+using RunObserver = std::function<void(size_t contender, bool timed)>;
 // One sentence for a bench's header: what was timed and how, on `threads` threads (0: as each
 // row of the table says).
 std::string describe(const TimingMethod& method, int threads);
@@ -52,6 +52,6 @@ struct Contender {
 
 // Times every contender by the method above; fills each one's `timing` and leaves its last run's
 // outputs in `result`.
-void time_interleaved(std::vector<Contender>& contenders, const TimingMethod& method);
+void time_interleaved(std::vector<Contender>& contenders, const TimingMethod& method, const RunObserver& on_run = {});
 
 }  // namespace pt

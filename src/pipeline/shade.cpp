@@ -270,15 +270,14 @@ void fill_background(const dvec3& background, const DepthOut& depth, RowBand ban
 // The rows of one band: the background, then each span's pixels that it won, span by span in
 // draw order. A Gouraud polygon's spans need only its object's way of shading and the span's
 // two intensities; the polygon's whole PolygonShading (E25's terms and all) is made only for the
-// other models, whose spans go through Shader::colour. What the loop reads of the raster and the
-// frame is taken into locals first, so the one call in it cannot make the compiler reload them.
+// other models, whose spans go through Shader::colour.
 void shade_rows(const Shader& shader, const dvec3& background, const RasterOut& raster, const DepthOut& depth, RowBand band,
                 Frame& f) {
   fill_background(background, depth, band, f);
   const Span* spans = raster.spans.data();
   const size_t count = raster.spans.size(), width = size_t(f.width), stride = size_t(raster.stride);
   const double* attributes = raster.attributes.data();  // span si's values: [2 si stride], [(2 si + 1) stride]
-  const size_t I = size_t(std::max(raster.layout.I, 0));  // read only where the plan carries I
+  const int I = raster.layout.I;  // the plan carries I (>= 0) wherever a polygon is Gouraud-shaded untextured
   const int32_t* owner = depth.owner.data();
   float* rgb = f.rgb.data();
   uint32_t current = UINT32_MAX;  // the polygon `ps` is for: spans come polygon by polygon
@@ -295,7 +294,7 @@ void shade_rows(const Shader& shader, const dvec3& background, const RasterOut& 
     }
     const size_t row = size_t(s.y) * width;
     if (gouraud) {
-      const double* a = attributes + 2 * si * stride + I;
+      const double* a = attributes + 2 * si * stride + size_t(I);
       shade_gouraud_span(s, si, a, a + stride, owner + row, rgb + 3 * row);
     }
     else shade_span(shader, ps, s, si, owner + row, rgb + 3 * row);
