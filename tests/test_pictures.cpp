@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <set>
 #include <string>
 #include <vector>
@@ -14,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_helpers.h"
+#include "grade/gen.h"
 #include "pipeline/pipeline.h"
 #include "plan/plan.h"
 #include "scene/load.h"
@@ -367,6 +369,18 @@ TEST_CASE("pictures: every picture a stage names exists, and the stage folders h
   for (const auto& e : fs::recursive_directory_iterator(s.dir / "out"))
     if (e.is_regular_file() && e.path().parent_path() != s.dir / "out") CHECK_MESSAGE(named.count(fs::relative(e.path(), s.dir / "out").generic_string()), e.path());
   CHECK(named.size() >= 11);
+}
+
+// gen's medium scene of seed 2 puts a polygon's id label beside the title, wholly outside the
+// drawing area: OIIO's render_box aborted the whole process on the label's background box.
+TEST_CASE("pictures: a label whose box falls outside the drawing area is left out, and the picture is still drawn") {
+  Scratch s("pictures-label-outside");
+  const std::string scene = s / "scene.json";
+  std::ofstream(scene) << pt::grade::scene_text(2, pt::grade::Difficulty::Medium);
+  trace_with_pictures(scene, s / "out");
+  const json cull = read_json(s / "out/03-cull.json");
+  REQUIRE(cull.contains("pictures"));
+  CHECK(fs::is_regular_file(s / ("out/" + cull["pictures"][0]["file"].get<std::string>())));
 }
 
 TEST_CASE("pictures: two traces of the same scene draw the same bytes") {

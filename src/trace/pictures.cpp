@@ -106,6 +106,12 @@ class Canvas {
 
   void clip(int x, int y, int w, int h) { roi_ = OIIO::ROI(x, x + w, y, y + h, 0, 1, 0, 3); }
 
+  // Does the box of pixels i0..i1, j0..j1 meet the clip rectangle? OIIO's render_box asserts
+  // (and aborts) on a box wholly outside its ROI: a label beside the title area is such a box.
+  bool meets_clip(int i0, int j0, int i1, int j1) const {
+    return i1 >= roi_.xbegin && i0 < roi_.xend && j1 >= roi_.ybegin && j0 < roi_.yend;
+  }
+
   void line(dvec2 a, dvec2 b, Rgb c, int width = 1, bool dashed = false) {
     if (!clip_segment(a, b, roi_.xbegin, roi_.ybegin, roi_.xend - 1e-6, roi_.yend - 1e-6)) return;
     const double len = glm::length(b - a);
@@ -117,14 +123,14 @@ class Canvas {
   // Picture pixels floor(x0) .. floor(x1) - 1 across, likewise down: the square [x0, x1) x [y0, y1).
   void box(double x0, double y0, double x1, double y1, Rgb c, bool fill = true) {
     const int i0 = int(std::floor(x0)), j0 = int(std::floor(y0)), i1 = int(std::floor(x1)) - 1, j1 = int(std::floor(y1)) - 1;
-    if (i1 >= i0 && j1 >= j0) IBA::render_box(buf_, i0, j0, i1, j1, f(c), fill, roi_, 1);
+    if (i1 >= i0 && j1 >= j0 && meets_clip(i0, j0, i1, j1)) IBA::render_box(buf_, i0, j0, i1, j1, f(c), fill, roi_, 1);
   }
 
   // A square mark of side 2 half + 1 centred on the picture pixel holding p.
   void mark(dvec2 p, int half, Rgb c, bool fill) {
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || std::abs(p.x) > 1e6 || std::abs(p.y) > 1e6) return;
     const int x = int(std::floor(p.x)), y = int(std::floor(p.y));
-    IBA::render_box(buf_, x - half, y - half, x + half, y + half, f(c), fill, roi_, 1);
+    if (meets_clip(x - half, y - half, x + half, y + half)) IBA::render_box(buf_, x - half, y - half, x + half, y + half, f(c), fill, roi_, 1);
   }
 
   void text(double x, double y, const std::string& s, Rgb c, int size = kFont, IBA::TextAlignX ax = IBA::TextAlignX::Left,
