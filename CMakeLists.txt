@@ -22,23 +22,31 @@ pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
 add_library(pipetrace_core STATIC
+  # Bottom to top, as the README's layers: each folder includes only folders listed above it.
+  src/base/json.cpp
+  src/base/stage.cpp
+  src/base/matrices.cpp
+  src/base/boundaries.cpp
+  src/base/parallel.cpp
+  src/frame/image_io.cpp
+  src/frame/resolve.cpp
+  src/frame/covered.cpp
   src/scene/scene.cpp
+  src/scene/transforms.cpp
   src/scene/load.cpp
   src/scene/obj.cpp
   src/scene/animation.cpp
   src/scene/sphere.cpp
   src/scene/bench_sphere.cpp
-  src/frame/resolve.cpp
-  src/frame/covered.cpp
   src/scene/bezier.cpp
   src/scene/surfaces.cpp
   src/scene/teapot.cpp
-  src/pipeline/types.cpp
-  src/pipeline/transforms.cpp
-  src/pipeline/parallel.cpp
+  src/scene/knobs.cpp
+  src/plan/attributes.cpp
+  src/plan/plan.cpp
+  src/trace/recorder.cpp
   src/pipeline/reflection.cpp
   src/pipeline/texture.cpp
-  src/plan/plan.cpp
   src/pipeline/world.cpp
   src/pipeline/eye.cpp
   src/pipeline/cull.cpp
@@ -48,17 +56,15 @@ add_library(pipetrace_core STATIC
   src/pipeline/depth.cpp
   src/pipeline/shade.cpp
   src/pipeline/pipeline.cpp
-  src/trace/recorder.cpp
-  src/trace/pictures.cpp
-  src/frame/image_io.cpp
+  src/report/pictures.cpp
+  src/report/trace_folder.cpp
+  src/bench/spread.cpp
+  src/bench/timing.cpp
   src/robust/hard_cases.cpp
   src/accuracy/reference.cpp
   src/accuracy/metrics.cpp
-  src/bench/spread.cpp
-  src/bench/timing.cpp
   src/accuracy/bench.cpp
   src/accuracy/plot.cpp
-  src/scene/knobs.cpp
 )
 target_include_directories(pipetrace_core PUBLIC src)
 # OFF only to measure what being traceable costs an untraced run (tools/bench-tracing-overhead).

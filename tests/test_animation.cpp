@@ -21,7 +21,7 @@
 #include <nlohmann/json.hpp>
 
 #include "pipeline/stages.h"
-#include "pipeline/transforms.h"
+#include "scene/transforms.h"
 #include "plan/plan.h"
 #include "scene/animation.h"
 #include "scene/load.h"

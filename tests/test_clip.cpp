@@ -8,7 +8,8 @@
 #include <doctest/doctest.h>
 
 #include "pipeline/stages.h"
-#include "pipeline/transforms.h"
+#include "base/boundaries.h"
+#include "scene/transforms.h"
 #include "plan/plan.h"
 #include "scene/load.h"
 

@@ -139,7 +139,7 @@ TEST_CASE("e2e: trace of the lesson scene writes every file") {
   name(depth["final"]);
   for (const auto& r : depth["records"])
     if (r.contains("snapshot")) name(r["snapshot"]);
-  for (const auto& pic : depth["pictures"]) named.insert(pic["file"].get<std::string>());  // trace/pictures.h
+  for (const auto& pic : depth["pictures"]) named.insert(pic["file"].get<std::string>());  // report/pictures.h
   CHECK(named.size() >= 4);  // the final buffer and at least one snapshot, each as EXR and PNG
   for (const std::string& f : named) CHECK_MESSAGE(fs::is_regular_file(out / f), f);
   std::set<std::string> written;

@@ -8,7 +8,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "pipeline/stages.h"
-#include "pipeline/transforms.h"
+#include "scene/transforms.h"
 #include "plan/plan.h"
 #include "scene/load.h"
 

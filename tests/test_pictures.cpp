@@ -1,5 +1,5 @@
 // The trace's pictures: each is checked for what it must show, at picture pixels worked out
-// here from the documented mappings (trace/pictures.h) and from values computed independently
+// here from the documented mappings (report/pictures.h) and from values computed independently
 // (the camera's numbers, the stage files' records), never from an earlier run's pictures.
 #include <doctest/doctest.h>
 
@@ -17,9 +17,10 @@
 #include "cli_helpers.h"
 #include "grade/gen.h"
 #include "pipeline/pipeline.h"
+#include "report/trace_folder.h"
 #include "plan/plan.h"
 #include "scene/load.h"
-#include "trace/pictures.h"
+#include "report/pictures.h"
 
 using nlohmann::json;
 using pt::dvec2;

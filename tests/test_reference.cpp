@@ -12,7 +12,7 @@
 #include "accuracy/metrics.h"
 #include "accuracy/reference.h"
 #include "pipeline/pipeline.h"
-#include "pipeline/transforms.h"
+#include "scene/transforms.h"
 #include "plan/plan.h"
 #include "scene/surfaces.h"
 #include "scene/teapot.h"

@@ -24,7 +24,7 @@
 #include "pipeline/pipeline.h"
 #include "pipeline/reflection.h"
 #include "pipeline/stages.h"
-#include "pipeline/transforms.h"
+#include "scene/transforms.h"
 #include "plan/plan.h"
 #include "scene/load.h"
 #include "scratch.h"

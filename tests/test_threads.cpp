@@ -1,5 +1,5 @@
 // Speed without a changed byte: the untraced stages share their work out to several threads
-// (pipeline/parallel.h) and refill the buffers of the previous run (run_pipeline with a
+// (base/parallel.h) and refill the buffers of the previous run (run_pipeline with a
 // RunResult). The reference for every check here is the same scene rendered on one thread into
 // fresh buffers, the way the lecture's pipeline runs: every output of every stage, the frame and
 // (for a trace) every file must be the same, byte for byte.
@@ -14,9 +14,10 @@
 #include <string>
 #include <vector>
 
-#include "pipeline/parallel.h"
+#include "base/parallel.h"
 #include "pipeline/pipeline.h"
-#include "pipeline/transforms.h"
+#include "report/trace_folder.h"
+#include "scene/transforms.h"
 #include "plan/plan.h"
 #include "scene/sphere.h"
 #include "scratch.h"

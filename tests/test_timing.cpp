@@ -6,7 +6,7 @@
 
 #include "bench/timing.h"
 #include "cli_helpers.h"
-#include "pipeline/parallel.h"
+#include "base/parallel.h"
 #include "plan/plan.h"
 #include "scene/knobs.h"
 #include "scene/load.h"

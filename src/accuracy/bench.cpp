@@ -14,7 +14,7 @@
 #include "frame/image_io.h"
 #include "pipeline/pipeline.h"
 #include "bench/timing.h"
-#include "pipeline/parallel.h"
+#include "base/parallel.h"
 #include "scene/knobs.h"
 
 namespace pt {

@@ -8,8 +8,8 @@
 #include <thread>
 
 #include "pipeline/reflection.h"
-#include "pipeline/newell.h"
-#include "pipeline/transforms.h"
+#include "base/newell.h"
+#include "scene/transforms.h"
 #include "scene/bezier.h"
 
 namespace pt {
@@ -525,7 +525,7 @@ dvec3 RayCaster::colour(const Hit& hit) const {
   if (!hit.hit()) return s.background;
   const Object& o = s.objects[hit.object];
   const dvec3 C = surface_colour(o.material, hit.uv);
-  if (!s.lit(o)) return C;  // as the shade stage: unlit objects show their colour as it is
+  if (s.shading_of(o) == Shading::None) return C;  // as the shade stage: unlit objects show their colour as it is
   return reflect(s, o.material, hit.point, hit.normal, s.camera.eye).I(C);  // E24
 }
 

@@ -11,7 +11,7 @@
 #include "bench/timing.h"
 #include "cli/llvmpipe.h"
 #include "frame/covered.h"
-#include "pipeline/parallel.h"
+#include "base/parallel.h"
 #include "pipeline/pipeline.h"
 #include "scene/bench_sphere.h"
 

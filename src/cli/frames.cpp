@@ -5,6 +5,7 @@
 
 #include "frame/image_io.h"
 #include "pipeline/pipeline.h"
+#include "report/trace_folder.h"
 #include "scene/animation.h"
 
 namespace pt {

@@ -17,8 +17,9 @@
 #include "cli/view.h"
 #include "grade/cli.h"
 #include "robust/hard_cases.h"
-#include "pipeline/parallel.h"
+#include "base/parallel.h"
 #include "pipeline/pipeline.h"
+#include "report/trace_folder.h"
 #include "scene/load.h"
 #include "scene/knobs.h"
 

@@ -1,7 +1,7 @@
 // The pixels a frame's polygons cover, for comparing pipetrace's with llvmpipe's in
 // bench --scaling, and how far apart the two counts may be.
 #pragma once
-#include "pipeline/types.h"
+#include "frame/frame.h"
 
 namespace pt {
 

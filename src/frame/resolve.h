@@ -1,7 +1,7 @@
 // Many samples per pixel: the stages draw on a grid `side` times the image each way, and each
 // pixel of the image is then the mean of its side x side samples (a box filter).
 #pragma once
-#include "pipeline/types.h"
+#include "frame/frame.h"
 
 namespace pt {
 

@@ -10,7 +10,7 @@
 #include <stdexcept>
 
 #include "grade/diagnose.h"
-#include "pipeline/transforms.h"
+#include "base/boundaries.h"
 
 namespace pt::grade {
 namespace {

@@ -10,11 +10,10 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
+#include "base/json.h"
 
 namespace pt::grade {
 
-using ojson = nlohmann::ordered_json;
 
 struct FolderLimits {
   uint64_t max_json_bytes = uint64_t(256) << 20;   // one stage file

@@ -13,7 +13,6 @@
 namespace pt::grade {
 namespace {
 
-using Json = nlohmann::ordered_json;
 using glm::dvec3;
 
 // std::mt19937_64 is the same everywhere; everything on top of it is written out here.
@@ -35,7 +34,7 @@ class Rng {
   std::mt19937_64 e_;
 };
 
-Json vec(const dvec3& v) { return Json::array({v.x, v.y, v.z}); }
+ojson vec(const dvec3& v) { return ojson::array({v.x, v.y, v.z}); }
 
 // E9 with the eye at the origin (world space is eye space here): Newell's normal against V = -P0.
 double facing(const std::vector<dvec3>& p) {
@@ -49,7 +48,7 @@ struct Gen {
   Difficulty diff;
   int W = 64, H = 48;
   double D = 1, F = 30, h = 0.5;
-  Json objects = Json::array();
+  ojson objects = ojson::array();
   int count = 0;
 
   double a() const { return double(W) / H; }
@@ -62,8 +61,8 @@ struct Gen {
     return {rng.grid(-half_w(ze) * margin, half_w(ze) * margin), rng.grid(-half_h(ze) * margin, half_h(ze) * margin), ze};
   }
 
-  Json material() {
-    Json m = {{"color", {rng.grid(0.1, 0.95), rng.grid(0.1, 0.95), rng.grid(0.1, 0.95)}},
+  ojson material() {
+    ojson m = {{"color", {rng.grid(0.1, 0.95), rng.grid(0.1, 0.95), rng.grid(0.1, 0.95)}},
               {"ka", rng.grid(0.4, 1)},
               {"kd", rng.grid(0.3, 0.9)},
               {"ks", rng.chance(0.5) ? 0.0 : rng.grid(0.1, 0.6)},
@@ -76,12 +75,12 @@ struct Gen {
   }
 
   // One object holding one polygon, wound to face the eye (or away from it).
-  Json& polygon(const std::string& kind, std::vector<dvec3> p, bool front = true) {
+  ojson& polygon(const std::string& kind, std::vector<dvec3> p, bool front = true) {
     if ((facing(p) > 0) != front) std::reverse(p.begin(), p.end());
-    Json verts = Json::array(), face = Json::array();
+    ojson verts = ojson::array(), face = ojson::array();
     for (size_t i = 0; i < p.size(); ++i) verts.push_back(vec(p[i])), face.push_back(i);
     objects.push_back({{"name", kind + "-" + std::to_string(count++)}, {"shading", shading()}, {"material", material()},
-                       {"vertices", verts}, {"faces", Json::array({face})}});
+                       {"vertices", verts}, {"faces", ojson::array({face})}});
     return objects.back();
   }
 
@@ -97,13 +96,13 @@ struct Gen {
   }
 
   // A cube, its faces clockwise from outside (as lessons/01-pipeline's), scaled, turned, placed.
-  Json& box(const dvec3& at, double size, const char* shade) {
-    Json verts = Json::array();
+  ojson& box(const dvec3& at, double size, const char* shade) {
+    ojson verts = ojson::array();
     for (const dvec3& v : {dvec3(-1, -1, -1), dvec3(1, -1, -1), dvec3(1, 1, -1), dvec3(-1, 1, -1), dvec3(-1, -1, 1), dvec3(1, -1, 1),
                            dvec3(1, 1, 1), dvec3(-1, 1, 1)})
       verts.push_back(vec(v));
-    Json faces = Json::parse("[[0,3,2,1],[4,5,6,7],[0,4,7,3],[1,2,6,5],[3,7,6,2],[0,1,5,4]]");
-    Json transform = Json::array({{{"scale", size}}, {{"rotate_y", double(rng.integer(-80, 80))}}, {{"rotate_x", double(rng.integer(-60, 60))}},
+    ojson faces = ojson::parse("[[0,3,2,1],[4,5,6,7],[0,4,7,3],[1,2,6,5],[3,7,6,2],[0,1,5,4]]");
+    ojson transform = ojson::array({{{"scale", size}}, {{"rotate_y", double(rng.integer(-80, 80))}}, {{"rotate_x", double(rng.integer(-60, 60))}},
                                   {{"translate", vec(at)}}});
     objects.push_back({{"name", "box-" + std::to_string(count++)}, {"shading", shade}, {"material", material()}, {"transform", transform},
                        {"vertices", verts}, {"faces", faces}});
@@ -125,7 +124,7 @@ struct Gen {
   void medium_pieces() {
     for (int64_t k = rng.integer(1, 2); k > 0; --k) polygon("wide", triangle(D + 1, 12, 1.8));  // across the side planes
     polygon("back", triangle(D + 1, 10, 0.8), false);                                            // culled
-    Json& both = polygon("two-sided", quad(D + 2, 9, 0.7), rng.chance(0.5));
+    ojson& both = polygon("two-sided", quad(D + 2, 9, 0.7), rng.chance(0.5));
     both["cull"] = false;
   }
 
@@ -194,7 +193,7 @@ struct Gen {
     const double ze = rng.grid(5, 9), r = half_h(ze) * rng.grid(0.3, 0.45);
     const dvec3 at(rng.grid(-half_w(ze) * 0.4, half_w(ze) * 0.4), rng.grid(-half_h(ze) * 0.4, half_h(ze) * 0.4), ze);
     objects.push_back({{"name", "curved-phong-" + std::to_string(count++)}, {"shading", "phong"}, {"material", material()},
-                       {"transform", Json::array({{{"translate", vec(at)}}})},
+                       {"transform", ojson::array({{{"translate", vec(at)}}})},
                        {"surface", {{"kind", "sphere"}, {"radius", r}, {"tessellation", 1}}}});
   }
 
@@ -217,13 +216,13 @@ struct Gen {
     const dvec3 c = in_view(D + 3, 8, 0.4);
     const double r = half_h(c.z) * 0.4;
     const double dirs[8][2] = {{1, 0}, {1, 1}, {0, 1}, {-1, 1}, {-1, 0}, {-1, -1}, {0, -1}, {1, -1}};  // counter-clockwise
-    Json verts = Json::array({vec(c)}), faces = Json::array();
+    ojson verts = ojson::array({vec(c)}), faces = ojson::array();
     for (const auto& d : dirs) {
       const double s = rng.grid(0.6, 1) * r;
       verts.push_back(vec(c + dvec3(d[0] * s, d[1] * s, 0)));
     }
     // Counter-clockwise round the centre is counter-clockwise as the eye sees it: wind each face the other way.
-    for (int k = 0; k < 8; ++k) faces.push_back(Json::array({0, 1 + (k + 1) % 8, 1 + k}));
+    for (int k = 0; k < 8; ++k) faces.push_back(ojson::array({0, 1 + (k + 1) % 8, 1 + k}));
     objects.push_back({{"name", "fan-" + std::to_string(count++)}, {"shading", shading()}, {"material", material()}, {"vertices", verts}, {"faces", faces}});
   }
 };
@@ -245,7 +244,7 @@ const char* to_string(Difficulty d) {
   return "?";
 }
 
-Json generate_scene(uint64_t seed, Difficulty d) {
+ojson generate_scene(uint64_t seed, Difficulty d) {
   Gen g{Rng(seed ^ (0x9E3779B97F4A7C15ull * (uint64_t(d) + 1))), d};
   Rng& r = g.rng;
   g.W = d == Difficulty::Easy ? 48 : 64;
@@ -256,13 +255,13 @@ Json generate_scene(uint64_t seed, Difficulty d) {
   g.easy_pieces();
   if (d != Difficulty::Easy) g.medium_pieces();
   if (d == Difficulty::Hard) g.hard_pieces();
-  Json lights = Json::array();
+  ojson lights = ojson::array();
   const double amb = r.grid(0.1, 0.3);
   lights.push_back({{"type", "ambient"}, {"intensity", {amb, amb, amb}}});
   lights.push_back({{"type", "point"}, {"position", {r.grid(-4, 4), r.grid(1, 5), r.grid(-3, 2)}}, {"intensity", {r.grid(0.6, 1), r.grid(0.6, 1), r.grid(0.6, 1)}}});
   if (d == Difficulty::Hard && r.chance(0.5))
     lights.push_back({{"type", "directional"}, {"direction", {r.grid(-1, 1), -r.grid(0.25, 1), r.grid(0.25, 1)}}, {"intensity", {0.5, 0.5, 0.5}}});
-  Json scene = {{"pipetrace", 1},
+  ojson scene = {{"pipetrace", 1},
                 {"image", {{"width", g.W}, {"height", g.H}, {"background", {0.05, 0.05, 0.1}}}},
                 {"camera", {{"eye", {0, 0, 0}}, {"target", {0, 0, 1}}, {"up", {0, 1, 0}}, {"D", g.D}, {"F", g.F}, {"h", g.h}}},
                 {"shading", "flat"}};
@@ -279,7 +278,7 @@ Json generate_scene(uint64_t seed, Difficulty d) {
 std::string scene_file_name(uint64_t seed, Difficulty d) { return std::string(to_string(d)) + "-" + std::to_string(seed) + ".json"; }
 
 std::string scene_text(uint64_t seed, Difficulty d) {
-  const Json scene = generate_scene(seed, d);
+  const ojson scene = generate_scene(seed, d);
   std::string text;
   // One object per line: a hidden test's scene stays readable when a grade is disputed.
   text = "{\n";
@@ -287,7 +286,7 @@ std::string scene_text(uint64_t seed, Difficulty d) {
   for (auto it = scene.begin(); it != scene.end(); ++it) {
     text += first ? "  " : ",\n  ";
     first = false;
-    text += Json(it.key()).dump() + ": ";
+    text += ojson(it.key()).dump() + ": ";
     if (it.key() == "objects") {
       text += "[\n";
       for (size_t k = 0; k < it->size(); ++k) text += "    " + (*it)[k].dump() + (k + 1 < it->size() ? ",\n" : "\n");

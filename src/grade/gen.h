@@ -9,7 +9,7 @@
 #include <optional>
 #include <string>
 
-#include <nlohmann/json.hpp>
+#include "base/json.h"
 
 namespace pt::grade {
 
@@ -29,7 +29,7 @@ const char* to_string(Difficulty d);
 //   plane (b = 0), a polygon whose edges the left plane and then the top one cut, a corner
 //   behind the eye, and a coarse Phong-shaded sphere, whose interpolated normals are well short
 //   of unit length (so every part of clip and shade's Phong terms are exercised).
-nlohmann::ordered_json generate_scene(uint64_t seed, Difficulty d);
+ojson generate_scene(uint64_t seed, Difficulty d);
 // The scene as its file holds it; checked with pipetrace's own loader first (a scene the loader
 // refuses is a bug here: std::logic_error).
 std::string scene_text(uint64_t seed, Difficulty d);

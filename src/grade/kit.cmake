@@ -14,9 +14,9 @@
 # Per stage: the symbols (mangled, wildcards) made local to the library, and headers left out.
 # shade: E24, the reflection model (the world stage's Gouraud lighting and the pictures keep it).
 set(PIPETRACE_KIT_HELPERS_shade "_ZN2pt7reflect*")
-# cull: E9, Newell's normal, inline in pipeline/newell.h (cull.cpp writes its own), left out
+# cull: E9, Newell's normal, inline in base/newell.h (cull.cpp writes its own), left out
 # with its header; local too, where a build kept a copy out of line (a debug build's weak symbol).
-set(PIPETRACE_KIT_HEADERS_cull "pipeline/newell.h")
+set(PIPETRACE_KIT_HEADERS_cull "base/newell.h")
 set(PIPETRACE_KIT_HELPERS_cull "_ZN2pt13newell_normal*")
 # Lessons a kit carries besides its assignment's folder and lessons/reference.
 set(PIPETRACE_KIT_LESSONS_cull 01-pipeline 03-normals 04-culling)

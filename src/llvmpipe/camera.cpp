@@ -1,4 +1,4 @@
-// Matching pipetrace's camera (src/pipeline/transforms.cpp, screen.cpp):
+// Matching pipetrace's camera (src/scene/transforms.cpp, src/pipeline/screen.cpp):
 //
 // E10 takes the left-handed eye space (x right, y up, z away from the eye) straight to clip
 // space; GL does not care which way eye z points, so GL_PROJECTION is E10 itself with only the
@@ -12,7 +12,7 @@
 
 #include <GL/gl.h>
 
-#include "pipeline/transforms.h"
+#include "scene/transforms.h"
 
 namespace pt::llvmpipe {
 

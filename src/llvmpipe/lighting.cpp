@@ -11,7 +11,7 @@
 
 #include <algorithm>
 
-#include "pipeline/transforms.h"
+#include "scene/transforms.h"
 
 namespace pt::llvmpipe {
 namespace {

@@ -7,9 +7,10 @@
 #include <cstdio>
 #include <string>
 
-#include "pipeline/parallel.h"
+#include "base/boundaries.h"
+#include "base/parallel.h"
 #include "pipeline/stages.h"
-#include "pipeline/transforms.h"
+#include "scene/transforms.h"
 
 namespace pt {
 namespace {

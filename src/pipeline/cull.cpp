@@ -1,9 +1,9 @@
 // Step 3: backface elimination in eye space (E9).
 #include <array>
 
-#include "pipeline/parallel.h"
+#include "base/parallel.h"
 #include "pipeline/stages.h"
-#include "pipeline/transforms.h"
+#include "scene/transforms.h"
 
 namespace pt {
 namespace {
@@ -16,7 +16,7 @@ struct Facing {
 };
 
 // E9: Newell's normal Np = Σ (Pi - P0) x (Pi+1 - P0). Written out here, not taken from
-// pipeline/newell.h as the other stages do: it is the formula the cull assignment grades, and
+// base/newell.h as the other stages do: it is the formula the cull assignment grades, and
 // the student kit for cull leaves that header out. The same sums in the same order, so the
 // same bits as the world stage's.
 inline dvec3 newell_normal(const dvec3* p, size_t n) {

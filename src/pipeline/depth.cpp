@@ -2,7 +2,7 @@
 #include <algorithm>
 #include <cstdio>
 
-#include "pipeline/parallel.h"
+#include "base/parallel.h"
 #include "pipeline/stages.h"
 
 namespace pt {

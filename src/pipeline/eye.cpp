@@ -1,7 +1,7 @@
 // Step 2: the scene is seen from the camera, in the lecture's left-handed eye space.
-#include "pipeline/parallel.h"
+#include "base/parallel.h"
 #include "pipeline/stages.h"
-#include "pipeline/transforms.h"
+#include "scene/transforms.h"
 
 namespace pt {
 

@@ -13,7 +13,7 @@
 #include <cmath>
 #include <type_traits>
 
-#include "pipeline/parallel.h"
+#include "base/parallel.h"
 #include "pipeline/stages.h"
 
 namespace pt {

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "pipeline/transforms.h"
+#include "scene/transforms.h"
 
 namespace pt {
 

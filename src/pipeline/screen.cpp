@@ -1,7 +1,7 @@
 // Step 5: perspective division (E14) and the viewport (E15).
-#include "pipeline/parallel.h"
+#include "base/parallel.h"
 #include "pipeline/stages.h"
-#include "pipeline/transforms.h"
+#include "scene/transforms.h"
 
 namespace pt {
 

@@ -7,45 +7,43 @@
 #include <algorithm>
 #include <cmath>
 
-#include "pipeline/parallel.h"
+#include "base/parallel.h"
 #include "pipeline/reflection.h"
 #include "pipeline/stages.h"
-#include "pipeline/transforms.h"
+#include "scene/transforms.h"
 
 namespace pt {
 namespace {
 
-enum class Model { Unlit, Flat, Gouraud, Phong };
-
-const char* model_eq(Model m) {  // the equation a model applies at a pixel (none when unlit)
+const char* model_eq(Shading m) {  // the equation a model applies at a pixel (none when unlit)
   switch (m) {
-    case Model::Unlit: return nullptr;
-    case Model::Flat: return "E25";
-    case Model::Gouraud: return "E21";
-    case Model::Phong: return "E22";
+    case Shading::None: return nullptr;
+    case Shading::Flat: return "E25";
+    case Shading::Gouraud: return "E21";
+    case Shading::Phong: return "E22";
   }
   return nullptr;
 }
 
-ojson record(uint32_t id, Model m, const char* name) {
+ojson record(uint32_t id, Shading m, const char* name) {
   ojson r = {{"polygon", id}, {"shading", name}};
   if (model_eq(m)) r["eq"] = model_eq(m);
   return r;
 }
 
 // The slots a model reads (the plan may carry others for other objects): only these are shown.
-Attributes used_by(const Attributes& a, Model m, bool textured) {
+Attributes used_by(const Attributes& a, Shading m, bool textured) {
   Attributes u = a;
-  if (m != Model::Gouraud || textured) u.I = -1;
-  if (m != Model::Gouraud || !textured) u.A = u.S = -1;
-  if (m != Model::Phong) u.N = u.P = -1;
+  if (m != Shading::Gouraud || textured) u.I = -1;
+  if (m != Shading::Gouraud || !textured) u.A = u.S = -1;
+  if (m != Shading::Phong) u.N = u.P = -1;
   if (!textured) u.uv = -1;
   return u;
 }
 
 // How an object's polygons are shaded.
 struct ObjectShading {
-  Model model = Model::Unlit;
+  Shading model = Shading::None;
   const Material* material = nullptr;
   bool per_pixel = false;  // false: one colour for the whole polygon
 };
@@ -59,10 +57,9 @@ struct PolygonShading {
 
 class Shader {
  public:
-  Shader(const Scene& scene, const Plan& plan, const WorldOut& world, const ScreenOut& screen, const RasterOut& raster,
-         StageLog* log)
+  Shader(const Scene& scene, const WorldOut& world, const ScreenOut& screen, const RasterOut& raster, StageLog* log)
       : scene_(scene), world_(world), screen_(screen), raster_(raster), a_(raster.layout) {
-    for (const Object& obj : scene.objects) objects_.push_back(object_shading(obj, plan));
+    for (const Object& obj : scene.objects) objects_.push_back(object_shading(obj));
     if (log)
       for (uint32_t k = 0; k < screen.size(); ++k)
         if (log->polygon(screen.ids[k])) record_polygon(k, *log);
@@ -75,9 +72,9 @@ class Shader {
     const uint32_t id = screen_.ids[k];
     const Object& obj = scene_.objects[world_.topology.object[id]];
     PolygonShading ps{how(k), {}, {}};
-    if (ps.how.model == Model::Flat)
+    if (ps.how.model == Shading::Flat)
       ps.flat = reflect(scene_, obj.material, world_.centroids[id], world_.face_normals[id], scene_.camera.eye, terms);
-    if (!ps.how.per_pixel) ps.colour = ps.how.model == Model::Flat ? ps.flat.I(obj.material.colour) : obj.material.colour;
+    if (!ps.how.per_pixel) ps.colour = ps.how.model == Shading::Flat ? ps.flat.I(obj.material.colour) : obj.material.colour;
     return ps;
   }
 
@@ -97,13 +94,13 @@ class Shader {
     ojson terms;
     dvec3 I;
     switch (ps.how.model) {
-      case Model::Unlit: I = C; break;
-      case Model::Flat: I = ps.flat.I(C); break;
-      case Model::Gouraud:
+      case Shading::None: I = C; break;
+      case Shading::Flat: I = ps.flat.I(C); break;
+      case Shading::Gouraud:
         I = a_.I >= 0 && !material.texture ? dvec3(v[a_.I], v[a_.I + 1], v[a_.I + 2])
                                            : C * dvec3(v[a_.A], v[a_.A + 1], v[a_.A + 2]) + dvec3(v[a_.S], v[a_.S + 1], v[a_.S + 2]);
         break;
-      case Model::Phong: {
+      case Shading::Phong: {
         const dvec3 N(v[a_.N], v[a_.N + 1], v[a_.N + 2]), P(v[a_.P], v[a_.P + 1], v[a_.P + 2]);
         // E22: the interpolated normal is shorter than 1 between the vertices: normalise it.
         I = reflect(scene_, material, P, unit_or_zero(N), scene_.camera.eye, trace ? &terms : nullptr).I(C);
@@ -134,7 +131,7 @@ class Shader {
     bool any[4] = {}, values = false;
     for (const ObjectShading& o : drawn()) {
       any[int(o.model)] = true;
-      values |= (o.per_pixel && o.model != Model::Flat) || o.material->texture != nullptr;
+      values |= (o.per_pixel && o.model != Shading::Flat) || o.material->texture != nullptr;
     }
     ojson eqs = ojson::array();
     if (any[1] || any[2] || any[3]) eqs.push_back("E24");
@@ -148,7 +145,7 @@ class Shader {
     bool any[4] = {};
     for (const ObjectShading& o : drawn()) any[int(o.model)] = true;
     ojson m = ojson::array();
-    for (Model k : {Model::Unlit, Model::Flat, Model::Gouraud, Model::Phong})
+    for (Shading k : {Shading::None, Shading::Flat, Shading::Gouraud, Shading::Phong})
       if (any[int(k)]) m.push_back(shading_name(k));
     return m;
   }
@@ -156,19 +153,16 @@ class Shader {
  private:
   static constexpr int kMax = 18;  // every Attributes slot, and 1/w
 
-  static const char* shading_name(Model m) {
+  static const char* shading_name(Shading m) {
     const char* names[] = {"unlit", "flat", "gouraud", "phong"};
     return names[int(m)];
   }
 
-  ObjectShading object_shading(const Object& obj, const Plan& plan) const {
+  ObjectShading object_shading(const Object& obj) const {
     ObjectShading o;
     o.material = &obj.material;
-    o.model = !plan.lighting || !scene_.lit(obj) ? Model::Unlit
-              : obj.shading == Shading::Gouraud  ? Model::Gouraud
-              : obj.shading == Shading::Phong    ? Model::Phong
-                                                 : Model::Flat;
-    o.per_pixel = obj.material.texture || o.model == Model::Gouraud || o.model == Model::Phong;
+    o.model = scene_.shading_of(obj);
+    o.per_pixel = obj.material.texture || o.model == Shading::Gouraud || o.model == Shading::Phong;
     return o;
   }
 
@@ -189,14 +183,14 @@ class Shader {
     ojson terms;
     const PolygonShading ps = polygon(k, &terms);
     ojson rec = record(id, ps.how.model, shading_name(ps.how.model));
-    if (ps.how.model == Model::Unlit) rec["why"] = "unlit: the material (or texel) colour as it is";
-    if (ps.how.model == Model::Flat) {
+    if (ps.how.model == Shading::None) rec["why"] = "unlit: the material (or texel) colour as it is";
+    if (ps.how.model == Shading::Flat) {
       rec["model"] = "E24", rec["at"] = "centroid";
       for (auto it = terms.begin(); it != terms.end(); ++it) rec[it.key()] = it.value();
       rec["N_from"] = "the polygon's face normal (E9's Newell normal, carried by E7)";
     }
-    if (ps.how.model == Model::Gouraud) rec["why"] = "E24 at each vertex (world stage), I interpolated along edges (E20) and spans (E21)";
-    if (ps.how.model == Model::Phong) rec["why"] = "N and P interpolated (E20, E21 applied to them), N normalised, E24 at each pixel (E22)";
+    if (ps.how.model == Shading::Gouraud) rec["why"] = "E24 at each vertex (world stage), I interpolated along edges (E20) and spans (E21)";
+    if (ps.how.model == Shading::Phong) rec["why"] = "N and P interpolated (E20, E21 applied to them), N normalised, E24 at each pixel (E22)";
     if (obj.material.texture) rec["C"] = std::string("the texel colour, per pixel (") + to_string(obj.material.texture->sampling) + " sampling)";
     else rec["C"] = arr(obj.material.colour);
     if (!ps.how.per_pixel) rec["I"] = arr(ps.colour);
@@ -288,7 +282,7 @@ void shade_rows(const Shader& shader, const dvec3& background, const RasterOut& 
     if (!band.owns(s.y)) continue;
     if (s.polygon != current) {  // a Gouraud polygon needs no more than its object's way
       const ObjectShading& how = shader.how(s.polygon);
-      gouraud = how.model == Model::Gouraud && !how.material->texture && !raster.perspective;
+      gouraud = how.model == Shading::Gouraud && !how.material->texture && !raster.perspective;
       if (!gouraud) ps = shader.polygon(s.polygon);
       current = s.polygon;
     }
@@ -317,10 +311,12 @@ void interpolate_at(const RasterOut& raster, uint32_t si, int32_t i, double* v) 
     for (int c = 0; c < raster.layout.count; ++c) v[c] /= v[raster.layout.count];
 }
 
-Frame shade_stage(const Scene& scene, const Plan& plan, const WorldOut& world, const ScreenOut& screen,
+// The plan is not read: how each object is shaded is the scene's (Scene::shading_of), and the
+// values the plan laid out arrive in raster.layout.
+Frame shade_stage(const Scene& scene, const Plan& /*plan*/, const WorldOut& world, const ScreenOut& screen,
                   const RasterOut& raster, const DepthOut& depth, StageLog* log, Frame f) {
   if constexpr (!kTracing) log = nullptr;  // tracing compiled out: the traced branches below go too
-  const Shader shader(scene, plan, world, screen, raster, log);
+  const Shader shader(scene, world, screen, raster, log);
   f.width = depth.width, f.height = depth.height;
   f.rgb.resize(size_t(f.width) * f.height * 3);
   f.depth.resize(depth.z.size());

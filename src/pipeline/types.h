@@ -10,8 +10,8 @@
 #include <cstdint>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
+#include "frame/frame.h"
+#include "plan/attributes.h"
 #include "scene/scene.h"
 
 namespace pt {
@@ -26,21 +26,6 @@ struct Topology {
   size_t vertices = 0;                 // all objects' vertices together
   size_t polygons() const { return object.size(); }
   void clear() { corners.clear(), offsets.clear(), object.clear(), face.clear(), first_vertex.clear(), vertices = 0; }
-};
-
-// The values each vertex carries through clipping (E13) and rasterization (E20-E22, E26),
-// packed one after another; a slot is -1 where no drawn object needs it, and then costs nothing.
-struct Attributes {
-  int I = -1;         // Gouraud, untextured: the intensity E24 gives at the vertex (3)
-  int A = -1, S = -1; // Gouraud, textured: E24's parts, I = C A + S with C the texel per pixel (3 + 3)
-  int N = -1, P = -1; // Phong: the world-space normal and position (3 + 3), for E24 per pixel
-  int uv = -1;        // textured objects: texture coordinates (2)
-  int count = 0;
-  int add(int size) { return (count += size) - size; }
-  ojson to_json() const;  // the slots, for the plan
-  // One vertex's (or span end's) values by name, {"I": [r, g, b], "uv": [u, v]}; with over_w,
-  // values divided by w ("I/w") followed by "1/w", as perspective-correct interpolation holds them.
-  ojson named(const double* v, bool over_w = false) const;
 };
 
 // world: model -> world (E5), normals (E7, E8).
@@ -137,13 +122,6 @@ struct DepthOut {
   int width = 0, height = 0;
   std::vector<float> z;
   std::vector<int32_t> owner;
-};
-
-// shade: linear RGB, row 0 at the top, 3 floats per pixel.
-struct Frame {
-  int width = 0, height = 0;
-  std::vector<float> rgb;
-  std::vector<float> depth;
 };
 
 }  // namespace pt

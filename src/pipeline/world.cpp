@@ -2,11 +2,11 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "pipeline/newell.h"
-#include "pipeline/parallel.h"
+#include "base/newell.h"
+#include "base/parallel.h"
 #include "pipeline/reflection.h"
 #include "pipeline/stages.h"
-#include "pipeline/transforms.h"
+#include "scene/transforms.h"
 #include "scene/surfaces.h"
 
 namespace pt {
@@ -19,7 +19,7 @@ const char* step_eq(const std::string& kind) {
   return "E4";
 }
 
-// Vertices and polygons per thread below which one thread does it all (pipeline/parallel.h).
+// Vertices and polygons per thread below which one thread does it all (base/parallel.h).
 constexpr size_t kGrain = 4096;
 
 // The objects' faces one after another. An object's faces are consecutive runs of its corner
@@ -130,7 +130,8 @@ void vertex_attributes(const Scene& scene, const Plan& plan, WorldOut& out, std:
     // The plan made slots for the objects it draws; a rejected object needs none.
     if (plan.object_clip[o] == ObjectClip::Reject) continue;
     const Object& obj = scene.objects[o];
-    const bool lit = scene.lit(obj), textured = obj.material.texture != nullptr;
+    const Shading model = scene.shading_of(obj);
+    const bool textured = obj.material.texture != nullptr;
     auto vertex = [&](size_t v, ojson& terms) {
       const size_t id = t.first_vertex[o] + v;
       double* at = &out.attributes[id * a.count];
@@ -138,7 +139,7 @@ void vertex_attributes(const Scene& scene, const Plan& plan, WorldOut& out, std:
         if (slot < 0) throw std::logic_error("world stage: an attribute the plan gave no slot; this is a bug in pipetrace");
         for (int c = 0; c < value.length(); ++c) at[slot + c] = value[c];
       };
-      if (lit && obj.shading == Shading::Gouraud) {
+      if (model == Shading::Gouraud) {
         const Reflection r = reflect(scene, obj.material, out.positions[id], out.vertex_normals[id], scene.camera.eye,
                                      light ? &terms : nullptr);
         if (textured) put(a.A, r.A), put(a.S, r.S);
@@ -152,7 +153,7 @@ void vertex_attributes(const Scene& scene, const Plan& plan, WorldOut& out, std:
           (*light)[id] = terms;
         }
       }
-      if (lit && obj.shading == Shading::Phong) put(a.N, out.vertex_normals[id]), put(a.P, out.positions[id]);
+      if (model == Shading::Phong) put(a.N, out.vertex_normals[id]), put(a.P, out.positions[id]);
       if (textured) put(a.uv, obj.uv[v]);
     };
     parallel_for(obj.vertices.size(), kGrain, light != nullptr, [&](size_t b, size_t e) {
@@ -189,8 +190,8 @@ void face_normals(const Scene& scene, const std::vector<dmat3>& nm, WorldOut& ou
 bool face_normals_needed(const Scene& scene, const Plan& plan) {
   for (size_t o = 0; o < scene.objects.size(); ++o) {
     const Object& obj = scene.objects[o];
-    if (plan.object_clip[o] == ObjectClip::Reject || !scene.lit(obj)) continue;
-    if (obj.shading == Shading::Flat || obj.normals.empty()) return true;
+    if (plan.object_clip[o] == ObjectClip::Reject || scene.shading_of(obj) == Shading::None) continue;
+    if (scene.shading_of(obj) == Shading::Flat || obj.normals.empty()) return true;
   }
   return false;
 }

@@ -3,8 +3,9 @@
 #include <algorithm>
 #include <map>
 
-#include "pipeline/newell.h"
-#include "pipeline/transforms.h"
+#include "base/boundaries.h"
+#include "base/newell.h"
+#include "scene/transforms.h"
 
 namespace pt {
 namespace {
@@ -59,7 +60,7 @@ std::string shading_summary(const Scene& scene, const std::vector<size_t>& drawn
   const char* eq[] = {"", "E25", "E20, E21", "E22"};
   std::string s;
   for (Shading m : {Shading::Flat, Shading::Gouraud, Shading::Phong}) {
-    size_t n = std::count_if(drawn.begin(), drawn.end(), [&](size_t i) { return scene.lit(scene.objects[i]) && scene.objects[i].shading == m; });
+    size_t n = std::count_if(drawn.begin(), drawn.end(), [&](size_t i) { return scene.shading_of(scene.objects[i]) == m; });
     if (n) s += std::string(s.empty() ? "" : "; ") + to_string(m) + " shading (" + eq[int(m)] + ") for " + std::to_string(n) + " object(s)";
   }
   return s + ", with the Phong reflection model (E24)";
@@ -70,10 +71,11 @@ void plan_attributes(const Scene& scene, const std::vector<size_t>& drawn, Plan&
   bool intensity = false, parts = false, phong = false, textured = false;
   for (size_t i : drawn) {
     const Object& o = scene.objects[i];
-    const bool lit = scene.lit(o), tex = o.material.texture != nullptr;
-    intensity |= lit && o.shading == Shading::Gouraud && !tex;
-    parts |= lit && o.shading == Shading::Gouraud && tex;
-    phong |= lit && o.shading == Shading::Phong;
+    const Shading m = scene.shading_of(o);
+    const bool tex = o.material.texture != nullptr;
+    intensity |= m == Shading::Gouraud && !tex;
+    parts |= m == Shading::Gouraud && tex;
+    phong |= m == Shading::Phong;
     textured |= tex;
   }
   Attributes& a = plan.attributes;

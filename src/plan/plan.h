@@ -4,9 +4,9 @@
 #include <string>
 #include <vector>
 
-#include "pipeline/types.h"
+#include "plan/attributes.h"
 #include "scene/scene.h"
-#include "trace/recorder.h"
+#include "base/stage.h"
 
 namespace pt {
 

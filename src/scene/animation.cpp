@@ -5,7 +5,7 @@
 
 #include <glm/gtc/quaternion.hpp>
 
-#include "pipeline/transforms.h"
+#include "scene/transforms.h"
 #include "scene/load.h"
 
 namespace pt {

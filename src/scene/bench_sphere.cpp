@@ -1,6 +1,6 @@
 #include "scene/bench_sphere.h"
 
-#include "pipeline/transforms.h"
+#include "scene/transforms.h"
 #include "scene/sphere.h"
 
 namespace pt {

@@ -11,8 +11,8 @@
 #include <sstream>
 
 #include "frame/image_io.h"
-#include "pipeline/newell.h"
-#include "pipeline/transforms.h"
+#include "base/newell.h"
+#include "scene/transforms.h"
 #include "scene/animation.h"
 #include "scene/obj.h"
 #include "scene/surfaces.h"

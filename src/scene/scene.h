@@ -9,17 +9,10 @@
 #include <string>
 #include <vector>
 
-#include <glm/glm.hpp>
-#include <nlohmann/json.hpp>
+#include "base/json.h"
+#include "base/vec.h"
 
 namespace pt {
-
-using glm::dvec2;
-using glm::dmat3;
-using glm::dmat4;
-using glm::dvec3;
-using glm::dvec4;
-using ojson = nlohmann::ordered_json;
 
 // A mistake in the user's input: says which file, where in it, and what was expected.
 struct InputError : std::runtime_error {
@@ -193,6 +186,9 @@ struct Scene {
   ojson source;                              // the scene as written, for the trace
   bool lit() const;                      // any object shaded with E24, and a light to do it
   bool lit(const Object& o) const;       // this object
+  // The one decision of how an object is shaded: as it asks, or None (its colour as it is) when
+  // E24 has no light to work with. Every stage and picture that shades asks this.
+  Shading shading_of(const Object& o) const { return lit(o) ? o.shading : Shading::None; }
 
   size_t polygon_count() const;
   // A command-line override of a knob: applied, and written down in place of its default.

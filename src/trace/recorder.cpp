@@ -15,11 +15,10 @@
 #endif
 
 #include "frame/image_io.h"
-#include "pipeline/parallel.h"
+#include "base/parallel.h"
 
 namespace pt {
 namespace {
-constexpr const char* kNames[kStageCount] = {"world", "eye", "cull", "clip", "screen", "raster", "depth", "shade"};
 
 void check_finite(const ojson& j, const std::string& where) {
   if (j.is_number_float() && !std::isfinite(j.get<double>()))
@@ -144,14 +143,6 @@ class SnapshotWriter {
   std::vector<std::thread> workers_;
 };
 
-const char* stage_name(Stage s) { return kNames[int(s)]; }
-
-std::optional<Stage> stage_from_name(const std::string& name) {
-  for (int i = 0; i < kStageCount; ++i)
-    if (name == kNames[i]) return Stage(i);
-  return std::nullopt;
-}
-
 bool StageLog::pixel(int i, int j) const {
   if (!filter_.window) return true;
   const auto& w = *filter_.window;
@@ -166,14 +157,14 @@ bool StageLog::window_overlaps(int x0, int x1, int j) const {
 
 std::string StageLog::json_name() const {
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%02d-%s", int(stage_) + 1, kNames[int(stage_)]);
+  std::snprintf(buf, sizeof buf, "%02d-%s", int(stage_) + 1, stage_name(stage_));
   return buf;
 }
 
 void StageLog::count(size_t n) {
   entries_ += n;
   if (entries_ > kMaxTraceRecords)
-    throw std::runtime_error(std::string("the ") + kNames[int(stage_)] + " stage would write more than " +
+    throw std::runtime_error(std::string("the ") + stage_name(stage_) + " stage would write more than " +
                              std::to_string(kMaxTraceRecords) + " records; narrow the trace with --polygons or --window");
 }
 
@@ -186,7 +177,7 @@ ojson StageLog::depth_snapshot(const std::string& name, int w, int h, const std:
   // Limited by pixels written, not files: a big image fills the disk with few snapshots.
   pixels_ += size_t(w) * h;
   if (files_.size() >= kMaxSnapshots || pixels_ > kMaxSnapshotPixels)
-    throw std::runtime_error(std::string("the ") + kNames[int(stage_)] + " stage would write more than " +
+    throw std::runtime_error(std::string("the ") + stage_name(stage_) + " stage would write more than " +
                              std::to_string(kMaxSnapshots) + " snapshots or " + std::to_string(kMaxSnapshotPixels) +
                              " pixels of them; use --snapshot-every K (0: only the final one)");
   std::filesystem::create_directories(dir_ + "/" + json_name());
@@ -204,7 +195,7 @@ ojson StageLog::depth_snapshot(const std::string& name, int w, int h, const std:
 ojson StageLog::to_json() const {
   ojson j;
   j["pipetrace_trace"] = 1;
-  j["stage"] = kNames[int(stage_)];
+  j["stage"] = stage_name(stage_);
   for (auto it = header_.begin(); it != header_.end(); ++it) j[it.key()] = it.value();
   j["records"] = records_;
   return j;
@@ -226,7 +217,7 @@ Recorder::~Recorder() = default;
 ojson Recorder::filter_json() const {
   ojson stages = ojson::array();
   for (int i = 0; i < kStageCount; ++i)
-    if (filter_.stages[i]) stages.push_back(kNames[i]);
+    if (filter_.stages[i]) stages.push_back(stage_name(Stage(i)));
   ojson j = {{"stages", stages}};
   j["polygons"] = filter_.polygons ? ojson(*filter_.polygons) : ojson("all");
   j["window"] = filter_.window ? ojson(*filter_.window) : ojson("all");
@@ -244,7 +235,7 @@ ojson Recorder::write_stages(const std::array<bool, kStageCount>& ran) {
   ojson list = ojson::array();
   for (int i = 0; i < kStageCount; ++i) {
     ojson entry;
-    entry["stage"] = kNames[i];
+    entry["stage"] = stage_name(Stage(i));
     entry["ran"] = ran[i];
     if (!filter_.stages[i]) {
       entry["traced"] = false;

@@ -9,24 +9,10 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
+#include "base/json.h"
+#include "base/stage.h"
 
 namespace pt {
-
-using ojson = nlohmann::ordered_json;
-
-// Tracing can be compiled out (cmake -DPIPETRACE_TRACING=OFF), only to measure what an untraced
-// run pays for being traceable: each stage starts with `if constexpr (!kTracing) log = nullptr;`,
-// so the compiler drops every traced branch (tools/bench-tracing-overhead compares the two).
-#ifndef PIPETRACE_TRACING
-#define PIPETRACE_TRACING 1
-#endif
-inline constexpr bool kTracing = PIPETRACE_TRACING;
-
-enum class Stage : int { World, Eye, Cull, Clip, Screen, Raster, Depth, Shade };
-constexpr int kStageCount = 8;
-const char* stage_name(Stage s);
-std::optional<Stage> stage_from_name(const std::string& name);
 
 struct TraceFilter {
   std::array<bool, kStageCount> stages{true, true, true, true, true, true, true, true};

@@ -94,7 +94,7 @@ case "$stage" in
   shade) call='const pt::Reflection n = pt::reflect(pt::Scene{}, pt::Material{}, pt::dvec3(0.0), pt::dvec3(0, 0, 1), pt::dvec3(0, 0, 1));'
          head=$'#include "pipeline/reflection.h"' ;;
   cull) call='const pt::dvec3 n = pt::newell_normal(std::vector<pt::dvec3>{});'
-        head=$'#include <vector>\n#include "pipeline/transforms.h"' ;;
+        head=$'#include <vector>\n#include "scene/transforms.h"' ;;
   *) call= ;;
 esac
 if [ -n "$call" ]; then

@@ -11,7 +11,8 @@
 #include <array>
 
 #include "pipeline/stages.h"
-#include "pipeline/transforms.h"
+#include "base/boundaries.h"
+#include "scene/transforms.h"
 
 namespace pt {
 namespace {

@@ -7,7 +7,6 @@
 // As it is, this starter keeps every polygon: back faces are drawn too (visibly wrong wherever a
 // back face is drawn after the front face hiding it, and wherever the z-buffer is not needed).
 #include "pipeline/stages.h"
-#include "pipeline/transforms.h"
 
 namespace pt {
 

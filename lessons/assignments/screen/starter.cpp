@@ -7,7 +7,6 @@
 // As it is, this starter neither divides nor maps to pixels: every polygon lands, undivided, in
 // the few pixels around the image's top-left corner.
 #include "pipeline/stages.h"
-#include "pipeline/transforms.h"
 
 namespace pt {
 

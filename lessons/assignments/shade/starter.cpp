@@ -15,7 +15,7 @@
 
 #include "pipeline/reflection.h"
 #include "pipeline/stages.h"
-#include "pipeline/transforms.h"
+#include "scene/transforms.h"
 
 namespace pt {
 namespace {
@@ -44,37 +44,35 @@ Reflection reflection(const Scene& scene, const Material& m, const dvec3& P, con
   return r;
 }
 
-enum class Model { Unlit, Flat, Gouraud, Phong };
-
-const char* model_eq(Model m) {  // the equation a model applies at a pixel (none when unlit)
+const char* model_eq(Shading m) {  // the equation a model applies at a pixel (none when unlit)
   switch (m) {
-    case Model::Unlit: return nullptr;
-    case Model::Flat: return "E25";
-    case Model::Gouraud: return "E21";
-    case Model::Phong: return "E22";
+    case Shading::None: return nullptr;
+    case Shading::Flat: return "E25";
+    case Shading::Gouraud: return "E21";
+    case Shading::Phong: return "E22";
   }
   return nullptr;
 }
 
-ojson record(uint32_t id, Model m, const char* name) {
+ojson record(uint32_t id, Shading m, const char* name) {
   ojson r = {{"polygon", id}, {"shading", name}};
   if (model_eq(m)) r["eq"] = model_eq(m);
   return r;
 }
 
 // The slots a model reads (the plan may carry others for other objects): only these are shown.
-Attributes used_by(const Attributes& a, Model m, bool textured) {
+Attributes used_by(const Attributes& a, Shading m, bool textured) {
   Attributes u = a;
-  if (m != Model::Gouraud || textured) u.I = -1;
-  if (m != Model::Gouraud || !textured) u.A = u.S = -1;
-  if (m != Model::Phong) u.N = u.P = -1;
+  if (m != Shading::Gouraud || textured) u.I = -1;
+  if (m != Shading::Gouraud || !textured) u.A = u.S = -1;
+  if (m != Shading::Phong) u.N = u.P = -1;
   if (!textured) u.uv = -1;
   return u;
 }
 
 // What a drawn polygon needs at every pixel.
 struct PolygonShading {
-  Model model = Model::Unlit;
+  Shading model = Shading::None;
   const Material* material = nullptr;
   Reflection flat;          // E25: A and S at the centroid
   bool per_pixel = false;   // false: one colour for the whole polygon
@@ -83,11 +81,10 @@ struct PolygonShading {
 
 class Shader {
  public:
-  Shader(const Scene& scene, const Plan& plan, const WorldOut& world, const ScreenOut& screen, const RasterOut& raster,
-         StageLog* log)
+  Shader(const Scene& scene, const WorldOut& world, const ScreenOut& screen, const RasterOut& raster, StageLog* log)
       : scene_(scene), world_(world), screen_(screen), raster_(raster), a_(raster.layout) {
     polys_.resize(screen.size());
-    for (uint32_t k = 0; k < screen.size(); ++k) setup(k, plan, log);
+    for (uint32_t k = 0; k < screen.size(); ++k) setup(k, log);
   }
 
   // The colour of span si's fragment at pixel column i; with `trace`, everything that went in.
@@ -102,13 +99,13 @@ class Shader {
     ojson terms;
     dvec3 I;
     switch (ps.model) {
-      case Model::Unlit: I = C; break;
-      case Model::Flat: I = ps.flat.I(C); break;
-      case Model::Gouraud:
+      case Shading::None: I = C; break;
+      case Shading::Flat: I = ps.flat.I(C); break;
+      case Shading::Gouraud:
         I = a_.I >= 0 && !ps.material->texture ? dvec3(v[a_.I], v[a_.I + 1], v[a_.I + 2])
                                                : C * dvec3(v[a_.A], v[a_.A + 1], v[a_.A + 2]) + dvec3(v[a_.S], v[a_.S + 1], v[a_.S + 2]);
         break;
-      case Model::Phong: {
+      case Shading::Phong: {
         const dvec3 N(v[a_.N], v[a_.N + 1], v[a_.N + 2]), P(v[a_.P], v[a_.P + 1], v[a_.P + 2]);
         // TODO (E22): the interpolated normal is shorter than 1 between the vertices: normalise it
         // (unit_or_zero in transforms.h) before E24. The starter does not.
@@ -138,7 +135,7 @@ class Shader {
   // The equations and the shading models of the polygons drawn, for the stage's header.
   ojson equations(bool perspective) const {
     bool any[4] = {}, values = false;
-    for (const PolygonShading& p : polys_) any[int(p.model)] = true, values |= p.per_pixel && p.model != Model::Flat;
+    for (const PolygonShading& p : polys_) any[int(p.model)] = true, values |= p.per_pixel && p.model != Shading::Flat;
     for (const PolygonShading& p : polys_) values |= p.material->texture != nullptr;
     ojson eqs = ojson::array();
     if (any[1] || any[2] || any[3]) eqs.push_back("E24");
@@ -152,7 +149,7 @@ class Shader {
     bool any[4] = {};
     for (const PolygonShading& p : polys_) any[int(p.model)] = true;
     ojson m = ojson::array();
-    for (Model k : {Model::Unlit, Model::Flat, Model::Gouraud, Model::Phong})
+    for (Shading k : {Shading::None, Shading::Flat, Shading::Gouraud, Shading::Phong})
       if (any[int(k)]) m.push_back(shading_name(k));
     return m;
   }
@@ -160,36 +157,33 @@ class Shader {
  private:
   static constexpr int kMax = 18;  // every Attributes slot, and 1/w
 
-  static const char* shading_name(Model m) {
+  static const char* shading_name(Shading m) {
     const char* names[] = {"unlit", "flat", "gouraud", "phong"};
     return names[int(m)];
   }
 
-  void setup(uint32_t k, const Plan& plan, StageLog* log) {
+  void setup(uint32_t k, StageLog* log) {
     const uint32_t id = screen_.ids[k];
     const Object& obj = scene_.objects[world_.topology.object[id]];
     PolygonShading& ps = polys_[k];
     ps.material = &obj.material;
-    ps.model = !plan.lighting || !scene_.lit(obj) ? Model::Unlit
-               : obj.shading == Shading::Gouraud  ? Model::Gouraud
-               : obj.shading == Shading::Phong    ? Model::Phong
-                                                  : Model::Flat;
-    ps.per_pixel = obj.material.texture || ps.model == Model::Gouraud || ps.model == Model::Phong;
+    ps.model = scene_.shading_of(obj);  // None where E24 has no light
+    ps.per_pixel = obj.material.texture || ps.model == Shading::Gouraud || ps.model == Shading::Phong;
     const bool traced = log && log->polygon(id);
     ojson terms;
-    if (ps.model == Model::Flat)
+    if (ps.model == Shading::Flat)
       ps.flat = reflection(scene_, obj.material, world_.centroids[id], world_.face_normals[id], scene_.camera.eye, traced ? &terms : nullptr);
-    if (!ps.per_pixel) ps.colour = ps.model == Model::Flat ? ps.flat.I(obj.material.colour) : obj.material.colour;
+    if (!ps.per_pixel) ps.colour = ps.model == Shading::Flat ? ps.flat.I(obj.material.colour) : obj.material.colour;
     if (!traced) return;
     ojson rec = record(id, ps.model, shading_name(ps.model));
-    if (ps.model == Model::Unlit) rec["why"] = "unlit: the material (or texel) colour as it is";
-    if (ps.model == Model::Flat) {
+    if (ps.model == Shading::None) rec["why"] = "unlit: the material (or texel) colour as it is";
+    if (ps.model == Shading::Flat) {
       rec["model"] = "E24", rec["at"] = "centroid";
       for (auto it = terms.begin(); it != terms.end(); ++it) rec[it.key()] = it.value();
       rec["N_from"] = "the polygon's face normal (E9's Newell normal, carried by E7)";
     }
-    if (ps.model == Model::Gouraud) rec["why"] = "E24 at each vertex (world stage), I interpolated along edges (E20) and spans (E21)";
-    if (ps.model == Model::Phong) rec["why"] = "N and P interpolated (E20, E21 applied to them), N normalised, E24 at each pixel (E22)";
+    if (ps.model == Shading::Gouraud) rec["why"] = "E24 at each vertex (world stage), I interpolated along edges (E20) and spans (E21)";
+    if (ps.model == Shading::Phong) rec["why"] = "N and P interpolated (E20, E21 applied to them), N normalised, E24 at each pixel (E22)";
     if (obj.material.texture) rec["C"] = std::string("the texel colour, per pixel (") + to_string(obj.material.texture->sampling) + " sampling)";
     else rec["C"] = arr(obj.material.colour);
     if (!ps.per_pixel) rec["I"] = arr(ps.colour);
@@ -243,9 +237,11 @@ void interpolate_at(const RasterOut& raster, uint32_t si, int32_t i, double* v) 
 
 // The last argument is this stage's output of the previous run, handed back so that its buffers
 // can be refilled (the reference does, to save allocating them anew each frame). You may ignore it.
-Frame shade_stage(const Scene& scene, const Plan& plan, const WorldOut& world, const ScreenOut& screen,
+// The plan is not read: how each object is shaded is the scene's (Scene::shading_of), and the
+// values the plan laid out arrive in raster.layout.
+Frame shade_stage(const Scene& scene, const Plan& /*plan*/, const WorldOut& world, const ScreenOut& screen,
                   const RasterOut& raster, const DepthOut& depth, StageLog* log, Frame /*reuse*/) {
-  const Shader shader(scene, plan, world, screen, raster, log);
+  const Shader shader(scene, world, screen, raster, log);
   Frame f;
   f.width = depth.width, f.height = depth.height;
   f.rgb.resize(size_t(f.width) * f.height * 3);

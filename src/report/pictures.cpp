@@ -1,6 +1,6 @@
 // The trace's pictures: one function per picture, on a small Canvas over OpenImageIO's
 // ImageBufAlgo (render_line, render_box, render_text). See pictures.h for the mappings.
-#include "trace/pictures.h"
+#include "report/pictures.h"
 
 #include <algorithm>
 #include <cmath>
@@ -14,10 +14,10 @@
 #include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/imageio.h>
 
-#include "pipeline/parallel.h"
+#include "base/parallel.h"
 #include "pipeline/reflection.h"
 #include "pipeline/stages.h"
-#include "pipeline/transforms.h"
+#include "scene/transforms.h"
 
 namespace pt {
 namespace IBA = OIIO::ImageBufAlgo;
@@ -864,13 +864,7 @@ ojson depth_picture(const Context& c, const std::string& folder) {
 
 // ---------------------------------------------------------------------------------- shade
 
-enum class Model { Unlit, Flat, Gouraud, Phong };
-
-Model model_of(const Context& c, uint32_t id) {  // as shade_stage decides it
-  const Object& o = c.scene.objects[c.s.world.topology.object[id]];
-  if (!c.plan.lighting || !c.scene.lit(o)) return Model::Unlit;
-  return o.shading == Shading::Gouraud ? Model::Gouraud : o.shading == Shading::Phong ? Model::Phong : Model::Flat;
-}
+Shading model_of(const Context& c, uint32_t id) { return c.scene.shading_of(c.scene.objects[c.s.world.topology.object[id]]); }
 
 // E24's three terms, intensities before the colour C multiplies: I = C (ambient + diffuse) + specular.
 struct Terms {
@@ -896,7 +890,7 @@ RasterOut carry_terms(const Context& c) {
   w.topology = t;
   w.attributes.assign(t.vertices * layout.count, 0.0);
   for (uint32_t id = 0; id < t.polygons(); ++id) {
-    if (model_of(c, id) != Model::Gouraud) continue;
+    if (model_of(c, id) != Shading::Gouraud) continue;
     const Material& mat = c.scene.objects[t.object[id]].material;
     for (uint32_t k = t.offsets[id]; k < t.offsets[id + 1]; ++k) {
       const uint32_t v = t.corners[k];
@@ -929,7 +923,7 @@ ShadePanels shade_panels(const Context& c) {
   ShadePanels sp;
   const size_t n = size_t(c.scene.width) * c.scene.height;
   const dvec3 none(kNone.r / 255.0, kNone.g / 255.0, kNone.b / 255.0);
-  for (uint32_t id : c.polygons()) sp.gouraud |= model_of(c, id) == Model::Gouraud, sp.lit |= model_of(c, id) != Model::Unlit;  // as shade_layout
+  for (uint32_t id : c.polygons()) sp.gouraud |= model_of(c, id) == Shading::Gouraud, sp.lit |= model_of(c, id) != Shading::None;  // as shade_layout
   for (auto& img : sp.rgb) img.resize(n * 3);
   const RasterOut carried = sp.gouraud ? carry_terms(c) : RasterOut{};
   const RasterOut& r = c.s.raster;
@@ -940,18 +934,18 @@ ShadePanels shade_panels(const Context& c) {
     const int32_t si = c.s.depth.owner[p];
     if (si < 0) continue;
     const uint32_t id = c.s.screen.ids[r.spans[size_t(si)].polygon];
-    const Model model = model_of(c, id);
-    if (!c.drawn(id) || model == Model::Unlit) continue;
+    const Shading model = model_of(c, id);
+    if (!c.drawn(id) || model == Shading::None) continue;
     const Material& mat = c.scene.objects[c.s.world.topology.object[id]].material;
     const int32_t i = int32_t(p % c.scene.width);
     Terms as_shaded{};
-    if (model == Model::Flat) as_shaded = terms_at(c.scene, mat, c.s.world.centroids[id], c.s.world.face_normals[id]);  // E25
-    if (model == Model::Phong) {  // E22: N and P interpolated, N normalised, E24 here
+    if (model == Shading::Flat) as_shaded = terms_at(c.scene, mat, c.s.world.centroids[id], c.s.world.face_normals[id]);  // E25
+    if (model == Shading::Phong) {  // E22: N and P interpolated, N normalised, E24 here
       interpolate_at(r, uint32_t(si), i, v);
       as_shaded = terms_at(c.scene, mat, dvec3(v[r.layout.P], v[r.layout.P + 1], v[r.layout.P + 2]),
                            unit_or_zero(dvec3(v[r.layout.N], v[r.layout.N + 1], v[r.layout.N + 2])));
     }
-    if (model == Model::Gouraud) {  // E21: each term interpolated, as I is
+    if (model == Shading::Gouraud) {  // E21: each term interpolated, as I is
       interpolate_at(carried, uint32_t(si), i, v);
       for (int k = 0; k < 3; ++k) as_shaded.t[k] = dvec3(v[6 + 3 * k], v[7 + 3 * k], v[8 + 3 * k]);
       const Terms here = terms_at(c.scene, mat, dvec3(v[3], v[4], v[5]), unit_or_zero(dvec3(v[0], v[1], v[2])));
@@ -1010,7 +1004,7 @@ struct ShadeLayout {
 ShadeLayout shade_layout(const Context& c) {
   ShadeLayout l;
   l.a = owned_box(c);
-  for (uint32_t id : c.polygons()) l.gouraud |= model_of(c, id) == Model::Gouraud;
+  for (uint32_t id : c.polygons()) l.gouraud |= model_of(c, id) == Shading::Gouraud;
   l.rows = l.gouraud ? 4 : 2;
   const int W = l.a.x1 - l.a.x0, H = l.a.y1 - l.a.y0;
   l.m = std::clamp(std::min((1500 - (l.cols + 1) * kPad) / (l.cols * W), (1300 - l.rows * kLineH) / (l.rows * H)), 1, 16);

@@ -1,4 +1,4 @@
-#include "pipeline/types.h"
+#include "plan/attributes.h"
 
 #include <tuple>
 

@@ -6,7 +6,7 @@
 #pragma once
 #include <vector>
 
-#include "scene/scene.h"
+#include "base/vec.h"
 
 namespace pt {
 
