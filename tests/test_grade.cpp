@@ -35,7 +35,7 @@ void write_trace(const std::string& dir, const std::map<std::string, oj>& stages
     const bool traced = stages.count(names[i]) > 0;
     char file[32];
     std::snprintf(file, sizeof file, "%02d-%s.json", i + 1, names[i]);
-    list.push_back({{"stage", names[i]}, {"ran", true}, {"traced", traced}, {"file", file}});
+    list.push_back({{"stage", names[i]}, {"work", "full"}, {"traced", traced}, {"file", file}});
     if (!traced) continue;
     oj body = stages.at(names[i]);
     if (!body.is_object()) body = {{"records", body}};

@@ -138,14 +138,22 @@ TEST_CASE("plan: a lone closed convex cube with culling needs no depth test") {
   CHECK(pt::closed_convex(s.objects[0], why));
   pt::Plan p = pt::make_plan(s);
   CHECK_FALSE(p.depth_test);
-  CHECK_FALSE(p.run[int(Stage::Depth)]);
+  CHECK(p.reduced(Stage::Depth));
   INFO("why: " << p.why[int(Stage::Depth)]);
   CHECK(has(p.why[int(Stage::Depth)], "convex"));
   CHECK(has(p.why[int(Stage::Depth)], "cull"));
   // The full plan always depth-tests.
   pt::Plan full = pt::make_plan(s, pt::PlanOptions{true});
   CHECK(full.depth_test);
-  CHECK(full.run[int(Stage::Depth)]);
+  CHECK_FALSE(full.reduced(Stage::Depth));
+  // The trace says the stage ran reduced, and what it left out; the other stages did all their work.
+  CHECK(p.left_out[int(Stage::Depth)] == "the depth test (E19)");
+  const pt::ojson stages = p.to_json()["stages"];
+  CHECK(stages[int(Stage::Depth)]["work"] == "reduced");
+  CHECK(stages[int(Stage::Depth)]["left_out"] == "the depth test (E19)");
+  CHECK(stages[int(Stage::Raster)]["work"] == "full");
+  CHECK_FALSE(stages[int(Stage::Raster)].contains("left_out"));
+  for (const auto& st : stages) CHECK_FALSE(st.contains("run"));
 }
 
 TEST_CASE("plan: the depth test comes back when culling cannot solve visibility alone") {
@@ -154,7 +162,7 @@ TEST_CASE("plan: the depth test comes back when culling cannot solve visibility 
     j["objects"].push_back(lesson_json()["objects"][2]);  // the sail
     pt::Plan p = pt::make_plan(parse(j));
     CHECK(p.depth_test);
-    CHECK(p.run[int(Stage::Depth)]);
+    CHECK_FALSE(p.reduced(Stage::Depth));
     CHECK(has(p.why[int(Stage::Depth)], "2 objects"));
   }
   SUBCASE("culling off for the cube") {
@@ -169,7 +177,7 @@ TEST_CASE("plan: the depth test comes back when culling cannot solve visibility 
     j["cull"] = false;
     pt::Plan p = pt::make_plan(parse(j));
     CHECK(p.depth_test);
-    CHECK_FALSE(p.run[int(Stage::Cull)]);
+    CHECK(p.reduced(Stage::Cull));
   }
   SUBCASE("the cube without its last face is not closed") {
     ojson j = lone_cube();
@@ -393,7 +401,7 @@ TEST_CASE("plan: trivial accept and reject per object (E12)") {
   CHECK(has(p.object_why[4], "left"));
   for (const char* plane : {"right", "bottom", "top", "near", "far"}) CHECK_FALSE(has(p.object_why[4], plane));
 
-  CHECK(p.run[int(Stage::Clip)]);
+  CHECK_FALSE(p.reduced(Stage::Clip));
   // The full plan sends everything through the clipper, and the images agree.
   pt::Plan full = pt::make_plan(s, pt::PlanOptions{true});
   for (auto c : full.object_clip) CHECK(c == pt::ObjectClip::Clip);
@@ -402,7 +410,7 @@ TEST_CASE("plan: trivial accept and reject per object (E12)") {
   CHECK(a.rgb == render(s, full).rgb);
 }
 
-TEST_CASE("plan: when every object is trivially accepted the clip stage does not run, same image") {
+TEST_CASE("plan: when every object is trivially accepted the clip stage only projects (reduced: no E13), same image") {
   ojson j = simple_scene();
   j["objects"].push_back(square("near square", 5, 1));
   // ze = 7, x from 1 to 2: w - x = 5 > 0; it overlaps the first square on screen
@@ -413,14 +421,15 @@ TEST_CASE("plan: when every object is trivially accepted the clip stage does not
   pt::Plan p = pt::make_plan(s);
   CHECK(p.object_clip[0] == pt::ObjectClip::Accept);
   CHECK(p.object_clip[1] == pt::ObjectClip::Accept);
-  CHECK_FALSE(p.run[int(Stage::Clip)]);
+  CHECK(p.reduced(Stage::Clip));
+  CHECK(p.left_out[int(Stage::Clip)] == "Sutherland-Hodgman clipping (E13)");
   CHECK(has(p.why[int(Stage::Clip)], "E12"));
   pt::Frame a = render(s, p);
   CHECK(distinct_colours(a) == 3);
   CHECK(a.rgb == render(s, pt::make_plan(s, pt::PlanOptions{true})).rgb);
 }
 
-TEST_CASE("plan: accepted and rejected objects only: no clip stage, same image") {
+TEST_CASE("plan: accepted and rejected objects only: the clip stage reduced, same image") {
   ojson j = simple_scene();
   j["objects"].push_back(square("inside", 5, 1));
   j["objects"].push_back(square("behind", -5, 1));
@@ -430,7 +439,7 @@ TEST_CASE("plan: accepted and rejected objects only: no clip stage, same image")
   CHECK(p.object_clip[0] == pt::ObjectClip::Accept);
   CHECK(p.object_clip[1] == pt::ObjectClip::Reject);
   CHECK(p.object_clip[2] == pt::ObjectClip::Reject);
-  CHECK_FALSE(p.run[int(Stage::Clip)]);
+  CHECK(p.reduced(Stage::Clip));
   pt::Frame a = render(s, p);
   CHECK(count_not(a, s.background) == 12 * 12);  // see the unlit test below for the 12 x 12
   CHECK(a.rgb == render(s, pt::make_plan(s, pt::PlanOptions{true})).rgb);

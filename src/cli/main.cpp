@@ -146,7 +146,7 @@ int main(int argc, char** argv) {
   for (auto* c : {render, trace, bench}) {
     auto* scene_option = c->add_option("scene", scene_path, "scene file (.json)");
     if (c == render) scene_option->required();  // bench --scaling builds its own scenes, trace --batch reads a list
-    c->add_flag("--full-plan", full, "run every stage on everything, skipping nothing the planner could skip");
+    c->add_flag("--full-plan", full, "every stage does all its work on everything: nothing reduced by the planner");
   }
   std::string frames;
   for (auto* c : {render, trace}) {

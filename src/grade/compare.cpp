@@ -404,9 +404,8 @@ class Comparer {
   static bool traced(const Json* manifest, Stage s) {
     for (const Json& e : array_or_empty(field(manifest, "stages")))
       if (as_str(field(&e, "stage")) == stage_name(s)) {
-        const Json* t = field(&e, "traced");
-        const Json* ran = field(&e, "ran");
-        return t && t->is_boolean() && t->get<bool>() && (!ran || !ran->is_boolean() || ran->get<bool>());
+        const Json* t = field(&e, "traced");  // a stage the plan reduced has its records too
+        return t && t->is_boolean() && t->get<bool>();
       }
     return false;
   }

@@ -40,7 +40,6 @@ void run_pipeline(const Scene& scene, const Plan& plan, Recorder& rec, RunResult
   // Not a lecture step: with several samples per pixel, average them into the image.
   if (scene.sample_side() > 1) r.image = resolve(r.frame, scene.sample_side());
   else r.image = Frame{};
-  r.ran = plan.run;
 }
 
 }  // namespace pt

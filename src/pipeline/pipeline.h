@@ -26,7 +26,6 @@ struct RunResult {
   Frame image;  // with several samples per pixel: the frame resolved to the image's size
   const Frame& output() const { return image.width ? image : frame; }
   std::array<double, kStageCount> seconds{};  // wall time per stage
-  std::array<bool, kStageCount> ran{};
 };
 
 RunResult run_pipeline(const Scene& scene, const Plan& plan, Recorder& recorder);

@@ -130,15 +130,17 @@ bool closed_convex(const Object& obj, std::string& why) {
 Plan make_plan(const Scene& scene, const PlanOptions& options) {
   Plan plan;
   plan.full = options.full;
-  auto set = [&](Stage s, bool run, std::string why) {
-    plan.run[int(s)] = run;
+  // A stage whose `full` is false leaves out `left_out`.
+  auto set = [&](Stage s, bool full, std::string why, std::string left_out = "") {
     plan.why[int(s)] = std::move(why);
+    if (!full) plan.left_out[int(s)] = std::move(left_out);
   };
   set(Stage::World, true, "every vertex is placed in the world (E5)");
   set(Stage::Eye, true, "every vertex is seen from the camera (E6)");
 
   bool any_cull = std::any_of(scene.objects.begin(), scene.objects.end(), [](const Object& o) { return o.cull && o.face_count(); });
-  set(Stage::Cull, any_cull, any_cull ? "back faces are removed (E9)" : "culling is off for every object");
+  set(Stage::Cull, any_cull, any_cull ? "back faces are removed (E9)" : "culling is off for every object",
+      "the back-face test (E9)");
 
   const dmat4 to_eye = view_matrix(scene.camera).matrix;
   const dmat4 to_clip = perspective(scene.camera, double(scene.width) / scene.height) * to_eye;
@@ -161,7 +163,8 @@ Plan make_plan(const Scene& scene, const PlanOptions& options) {
   }
   set(Stage::Clip, to_clip_count > 0,
       to_clip_count > 0 ? std::to_string(to_clip_count) + " object(s) cross the clip volume: their polygons are clipped (E11-E13)"
-                        : "projection (E10) only: every object was trivially accepted or rejected (E12)");
+                        : "projection (E10) only: every object was trivially accepted or rejected (E12)",
+      "Sutherland-Hodgman clipping (E13)");
   set(Stage::Screen, true, "perspective division and viewport (E14, E15)");
   set(Stage::Raster, true, "scanline spans (E16, E17)");
 
@@ -180,7 +183,8 @@ Plan make_plan(const Scene& scene, const PlanOptions& options) {
   plan.depth_test = !convex_alone;
   set(Stage::Depth, plan.depth_test,
       convex_alone ? "one closed convex object with culling: culling alone solves visibility (seed 000); pixels are written in draw order"
-                   : "z-buffer (E18, E19): " + why);
+                   : "z-buffer (E18, E19): " + why,
+      "the depth test (E19)");
 
   plan.lighting = scene.lit();
   set(Stage::Shade, true,
@@ -201,7 +205,11 @@ std::string joined(const std::vector<std::string>& parts) {
 
 ojson Plan::to_json() const {
   ojson stages = ojson::array();
-  for (int i = 0; i < kStageCount; ++i) stages.push_back({{"stage", stage_name(Stage(i))}, {"run", run[i]}, {"why", why[i]}});
+  for (int i = 0; i < kStageCount; ++i) {
+    ojson s = {{"stage", stage_name(Stage(i))}, {"work", reduced(Stage(i)) ? "reduced" : "full"}, {"why", why[i]}};
+    if (reduced(Stage(i))) s["left_out"] = left_out[i];
+    stages.push_back(std::move(s));
+  }
   ojson effects = ojson::array();
   effects.push_back({{"effect", "depth_test"}, {"on", depth_test}, {"why", why[int(Stage::Depth)]}});
   effects.push_back({{"effect", "lighting"}, {"on", lighting}, {"why", why[int(Stage::Shade)]}});

@@ -15,8 +15,12 @@ namespace pt {
 enum class ObjectClip { Accept, Reject, Clip };
 
 struct Plan {
-  std::array<bool, kStageCount> run{};
+  // Every stage runs; the plan may reduce the work inside one. Per stage: why it does what it
+  // does, and the work left out (empty: none), e.g. the clipping itself (E13) when every object
+  // was trivially accepted or rejected (E12).
   std::array<std::string, kStageCount> why;
+  std::array<std::string, kStageCount> left_out;
+  bool reduced(Stage s) const { return !left_out[int(s)].empty(); }
   bool depth_test = true;  // E19; false only where culling alone solves visibility
   bool lighting = true;    // E24; false for an unlit scene: colours are shown as they are
   bool vertex_normals = false;   // E23 (or the mesh's): a Gouraud or Phong object is lit

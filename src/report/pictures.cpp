@@ -845,7 +845,7 @@ ojson depth_picture(const Context& c, const std::string& folder) {
       {Key::Backslash, okabe_ito::black, "a later fragment was farther (z >= Z) and was rejected"},
       {Key::Cross, okabe_ito::black, "both at one pixel"},
       {Key::Note, kWhite, c.plan.depth_test ? "white: no polygon; grey: a polygon --polygons leaves out"
-                                            : "the plan skipped the depth test (culling alone decides): the last fragment wins"},
+                                            : "the plan left the depth test (E19) out (culling alone decides): the last fragment wins"},
       {Key::Note, kWhite, "scale: 1 image pixel = " + std::to_string(m) + " x " + std::to_string(m) + " picture pixels"}};
   const Area a{0, 0, W, H};
   Canvas cv = cell_sheet("depth: where each polygon won and lost the depth test (E18, E19)", a, m, keys);

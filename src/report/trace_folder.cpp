@@ -38,7 +38,9 @@ ojson write_frame(const Frame& f, const std::string& dir) {
 void write_trace(const Scene& scene, const Plan& plan, const RunResult& result, Recorder& rec, bool pictures) {
   const std::string& dir = rec.dir();
   if (pictures) draw_pictures(scene, plan, result, rec);  // before the stage files: their headers name the pictures
-  ojson stages = rec.write_stages(result.ran);
+  std::array<bool, kStageCount> reduced{};
+  for (int i = 0; i < kStageCount; ++i) reduced[i] = plan.reduced(Stage(i));
+  ojson stages = rec.write_stages(reduced);
   ojson frame = write_frame(result.frame, dir);  // the sample grid, whose pixels every stage names
   if (result.image.width) {
     write_rgb_png(dir + "/resolved.png", result.image.width, result.image.height, result.image.rgb);

@@ -230,13 +230,13 @@ StageLog* Recorder::stage(Stage s) {
   return &logs_[int(s)];
 }
 
-ojson Recorder::write_stages(const std::array<bool, kStageCount>& ran) {
+ojson Recorder::write_stages(const std::array<bool, kStageCount>& reduced) {
   if (snapshots_) snapshots_->finish();
   ojson list = ojson::array();
   for (int i = 0; i < kStageCount; ++i) {
     ojson entry;
     entry["stage"] = stage_name(Stage(i));
-    entry["ran"] = ran[i];
+    entry["work"] = reduced[i] ? "reduced" : "full";
     if (!filter_.stages[i]) {
       entry["traced"] = false;
     } else {

@@ -76,7 +76,8 @@ class Recorder {
   ojson filter_json() const;  // what this trace was narrowed to, for the manifest
   // Finishes writing the snapshots, then writes every stage's JSON; the manifest (trace.json)
   // is written last by the caller.
-  ojson write_stages(const std::array<bool, kStageCount>& ran);
+  // `reduced`: the stages whose work the plan reduced (Plan::left_out).
+  ojson write_stages(const std::array<bool, kStageCount>& reduced);
 
  private:
   std::string dir_;

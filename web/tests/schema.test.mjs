@@ -269,7 +269,7 @@ function manifest(traced = STAGES) {
     overrides: {},
     plan: {
       full: false,
-      stages: STAGES.map((stage) => ({ stage, run: true, why: "needed" })),
+      stages: STAGES.map((stage) => ({ stage, work: "full", why: "needed" })),
       effects: [
         ...["depth_test", "lighting", "normals", "vertex_normals", "vertex_lighting"].map((effect) => ({ effect, on: true, why: "needed" })),
         { effect: "interpolated_attributes", on: true, why: "I: Gouraud interpolates the vertex intensities (E20, E21)", slots: [{ name: "I", offset: 0, size: 3 }] },
@@ -279,8 +279,8 @@ function manifest(traced = STAGES) {
     trace_filter: { stages: traced, polygons: "all", window: "all", snapshot_every: 1 },
     stages: STAGES.map((stage, i) =>
       traced.includes(stage)
-        ? { stage, ran: true, traced: true, file: `0${i + 1}-${stage}.json`, records: 1 }
-        : { stage, ran: true, traced: false }),
+        ? { stage, work: "full", traced: true, file: `0${i + 1}-${stage}.json`, records: 1 }
+        : { stage, work: "full", traced: false }),
     frame: { colour: "colour.png", depth: "depth.exr", depth_picture: "depth.png" },
   };
 }
@@ -393,6 +393,19 @@ test("pipetrace_trace other than 1 fails, in the manifest and in a stage file", 
   refuses(v.stage, mutate(cullFile, (d) => (d.pipetrace_trace = 2)), "/pipetrace_trace", "const");
   refuses(v.any, mutate(rasterFile, (d) => (d.pipetrace_trace = "1")), "/pipetrace_trace", "const");
   refuses(v.manifest, mutate(manifest(), (d) => delete d.pipetrace_trace), "", "pipetrace_trace");
+});
+
+test("a stage the plan reduced says what was left out; a full one does not; no stage is skipped", () => {
+  const reduced = (d) => {
+    d.plan.stages[6] = { stage: "depth", work: "reduced", why: "one closed convex object with culling", left_out: "the depth test (E19)" };
+    d.stages[6].work = "reduced";
+  };
+  accepts(v.manifest, mutate(manifest(), reduced));
+  refuses(v.manifest, mutate(manifest(), (d) => { reduced(d); delete d.plan.stages[6].left_out; }), "/plan/stages/6", "left_out");
+  refuses(v.manifest, mutate(manifest(), (d) => (d.plan.stages[3].left_out = "clipping (E13)")), "/plan/stages/3/left_out", "boolean schema");
+  refuses(v.manifest, mutate(manifest(), (d) => (d.plan.stages[3].work = "skipped")), "/plan/stages/3/work", "allowedValues");
+  refuses(v.manifest, mutate(manifest(), (d) => (d.stages[3].work = false)), "/stages/3/work", "allowedValues");
+  refuses(v.manifest, mutate(manifest(), (d) => { d.plan.stages[3].run = true; }), "/plan/stages/3", "run");
 });
 
 test("the manifest lists the eight stages in order, with a file exactly when traced", () => {

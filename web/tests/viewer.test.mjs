@@ -274,6 +274,33 @@ test("a #hash address restores the view, and the arrow keys step through the sta
   await p2.close();
 });
 
+test("a stage the plan reduced is marked reduced, with what was left out and why, and still shows its records", async () => {
+  // Lesson 04's one cube: every object trivially accepted (clip only projects) and one closed
+  // convex object with culling (no depth test). Traced into the served folder.
+  const dir = path.join(traceDir, "one-cube");
+  execFileSync(BIN, ["trace", path.join(ROOT, "lessons/04-culling/one-cube.json"), "-o", dir, "--no-pictures"], { stdio: "ignore" });
+  const plan = json("trace.json", dir).plan.stages;
+  const depth = plan.find((s) => s.stage === "depth");
+  assert.equal(depth.work, "reduced");
+  const p4 = await browser.newPage({ viewport: { width: 1440, height: 960 } });
+  await open(p4, "trace=trace/one-cube/&stage=depth");
+  for (const name of ["clip", "depth"]) {
+    const button = p4.locator(`#strip button[data-stage="${name}"]`);
+    assert.match(await button.getAttribute("class"), /\breduced\b/);
+    assert.equal((await button.locator(".badge.reduced").textContent()), "reduced by the plan");
+  }
+  assert.doesNotMatch(await p4.locator('#strip button[data-stage="raster"]').getAttribute("class"), /reduced/);
+  const why = await p4.locator("#strip .reduced-why").textContent();
+  assert.ok(why.includes(`depth reduced by the plan: left out: ${depth.left_out}, because ${depth.why}`), why);
+  assert.ok(why.includes("clip reduced by the plan: left out: Sutherland-Hodgman clipping (E13)"), why);
+  assert.doesNotMatch(await p4.locator("#strip").textContent(), /skipped/);
+  assert.ok((await p4.locator(".stage-head").textContent()).includes("Reduced by the plan: left out: the depth test (E19)"));
+  const first = json("07-depth.json", dir).records[0];
+  assert.equal(first.eq, "E18");  // the depth test left out: E18's depths, written in draw order
+  assert.equal(await p4.locator(`tr[data-key="polygon-${first.polygon}"]`).count(), 1);
+  await p4.close();
+});
+
 test("a hostile trace: its strings stay text, a bad snapshot path is refused, nothing runs", async () => {
   const evil = hostileCopy();
   const p3 = await browser.newPage({ viewport: { width: 1440, height: 960 } });

@@ -6,7 +6,7 @@ import { TraceError, arr, isObj, str, own } from "./check.js";
 import { STAGES, stageFile, loadTrace, loadLocation, frameBase, traceBase } from "./load.js";
 import { readHash, writeHash } from "./hash.js";
 import { loadKatex } from "./katex.js";
-import { renderStrip, stageInfo, STAGE_TITLES } from "./strip.js";
+import { planSays, renderStrip, stageInfo, STAGE_TITLES } from "./strip.js";
 import { renderEquations, stageEquations } from "./eqpanel.js";
 import { equation } from "./equations.js";
 import { createInspector } from "./inspector.js";
@@ -128,7 +128,7 @@ function stageHeader(stage) {
   const data = trace.files[stage];
   return el("header", { class: "stage-head" },
     el("h2", {}, `${k} · ${stage}: ${STAGE_TITLES[stage]}`),
-    info.why ? note(info.run ? "plan" : "warn", info.run ? "Plan: " : "Skipped by the plan: ", info.why) : null,
+    info.why ? note("plan", info.reduced ? "Reduced by the plan: " : "Plan: ", planSays(info)) : null,
     data ? el("p", { class: "eq-chips" }, "Equations: ", arr(data.eq).filter((id) => equation(id)).map((id) =>
       el("span", { class: "chip", title: equation(id).title }, id))) : null);
 }

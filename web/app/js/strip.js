@@ -1,5 +1,6 @@
-// The stage strip: the eight stages in pipeline order, each a button. A stage the plan skipped
-// is greyed out with the planner's reason; one left out of the trace is marked "not traced".
+// The stage strip: the eight stages in pipeline order, each a button. Every stage runs; one whose
+// work the plan reduced is marked "reduced", with what was left out and the planner's reason; one
+// left out of the trace is marked "not traced".
 import { el, clear } from "./dom.js";
 import { STAGES } from "./load.js";
 import { arr, isObj, str } from "./check.js";
@@ -9,11 +10,16 @@ export const STAGE_TITLES = {
   screen: "division, viewport", raster: "scanline spans", depth: "z-buffer", shade: "shading",
 };
 
-// What the manifest says about a stage: { run, why, traced, records }.
+// What the manifest says about a stage: { reduced, leftOut, why, traced, records }.
 export function stageInfo(manifest, stage) {
   const plan = arr(manifest.plan.stages).find((s) => isObj(s) && s.stage === stage) || {};
   const entry = arr(manifest.stages).find((s) => isObj(s) && s.stage === stage) || {};
-  return { run: plan.run !== false, why: str(plan.why), traced: entry.traced === true, records: entry.records };
+  return { reduced: plan.work === "reduced", leftOut: str(plan.left_out), why: str(plan.why), traced: entry.traced === true, records: entry.records };
+}
+
+// "left out: the depth test (E19), because ..." for a reduced stage; the reason for a full one.
+export function planSays(info) {
+  return info.reduced ? `left out: ${info.leftOut || "(not named)"}, because ${info.why || "no reason given"}` : info.why;
 }
 
 export function renderStrip(node, manifest, current, onPick) {
@@ -22,14 +28,14 @@ export function renderStrip(node, manifest, current, onPick) {
   STAGES.forEach((stage, k) => {
     const info = stageInfo(manifest, stage);
     const badges = [];
-    if (!info.run) badges.push(el("span", { class: "badge skipped" }, "skipped by the plan"));
+    if (info.reduced) badges.push(el("span", { class: "badge reduced" }, "reduced by the plan"));
     if (!info.traced) badges.push(el("span", { class: "badge untraced" }, "not traced"));
     const button = el("button", {
       type: "button",
-      class: `stage${info.run ? "" : " skipped"}${info.traced ? "" : " untraced"}`,
+      class: `stage${info.reduced ? " reduced" : ""}${info.traced ? "" : " untraced"}`,
       "data-stage": stage,
       "aria-current": stage === current ? "step" : null,
-      title: info.why ? `${info.run ? "plan" : "skipped"}: ${info.why}` : null,
+      title: info.why ? `${info.reduced ? "reduced" : "plan"}: ${planSays(info)}` : null,
     },
     el("span", { class: "stage-no" }, String(k + 1)),
     el("span", { class: "stage-name" }, stage),
@@ -39,9 +45,9 @@ export function renderStrip(node, manifest, current, onPick) {
     list.append(el("li", {}, button, k < STAGES.length - 1 ? el("span", { class: "arrow", "aria-hidden": "true" }, "→") : null));
   });
   node.append(list);
-  // The planner's reasons for the stages it skipped, always in view.
-  const skipped = STAGES.map((s) => [s, stageInfo(manifest, s)]).filter(([, i]) => !i.run);
-  if (skipped.length) {
-    node.append(el("ul", { class: "skipped-why" }, skipped.map(([s, i]) => el("li", {}, el("strong", {}, `${s} skipped by the plan: `), i.why || "no reason given"))));
+  // What the planner left out of the stages it reduced, and why, always in view.
+  const reduced = STAGES.map((s) => [s, stageInfo(manifest, s)]).filter(([, i]) => i.reduced);
+  if (reduced.length) {
+    node.append(el("ul", { class: "reduced-why" }, reduced.map(([s, i]) => el("li", {}, el("strong", {}, `${s} reduced by the plan: `), planSays(i)))));
   }
 }

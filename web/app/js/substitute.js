@@ -195,7 +195,7 @@ export function span(rec) {
 export function depthRecord(rec) {
   const lines = isInt(rec.fragments) && isInt(rec.kept) && isInt(rec.rejected)
     ? [`\\text{fragments} = \\text{kept} + \\text{rejected}: \\quad ${rec.fragments} = ${rec.kept} + ${rec.rejected}`] : [];
-  return [item(rec.eq === "E18" ? "E18" : "E19", lines, rec.eq === "E18" ? ["The plan skipped the depth test: every fragment is kept."] : [])];
+  return [item(rec.eq === "E18" ? "E18" : "E19", lines, rec.eq === "E18" ? ["The plan left the depth test (E19) out: every fragment is kept."] : [])];
 }
 
 export function depthFragment(f, pixel) {
