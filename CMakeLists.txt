@@ -60,6 +60,7 @@ add_library(pipetrace_core STATIC
   src/report/trace_folder.cpp
   src/bench/spread.cpp
   src/bench/timing.cpp
+  src/bench/memory.cpp
   src/robust/hard_cases.cpp
   src/accuracy/reference.cpp
   src/accuracy/metrics.cpp

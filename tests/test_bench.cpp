@@ -18,12 +18,12 @@ struct Row {
   int size = 0, threads = 0;
   long triangles = 0, fragments = 0, covered = 0;
   bool cull = false;
-  std::string llvmpipe, ratio, llvmpipe_covered, agree, total, spread;
+  std::string llvmpipe, ratio, llvmpipe_covered, agree, total, spread, peak, llvmpipe_peak;
 };
 
 // Rows of the table: size, triangles, cull, threads, 8 stages, total, (spread), cpu, Mtri/s,
-// Mfrag/s, fragments, llvmpipe, (spread), ratio, covered, llvm cov, agree (24 fields, the first
-// a number).
+// Mfrag/s, fragments, peak MB, llvmpipe, (spread), ratio, covered, llvm cov, agree, llvm MB (26
+// fields, the first a number).
 std::vector<Row> rows(const std::string& out) {
   std::vector<Row> r;
   std::istringstream lines(out);
@@ -31,9 +31,9 @@ std::vector<Row> rows(const std::string& out) {
     std::istringstream in(line);
     std::vector<std::string> f;
     for (std::string w; in >> w;) f.push_back(w);
-    if (f.size() != 24 || f[0].find_first_not_of("0123456789") != std::string::npos) continue;
-    r.push_back({std::stoi(f[0]), std::stoi(f[3]), std::stol(f[1]), std::stol(f[17]), std::stol(f[21]), f[2] == "on", f[18], f[20],
-                 f[22], f[23], f[12], f[13]});
+    if (f.size() != 26 || f[0].find_first_not_of("0123456789") != std::string::npos) continue;
+    r.push_back({std::stoi(f[0]), std::stoi(f[3]), std::stol(f[1]), std::stol(f[17]), std::stol(f[22]), f[2] == "on", f[19], f[21],
+                 f[23], f[24], f[12], f[13], f[18], f[25]});
   }
   return r;
 }
@@ -66,6 +66,12 @@ TEST_CASE("bench --scaling: the sphere series, culling on and off, with fragment
     // One sphere: every covered pixel got a front fragment, and without culling a back one too.
     CHECK(row.covered * (row.cull ? 1 : 2) == row.fragments);
     if (row.threads == 1) one_thread[{row.triangles, row.cull}] = row.fragments;
+    // Peak resident memory: at least the corner indices the row's mesh alone holds (3 per
+    // triangle, 4 bytes each); the comparator's process too, where it ran.
+    CHECK(std::stod(row.peak) >= 3.0 * 4 * row.triangles / (1 << 20));
+    CHECK(std::stod(row.peak) < 4096);
+    if (measured) CHECK(std::stod(row.llvmpipe_peak) >= 3.0 * 4 * row.triangles / (1 << 20));
+    else CHECK(row.llvmpipe_peak == "-");
   }
   for (long f : {7, 22, 71, 224})
     for (bool cull : {true, false}) CHECK(one_thread.count({20 * f * f, cull}) == 1);

@@ -2,7 +2,7 @@
 // the world stage (face normals, E8), the planner, the scene loader and the accuracy reference.
 // A header of its own because it is the cull assignment's graded work: the cull stage writes
 // E9 out itself, and the student kit for cull leaves this header out (src/grade/kit.cmake).
-// Inline: the world stage calls it per polygon (a call cost ~10% of that stage).
+// Inline: the world stage calls it per polygon, in one of its hottest loops.
 #pragma once
 #include <vector>
 

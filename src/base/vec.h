@@ -15,7 +15,7 @@ using glm::dvec4;
 
 // v / |v|, computed without overflow or underflow (scaled by its largest component first);
 // the zero vector for a zero or non-finite v. Inline: the world stage calls it per vertex and
-// per polygon (a call each cost ~10% of that stage).
+// per polygon, in its hottest loops.
 inline dvec3 unit_or_zero(const dvec3& v) {
   // Most vectors: |v|^2 is a normal double, and one square root and one division will do.
   const double d = glm::dot(v, v);

@@ -1,6 +1,7 @@
 #include "cli/bench.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
@@ -8,10 +9,11 @@
 
 #include <unistd.h>
 
+#include "base/parallel.h"
+#include "bench/memory.h"
 #include "bench/timing.h"
 #include "cli/llvmpipe.h"
 #include "frame/covered.h"
-#include "base/parallel.h"
 #include "pipeline/pipeline.h"
 #include "scene/bench_sphere.h"
 
@@ -35,24 +37,31 @@ size_t span_pixels(const RasterOut& raster) {
 }
 
 // One row's figures: the pipeline's timing (bench/timing.h), the fragments it wrote and the
-// pixels its image covers (counted after the timed runs, from the last one's frame).
+// pixels its image covers (counted after the timed runs, from the last one's frame), and the
+// process's peak resident memory while it ran, the scene included (built before, and resident).
 struct RowTiming {
   Timing timing;
   size_t fragments = 0;  // pixels written by the raster stage (span pixels)
   Coverage covered;
+  double peak_mib = -1;
 };
 
 RowTiming time_untraced(const Scene& scene, const Plan& plan, int runs) {
+  reset_peak_rss();
   std::vector<Contender> one(1);
   one[0].scene = &scene, one[0].plan = &plan;
   time_interleaved(one, TimingMethod{runs, 1});
-  return {one[0].timing, span_pixels(one[0].result.stages.raster), coverage(one[0].result.frame)};
+  const double peak = peak_rss_mib();
+  return {one[0].timing, span_pixels(one[0].result.stages.raster), coverage(one[0].result.frame), peak};
 }
+
+std::string mib(double m) { return m < 0 ? std::string("-") : std::to_string(long(std::lround(m))); }
 
 void print_header(const ScalingOptions& o, const std::optional<std::string>& llvmpipe) {
   std::printf("pipetrace bench --scaling: an icosphere of radius 1, its centre 3 units in front of the eye (D = 1, F = 10,\n"
               "h = 0.5), Gouraud-lit by one point light and ambient (ks > 0), depth-tested; untraced, draw calls only (each\n"
-              "scene and plan is built before timing); %u hardware threads.\n"
+              "scene and plan is built before timing); %u hardware threads. peak MB: this process's peak resident memory\n"
+              "during the row (/proc/self/status VmHWM, reset before it), the scene included.\n"
               "timing, per row: %s (%d %s for more than %zu triangles)\n",
               std::thread::hardware_concurrency(), describe(TimingMethod{o.runs, 1}, 0).c_str(), std::min(o.runs, kRunsForMany),
               std::min(o.runs, kRunsForMany) == 1 ? "run" : "runs", kManyTriangles);
@@ -60,7 +69,8 @@ void print_header(const ScalingOptions& o, const std::optional<std::string>& llv
     std::printf("llvmpipe: Mesa's llvmpipe (OSMesa) drawing the same scene right after pipetrace, LP_NUM_THREADS = thr,\n"
                 "the same runs (glClear + glDrawElements + glFinish); LP_NUM_THREADS = 1 is one rasterizer thread beside\n"
                 "the one that draws; ratio = pipetrace total / llvmpipe (medians); covered: pixels covered by pipetrace and\n"
-                "by llvmpipe, agreeing within rim/16 + 2 (src/frame/covered.cpp). Comparator:\n"
+                "by llvmpipe, agreeing within rim/16 + 2 (src/frame/covered.cpp); llvm MB: its process's peak resident\n"
+                "memory (its own VmHWM: the scene, its mesh, the GL context). Comparator:\n"
                 "%s\n\n",
                 llvmpipe->c_str());
   else
@@ -68,20 +78,20 @@ void print_header(const ScalingOptions& o, const std::optional<std::string>& llv
                                                               : "--no-llvmpipe");
   std::printf("%5s %9s %4s %3s", "size", "triangles", "cull", "thr");
   for (int s = 0; s < kStageCount; ++s) std::printf(" %7s", stage_name(Stage(s)));
-  std::printf(" %8s %15s %7s %8s %7s %9s %8s %15s %6s %8s %8s %5s\n", "total ms", "(spread)", "cpu ms", "Mtri/s", "Mfrag/s",
-              "fragments", "llvmpipe", "(spread)", "ratio", "covered", "llvm cov", "agree");
+  std::printf(" %8s %15s %7s %8s %7s %9s %7s %8s %15s %6s %8s %8s %5s %7s\n", "total ms", "(spread)", "cpu ms", "Mtri/s", "Mfrag/s",
+              "fragments", "peak MB", "llvmpipe", "(spread)", "ratio", "covered", "llvm cov", "agree", "llvm MB");
 }
 
 // llvmpipe's columns: its median, the ratio, both covered-pixel counts and whether they agree.
 void print_llvmpipe(double total, const Coverage& ours, const std::optional<LlvmpipeRun>& llvm) {
   if (!llvm || !llvm->error.empty()) {
-    std::printf(" %8s %15s %6s %8ld %8s %5s\n", "-", "-", "-", ours.covered, "-", "-");
+    std::printf(" %8s %15s %6s %8ld %8s %5s %7s\n", "-", "-", "-", ours.covered, "-", "-", "-");
     return;
   }
   const bool agree = coverage_agrees(ours, llvm->covered_pixels);
   const Spread ms{llvm->median_ms, llvm->low_ms, llvm->high_ms};
-  std::printf(" %8.2f %15s %6.2f %8ld %8ld %5s\n", ms.median, range_text(ms, 1, 2).c_str(), total * 1e3 / ms.median, ours.covered,
-              llvm->covered_pixels, agree ? "yes" : "NO");
+  std::printf(" %8.2f %15s %6.2f %8ld %8ld %5s %7s\n", ms.median, range_text(ms, 1, 2).c_str(), total * 1e3 / ms.median, ours.covered,
+              llvm->covered_pixels, agree ? "yes" : "NO", mib(llvm->peak_rss_mib).c_str());
 }
 
 void print_row(int size, size_t triangles, bool cull, int threads, const RowTiming& row, const std::optional<LlvmpipeRun>& llvm) {
@@ -89,8 +99,8 @@ void print_row(int size, size_t triangles, bool cull, int threads, const RowTimi
   const double total = t.total.median;
   std::printf("%5d %9zu %4s %3d", size, triangles, cull ? "on" : "off", threads);
   for (const Spread& s : t.stage) std::printf(" %7.2f", s.median * 1e3);
-  std::printf(" %8.2f %15s %7.2f %7.2f %8.1f %9zu", total * 1e3, range_text(t.total, 1e3, 2).c_str(), t.cpu.median * 1e3,
-              triangles / total / 1e6, row.fragments / total / 1e6, row.fragments);
+  std::printf(" %8.2f %15s %7.2f %7.2f %8.1f %9zu %7s", total * 1e3, range_text(t.total, 1e3, 2).c_str(), t.cpu.median * 1e3,
+              triangles / total / 1e6, row.fragments / total / 1e6, row.fragments, mib(row.peak_mib).c_str());
   print_llvmpipe(total, row.covered, llvm);
   std::fflush(stdout);
 }

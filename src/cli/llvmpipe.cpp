@@ -61,6 +61,7 @@ LlvmpipeRun parse(const std::string& out) {
     r.median_ms = j.at("ms").at("median"), r.low_ms = j.at("ms").at("low"), r.high_ms = j.at("ms").at("high");
     r.covered_pixels = j.at("covered_pixels");
     r.renderer = j.at("renderer");
+    r.peak_rss_mib = j.at("peak_rss_mib");
   } catch (const std::exception& e) {
     r.error = "pipetrace-llvmpipe printed no JSON bench can read (" + std::string(e.what()) + "): \"" + out + "\"";
   }

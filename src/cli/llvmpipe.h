@@ -13,6 +13,7 @@ std::optional<std::string> find_llvmpipe();
 struct LlvmpipeRun {
   double median_ms = 0, low_ms = 0, high_ms = 0;  // the timed draws (glClear + glDrawElements + glFinish): bench/spread.h
   long covered_pixels = 0;
+  double peak_rss_mib = -1;  // the comparator process's peak resident memory, its mesh included
   std::string renderer;  // GL_RENDERER
   std::string error;     // empty when it ran; else what went wrong, and the times are not set
 };

@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "bench/memory.h"
 #include "llvmpipe/camera.h"
 #include "llvmpipe/context.h"
 #include "llvmpipe/draw.h"
@@ -54,7 +55,11 @@ nlohmann::json run(const Options& o) {
                         {"triangles", mesh.triangles()},
                         {"ms", {{"median", t.median}, {"low", t.low}, {"high", t.high}}},
                         {"runs", o.runs},
-                        {"covered_pixels", covered_pixels(scene.width, scene.height)}};
+                        {"covered_pixels", covered_pixels(scene.width, scene.height)},
+                        // Its own peak, read here: getrusage in the parent would not do, since
+                        // posix_spawn's child starts on the parent's memory, and Linux carries
+                        // that high-water mark into the child's ru_maxrss across exec.
+                        {"peak_rss_mib", pt::peak_rss_mib()}};
   if (threads && *threads) out["threads"] = std::atoi(threads);
   return out;
 }

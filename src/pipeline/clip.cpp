@@ -248,8 +248,8 @@ ClipOut clip_stage(const Scene& scene, const Plan& plan, const WorldOut& world, 
   out.layout = plan.attributes;
   project_vertices(plan, P, world, eye, log != nullptr, out.projected, out.outside);
   // One thread: most polygons pass whole, and the copying is what costs, so a second thread
-  // clipping half the list into a buffer of its own, then appended, saved nothing (bench
-  // --scaling, 1M triangles: 9.4 ms on one thread, 11.1 on two). The projection above is split.
+  // clipping half the list into a buffer of its own, then appended, saves nothing (bench
+  // --scaling's 1M-triangle rows show it). The projection above is split.
   const size_t n = cull.visible.size();
   out.vertices.reserve(3 * n), out.attributes.reserve(3 * n * plan.attributes.count);
   out.ids.reserve(n), out.offsets.reserve(n + 1);

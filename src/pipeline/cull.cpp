@@ -28,7 +28,7 @@ inline dvec3 newell_normal(const dvec3* p, size_t n) {
 // `p` is room for the corners of a polygon with more than kCorners (polygon after polygon).
 constexpr size_t kCorners = 8;
 // Inlined by force: the traced records call it too, and a second caller made GCC keep it out
-// of the untraced loop, a call per polygon (tools/bench-tracing-overhead: cull 20% slower).
+// of the untraced loop, a call per polygon (tools/bench-tracing-overhead shows the cost).
 [[gnu::always_inline]] inline Facing facing(const WorldOut& world, const EyeOut& eye, double orient, uint32_t id, std::vector<dvec3>& p) {
   const Topology& t = world.topology;
   const uint32_t first = t.offsets[id], n = t.offsets[id + 1] - first;
