@@ -71,7 +71,7 @@ ClipRun run_clip(const std::vector<dvec3>& eye_pts, ObjectClip decision = Object
   WorldOut w;
   Topology& t = w.topology;
   t.offsets = {0, uint32_t(eye_pts.size())};
-  for (uint32_t k = 0; k < eye_pts.size(); ++k) t.corners.push_back(k);
+  for (uint32_t k = 0; k < eye_pts.size(); ++k) t.corner_vertex.push_back(k);
   t.object = {0}, t.face = {0}, t.first_vertex = {0};
   EyeOut eye{eye_pts};
   CullOut cull{{0}};
@@ -88,7 +88,7 @@ ClipRun run_clip(const std::vector<dvec3>& eye_pts, ObjectClip decision = Object
 
 std::vector<dvec4> polygon(const ClipOut& c, size_t k) {
   std::vector<dvec4> p;
-  for (uint32_t i = c.offsets[k]; i < c.offsets[k + 1]; ++i) p.push_back(c.vertices[i].p);
+  for (uint32_t i : c.corners(k)) p.push_back(c.vertices[i].p);
   return p;
 }
 

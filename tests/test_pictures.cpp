@@ -140,10 +140,11 @@ TEST_CASE("pictures: a culled polygon's outline carries the culled colour, a kep
     culled += is_culled;
     const Rgb want = is_culled ? pt::kCulled : pt::kFront;
     int hits = 0, samples = 0;
-    const uint32_t n = topo.offsets[id + 1] - topo.offsets[id];
-    for (uint32_t k = 0; k < n; ++k) {
-      const json& e0 = eye["records"][topo.corners[topo.offsets[id] + k]]["eye"];
-      const json& e1 = eye["records"][topo.corners[topo.offsets[id] + (k + 1) % n]]["eye"];
+    const auto corners = topo.corners(id);
+    const size_t n = corners.size();
+    for (size_t k = 0; k < n; ++k) {
+      const json& e0 = eye["records"][corners[k]]["eye"];
+      const json& e1 = eye["records"][corners[(k + 1) % n]]["eye"];
       if (e0[2].get<double>() <= 0.5 || e1[2].get<double>() <= 0.5) continue;  // near or behind the eye: cut there
       const dvec2 a = pixel_of(t.scene, e0[0], e0[1], e0[2]), b = pixel_of(t.scene, e1[0], e1[1], e1[2]);
       for (double u = 0.05; u < 1; u += 0.05) {

@@ -48,7 +48,7 @@ std::vector<PixelSet> raster(int w, int h, const std::vector<std::vector<Pt>>& p
   int dup = 0;
   REQUIRE(r.offsets.size() == polys.size() + 1);
   for (uint32_t k = 0; k < polys.size(); ++k)
-    for (uint32_t si = r.offsets[k]; si < r.offsets[k + 1]; ++si) {
+    for (uint32_t si : r.spans_of(k)) {
       const Span& s = r.spans[si];
       CHECK(s.polygon == k);
       for (int i = s.first; i <= s.last; ++i) dup += !sets[k].insert({i, s.y}).second;

@@ -151,7 +151,7 @@ ClipResult clip_triangle(const std::vector<dvec3>& eye_pts, const std::vector<st
   const Scene s = clip_scene();
   WorldOut w;
   Topology& t = w.topology;
-  t.offsets = {0, 3}, t.corners = {0, 1, 2}, t.object = {0}, t.face = {0}, t.first_vertex = {0}, t.vertices = 3;
+  t.offsets = {0, 3}, t.corner_vertex = {0, 1, 2}, t.object = {0}, t.face = {0}, t.first_vertex = {0}, t.vertices = 3;
   for (const auto& a : attributes) w.attributes.insert(w.attributes.end(), a.begin(), a.end());
   Plan plan;
   plan.object_clip = {ObjectClip::Clip};
@@ -355,7 +355,7 @@ TEST_CASE("shading: Gouraud colours stay within their polygon's vertex intensiti
     // no floor vertex lies at ze = 1) or on a side (x = +-w; no floor vertex with ze > 0 does).
     std::vector<bool> near_cut(r.clip.size()), side_cut(r.clip.size());
     for (size_t k = 0; k < r.clip.size(); ++k)
-      for (uint32_t i = r.clip.offsets[k]; i < r.clip.offsets[k + 1]; ++i) {
+      for (uint32_t i : r.clip.corners(k)) {
         const dvec4& p = r.clip.vertices[i].p;
         near_cut[k] = near_cut[k] || p.z == 0.0;
         side_cut[k] = side_cut[k] || std::abs(p.x) == p.w;
@@ -368,8 +368,8 @@ TEST_CASE("shading: Gouraud colours stay within their polygon's vertex intensiti
         const uint32_t k = r.raster.spans[si].polygon, id = r.screen.ids[k];
         dvec3 lo(1e9), hi(-1e9);
         const Topology& t = r.world.topology;
-        for (uint32_t c = t.offsets[id]; c < t.offsets[id + 1]; ++c) {
-          const double* at = &r.world.attributes[size_t(t.corners[c]) * a.count + a.I];
+        for (uint32_t v : t.corners(id)) {
+          const double* at = &r.world.attributes[size_t(v) * a.count + a.I];
           lo = glm::min(lo, dvec3(at[0], at[1], at[2])), hi = glm::max(hi, dvec3(at[0], at[1], at[2]));
         }
         const dvec3 got = pixel(r.frame, i, jj);

@@ -82,7 +82,7 @@ bool same_spans(const std::vector<Span>& a, const std::vector<Span>& b) {
 // Every stage's output and the frame, byte for byte.
 void check_same(const RunResult& got, const RunResult& want) {
   const StageOutputs &g = got.stages, &w = want.stages;
-  CHECK(same_bytes(g.world.topology.corners, w.world.topology.corners));
+  CHECK(same_bytes(g.world.topology.corner_vertex, w.world.topology.corner_vertex));
   CHECK(same_bytes(g.world.topology.offsets, w.world.topology.offsets));
   CHECK(same_bytes(g.world.topology.object, w.world.topology.object));
   CHECK(same_bytes(g.world.positions, w.world.positions));

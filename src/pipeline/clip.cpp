@@ -117,8 +117,8 @@ class Clipper {
     }
     // E12 for this polygon: the planes that have every vertex outside, and those that have any.
     int all_out = 0x3f, any_out = 0;
-    for (uint32_t k = topo_.offsets[id]; k < topo_.offsets[id + 1]; ++k)
-      all_out &= outside_[topo_.corners[k]], any_out |= outside_[topo_.corners[k]];
+    for (uint32_t v : topo_.corners(id))
+      all_out &= outside_[v], any_out |= outside_[v];
     ojson rec = traced ? record(id) : ojson();
     if (decision == ObjectClip::Accept || !any_out) {
       if (traced) {
@@ -151,8 +151,8 @@ class Clipper {
   // rows come out wrong (tests/test_end_to_end.cpp). Refused, rather than drawn wrong.
   void check_precision(uint32_t id, int any_out) const {
     double far = 0, near_w = INFINITY;
-    for (uint32_t k = topo_.offsets[id]; k < topo_.offsets[id + 1]; ++k) {
-      const dvec4& p = clip_[topo_.corners[k]];
+    for (uint32_t v : topo_.corners(id)) {
+      const dvec4& p = clip_[v];
       far = std::max({far, std::abs(p.x), std::abs(p.y), std::abs(p.z), std::abs(p.w)});
     }
     for (const Corner& v : poly_) near_w = std::min(near_w, v.p.w);
@@ -170,8 +170,7 @@ class Clipper {
   // The record's start: E10's inputs, (xe, ye, ze, 1) per corner, its outputs and E11's values.
   ojson record(uint32_t id) const {
     ojson ids = ojson::array(), eye_rows = ojson::array(), clip_rows = ojson::array(), b = ojson::array();
-    for (uint32_t k = topo_.offsets[id]; k < topo_.offsets[id + 1]; ++k) {
-      const uint32_t v = topo_.corners[k];
+    for (uint32_t v : topo_.corners(id)) {
       const Boundaries bb = boundaries(clip_[v]);
       ids.push_back(v), eye_rows.push_back(arr(eye_.positions[v])), clip_rows.push_back(arr(clip_[v]));
       b.push_back(ojson(std::vector<double>(bb.b, bb.b + 6)));
@@ -182,8 +181,7 @@ class Clipper {
   // E13 against each plane some vertex is outside of; the result is left in poly_.
   void clip(uint32_t id, int any_out, ojson* rec) {
     poly_.clear();
-    for (uint32_t k = topo_.offsets[id]; k < topo_.offsets[id + 1]; ++k) {
-      const uint32_t v = topo_.corners[k];
+    for (uint32_t v : topo_.corners(id)) {
       poly_.push_back({clip_[v], {}});
       std::copy_n(attributes_.begin() + size_t(v) * stride_, stride_, poly_.back().a.begin());
     }
@@ -205,8 +203,7 @@ class Clipper {
   // A polygon inside every plane goes out as it came in: its vertices' clip coordinates and
   // attributes, with no copy through the clipper's corners.
   void emit_unclipped(uint32_t id, ClipOut& out) const {
-    for (uint32_t k = topo_.offsets[id]; k < topo_.offsets[id + 1]; ++k) {
-      const uint32_t v = topo_.corners[k];
+    for (uint32_t v : topo_.corners(id)) {
       out.vertices.push_back({clip_[v]});
       out.attributes.insert(out.attributes.end(), attributes_.begin() + size_t(v) * stride_, attributes_.begin() + size_t(v + 1) * stride_);
     }

@@ -31,12 +31,13 @@ constexpr size_t kCorners = 8;
 // of the untraced loop, a call per polygon (tools/bench-tracing-overhead shows the cost).
 [[gnu::always_inline]] inline Facing facing(const WorldOut& world, const EyeOut& eye, double orient, uint32_t id, std::vector<dvec3>& p) {
   const Topology& t = world.topology;
-  const uint32_t first = t.offsets[id], n = t.offsets[id + 1] - first;
+  const std::span<const uint32_t> vertices = t.corners(id);
+  const size_t n = vertices.size();
   if (n == 0) return {dvec3(0.0), dvec3(0.0), dvec3(0.0), 0.0, orient};  // no corners: no area, never visible
   std::array<dvec3, kCorners> few;  // most polygons: no vector to fill
   if (n > kCorners) p.resize(n);
   dvec3* corner = n > kCorners ? p.data() : few.data();
-  for (uint32_t k = 0; k < n; ++k) corner[k] = eye.positions[t.corners[first + k]];
+  for (size_t k = 0; k < n; ++k) corner[k] = eye.positions[vertices[k]];
   const dvec3 Np = newell_normal(corner, n) * orient;
   const dvec3 V = -corner[0];  // E - P0 with the eye at the origin
   return {corner[0], Np, V, glm::dot(Np, V), orient};

@@ -91,7 +91,7 @@ DepthOut depth_stage(const Scene& scene, const Plan& plan, const ScreenOut& scre
     uint32_t fragments = 0, kept = 0;
     const bool window = traced && log->filter().window.has_value();
     ojson frags;  // null (no allocation) unless a window is traced
-    for (uint32_t si = raster.offsets[k]; si < raster.offsets[k + 1]; ++si) {
+    for (uint32_t si : raster.spans_of(k)) {
       const Span& s = raster.spans[si];
       fragments += uint32_t(s.last - s.first + 1);
       kept += test_span(s, si, test, quantize, d, log, window ? &frags : nullptr);

@@ -181,7 +181,7 @@ class Rasterizer {
 
   void polygon(const ScreenOut& screen, uint32_t k, ojson* polys) {
     v_.clear();
-    for (uint32_t i = screen.offsets[k]; i < screen.offsets[k + 1]; ++i) {
+    for (uint32_t i : screen.corners(k)) {
       const ScreenVertex& s = screen.vertices[i];
       if (!std::isfinite(s.x) || !std::isfinite(s.y)) return;  // the loader refuses overflow; never convert NaN
       v_.push_back({Mode::coord(guard(s.x, scene_.width)), Mode::coord(guard(s.y, scene_.height)), s.z,
@@ -216,7 +216,7 @@ class Rasterizer {
   // divided per pixel; affine: a itself.
   void corner_values(const ScreenOut& screen, uint32_t k) {
     values_.clear();
-    for (uint32_t i = screen.offsets[k]; i < screen.offsets[k + 1]; ++i) {
+    for (uint32_t i : screen.corners(k)) {
       const double* a = screen.attributes.data() + size_t(i) * screen.layout.count;  // none when count is 0
       const double scale = out_.perspective ? screen.vertices[i].inv_w : 1.0;
       for (int c = 0; c < screen.layout.count; ++c) values_.push_back(a[c] * scale);

@@ -8,6 +8,8 @@
 // vector of its struct: a new field must be added there too.
 #pragma once
 #include <cstdint>
+#include <ranges>
+#include <span>
 #include <vector>
 
 #include "frame/frame.h"
@@ -18,14 +20,16 @@ namespace pt {
 
 // Which object and face a polygon came from, and its corners in the shared vertex arrays.
 struct Topology {
-  std::vector<uint32_t> corners;  // indices into a stage's vertex array
-  std::vector<uint32_t> offsets;  // polygon p: corners[offsets[p] .. offsets[p+1])
+  std::vector<uint32_t> corner_vertex;  // corner by corner, polygon by polygon: its vertex
+  std::vector<uint32_t> offsets;        // polygon p: corner_vertex[offsets[p] .. offsets[p+1])
   std::vector<uint32_t> object;   // per polygon
   std::vector<uint32_t> face;     // per polygon, index within its object
   std::vector<uint32_t> first_vertex;  // per object: where its vertices start
   size_t vertices = 0;                 // all objects' vertices together
   size_t polygons() const { return object.size(); }
-  void clear() { corners.clear(), offsets.clear(), object.clear(), face.clear(), first_vertex.clear(), vertices = 0; }
+  // Polygon p's vertices, corner by corner (each an index into a stage's vertex arrays).
+  std::span<const uint32_t> corners(uint32_t p) const { return {corner_vertex.data() + offsets[p], corner_vertex.data() + offsets[p + 1]}; }
+  void clear() { corner_vertex.clear(), offsets.clear(), object.clear(), face.clear(), first_vertex.clear(), vertices = 0; }
 };
 
 // world: model -> world (E5), normals (E7, E8).
@@ -67,6 +71,8 @@ struct PolygonList {
   std::vector<uint32_t> offsets{0};  // polygon k: vertices[offsets[k] .. offsets[k+1])
   std::vector<uint32_t> ids;         // the source polygon of each
   size_t size() const { return ids.size(); }
+  // Polygon k's corners: each an index into vertices (and, layout.count values apart, attributes).
+  std::ranges::iota_view<uint32_t, uint32_t> corners(size_t k) const { return {offsets[k], offsets[k + 1]}; }
   void close(uint32_t id) {
     ids.push_back(id);
     offsets.push_back(uint32_t(vertices.size()));
@@ -111,6 +117,8 @@ struct RasterOut {
   bool perspective = false;
   int stride = 0;  // layout.count, + 1 for 1/w when perspective
   std::vector<uint32_t> offsets;  // ScreenOut polygon k: spans[offsets[k] .. offsets[k+1])
+  // ScreenOut polygon k's spans: each an index into spans (and, stride values apart, attributes).
+  std::ranges::iota_view<uint32_t, uint32_t> spans_of(size_t k) const { return {offsets[k], offsets[k + 1]}; }
   // Untraced, with several threads: the spans of the later polygon ranges, made on other
   // threads and then appended to these. Kept only so that their buffers are reused.
   std::vector<RasterOut> pieces;

@@ -33,8 +33,8 @@ void build_topology(const Scene& scene, Topology& t) {
     t.first_vertex.push_back(base);
     const uint32_t faces = uint32_t(obj.face_count());
     if (faces) {
-      const uint32_t first = obj.face_offsets[0], start = uint32_t(t.corners.size());
-      for (uint32_t k = first; k < obj.face_offsets[faces]; ++k) t.corners.push_back(base + obj.corners[k]);
+      const uint32_t first = obj.face_offsets[0], start = uint32_t(t.corner_vertex.size());
+      for (uint32_t k = first; k < obj.face_offsets[faces]; ++k) t.corner_vertex.push_back(base + obj.corners[k]);
       for (uint32_t f = 0; f < faces; ++f) t.offsets.push_back(start + obj.face_offsets[f + 1] - first);
       t.object.insert(t.object.end(), faces, o);
       for (uint32_t f = 0; f < faces; ++f) t.face.push_back(f);
@@ -98,9 +98,9 @@ void vertex_normals(const Scene& scene, const std::vector<dmat3>& nm, WorldOut& 
       p += obj.face_count() - 1;
       continue;
     }
-    for (uint32_t k = t.offsets[p]; k < t.offsets[p + 1]; ++k) {
-      out.vertex_normals[t.corners[k]] += out.face_normals[p];
-      if (from) around[t.corners[k]].push_back(uint32_t(p));
+    for (uint32_t v : t.corners(p)) {
+      out.vertex_normals[v] += out.face_normals[p];
+      if (from) around[v].push_back(uint32_t(p));
     }
   }
   for (size_t o = 0; o < scene.objects.size(); ++o) {
@@ -174,9 +174,9 @@ void face_normals(const Scene& scene, const std::vector<dmat3>& nm, WorldOut& ou
       const Object& obj = scene.objects[t.object[p]];
       corners.clear();
       dvec3 centroid(0.0);
-      for (uint32_t k = t.offsets[p]; k < t.offsets[p + 1]; ++k) {
-        corners.push_back(obj.vertices[t.corners[k] - t.first_vertex[t.object[p]]]);
-        centroid += out.positions[t.corners[k]];
+      for (uint32_t v : t.corners(p)) {
+        corners.push_back(obj.vertices[v - t.first_vertex[t.object[p]]]);
+        centroid += out.positions[v];
       }
       const dvec3 n = nm[t.object[p]] * unit_or_zero(newell_normal(corners)) * (obj.front_ccw ? -1.0 : 1.0);
       out.face_normals[p] = unit_or_zero(n);
@@ -203,7 +203,7 @@ std::vector<bool> traced_vertices(const Topology& t, const StageLog& log) {
   if (log.filter().polygons)
     for (uint32_t id : *log.filter().polygons)
       if (id < t.polygons())
-        for (uint32_t k = t.offsets[id]; k < t.offsets[id + 1]; ++k) wanted[t.corners[k]] = true;
+        for (uint32_t v : t.corners(id)) wanted[v] = true;
   return wanted;
 }
 

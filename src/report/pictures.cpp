@@ -279,7 +279,7 @@ struct Context {
   std::vector<dvec3> eye_corners(uint32_t id) const {
     const Topology& t = s.world.topology;
     std::vector<dvec3> p;
-    for (uint32_t k = t.offsets[id]; k < t.offsets[id + 1]; ++k) p.push_back(s.eye.positions[t.corners[k]]);
+    for (uint32_t v : t.corners(id)) p.push_back(s.eye.positions[v]);
     return p;
   }
 };
@@ -314,9 +314,9 @@ std::vector<int64_t> corner_sources(const Context& c) {
   const Topology& t = c.s.world.topology;
   std::vector<int64_t> src(clip.vertices.size(), -1);
   for (size_t k = 0; k < clip.size(); ++k)
-    for (uint32_t i = clip.offsets[k]; i < clip.offsets[k + 1]; ++i)
-      for (uint32_t q = t.offsets[clip.ids[k]]; q < t.offsets[clip.ids[k] + 1] && src[i] < 0; ++q)
-        if (c.P * dvec4(c.s.eye.positions[t.corners[q]], 1.0) == clip.vertices[i].p) src[i] = t.corners[q];
+    for (uint32_t i : clip.corners(k))
+      for (uint32_t v : t.corners(clip.ids[k]))
+        if (src[i] < 0 && c.P * dvec4(c.s.eye.positions[v], 1.0) == clip.vertices[i].p) src[i] = v;
   return src;
 }
 
@@ -367,8 +367,8 @@ EyeFrame eye_frame(const Scene& scene, const StageOutputs& s, const TraceFilter&
   const Topology& t = s.world.topology;
   for (uint32_t id = 0; id < t.polygons(); ++id) {
     if (filter.polygons && !filter.polygons->count(id)) continue;
-    for (uint32_t k = t.offsets[id]; k < t.offsets[id + 1]; ++k) {
-      const dvec3& e = s.eye.positions[t.corners[k]];
+    for (uint32_t v : t.corners(id)) {
+      const dvec3& e = s.eye.positions[v];
       const double l = std::abs(axis == EyeAxis::Top ? e.x : e.y);
       if (!(std::abs(e.z) < 1e12) || !(l < 1e12)) continue;  // drawn, clipped, but not fitted
       zmin = std::min(zmin, e.z), zmax = std::max(zmax, e.z), lat = std::max(lat, l);
@@ -484,9 +484,9 @@ ojson clip_eye_picture(const Context& c, const std::string& folder, EyeAxis axis
   for (size_t k = 0; k < clip.size(); ++k) {
     if (!c.drawn(clip.ids[k])) continue;
     std::vector<dvec3> p;
-    for (uint32_t i = clip.offsets[k]; i < clip.offsets[k + 1]; ++i) p.push_back(clip_to_eye(c, clip.vertices[i].p, src[i]));
+    for (uint32_t i : clip.corners(k)) p.push_back(clip_to_eye(c, clip.vertices[i].p, src[i]));
     outline_eye(cv, f, p, object_colour(c.s.world.topology.object[clip.ids[k]]), width);
-    for (uint32_t i = clip.offsets[k]; i < clip.offsets[k + 1]; ++i)
+    for (uint32_t i : clip.corners(k))
       if (src[i] < 0) cv.mark(f.at(p[i - clip.offsets[k]]), 4, okabe_ito::black, false);
   }
   return save(cv, c, folder, axis_name(axis),
@@ -624,7 +624,7 @@ ojson clip_picture(const Context& c, const std::string& folder) {
   for (size_t k = 0; k < scr.size(); ++k)
     if (c.drawn(scr.ids[k])) outline_screen(cv, scr, k, f.map, object_colour(c.s.world.topology.object[scr.ids[k]]), width);
   for (size_t k = 0; k < scr.size(); ++k)
-    for (uint32_t i = scr.offsets[k]; i < scr.offsets[k + 1]; ++i)
+    for (uint32_t i : scr.corners(k))
       if (c.drawn(scr.ids[k]) && src[i] < 0) cv.mark(f.map(scr.vertices[i].x, scr.vertices[i].y), 4, okabe_ito::black, false);
   return save(cv, c, folder, "clip.png", "screen-space outlines of each polygon before clipping (faded) and after (solid), new vertices marked");
 }
@@ -636,7 +636,7 @@ std::map<std::pair<double, double>, std::string> vertex_labels(const Context& c)
   std::map<std::pair<double, double>, std::string> labels;  // a fixed order: by position
   for (size_t k = 0; k < scr.size(); ++k) {
     if (!c.drawn(scr.ids[k])) continue;
-    for (uint32_t i = scr.offsets[k]; i < scr.offsets[k + 1]; ++i) {
+    for (uint32_t i : scr.corners(k)) {
       const ScreenVertex& v = scr.vertices[i];
       if (!std::isfinite(v.x) || !std::isfinite(v.y)) continue;
       std::string& l = labels[{v.x, v.y}];
@@ -674,7 +674,7 @@ ojson screen_picture(const Context& c, const std::string& folder) {
     for (size_t k = 0; k < scr.size(); ++k) {
       if (!c.drawn(scr.ids[k])) continue;
       dvec2 m(0.0);
-      for (uint32_t i = scr.offsets[k]; i < scr.offsets[k + 1]; ++i) m += dvec2(scr.vertices[i].x, scr.vertices[i].y);
+      for (uint32_t i : scr.corners(k)) m += dvec2(scr.vertices[i].x, scr.vertices[i].y);
       m /= double(scr.offsets[k + 1] - scr.offsets[k]);
       placed.add(cv, f.map(m.x, m.y), std::to_string(scr.ids[k]), object_colour(c.s.world.topology.object[scr.ids[k]]), true);
     }
@@ -892,8 +892,7 @@ RasterOut carry_terms(const Context& c) {
   for (uint32_t id = 0; id < t.polygons(); ++id) {
     if (model_of(c, id) != Shading::Gouraud) continue;
     const Material& mat = c.scene.objects[t.object[id]].material;
-    for (uint32_t k = t.offsets[id]; k < t.offsets[id + 1]; ++k) {
-      const uint32_t v = t.corners[k];
+    for (uint32_t v : t.corners(id)) {
       const dvec3 &N = c.s.world.vertex_normals[v], &P = c.s.world.positions[v];
       const Terms e = terms_at(c.scene, mat, P, N);  // as the world stage evaluates E24 at the vertex
       double* a = &w.attributes[size_t(v) * layout.count];

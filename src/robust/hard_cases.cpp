@@ -89,7 +89,7 @@ void Coverage::add_span(int y, int first, int last) {
 void Coverage::add(const RasterOut& raster, uint32_t first, uint32_t last) {
   last = std::min<uint32_t>(last, uint32_t(raster.offsets.size() - 1));
   for (uint32_t k = first; k < last; ++k)
-    for (uint32_t s = raster.offsets[k]; s < raster.offsets[k + 1]; ++s) {
+    for (uint32_t s : raster.spans_of(k)) {
       const Span& sp = raster.spans[s];
       add_span(sp.y, sp.first, sp.last);
     }

@@ -88,7 +88,7 @@ ClipOut clip_stage(const Scene& scene, const Plan& plan, const WorldOut& world, 
   out.layout = plan.attributes;
   const int stride = plan.attributes.count;
   const std::vector<double>& attributes = world.attributes;
-  out.vertices.reserve(topo.corners.size());
+  out.vertices.reserve(topo.corner_vertex.size());
   out.ids.reserve(cull.visible.size());
   out.offsets.reserve(cull.visible.size() + 1);
   std::vector<Corner> poly, next;
@@ -108,16 +108,15 @@ ClipOut clip_stage(const Scene& scene, const Plan& plan, const WorldOut& world, 
       continue;
     }
     poly.clear();
-    for (uint32_t k = topo.offsets[id]; k < topo.offsets[id + 1]; ++k) {
-      const uint32_t v = topo.corners[k];
+    for (uint32_t v : topo.corners(id)) {
       poly.push_back({P * dvec4(eye.positions[v], 1.0), {}});
       std::copy_n(attributes.begin() + size_t(v) * stride, stride, poly.back().a.begin());
     }
     ojson rec;
     if (traced) {
       ojson ids = ojson::array(), eye_rows = ojson::array();  // E10's inputs: (xe, ye, ze, 1) per corner
-      for (uint32_t k = topo.offsets[id]; k < topo.offsets[id + 1]; ++k)
-        ids.push_back(topo.corners[k]), eye_rows.push_back(arr(eye.positions[topo.corners[k]]));
+      for (uint32_t v : topo.corners(id))
+        ids.push_back(v), eye_rows.push_back(arr(eye.positions[v]));
       rec = {{"polygon", id}, {"eq", "E11"}, {"vertices", ids}, {"eye", eye_rows}, {"eq_clip", "E10"}, {"clip", vertex_rows(poly)},
              {"boundaries", boundary_rows(poly)}};
     }

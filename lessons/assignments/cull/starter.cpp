@@ -26,7 +26,7 @@ CullOut cull_stage(const Scene& scene, const WorldOut& world, const EyeOut& eye,
       continue;
     }
     p.clear();  // the polygon's corners in eye space, in order
-    for (uint32_t k = t.offsets[id]; k < t.offsets[id + 1]; ++k) p.push_back(eye.positions[t.corners[k]]);
+    for (uint32_t v : t.corners(id)) p.push_back(eye.positions[v]);
     // A mirrored object (det M_world < 0), or one whose front faces run counter-clockwise, turns
     // Np round so that its outside stays its outside: multiply Np by orient.
     const double orient = world.orientation[t.object[id]] * (obj.front_ccw ? -1.0 : 1.0);

@@ -46,7 +46,7 @@ RasterOut raster_stage(const Scene& scene, const ScreenOut& screen, StageLog* lo
     const uint32_t id = screen.ids[k];
     v.clear(), values.clear();
     bool finite = true;
-    for (uint32_t i = screen.offsets[k]; i < screen.offsets[k + 1]; ++i) {
+    for (uint32_t i : screen.corners(k)) {
       const ScreenVertex& s = screen.vertices[i];
       finite &= std::isfinite(s.x) && std::isfinite(s.y);
       // E17: snap to the nearest 1/256 pixel, ties to even (clamped near the image: clipping

@@ -37,7 +37,7 @@ ScreenOut screen_stage(const Scene& scene, const ClipOut& clip, StageLog* log, S
     for (size_t k = 0; k < out.size(); ++k) {
       if (!log->polygon(out.ids[k])) continue;
       ojson verts = ojson::array();
-      for (uint32_t i = out.offsets[k]; i < out.offsets[k + 1]; ++i) {
+      for (uint32_t i : out.corners(k)) {
         const dvec4& c = clip.vertices[i].p;
         const ScreenVertex& s = out.vertices[i];
         const double inv_w = s.inv_w;  // the same product the stage computed
