@@ -56,6 +56,10 @@ add_library(pipetrace_core STATIC
   src/pipeline/depth.cpp
   src/pipeline/shade.cpp
   src/pipeline/pipeline.cpp
+  src/report/eye_pictures.cpp
+  src/report/screen_pictures.cpp
+  src/report/pixel_pictures.cpp
+  src/report/shade_pictures.cpp
   src/report/pictures.cpp
   src/report/trace_folder.cpp
   src/bench/spread.cpp

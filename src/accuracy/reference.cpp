@@ -197,7 +197,7 @@ Face face_of(const Object& obj, uint32_t f) {
   for (uint32_t k = obj.face_offsets[f]; k < obj.face_offsets[f + 1]; ++k) face.corners.push_back(obj.vertices[obj.corners[k]]);
   for (const dvec3& c : face.corners) face.centroid += c / double(face.corners.size());
   // E9: clockwise front faces have Newell's normal pointing out of the front; ccw turns it round.
-  face.front = unit_or_zero(newell_normal(face.corners)) * (obj.front_ccw ? -1.0 : 1.0);
+  face.front = unit_or_zero(front_normal(face.corners, obj.front_ccw));
   return face;
 }
 

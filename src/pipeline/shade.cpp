@@ -235,15 +235,20 @@ void trace_window(const Shader& shader, const RasterOut& raster, const ScreenOut
     }
 }
 
-// Gouraud's intensity, the common case: E21 at each pixel that the span won, written out here
-// with the very operations interpolate_at does, on I alone (a and b: I at the span's two ends).
+// E21 at the centre xs = i + 1/2 of pixel column i: Is = [Ia (xb - xs) + Ib (xs - xa)] / (xb - xa),
+// for one value with Ia at the span's end xa and Ib at xb. Inline: it is the shade stage's inner loop.
+[[gnu::always_inline]] inline double e21(const Span& s, int32_t i, double Ia, double Ib) {
+  const double xs = i + 0.5;
+  return (Ia * (s.xb - xs) + Ib * (xs - s.xa)) / (s.xb - s.xa);
+}
+
+// Gouraud's intensity, the common case: E21 at each pixel that the span won, on I alone (a and
+// b: I at the span's two ends).
 [[gnu::always_inline]] inline void shade_gouraud_span(const Span& s, uint32_t si, const double* a, const double* b, const int32_t* owner,
                                                       float* rgb) {
   for (int32_t i = s.first; i <= s.last; ++i) {
     if (owner[i] != int32_t(si)) continue;  // a nearer fragment won this pixel
-    const double xs = i + 0.5, wa = s.xb - xs, wb = xs - s.xa, d = s.xb - s.xa;
-    rgb[3 * i] = float((a[0] * wa + b[0] * wb) / d), rgb[3 * i + 1] = float((a[1] * wa + b[1] * wb) / d),
-                 rgb[3 * i + 2] = float((a[2] * wa + b[2] * wb) / d);
+    for (int c = 0; c < 3; ++c) rgb[3 * i + c] = float(e21(s, i, a[c], b[c]));
   }
 }
 
@@ -297,16 +302,15 @@ void shade_rows(const Shader& shader, const dvec3& background, const RasterOut& 
 
 }  // namespace
 
-// E21 at the pixel centre xs = i + 1/2: Is = [Ia (xb - xs) + Ib (xs - xa)] / (xb - xa), for every
-// value; perspective-correct values are then divided by the interpolated 1/w (E26).
+// E21 at the pixel centre for every value; perspective-correct values are then divided by the
+// interpolated 1/w (E26).
 void interpolate_at(const RasterOut& raster, uint32_t si, int32_t i, double* v) {
   const Span& s = raster.spans[si];
   const int n = raster.stride;
   if (n == 0) return;
   const double* a = &raster.attributes[size_t(si) * 2 * n];
   const double* b = a + n;
-  const double xs = i + 0.5, wa = s.xb - xs, wb = xs - s.xa, d = s.xb - s.xa;
-  for (int c = 0; c < n; ++c) v[c] = (a[c] * wa + b[c] * wb) / d;
+  for (int c = 0; c < n; ++c) v[c] = e21(s, i, a[c], b[c]);
   if (raster.perspective)
     for (int c = 0; c < raster.layout.count; ++c) v[c] /= v[raster.layout.count];
 }

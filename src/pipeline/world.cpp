@@ -178,7 +178,7 @@ void face_normals(const Scene& scene, const std::vector<dmat3>& nm, WorldOut& ou
         corners.push_back(obj.vertices[v - t.first_vertex[t.object[p]]]);
         centroid += out.positions[v];
       }
-      const dvec3 n = nm[t.object[p]] * unit_or_zero(newell_normal(corners)) * (obj.front_ccw ? -1.0 : 1.0);
+      const dvec3 n = nm[t.object[p]] * unit_or_zero(front_normal(corners, obj.front_ccw));
       out.face_normals[p] = unit_or_zero(n);
       out.centroids[p] = centroid / double(corners.size());
     }

@@ -113,8 +113,7 @@ bool closed_convex(const Object& obj, std::string& why) {
   for (size_t f = 0; f < faces; ++f) {
     std::vector<dvec3> p;
     for (uint32_t k = obj.face_offsets[f]; k < obj.face_offsets[f + 1]; ++k) p.push_back(obj.vertices[obj.corners[k]]);
-    dvec3 n = newell_normal(p);  // E9: outward for clockwise-from-outside faces
-    if (obj.front_ccw) n = -n;
+    const dvec3 n = front_normal(p, obj.front_ccw);  // E9: outward
     double size = 0;
     for (const dvec3& v : p) size = std::max(size, glm::length(v - p[0]));
     for (const dvec3& v : obj.vertices) {
