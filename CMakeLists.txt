@@ -33,6 +33,7 @@ add_library(pipetrace_core STATIC
   src/frame/covered.cpp
   src/scene/scene.cpp
   src/scene/transforms.cpp
+  src/scene/json_reader.cpp
   src/scene/load.cpp
   src/scene/obj.cpp
   src/scene/animation.cpp

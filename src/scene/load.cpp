@@ -10,134 +10,19 @@
 #include <optional>
 #include <sstream>
 
-#include "frame/image_io.h"
 #include "base/newell.h"
-#include "scene/transforms.h"
+#include "frame/image_io.h"
 #include "scene/animation.h"
+#include "scene/json_reader.h"
 #include "scene/obj.h"
 #include "scene/surfaces.h"
 #include "scene/teapot.h"
+#include "scene/transforms.h"
 
 namespace pt {
 namespace {
 
-constexpr int kMaxDepth = 64;  // deeper documents are refused before anything recurses
-
-size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<size_t> row(b.size() + 1);
-  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (size_t i = 1; i <= a.size(); ++i) {
-    size_t diag = row[0];
-    row[0] = i;
-    for (size_t j = 1; j <= b.size(); ++j) {
-      size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] != b[j - 1])});
-      diag = up;
-    }
-  }
-  return row[b.size()];
-}
-
-std::string type_name(const ojson& j) {
-  if (j.is_number()) return "a number";
-  if (j.is_string()) return "a string";
-  if (j.is_boolean()) return "true/false";
-  if (j.is_array()) return "an array";
-  if (j.is_object()) return "an object";
-  return "null";
-}
-
-// A JSON value with the path that leads to it, so every complaint can say where.
-class Node {
- public:
-  Node(const ojson& j, std::string path, const std::string& file)
-      : j_(j), path_(std::move(path)), file_(file) {}
-
-  const ojson& json() const { return j_; }
-  const std::string& path() const { return path_; }
-
-  [[noreturn]] void fail(const std::string& what) const {
-    throw InputError(file_ + ": " + (path_.empty() ? "(top level)" : path_) + ": " + what);
-  }
-
-  Node operator[](const std::string& key) const {
-    return Node(j_.at(key), path_.empty() ? key : path_ + "." + key, file_);
-  }
-  Node at(size_t i) const { return Node(j_.at(i), path_ + "[" + std::to_string(i) + "]", file_); }
-  bool has(const std::string& key) const { return j_.contains(key); }
-
-  // Every key must be one we know: a typo is named, never silently ignored.
-  void only_keys(std::initializer_list<const char*> allowed) const {
-    for (auto it = j_.begin(); it != j_.end(); ++it) {
-      const std::string& k = it.key();
-      bool ok = std::any_of(allowed.begin(), allowed.end(), [&](const char* a) { return k == a; });
-      if (ok) continue;
-      std::string best;
-      size_t best_d = 3;
-      for (const char* a : allowed)
-        if (size_t d = edit_distance(k, a); d < best_d) best_d = d, best = a;
-      std::string list;
-      for (const char* a : allowed) list += std::string(list.empty() ? "" : ", ") + a;
-      fail("unknown key \"" + k + "\"" + (best.empty() ? "" : " (did you mean \"" + best + "\"?)") +
-           "; accepted keys: " + list);
-    }
-  }
-
-  void expect_object() const {
-    if (!j_.is_object()) fail("expected an object { ... }, found " + type_name(j_));
-  }
-  void expect_array() const {
-    if (!j_.is_array()) fail("expected an array [ ... ], found " + type_name(j_));
-  }
-
-  double number() const {
-    if (!j_.is_number()) fail("expected a number, found " + type_name(j_));
-    double v = j_.get<double>();
-    if (!std::isfinite(v)) fail("expected a finite number");
-    return v;
-  }
-  double number_in(double lo, double hi, const std::string& why) const {
-    double v = number();
-    if (!(v >= lo && v <= hi)) fail("the value " + fmt(v) + " is out of range: " + why);
-    return v;
-  }
-  // An integer, checked for range before conversion (get<int> would truncate or wrap).
-  long long integer(long long lo, long long hi) const {
-    if (!j_.is_number()) fail("expected a whole number, found " + type_name(j_));
-    double v = j_.get<double>();
-    if (!std::isfinite(v) || v != std::floor(v)) fail("expected a whole number, found " + j_.dump());
-    if (v < double(lo) || v > double(hi))
-      fail("the value " + j_.dump() + " is out of range: expected " + std::to_string(lo) + " to " +
-           std::to_string(hi));
-    return static_cast<long long>(v);
-  }
-  bool boolean() const {
-    if (!j_.is_boolean()) fail("expected true or false, found " + type_name(j_));
-    return j_.get<bool>();
-  }
-  std::string string() const {
-    if (!j_.is_string()) fail("expected a string, found " + type_name(j_));
-    return j_.get<std::string>();
-  }
-  dvec3 vec3() const {
-    if (!j_.is_array() || j_.size() != 3) fail("expected an array of 3 numbers [x, y, z], found " + brief());
-    return {at(0).number(), at(1).number(), at(2).number()};
-  }
-  std::string brief() const {
-    std::string s = j_.dump();
-    return s.size() > 40 ? s.substr(0, 37) + "..." : s;
-  }
-  static std::string fmt(double v) {
-    std::ostringstream os;
-    os << v;
-    return os.str();
-  }
-
- private:
-  const ojson& j_;
-  std::string path_;
-  const std::string& file_;
-};
+using json::Node;
 
 // How far from the origin a world position, the eye or a light may be. The stages multiply
 // coordinates (E9's Newell normal is a sum of their products, E24 squares E - P to normalise
@@ -739,69 +624,6 @@ struct Loader {
   }
 };
 
-// nlohmann's number-overflow error names no place. A second, SAX pass follows the JSON path
-// and stops where the overflow is thrown, so the path is still there to report.
-class PathTracker : public nlohmann::json_sax<ojson> {
- public:
-  std::string path() const {
-    std::string p;
-    for (const Level& l : stack_) p += l.array ? "[" + std::to_string(l.index) + "]" : (p.empty() ? "" : ".") + l.key;
-    return p.empty() ? "(top level)" : p;
-  }
-  bool null() override { return value(); }
-  bool boolean(bool) override { return value(); }
-  bool number_integer(number_integer_t) override { return value(); }
-  bool number_unsigned(number_unsigned_t) override { return value(); }
-  bool number_float(number_float_t, const string_t&) override { return value(); }
-  bool string(string_t&) override { return value(); }
-  bool binary(binary_t&) override { return value(); }
-  bool start_object(std::size_t) override { return open(false); }
-  bool end_object() override { return close(); }
-  bool start_array(std::size_t) override { return open(true); }
-  bool end_array() override { return close(); }
-  bool key(string_t& k) override {
-    stack_.back().key = k;
-    return true;
-  }
-  // Called (not thrown) for the overflow: the path so far is where the number stands.
-  bool parse_error(std::size_t, const std::string& token, const nlohmann::detail::exception&) override {
-    token_ = token;
-    value();  // the overflowing number takes its place in an array
-    return false;
-  }
-  const std::string& token() const { return token_; }
-
- private:
-  struct Level {
-    bool array;
-    size_t index = 0;
-    std::string key;
-    bool started = false;
-  };
-  std::vector<Level> stack_;
-  std::string token_;
-  bool value() {  // a value arrives: in an array it is the next element
-    if (!stack_.empty() && stack_.back().array) stack_.back().index += stack_.back().started, stack_.back().started = true;
-    return true;
-  }
-  bool open(bool array) {
-    value();
-    stack_.push_back(Level{array, 0, {}, false});
-    return true;
-  }
-  bool close() {
-    stack_.pop_back();
-    return true;
-  }
-};
-
-std::string overflowing_number(const std::string& text) {
-  PathTracker tracker;
-  ojson::sax_parse(text, &tracker);
-  return tracker.path() + ": the number " + tracker.token() + " ";
-}
-
-
 }  // namespace
 
 // Finite numbers can still overflow when multiplied (scale 1e300 twice): refuse a scene whose
@@ -892,22 +714,9 @@ std::string polygon_problem(const std::vector<dvec3>& corners) {
 Scene parse_scene(const std::string& text, const std::string& file, const std::string& base_dir) {
   Scene scene;
   scene.file = file;
-  ojson j;
-  try {
-    // The callback sees every value's depth before it is built: refuse deep documents early.
-    j = ojson::parse(text, [&](int depth, ojson::parse_event_t, ojson&) {
-      if (depth > kMaxDepth) throw InputError(file + ": nested more than " + std::to_string(kMaxDepth) + " levels deep; a scene never needs that");
-      return true;
-    });
-  } catch (const ojson::parse_error& e) {
-    std::string what = e.what();
-    auto at = what.find("parse error");
-    throw InputError(file + ": malformed JSON: " + (at == std::string::npos ? what : what.substr(at)));
-  } catch (const ojson::out_of_range&) {
-    throw InputError(file + ": " + overflowing_number(text) + "is too large for a double; write a smaller one");
-  }
+  const ojson j = json::read_json_document(text, file);
   Loader loader{scene, base_dir};
-  loader.load(Node(j, "", file));
+  loader.load(json::Node(j, "", file));
   check_world_finite(scene);
   if (scene.animated()) scene = scene_at_frame(scene, scene.first_frame);  // a still render shows the first frame
   scene.source = j;
