@@ -12,6 +12,13 @@
 add_library(pipetrace_grade STATIC
   src/grade/folder.cpp
   src/grade/compare.cpp
+  src/grade/comparer.cpp
+  src/grade/compare_cull.cpp
+  src/grade/compare_clip.cpp
+  src/grade/compare_screen.cpp
+  src/grade/compare_raster.cpp
+  src/grade/compare_depth.cpp
+  src/grade/compare_shade.cpp
   src/grade/diagnose.cpp
   src/grade/report.cpp
   src/grade/reap.cpp
