@@ -23,19 +23,10 @@ void Comparer::clip() {
   const Json* rs = records(ref_, rman_, Stage::Screen);
   const Json* ss = records(sub_, sman_, Stage::Screen);
   const Index rscreen = rs ? by_polygon(*rs) : Index{}, sscreen = ss ? by_polygon(*ss) : Index{};
-  for (const Json& r : *R) {
-    const auto p = as_int(field(&r, "polygon"));
-    if (!p || bad(*p)) continue;
-    const std::string at = "clip: polygon " + std::to_string(*p);
-    auto it = sub.find(*p);
-    if (it == sub.end()) {
-      fail("clip.output", at + ": no record in 04-clip.json");
-      bad_.insert(*p);
-      continue;
-    }
-    const bool good = clip_polygon(r, *it->second, at) && clip_passed_on(r, *p, at, rs && ss, rscreen, sscreen);
-    if (!good) bad_.insert(*p);
-  }
+  each_polygon(Stage::Clip, *R, sub, "clip.output", true, [&](int64_t p, const Json& r, const Json& s, const std::string& at) {
+    const bool good = clip_polygon(r, s, at) && clip_passed_on(r, p, at, rs && ss, rscreen, sscreen);
+    if (!good) bad_.insert(p);
+  }, [&](int64_t p, const Json&) { bad_.insert(p); });
   // A polygon the submission passed on that the reference clipped away or never had.
   for (const auto& [p, rec] : sscreen)
     if (!bad(p) && rs && !rscreen.count(p)) {

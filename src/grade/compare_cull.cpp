@@ -24,17 +24,7 @@ void Comparer::cull() {
   const Json* sclip = records(sub_, sman_, Stage::Clip);
   const Index rpassed = rclip ? by_polygon(*rclip) : Index{}, spassed = sclip ? by_polygon(*sclip) : Index{};
   const auto [agreeing, inverted] = inverted_verdicts(*R, sub);
-  for (const Json& r : *R) {
-    const auto p = as_int(field(&r, "polygon"));
-    if (!p) continue;
-    const std::string at = "cull: polygon " + std::to_string(*p);
-    auto it = sub.find(*p);
-    if (it == sub.end()) {
-      fail("cull.verdict", at + ": no record in 03-cull.json");
-      bad_.insert(*p);
-      continue;
-    }
-    const Json& s = *it->second;
+  each_polygon(Stage::Cull, *R, sub, "cull.verdict", false, [&](int64_t p, const Json& r, const Json& s, const std::string& at) {
     bool good = true;
     Diff d;
     if (differ_in(r, s, {"P0", "Np", "V", "Np_dot_V", "orientation"}, geom_tol, d))
@@ -46,23 +36,23 @@ void Comparer::cull() {
         res_.notes.push_back(at + " is edge-on (Np . V = " + num(field(&r, "Np_dot_V")->get<double>()) +
                              "): either verdict is accepted, and it is left out of later stages");
         ok("cull.verdict");
-        bad_.insert(*p);
-        continue;
+        bad_.insert(p);
+        return;
       }
       const double nv = field(&r, "Np_dot_V") && field(&r, "Np_dot_V")->is_number() ? field(&r, "Np_dot_V")->get<double>() : 0;
       Divergence v = divergence("cull.verdict", {"verdict", field(&r, "verdict"), field(&s, "verdict")}, &r, &s);
       v.polygons = agreeing, v.inverted = inverted;
       fail("cull.verdict", with_diagnosis(at + ": expected verdict " + rv + " (Np . V = " + num(nv) + (nv > 0 ? " > 0" : " <= 0") + "), got " + (sv.empty() ? "none" : sv), v));
       good = false;
-    } else if (rclip && sclip && (rpassed.count(*p) != 0) != (spassed.count(*p) != 0)) {
-      fail("cull.verdict", at + ": the verdict is " + rv + ", yet the polygon " + (spassed.count(*p) ? "was" : "was not") +
+    } else if (rclip && sclip && (rpassed.count(p) != 0) != (spassed.count(p) != 0)) {
+      fail("cull.verdict", at + ": the verdict is " + rv + ", yet the polygon " + (spassed.count(p) ? "was" : "was not") +
                                " passed on to clip (04-clip.json)");
       good = false;
     } else {
       ok("cull.verdict");
     }
-    if (!good) bad_.insert(*p);
-  }
+    if (!good) bad_.insert(p);
+  }, [&](int64_t p, const Json&) { bad_.insert(p); });
 }
 
 // For cull.verdict's diagnosis: the polygons whose Np . V agrees (and is not edge-on), and how

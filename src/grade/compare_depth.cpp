@@ -34,22 +34,11 @@ void Comparer::depth() {
   const bool shade_both = traced(rman_, Stage::Shade) && traced(sman_, Stage::Shade);
   const Fragments rshown = shade_both ? shade_fragments(ref_) : Fragments{}, sshown = shade_both ? shade_fragments(sub_) : Fragments{};
   const Spans rspans = spans_of(records(ref_, rman_, Stage::Raster));
-  for (const Json& r : *R) {
-    const auto p = as_int(field(&r, "polygon"));
-    if (!p || bad(*p)) continue;
-    const std::string at = "depth: polygon " + std::to_string(*p);
-    auto it = sub.find(*p);
-    if (it == sub.end()) {
-      fail("depth.buffer", at + ": no record in 07-depth.json");
-      for (const Json& f : array_or_empty(field(&r, "window_fragments")))
-        if (auto q = as_pixel(field(&f, "pixel"), W_, H_)) set_bad_px(q->first, q->second);
-      continue;
-    }
-    const Json& s = *it->second;
+  each_polygon(Stage::Depth, *R, sub, "depth.buffer", true, [&](int64_t p, const Json& r, const Json& s, const std::string& at) {
     // Were all of this polygon's pixels still comparable before it? Then its counts must agree.
     bool clean = complete_;
-    if (rspans.count(*p))
-      for (const auto& [y, span] : rspans.at(*p)) {
+    if (rspans.count(p))
+      for (const auto& [y, span] : rspans.at(p)) {
         if (y < 0 || y >= H_) continue;
         const int64_t x0 = std::max<int64_t>(0, as_int(field(span, "first")).value_or(0));
         const int64_t x1 = std::min<int64_t>(W_ - 1, as_int(field(span, "last")).value_or(-1));
@@ -74,7 +63,7 @@ void Comparer::depth() {
         continue;
       }
       const Json* span = nullptr;
-      if (auto ps = rspans.find(*p); ps != rspans.end())
+      if (auto ps = rspans.find(p); ps != rspans.end())
         if (auto row = ps->second.find(q->second); row != ps->second.end()) span = row->second;
       if (!fragment(f, *g->second, px, span, as_str(field(&r, "eq")) == "E19")) {
         set_bad_px(q->first, q->second), polygon_ok = false;
@@ -88,7 +77,10 @@ void Comparer::depth() {
     } else if (clean) {
       unreached({"depth.buffer"}, at);
     }
-  }
+  }, [&](int64_t, const Json& r) {  // its fragments' pixels are left out of later comparisons
+    for (const Json& f : array_or_empty(field(&r, "window_fragments")))
+      if (auto q = as_pixel(field(&f, "pixel"), W_, H_)) set_bad_px(q->first, q->second);
+  });
   // Which fragment each pixel shows (E19's outcome), as the shade stage was told: once every
   // polygon is in, where the depth test agreed all along.
   if (shade_both)

@@ -23,18 +23,9 @@ void Comparer::screen() {
   const Json* rh = header(ref_, Stage::Raster, "polygons");
   const Json* sh = traced(sman_, Stage::Raster) ? header(sub_, Stage::Raster, "polygons") : nullptr;
   const Index rsnap = rh ? by_polygon(*rh) : Index{}, ssnap = sh ? by_polygon(*sh) : Index{};
-  for (const Json& r : *R) {
-    const auto p = as_int(field(&r, "polygon"));
-    if (!p || bad(*p)) continue;
-    const std::string at = "screen: polygon " + std::to_string(*p);
-    auto it = sub.find(*p);
-    if (it == sub.end()) {
-      fail("screen.divide", at + ": no record in 05-screen.json");
-      bad_.insert(*p);
-      continue;
-    }
-    if (!screen_polygon(r, *it->second, at) || !screen_passed_on(*p, at, rh && sh, rsnap, ssnap)) bad_.insert(*p);
-  }
+  each_polygon(Stage::Screen, *R, sub, "screen.divide", true, [&](int64_t p, const Json& r, const Json& s, const std::string& at) {
+    if (!screen_polygon(r, s, at) || !screen_passed_on(p, at, rh && sh, rsnap, ssnap)) bad_.insert(p);
+  }, [&](int64_t p, const Json&) { bad_.insert(p); });
 }
 
 bool Comparer::screen_polygon(const Json& r, const Json& s, const std::string& at) {

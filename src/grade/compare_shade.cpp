@@ -20,19 +20,11 @@ void Comparer::shade() {
   const Json *R, *S;
   if (!load(Stage::Shade, R, S)) return;
   const Index sub = by_polygon(*S);
-  for (const Json& r : *R) {
-    const auto p = as_int(field(&r, "polygon"));
-    if (!p || bad(*p)) continue;
-    const std::string at = "shade: polygon " + std::to_string(*p);
-    auto it = sub.find(*p);
-    if (it == sub.end()) {
-      fail("shade.terms", at + ": no record in 08-shade.json");
-      continue;
-    }
+  each_polygon(Stage::Shade, *R, sub, "shade.terms", true, [&](int64_t, const Json& r, const Json& s, const std::string& at) {
     Diff d;
-    if (differ(r, *it->second, "", shade_tol, "", d)) fail("shade.terms", with_diagnosis(at + ": " + d.text(), divergence("shade.terms", d, &r, it->second)));
+    if (differ(r, s, "", shade_tol, "", d)) fail("shade.terms", with_diagnosis(at + ": " + d.text(), divergence("shade.terms", d, &r, &s)));
     else ok("shade.terms");
-  }
+  });
   const Fragments sf = shade_fragments(sub_);
   const Json* list = header(ref_, Stage::Shade, "window_fragments");
   for (const Json& f : array_or_empty(list)) {

@@ -128,6 +128,22 @@ const Json* Comparer::header(const TraceFolder& f, Stage s, const char* key) {
   return field(f.json(stage_file(s), err), key);
 }
 
+void Comparer::each_polygon(Stage stage, const Json& R, const Index& sub, const char* missing, bool skip_bad, const Visit& visit,
+                            const std::function<void(int64_t p, const Json& r)>& on_missing) {
+  for (const Json& r : R) {
+    const auto p = as_int(field(&r, "polygon"));
+    if (!p || (skip_bad && bad(*p))) continue;
+    const std::string at = std::string(stage_name(stage)) + ": polygon " + std::to_string(*p);
+    auto it = sub.find(*p);
+    if (it != sub.end()) {
+      visit(*p, r, *it->second, at);
+      continue;
+    }
+    fail(missing, at + ": no record in " + stage_file(stage));
+    if (on_missing) on_missing(*p, r);
+  }
+}
+
 bool Comparer::manifests() {
   rman_ = ref_file("trace.json");
   std::string why = sub_.check();

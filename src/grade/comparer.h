@@ -64,6 +64,15 @@ class Comparer {
   const Json* records(const TraceFolder& f, const Json* manifest, Stage s);
   const Json* header(const TraceFolder& f, Stage s, const char* key);
 
+  // The shared loop of the stages with one record per polygon (cull, clip, screen, depth,
+  // shade): each reference record with a polygon id, except those of polygons already diverged
+  // when `skip_bad`, and the submission's record of the same polygon, with "STAGE: polygon N"
+  // for messages. Where the submission has none, `missing` fails ("no record in 04-clip.json")
+  // and `on_missing` runs; else `visit` compares the two.
+  using Visit = std::function<void(int64_t p, const Json& r, const Json& s, const std::string& at)>;
+  void each_polygon(Stage stage, const Json& R, const Index& sub, const char* missing, bool skip_bad, const Visit& visit,
+                    const std::function<void(int64_t p, const Json& r)>& on_missing = {});
+
   // ---- trace.json ----
 
   bool manifests();
