@@ -23,7 +23,8 @@ void Comparer::cull() {
   const Json* rclip = records(ref_, rman_, Stage::Clip);
   const Json* sclip = records(sub_, sman_, Stage::Clip);
   const Index rpassed = rclip ? by_polygon(*rclip) : Index{}, spassed = sclip ? by_polygon(*sclip) : Index{};
-  const auto [agreeing, inverted] = inverted_verdicts(*R, sub);
+  // (agreeing, inverted): a pair, not a structured binding, which clang 14 cannot capture below.
+  const std::pair<size_t, size_t> verdicts = inverted_verdicts(*R, sub);
   each_polygon(Stage::Cull, *R, sub, "cull.verdict", false, [&](int64_t p, const Json& r, const Json& s, const std::string& at) {
     bool good = true;
     Diff d;
@@ -41,7 +42,7 @@ void Comparer::cull() {
       }
       const double nv = field(&r, "Np_dot_V") && field(&r, "Np_dot_V")->is_number() ? field(&r, "Np_dot_V")->get<double>() : 0;
       Divergence v = divergence("cull.verdict", {"verdict", field(&r, "verdict"), field(&s, "verdict")}, &r, &s);
-      v.polygons = agreeing, v.inverted = inverted;
+      v.polygons = verdicts.first, v.inverted = verdicts.second;
       fail("cull.verdict", with_diagnosis(at + ": expected verdict " + rv + " (Np . V = " + num(nv) + (nv > 0 ? " > 0" : " <= 0") + "), got " + (sv.empty() ? "none" : sv), v));
       good = false;
     } else if (rclip && sclip && (rpassed.count(p) != 0) != (spassed.count(p) != 0)) {

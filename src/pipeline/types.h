@@ -8,10 +8,10 @@
 // vector of its struct: a new field must be added there too.
 #pragma once
 #include <cstdint>
-#include <ranges>
 #include <span>
 #include <vector>
 
+#include "base/index_range.h"
 #include "frame/frame.h"
 #include "plan/attributes.h"
 #include "scene/scene.h"
@@ -72,7 +72,7 @@ struct PolygonList {
   std::vector<uint32_t> ids;         // the source polygon of each
   size_t size() const { return ids.size(); }
   // Polygon k's corners: each an index into vertices (and, layout.count values apart, attributes).
-  std::ranges::iota_view<uint32_t, uint32_t> corners(size_t k) const { return {offsets[k], offsets[k + 1]}; }
+  IndexRange corners(size_t k) const { return {offsets[k], offsets[k + 1]}; }
   void close(uint32_t id) {
     ids.push_back(id);
     offsets.push_back(uint32_t(vertices.size()));
@@ -118,7 +118,7 @@ struct RasterOut {
   int stride = 0;  // layout.count, + 1 for 1/w when perspective
   std::vector<uint32_t> offsets;  // ScreenOut polygon k: spans[offsets[k] .. offsets[k+1])
   // ScreenOut polygon k's spans: each an index into spans (and, stride values apart, attributes).
-  std::ranges::iota_view<uint32_t, uint32_t> spans_of(size_t k) const { return {offsets[k], offsets[k + 1]}; }
+  IndexRange spans_of(size_t k) const { return {offsets[k], offsets[k + 1]}; }
   // Untraced, with several threads: the spans of the later polygon ranges, made on other
   // threads and then appended to these. Kept only so that their buffers are reused.
   std::vector<RasterOut> pieces;
