@@ -107,6 +107,15 @@ include(src/grade/grade.cmake)
 # The student kits (issue 16): every stage but one, prebuilt, with that stage's starter.
 include(src/grade/kit.cmake)
 
+# Compile time: most files include the JSON library (through base/json.h), GLM and the same
+# standard headers, and parsing them was most of each file's compile. Each target parses them
+# once, into a precompiled header.
+set(PIPETRACE_PCH <nlohmann/json.hpp> <glm/glm.hpp> <algorithm> <cmath> <filesystem> <fstream>
+    <functional> <map> <optional> <set> <sstream> <string> <vector>)
+foreach(target pipetrace_core pipetrace_grade pipetrace_cli)
+  target_precompile_headers(${target} PRIVATE ${PIPETRACE_PCH})
+endforeach()
+
 enable_testing()
 add_subdirectory(tests)
 add_subdirectory(web)

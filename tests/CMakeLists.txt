@@ -8,6 +8,15 @@ target_compile_definitions(pipetrace_tests PRIVATE
   PIPETRACE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   PIPETRACE_BINARY="$<TARGET_FILE:pipetrace>")
 add_dependencies(pipetrace_tests pipetrace)
+target_precompile_headers(pipetrace_tests PRIVATE ${PIPETRACE_PCH} <doctest/doctest.h>)
+# main.cpp compiles doctest itself (DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN before its include).
+set_source_files_properties(main.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
+# The tests' own code is compiled at -O1 in a Release build: at -O3 the optimizer took half of its
+# compile time, and the heavy work is in the library and the pipetrace it runs. Not lower, and not
+# in the other builds: the library linked into this binary runs the copies of the templates (JSON,
+# containers) that the tests compiled, and at -O0 they made the sanitizers' run of in-process
+# grading twice as slow.
+target_compile_options(pipetrace_tests PRIVATE $<$<CONFIG:Release>:-O1>)
 # bench --scaling's llvmpipe comparator, where OSMesa was found (empty: not built).
 if(TARGET pipetrace-llvmpipe)
   target_compile_definitions(pipetrace_tests PRIVATE PIPETRACE_LLVMPIPE_BINARY="$<TARGET_FILE:pipetrace-llvmpipe>")

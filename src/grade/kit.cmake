@@ -40,9 +40,11 @@ function(pipetrace_kit stage)
   foreach(sym IN LISTS PIPETRACE_KIT_HELPERS_${stage})
     list(APPEND localize --localize-symbol=${sym})
   endforeach()
-  # Every object pipetrace links, less the stage's own (its file is src/pipeline/STAGE.cpp).
-  set(objects "$<FILTER:$<TARGET_OBJECTS:pipetrace_core>,EXCLUDE,/src/pipeline/${stage}\\.cpp\\.o$>"
-              "$<TARGET_OBJECTS:pipetrace_grade>" "$<TARGET_OBJECTS:pipetrace_cli>")
+  # Every object pipetrace links, less the stage's own (its file is src/pipeline/STAGE.cpp) and
+  # the precompiled headers, which CMake lists among a target's objects.
+  set(objects "$<FILTER:$<TARGET_OBJECTS:pipetrace_core>,EXCLUDE,(/src/pipeline/${stage}\\.cpp\\.o|\\.gch)$>"
+              "$<FILTER:$<TARGET_OBJECTS:pipetrace_grade>,EXCLUDE,\\.gch$>"
+              "$<FILTER:$<TARGET_OBJECTS:pipetrace_cli>,EXCLUDE,\\.gch$>")
   add_custom_command(
     OUTPUT ${lib}
     COMMAND ${CMAKE_COMMAND} -E make_directory ${work}
