@@ -50,7 +50,10 @@ TEST_CASE("bench --accuracy: 9 timed runs per setting, as every bench, unless --
   Scratch s("accuracy-runs");
   write(s / "tiny.json", R"({"pipetrace": 1, "image": {"width": 4, "height": 4}, "camera": {"D": 1, "F": 10, "h": 1},
     "shading": "none", "objects": [{"vertices": [[-9, -9, 2], [-9, 9, 2], [9, 9, 2]], "faces": [[0, 1, 2]]}]})");
-  for (const auto& [given, expected] : std::vector<std::pair<std::string, int>>{{"", 9}, {" --runs 5", 5}, {" --runs 2", 2}}) {
+  // No structured binding: the fuzz and sanitizer builds' clang 14 cannot capture one in CAPTURE.
+  for (const auto& run : std::vector<std::pair<std::string, int>>{{"", 9}, {" --runs 5", 5}, {" --runs 2", 2}}) {
+    const std::string& given = run.first;
+    const int expected = run.second;
     CAPTURE(given);
     Run r = pipetrace("bench --accuracy " + quote(s / "tiny.json") + " -o " + quote(s / "out") + " --reference-rays 1" + given, s);
     REQUIRE_MESSAGE(r.code == 0, r.err);
@@ -118,7 +121,9 @@ TEST_CASE("bench --accuracy: the table names the baseline's knobs and times it f
   const auto& last = j["baseline_timed_last"];
   CHECK(last["time_ms"]["total"].get<double>() > 0);
   for (const auto& set : j["settings"])
-    for (const auto& [stage, ms] : set["time_ms"].items()) {
+    for (const auto& item : set["time_ms"].items()) {
+      const std::string stage = item.key();
+      const auto& ms = item.value();
       INFO(set["id"] << " " << stage);
       const auto& range = set["time_range_ms"][stage];
       CHECK(range[0].get<double>() <= ms.get<double>());

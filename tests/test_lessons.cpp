@@ -247,7 +247,9 @@ TEST_CASE("lessons: 03 normals: (M3^-1)^T keeps the squashed roof's normals perp
     return dvec3(0.0);
   };
   // The front slope (polygon 5, model normal along (0, 1, -1)) and the back one (6, (0, 1, 1)).
-  for (auto [polygon, model, eaves, ridge] : {std::tuple{5, dvec3(0, 1, -1), 6, 10}, std::tuple{6, dvec3(0, 1, 1), 8, 11}}) {
+  for (const auto& slope : {std::tuple{5, dvec3(0, 1, -1), 6, 10}, std::tuple{6, dvec3(0, 1, 1), 8, 11}}) {
+    const int polygon = std::get<0>(slope), eaves = std::get<2>(slope), ridge = std::get<3>(slope);
+    const dvec3 model = std::get<1>(slope);
     CAPTURE(polygon);
     const dvec3 right = glm::normalize(nm * model), wrong = glm::normalize(M3 * model);
     const dvec3 n = normal_of(polygon);

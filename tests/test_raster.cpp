@@ -385,7 +385,9 @@ TEST_CASE("E17: a fan of triangles around a shared vertex on a pixel centre cove
     for (const Pixel& p : s) ++count[p];
   CHECK(count[{4, 4}] == 1);
   PixelSet uni;
-  for (const auto& [p, n] : count) {
+  for (const auto& entry : count) {
+    const Pixel& p = entry.first;
+    const int n = entry.second;
     CAPTURE(p.first); CAPTURE(p.second);
     CHECK(n == 1);
     uni.insert(p);

@@ -333,7 +333,9 @@ TEST_CASE("scene shading: without \"shading\" and \"interpolation\" the scene is
 TEST_CASE("scene shading: every shading and interpolation name is read, and a given value is no default") {
   const std::pair<const char*, pt::Shading> shadings[] = {
       {"none", pt::Shading::None}, {"flat", pt::Shading::Flat}, {"gouraud", pt::Shading::Gouraud}, {"phong", pt::Shading::Phong}};
-  for (const auto& [name, want] : shadings) {
+  for (const auto& shading : shadings) {
+    const char* name = shading.first;
+    const pt::Shading want = shading.second;
     INFO("shading " << name);
     pt::Scene s = parse(with([&](ojson& j) {
       j["shading"] = name;
