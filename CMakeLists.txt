@@ -56,7 +56,8 @@ add_library(pipetrace_core STATIC
   src/pipeline/raster.cpp
   src/pipeline/depth.cpp
   src/pipeline/shade.cpp
-  src/pipeline/pipeline.cpp
+  src/records/clip.cpp
+  src/run/pipeline.cpp
   src/report/eye_pictures.cpp
   src/report/screen_pictures.cpp
   src/report/pixel_pictures.cpp

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "pipeline/pipeline.h"
+#include "run/pipeline.h"
 #include "pipeline/stages.h"
 #include "plan/plan.h"
 #include "scene/load.h"

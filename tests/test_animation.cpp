@@ -21,6 +21,7 @@
 #include <nlohmann/json.hpp>
 
 #include "pipeline/stages.h"
+#include "records/records.h"
 #include "scene/transforms.h"
 #include "plan/plan.h"
 #include "scene/animation.h"
@@ -404,7 +405,9 @@ ClipAt clip_at(const Scene& scene, int f, uint32_t id, uint32_t object) {
   const CullOut cull = cull_stage(at, world, eye, nullptr);
   TraceFilter filter;
   StageLog log(Stage::Clip, filter, "unused-trace-dir");
-  clip_stage(at, plan, world, eye, cull, &log);
+  ClipWitness seen{filter};
+  clip_stage(at, plan, world, eye, cull, &seen);
+  record_clip(plan, world, eye, seen, log);
   ClipAt r{plan.object_clip[object], ojson()};
   const ojson file = log.to_json();
   for (const ojson& rec : file["records"])

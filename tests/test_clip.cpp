@@ -8,6 +8,7 @@
 #include <doctest/doctest.h>
 
 #include "pipeline/stages.h"
+#include "records/records.h"
 #include "base/boundaries.h"
 #include "scene/transforms.h"
 #include "plan/plan.h"
@@ -80,7 +81,9 @@ ClipRun run_clip(const std::vector<dvec3>& eye_pts, ObjectClip decision = Object
   plan.object_why = {"by hand"};
   TraceFilter filter;
   StageLog log(Stage::Clip, filter, "unused-trace-dir");
-  ClipRun r{clip_stage(s, plan, w, eye, cull, &log), {}};
+  ClipWitness seen{filter};
+  ClipRun r{clip_stage(s, plan, w, eye, cull, &seen), {}};
+  record_clip(plan, w, eye, seen, log);
   const ojson j = log.to_json();
   if (j["records"].size() == 1) r.record = j["records"][0];
   return r;

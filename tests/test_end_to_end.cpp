@@ -26,7 +26,7 @@
 #include <OpenImageIO/imageio.h>
 #include <nlohmann/json.hpp>
 
-#include "pipeline/pipeline.h"
+#include "run/pipeline.h"
 #include "plan/plan.h"
 #include "scene/load.h"
 #include "cli_helpers.h"

@@ -8,7 +8,7 @@
 
 #include "cli_helpers.h"
 #include "frame/covered.h"
-#include "pipeline/pipeline.h"
+#include "run/pipeline.h"
 #include "scene/bench_sphere.h"
 #include "scene/sphere.h"
 

@@ -16,7 +16,7 @@
 
 #include "cli_helpers.h"
 #include "grade/gen.h"
-#include "pipeline/pipeline.h"
+#include "run/pipeline.h"
 #include "report/trace_folder.h"
 #include "plan/plan.h"
 #include "scene/load.h"

@@ -14,7 +14,7 @@
 #include <tuple>
 #include <vector>
 
-#include "pipeline/pipeline.h"
+#include "run/pipeline.h"
 #include "plan/plan.h"
 #include "scene/load.h"
 

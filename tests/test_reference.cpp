@@ -11,7 +11,7 @@
 
 #include "accuracy/metrics.h"
 #include "accuracy/reference.h"
-#include "pipeline/pipeline.h"
+#include "run/pipeline.h"
 #include "scene/transforms.h"
 #include "plan/plan.h"
 #include "scene/surfaces.h"

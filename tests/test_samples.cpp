@@ -2,7 +2,7 @@
 // is the mean of its samples. Values by hand from where a square's edge crosses a pixel.
 #include <doctest/doctest.h>
 
-#include "pipeline/pipeline.h"
+#include "run/pipeline.h"
 #include "scene/load.h"
 
 using namespace pt;

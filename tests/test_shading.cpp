@@ -21,9 +21,10 @@
 
 #include <OpenImageIO/imageio.h>
 
-#include "pipeline/pipeline.h"
+#include "run/pipeline.h"
 #include "pipeline/reflection.h"
 #include "pipeline/stages.h"
+#include "records/records.h"
 #include "scene/transforms.h"
 #include "plan/plan.h"
 #include "scene/load.h"
@@ -162,7 +163,9 @@ ClipResult clip_triangle(const std::vector<dvec3>& eye_pts, const std::vector<st
   const CullOut cull{{0}};
   TraceFilter filter;
   StageLog log(Stage::Clip, filter, "unused-trace-dir");
-  ClipResult r{clip_stage(s, plan, w, eye, cull, &log), {}};
+  ClipWitness seen{filter};
+  ClipResult r{clip_stage(s, plan, w, eye, cull, &seen), {}};
+  record_clip(plan, w, eye, seen, log);
   const ojson j = log.to_json();
   if (j["records"].size() == 1) r.record = j["records"][0];
   return r;

@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "base/parallel.h"
-#include "pipeline/pipeline.h"
+#include "run/pipeline.h"
 #include "report/trace_folder.h"
 #include "scene/transforms.h"
 #include "plan/plan.h"

@@ -12,7 +12,7 @@
 #include "accuracy/plot.h"
 #include "accuracy/reference.h"
 #include "frame/image_io.h"
-#include "pipeline/pipeline.h"
+#include "run/pipeline.h"
 #include "bench/timing.h"
 #include "base/parallel.h"
 #include "scene/knobs.h"

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "accuracy/reference.h"
-#include "pipeline/pipeline.h"
+#include "run/pipeline.h"
 
 namespace pt {
 

@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "bench/spread.h"
-#include "pipeline/pipeline.h"
+#include "run/pipeline.h"
 
 namespace pt {
 

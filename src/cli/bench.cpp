@@ -14,7 +14,7 @@
 #include "bench/timing.h"
 #include "cli/llvmpipe.h"
 #include "frame/covered.h"
-#include "pipeline/pipeline.h"
+#include "run/pipeline.h"
 #include "scene/bench_sphere.h"
 
 namespace pt {

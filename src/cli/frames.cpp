@@ -4,7 +4,7 @@
 #include <filesystem>
 
 #include "frame/image_io.h"
-#include "pipeline/pipeline.h"
+#include "run/pipeline.h"
 #include "report/trace_folder.h"
 #include "scene/animation.h"
 

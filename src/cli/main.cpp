@@ -18,7 +18,7 @@
 #include "grade/cli.h"
 #include "robust/hard_cases.h"
 #include "base/parallel.h"
-#include "pipeline/pipeline.h"
+#include "run/pipeline.h"
 #include "report/trace_folder.h"
 #include "scene/load.h"
 #include "scene/knobs.h"

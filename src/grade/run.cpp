@@ -12,7 +12,7 @@
 
 #include "grade/bounded.h"
 #include "grade/sandbox.h"
-#include "pipeline/pipeline.h"
+#include "run/pipeline.h"
 #include "report/trace_folder.h"
 #include "plan/plan.h"
 #include "scene/load.h"

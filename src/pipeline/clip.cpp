@@ -1,5 +1,6 @@
 // Step 4: project to clip coordinates (E10) and clip against the view volume in homogeneous
 // coordinates, before any division (E11-E13), so vertices behind the eye come out right.
+// A traced run fills a ClipWitness as it goes; records/clip.cpp turns it into the records.
 #include <algorithm>
 #include <array>
 #include <bit>
@@ -23,12 +24,6 @@ struct Corner {
 };
 static_assert(kMaxAttributes >= 17, "room for every Attributes slot");
 
-ojson vertex_rows(const std::vector<Corner>& poly) {
-  ojson r = ojson::array();
-  for (const Corner& v : poly) r.push_back(arr(v.p));
-  return r;
-}
-
 // The new vertex lies on the plane; rounding in P0 + t (P1 - P0) can leave it a hair outside
 // (w - z = -7e-15, so zs = 1.0000000000000002). Put it exactly on.
 void onto_plane(int plane, dvec4& p) {
@@ -43,7 +38,9 @@ void onto_plane(int plane, dvec4& p) {
 }
 
 // E13 against one plane: keep vertices with b >= 0, add one where an edge strictly crosses.
-void clip_plane(int plane, const Attributes& layout, const std::vector<Corner>& in, std::vector<Corner>& out, ojson* crossings) {
+// Each crossing goes into `crossings`, when given.
+void clip_plane(int plane, const Attributes& layout, const std::vector<Corner>& in, std::vector<Corner>& out,
+                std::vector<ClipCrossing>* crossings) {
   const int stride = layout.count;
   out.clear();
   const size_t n = in.size();
@@ -64,9 +61,8 @@ void clip_plane(int plane, const Attributes& layout, const std::vector<Corner>& 
       onto_plane(plane, v.p);
       out.push_back(v);
       if (crossings) {
-        const size_t fi = forward ? i : (i + 1) % n, ti = forward ? (i + 1) % n : i;
-        crossings->push_back({{"edge", {fi, ti}}, {"b0", bf}, {"b1", bt}, {"t", t}, {"vertex", arr(v.p)}});
-        if (stride) crossings->back()["attributes"] = layout.named(v.a.data());
+        const uint32_t fi = uint32_t(forward ? i : (i + 1) % n), ti = uint32_t(forward ? (i + 1) % n : i);
+        crossings->push_back({fi, ti, bf, bt, t, v.p, std::vector<double>(v.a.begin(), v.a.begin() + stride)});
       }
     }
   }
@@ -102,43 +98,34 @@ std::string short_number(double v) {
 // Clips polygon after polygon into a ClipOut, reusing its corner buffers.
 class Clipper {
  public:
-  Clipper(const Scene& scene, const Plan& plan, const WorldOut& world, const EyeOut& eye, const ClipOut& projection, StageLog* log)
-      : scene_(scene), plan_(plan), topo_(world.topology), attributes_(world.attributes), eye_(eye), clip_(projection.projected),
-        outside_(projection.outside), stride_(plan.attributes.count), log_(log) {}
+  Clipper(const Scene& scene, const Plan& plan, const WorldOut& world, const ClipOut& projection, ClipWitness* witness)
+      : scene_(scene), plan_(plan), topo_(world.topology), attributes_(world.attributes), clip_(projection.projected),
+        outside_(projection.outside), stride_(plan.attributes.count), witness_(witness) {}
 
   // E11-E13 for polygon id: appended to `out` unless rejected or clipped away.
   void polygon(uint32_t id, ClipOut& out) {
     const uint32_t object = topo_.object[id];
     const ObjectClip decision = plan_.object_clip[object];
-    const bool traced = log_ && log_->polygon(id);
+    ClipPolygon* seen = witness_ && witness_->filter.polygon(id) ? &witness_->polygons.emplace_back(id) : nullptr;
     if (decision == ObjectClip::Reject) {
-      if (traced) log_->add({{"polygon", id}, {"eq", "E12"}, {"verdict", "reject"}, {"by", "object"}, {"why", plan_.object_why[object]}});
+      if (seen) seen->verdict = ClipVerdict::Reject, seen->by_object = true;
       return;
     }
     // E12 for this polygon: the planes that have every vertex outside, and those that have any.
     int all_out = 0x3f, any_out = 0;
     for (uint32_t v : topo_.corners(id))
       all_out &= outside_[v], any_out |= outside_[v];
-    ojson rec = traced ? record(id) : ojson();
+    if (seen)
+      for (uint32_t v : topo_.corners(id)) seen->clip.push_back(clip_[v]);
     if (decision == ObjectClip::Accept || !any_out) {
-      if (traced) {
-        rec["verdict"] = "accept";
-        if (decision == ObjectClip::Accept) rec["by"] = "object";
-        else rec["eq_verdict"] = "E12";  // trivial accept
-        log_->add(rec);
-      }
+      if (seen) seen->by_object = decision == ObjectClip::Accept;  // otherwise E12's trivial accept
       return emit_unclipped(id, out);
     }
     if (all_out) {
-      if (traced) {
-        ojson planes = ojson::array();
-        for (int plane = 0; plane < 6; ++plane)
-          if (all_out >> plane & 1) planes.push_back(kPlaneNames[plane]);
-        rec["verdict"] = "reject", rec["eq_verdict"] = "E12", rec["outside"] = planes, log_->add(rec);
-      }
+      if (seen) seen->verdict = ClipVerdict::Reject, seen->outside = all_out;
       return;
     }
-    clip(id, any_out, traced ? &rec : nullptr);
+    clip(id, any_out, seen);
     if (poly_.size() >= 3) check_precision(id, any_out), emit(id, out);
   }
 
@@ -167,37 +154,22 @@ class Clipper {
                      "; split it into smaller polygons, or bring it within about " + short_number(far / pixels) + " of the eye");
   }
 
-  // The record's start: E10's inputs, (xe, ye, ze, 1) per corner, its outputs and E11's values.
-  ojson record(uint32_t id) const {
-    ojson ids = ojson::array(), eye_rows = ojson::array(), clip_rows = ojson::array(), b = ojson::array();
-    for (uint32_t v : topo_.corners(id)) {
-      const Boundaries bb = boundaries(clip_[v]);
-      ids.push_back(v), eye_rows.push_back(arr(eye_.positions[v])), clip_rows.push_back(arr(clip_[v]));
-      b.push_back(ojson(std::vector<double>(bb.b, bb.b + 6)));
-    }
-    return {{"polygon", id}, {"eq", "E11"}, {"vertices", ids}, {"eye", eye_rows}, {"eq_clip", "E10"}, {"clip", clip_rows}, {"boundaries", b}};
-  }
-
   // E13 against each plane some vertex is outside of; the result is left in poly_.
-  void clip(uint32_t id, int any_out, ojson* rec) {
+  void clip(uint32_t id, int any_out, ClipPolygon* seen) {
     poly_.clear();
     for (uint32_t v : topo_.corners(id)) {
       poly_.push_back({clip_[v], {}});
       std::copy_n(attributes_.begin() + size_t(v) * stride_, stride_, poly_.back().a.begin());
     }
-    ojson planes = rec ? ojson::array() : ojson();  // no allocation unless traced
     for (int plane = 0; plane < 6 && poly_.size() >= 3; ++plane) {
       if (!(any_out >> plane & 1)) continue;  // no vertex was ever outside this plane
-      ojson crossings = rec ? ojson::array() : ojson();
-      clip_plane(plane, plan_.attributes, poly_, next_, rec ? &crossings : nullptr);
+      ClipPlane* step = seen ? &seen->planes.emplace_back(plane) : nullptr;
+      clip_plane(plane, plan_.attributes, poly_, next_, step ? &step->crossings : nullptr);
       poly_.swap(next_);
-      if (rec) planes.push_back({{"plane", kPlaneNames[plane]}, {"eq", "E13"}, {"crossings", crossings}, {"after", vertex_rows(poly_)}});
+      if (step)
+        for (const Corner& v : poly_) step->after.push_back(v.p);
     }
-    if (rec) {
-      (*rec)["verdict"] = poly_.size() >= 3 ? "clipped" : "clipped away";
-      (*rec)["planes"] = planes;
-      log_->add(*rec);
-    }
+    if (seen) seen->verdict = poly_.size() >= 3 ? ClipVerdict::Clipped : ClipVerdict::ClippedAway;
   }
 
   // A polygon inside every plane goes out as it came in: its vertices' clip coordinates and
@@ -222,35 +194,30 @@ class Clipper {
   const Plan& plan_;
   const Topology& topo_;
   const std::vector<double>& attributes_;
-  const EyeOut& eye_;
   const std::vector<dvec4>& clip_;
   const std::vector<uint8_t>& outside_;
   const int stride_;
-  StageLog* log_;
+  ClipWitness* witness_;
   std::vector<Corner> poly_, next_;
 };
 
 }  // namespace
 
 ClipOut clip_stage(const Scene& scene, const Plan& plan, const WorldOut& world, const EyeOut& eye,
-                   const CullOut& cull, StageLog* log, ClipOut out) {
-  if constexpr (!kTracing) log = nullptr;  // tracing compiled out: the traced branches below go too
+                   const CullOut& cull, ClipWitness* witness, ClipOut out) {
+  if constexpr (!kTracing) witness = nullptr;  // tracing compiled out: the traced branches below go too
   const dmat4 P = perspective(scene.camera, double(scene.width) / scene.height);  // E10
-  if (log) {
-    log->set("eq", ojson::array({"E10", "E11", "E12", "E13"}));
-    log->set("P", rows(P));
-    log->set("planes", {"left: w+x", "right: w-x", "bottom: w+y", "top: w-y", "near: z", "far: w-z"});
-  }
+  if (witness) witness->P = P;
   out.clear();
   out.layout = plan.attributes;
-  project_vertices(plan, P, world, eye, log != nullptr, out.projected, out.outside);
+  project_vertices(plan, P, world, eye, witness != nullptr, out.projected, out.outside);
   // One thread: most polygons pass whole, and the copying is what costs, so a second thread
   // clipping half the list into a buffer of its own, then appended, saves nothing (bench
   // --scaling's 1M-triangle rows show it). The projection above is split.
   const size_t n = cull.visible.size();
   out.vertices.reserve(3 * n), out.attributes.reserve(3 * n * plan.attributes.count);
   out.ids.reserve(n), out.offsets.reserve(n + 1);
-  Clipper clipper(scene, plan, world, eye, out, log);
+  Clipper clipper(scene, plan, world, out, witness);
   for (uint32_t id : cull.visible) clipper.polygon(id, out);
   return out;
 }

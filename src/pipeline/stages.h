@@ -5,6 +5,7 @@
 // (see types.h). Untraced, a stage may share its work out to several threads (parallel.h).
 #pragma once
 #include "pipeline/types.h"
+#include "pipeline/witness.h"
 #include "plan/plan.h"
 #include "trace/recorder.h"
 
@@ -18,8 +19,9 @@ WorldOut world_stage(const Scene& scene, const Plan& plan, StageLog* log, WorldO
 EyeOut eye_stage(const Scene& scene, const WorldOut& world, StageLog* log, EyeOut reuse = {});     // E6
 CullOut cull_stage(const Scene& scene, const WorldOut& world, const EyeOut& eye, StageLog* log,
                    CullOut reuse = {});                                                             // E9
+// Traced, the clip stage fills `witness` (null: untraced); records/clip.cpp writes its records.
 ClipOut clip_stage(const Scene& scene, const Plan& plan, const WorldOut& world, const EyeOut& eye,
-                   const CullOut& cull, StageLog* log, ClipOut reuse = {});                         // E10-E13
+                   const CullOut& cull, ClipWitness* witness, ClipOut reuse = {});                  // E10-E13
 ScreenOut screen_stage(const Scene& scene, const ClipOut& clip, StageLog* log, ScreenOut reuse = {});  // E14, E15
 RasterOut raster_stage(const Scene& scene, const ScreenOut& screen, StageLog* log, RasterOut reuse = {});  // E16, E17
 DepthOut depth_stage(const Scene& scene, const Plan& plan, const ScreenOut& screen, const RasterOut& raster,

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "pipeline/pipeline.h"
+#include "run/pipeline.h"
 #include "report/canvas.h"
 
 namespace pt::pictures {

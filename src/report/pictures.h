@@ -11,7 +11,7 @@
 #include <array>
 #include <cstdint>
 
-#include "pipeline/pipeline.h"
+#include "run/pipeline.h"
 
 namespace pt {
 

@@ -3,7 +3,7 @@
 #pragma once
 #include <string>
 
-#include "pipeline/pipeline.h"
+#include "run/pipeline.h"
 
 namespace pt {
 

@@ -19,7 +19,7 @@
 #include <random>
 #include <stdexcept>
 
-#include "pipeline/pipeline.h"
+#include "run/pipeline.h"
 #include "pipeline/stages.h"
 #include "plan/plan.h"
 #include "scene/load.h"

@@ -11,15 +11,9 @@
 
 #include "base/json.h"
 #include "base/stage.h"
+#include "trace/filter.h"
 
 namespace pt {
-
-struct TraceFilter {
-  std::array<bool, kStageCount> stages{true, true, true, true, true, true, true, true};
-  std::optional<std::set<uint32_t>> polygons;  // only these polygon ids
-  std::optional<std::array<int, 4>> window;    // pixels x0 <= i < x1, y0 <= j < y1
-  int snapshot_every = 1;                      // z-buffer snapshot every k polygons; 0: only the last
-};
 
 // Limits that keep a trace from filling the disk; past them the trace is refused, not cut.
 constexpr size_t kMaxTraceRecords = 2'000'000;
@@ -33,7 +27,7 @@ class StageLog {
   // `writer`: where snapshots go to be written (none: written at once, on this thread).
   StageLog(Stage s, const TraceFilter& f, std::string dir, SnapshotWriter* writer = nullptr)
       : stage_(s), filter_(f), dir_(std::move(dir)), writer_(writer) {}
-  bool polygon(uint32_t id) const { return !filter_.polygons || filter_.polygons->count(id); }
+  bool polygon(uint32_t id) const { return filter_.polygon(id); }
   bool pixel(int i, int j) const;
   bool window_overlaps(int x0, int x1, int j) const;  // does [x0, x1] on row j meet the window
   const TraceFilter& filter() const { return filter_; }

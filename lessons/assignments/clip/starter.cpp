@@ -1,6 +1,7 @@
 // Assignment: clipping in homogeneous coordinates (E10-E13). Replace the TODO in clip_plane;
-// keep the functions' signatures and the trace records they write (the grader compares your
-// records with the reference's, field by field). Build it in your kit,
+// keep the functions' signatures and what they put in the witness (pipeline/witness.h): the
+// trace's records are written from it, and the grader compares them with the reference's,
+// field by field. Build it in your kit,
 // where this file is clip.cpp at the top: cmake -S . -B build && cmake --build build && ./grade.sh run
 // See lessons/assignments/clip/README.md for what is graded.
 //
@@ -25,21 +26,6 @@ struct Corner {
 };
 static_assert(kMaxAttributes >= 17, "room for every Attributes slot");
 
-ojson boundary_rows(const std::vector<Corner>& poly) {
-  ojson b = ojson::array();
-  for (const Corner& v : poly) {
-    Boundaries bb = boundaries(v.p);
-    b.push_back(ojson(std::vector<double>(bb.b, bb.b + 6)));
-  }
-  return b;
-}
-
-ojson vertex_rows(const std::vector<Corner>& poly) {
-  ojson r = ojson::array();
-  for (const Corner& v : poly) r.push_back(arr(v.p));
-  return r;
-}
-
 // The new vertex lies on the plane; rounding in P0 + t (P1 - P0) can leave it a hair outside
 // (w - z = -7e-15, so zs = 1.0000000000000002). Put it exactly on.
 [[maybe_unused]] void onto_plane(int plane, dvec4& p) {
@@ -61,12 +47,12 @@ ojson vertex_rows(const std::vector<Corner>& poly) {
 //     P = P0 + t (P1 - P0), t = b0 / (b0 - b1), with P0 the edge's INSIDE end (so two polygons
 //     sharing the edge make the same corner), its attributes a = a0 + t (a1 - a0) with the same
 //     t (layout.count of them), then onto_plane(plane, P);
-//   - for each crossing, when `crossings` is given, push_back the record
-//       {"edge": [inside corner's index, outside corner's index], "b0": b at the inside end,
-//        "b1": b at the outside end, "t": t, "vertex": arr(P)}
-//     and, when layout.count > 0, its "attributes": layout.named(the new corner's attributes).
+//   - for each crossing, when `crossings` is given, push_back a ClipCrossing: the edge's inside
+//     corner's index in `in` and its outside corner's, b at the inside end and at the outside
+//     end, t, P, and the new corner's layout.count attributes.
 // The starter drops every polygon that crosses a plane (it returns no corners).
-void clip_plane(int plane, const Attributes& layout, const std::vector<Corner>& in, std::vector<Corner>& out, ojson* crossings) {
+void clip_plane(int plane, const Attributes& layout, const std::vector<Corner>& in, std::vector<Corner>& out,
+                std::vector<ClipCrossing>* crossings) {
   out.clear();
   (void)plane, (void)layout, (void)in, (void)crossings;
 }
@@ -75,14 +61,11 @@ void clip_plane(int plane, const Attributes& layout, const std::vector<Corner>& 
 
 // The last argument is this stage's output of the previous run, handed back so that its buffers
 // can be refilled (the reference does, to save allocating them anew each frame). You may ignore it.
+// `witness` is null unless the run is traced: then each polygon the trace shows gets an entry.
 ClipOut clip_stage(const Scene& scene, const Plan& plan, const WorldOut& world, const EyeOut& eye,
-                   const CullOut& cull, StageLog* log, ClipOut /*reuse*/) {
+                   const CullOut& cull, ClipWitness* witness, ClipOut /*reuse*/) {
   const dmat4 P = perspective(scene.camera, double(scene.width) / scene.height);  // E10
-  if (log) {
-    log->set("eq", ojson::array({"E10", "E11", "E12", "E13"}));
-    log->set("P", rows(P));
-    log->set("planes", {"left: w+x", "right: w-x", "bottom: w+y", "top: w-y", "near: z", "far: w-z"});
-  }
+  if (witness) witness->P = P;
   const Topology& topo = world.topology;
   ClipOut out;
   out.layout = plan.attributes;
@@ -102,26 +85,19 @@ ClipOut clip_stage(const Scene& scene, const Plan& plan, const WorldOut& world, 
   for (uint32_t id : cull.visible) {
     const uint32_t object = topo.object[id];
     const ObjectClip decision = plan.object_clip[object];
-    const bool traced = log && log->polygon(id);
-    if (decision == ObjectClip::Reject) {
-      if (traced) log->add({{"polygon", id}, {"eq", "E12"}, {"verdict", "reject"}, {"by", "object"}, {"why", plan.object_why[object]}});
+    ClipPolygon* seen = witness && witness->filter.polygon(id) ? &witness->polygons.emplace_back(id) : nullptr;
+    if (decision == ObjectClip::Reject) {  // the plan rejects the whole object
+      if (seen) seen->verdict = ClipVerdict::Reject, seen->by_object = true;
       continue;
     }
     poly.clear();
     for (uint32_t v : topo.corners(id)) {
       poly.push_back({P * dvec4(eye.positions[v], 1.0), {}});
       std::copy_n(attributes.begin() + size_t(v) * stride, stride, poly.back().a.begin());
+      if (seen) seen->clip.push_back(poly.back().p);
     }
-    ojson rec;
-    if (traced) {
-      ojson ids = ojson::array(), eye_rows = ojson::array();  // E10's inputs: (xe, ye, ze, 1) per corner
-      for (uint32_t v : topo.corners(id))
-        ids.push_back(v), eye_rows.push_back(arr(eye.positions[v]));
-      rec = {{"polygon", id}, {"eq", "E11"}, {"vertices", ids}, {"eye", eye_rows}, {"eq_clip", "E10"}, {"clip", vertex_rows(poly)},
-             {"boundaries", boundary_rows(poly)}};
-    }
-    if (decision == ObjectClip::Accept) {
-      if (traced) rec["verdict"] = "accept", rec["by"] = "object", log->add(rec);
+    if (decision == ObjectClip::Accept) {  // the plan accepts the whole object
+      if (seen) seen->by_object = true;
       emit(id);
       continue;
     }
@@ -136,33 +112,22 @@ ClipOut clip_stage(const Scene& scene, const Plan& plan, const WorldOut& world, 
       all_out |= all << plane, any_out |= any << plane;
     }
     if (all_out) {
-      if (traced) {
-        ojson planes = ojson::array();
-        for (int plane = 0; plane < 6; ++plane)
-          if (all_out >> plane & 1) planes.push_back(kPlaneNames[plane]);
-        rec["verdict"] = "reject", rec["eq_verdict"] = "E12", rec["outside"] = planes, log->add(rec);
-      }
+      if (seen) seen->verdict = ClipVerdict::Reject, seen->outside = all_out;
       continue;
     }
-    if (!any_out) {
-      if (traced) rec["verdict"] = "accept", rec["eq_verdict"] = "E12", log->add(rec);
-    } else {
-      ojson planes = traced ? ojson::array() : ojson();  // no allocation unless traced
+    if (any_out) {
       for (int plane = 0; plane < 6 && poly.size() >= 3; ++plane) {
         if (!(any_out >> plane & 1)) continue;  // no vertex was ever outside this plane
-        ojson crossings = traced ? ojson::array() : ojson();
-        clip_plane(plane, plan.attributes, poly, next, traced ? &crossings : nullptr);
+        ClipPlane* step = seen ? &seen->planes.emplace_back(plane) : nullptr;
+        clip_plane(plane, plan.attributes, poly, next, step ? &step->crossings : nullptr);
         poly.swap(next);
-        if (traced) planes.push_back({{"plane", kPlaneNames[plane]}, {"eq", "E13"}, {"crossings", crossings}, {"after", vertex_rows(poly)}});
+        if (step)
+          for (const Corner& v : poly) step->after.push_back(v.p);
       }
-      if (traced) {
-        rec["verdict"] = poly.size() >= 3 ? "clipped" : "clipped away";
-        rec["planes"] = planes;
-        log->add(rec);
-      }
+      if (seen) seen->verdict = poly.size() >= 3 ? ClipVerdict::Clipped : ClipVerdict::ClippedAway;
       if (poly.size() < 3) continue;
     }
-    emit(id);
+    emit(id);  // E12's trivial accept, or what is left of the polygon
   }
   return out;
 }

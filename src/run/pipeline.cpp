@@ -1,9 +1,10 @@
-#include "pipeline/pipeline.h"
+#include "run/pipeline.h"
 
 #include <chrono>
 
 #include "frame/resolve.h"
 #include "pipeline/stages.h"
+#include "records/records.h"
 
 namespace pt {
 namespace {
@@ -32,7 +33,14 @@ void run_pipeline(const Scene& scene, const Plan& plan, Recorder& rec, RunResult
   o.world = timed(t[0], [&] { return world_stage(scene, plan, S(Stage::World), std::move(o.world)); });
   o.eye = timed(t[1], [&] { return eye_stage(scene, o.world, S(Stage::Eye), std::move(o.eye)); });
   o.cull = timed(t[2], [&] { return cull_stage(scene, o.world, o.eye, S(Stage::Cull), std::move(o.cull)); });
-  o.clip = timed(t[3], [&] { return clip_stage(scene, plan, o.world, o.eye, o.cull, S(Stage::Clip), std::move(o.clip)); });
+  o.clip = timed(t[3], [&] {
+    StageLog* log = S(Stage::Clip);
+    if (!log) return clip_stage(scene, plan, o.world, o.eye, o.cull, nullptr, std::move(o.clip));
+    ClipWitness seen{log->filter()};
+    ClipOut out = clip_stage(scene, plan, o.world, o.eye, o.cull, &seen, std::move(o.clip));
+    record_clip(plan, o.world, o.eye, seen, *log);
+    return out;
+  });
   o.screen = timed(t[4], [&] { return screen_stage(scene, o.clip, S(Stage::Screen), std::move(o.screen)); });
   o.raster = timed(t[5], [&] { return raster_stage(scene, o.screen, S(Stage::Raster), std::move(o.raster)); });
   o.depth = timed(t[6], [&] { return depth_stage(scene, plan, o.screen, o.raster, S(Stage::Depth), std::move(o.depth)); });

@@ -1,0 +1,46 @@
+// What a traced run saw inside a stage's loops, in plain typed fields. A stage handed a witness
+// fills it as it goes (for the polygons the trace shows); its recorder (records/) turns the
+// witness and the stage's output into the stage's trace records afterwards. An untraced run
+// hands none, and the stage does no work for the trace.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "base/vec.h"
+#include "trace/filter.h"
+
+namespace pt {
+
+// Clip (E10-E13): one entry per polygon the trace shows, in the order the stage met them.
+struct ClipCrossing {  // E13: one edge cut by one plane
+  uint32_t from, to;   // the edge's inside and outside corner: indices into the polygon as it
+                       // entered this plane
+  double b0, b1;       // E11 at the inside end and at the outside end
+  double t;            // b0 / (b0 - b1)
+  dvec4 vertex;        // the new corner, P0 + t (P1 - P0), put exactly on the plane
+  std::vector<double> attributes;  // its attributes with the same t (the plan's layout)
+};
+struct ClipPlane {     // E13 against one plane
+  explicit ClipPlane(int p) : plane(p) {}
+  int plane;           // E11's order: left, right, bottom, top, near, far
+  std::vector<ClipCrossing> crossings;
+  std::vector<dvec4> after;  // the polygon's corners once clipped by this plane
+};
+enum class ClipVerdict { Accept, Reject, Clipped, ClippedAway };
+struct ClipPolygon {
+  explicit ClipPolygon(uint32_t polygon) : id(polygon) {}
+  uint32_t id;
+  ClipVerdict verdict = ClipVerdict::Accept;
+  bool by_object = false;   // decided for the whole object by the plan (Plan::object_why says why)
+  std::vector<dvec4> clip;  // E10: each corner's clip coordinates (none when the object is rejected)
+  int outside = 0;          // E12's trivial reject: the planes every corner is outside (bit per plane)
+  std::vector<ClipPlane> planes;  // E13 plane by plane, for Clipped and ClippedAway
+};
+struct ClipWitness {
+  explicit ClipWitness(const TraceFilter& f) : filter(f) {}
+  const TraceFilter& filter;  // which polygons to witness
+  dmat4 P{1.0};               // E10's projection, as the stage built it
+  std::vector<ClipPolygon> polygons;
+};
+
+}  // namespace pt

@@ -1,0 +1,22 @@
+// What a trace is narrowed to: which stages, polygons and pixels it shows. Plain data, with no
+// JSON: a stage asks it which polygons to witness (pipeline/witness.h).
+#pragma once
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <set>
+
+#include "base/stage.h"
+
+namespace pt {
+
+struct TraceFilter {
+  std::array<bool, kStageCount> stages{true, true, true, true, true, true, true, true};
+  std::optional<std::set<uint32_t>> polygons;  // only these polygon ids
+  std::optional<std::array<int, 4>> window;    // pixels x0 <= i < x1, y0 <= j < y1
+  int snapshot_every = 1;                      // z-buffer snapshot every k polygons; 0: only the last
+
+  bool polygon(uint32_t id) const { return !polygons || polygons->count(id); }
+};
+
+}  // namespace pt
