@@ -20,16 +20,14 @@ void Comparer::clip() {
   const Json *R, *S;
   if (!load(Stage::Clip, R, S)) return;
   const Index sub = by_polygon(*S);
-  const Json* rs = records(ref_, rman_, Stage::Screen);
-  const Json* ss = records(sub_, sman_, Stage::Screen);
-  const Index rscreen = rs ? by_polygon(*rs) : Index{}, sscreen = ss ? by_polygon(*ss) : Index{};
+  const PassedOn screen = passed_on(Stage::Screen);
   each_polygon(Stage::Clip, *R, sub, "clip.output", true, [&](int64_t p, const Json& r, const Json& s, const std::string& at) {
-    const bool good = clip_polygon(r, s, at) && clip_passed_on(r, p, at, rs && ss, rscreen, sscreen);
+    const bool good = clip_polygon(r, s, at) && clip_passed_on(r, p, at, screen.both, screen.ref, screen.sub);
     if (!good) bad_.insert(p);
   }, [&](int64_t p, const Json&) { bad_.insert(p); });
   // A polygon the submission passed on that the reference clipped away or never had.
-  for (const auto& [p, rec] : sscreen)
-    if (!bad(p) && rs && !rscreen.count(p)) {
+  for (const auto& [p, rec] : screen.sub)
+    if (!bad(p) && screen.both && !screen.ref.count(p)) {
       fail("clip.output", "clip: polygon " + std::to_string(p) + ": passed on to screen, but the reference has no such polygon after clipping");
       bad_.insert(p);
     }

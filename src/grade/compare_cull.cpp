@@ -20,9 +20,7 @@ void Comparer::cull() {
   const Json *R, *S;
   if (!load(Stage::Cull, R, S)) return;
   const Index sub = by_polygon(*S);
-  const Json* rclip = records(ref_, rman_, Stage::Clip);
-  const Json* sclip = records(sub_, sman_, Stage::Clip);
-  const Index rpassed = rclip ? by_polygon(*rclip) : Index{}, spassed = sclip ? by_polygon(*sclip) : Index{};
+  const PassedOn clip = passed_on(Stage::Clip);
   // (agreeing, inverted): a pair, not a structured binding, which clang 14 cannot capture below.
   const std::pair<size_t, size_t> verdicts = inverted_verdicts(*R, sub);
   each_polygon(Stage::Cull, *R, sub, "cull.verdict", false, [&](int64_t p, const Json& r, const Json& s, const std::string& at) {
@@ -45,8 +43,8 @@ void Comparer::cull() {
       v.polygons = verdicts.first, v.inverted = verdicts.second;
       fail("cull.verdict", with_diagnosis(at + ": expected verdict " + rv + " (Np . V = " + num(nv) + (nv > 0 ? " > 0" : " <= 0") + "), got " + (sv.empty() ? "none" : sv), v));
       good = false;
-    } else if (rclip && sclip && (rpassed.count(p) != 0) != (spassed.count(p) != 0)) {
-      fail("cull.verdict", at + ": the verdict is " + rv + ", yet the polygon " + (spassed.count(p) ? "was" : "was not") +
+    } else if (clip.both && (clip.ref.count(p) != 0) != (clip.sub.count(p) != 0)) {
+      fail("cull.verdict", at + ": the verdict is " + rv + ", yet the polygon " + (clip.sub.count(p) ? "was" : "was not") +
                                " passed on to clip (04-clip.json)");
       good = false;
     } else {

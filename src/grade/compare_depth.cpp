@@ -148,15 +148,7 @@ Divergence Comparer::depth_divergence(const Diff& d, const Json& a, const Json& 
 
 void Comparer::final_depth() {
   Image a, b;
-  if (ref_.size("depth.exr") < 0) return;
-  const std::string ea = read_image(ref_, "depth.exr", scratch_, 0, 16 * W_ * H_, a);
-  if (!ea.empty()) throw std::runtime_error("the reference trace: " + ea);
-  const std::string eb = read_image(sub_, "depth.exr", scratch_, a.width, a.height, b);
-  if (!eb.empty()) {
-    fail("depth.buffer", "depth: " + eb);
-    return;
-  }
-  if (a.width != W_ || a.height != H_) return;  // a resolved image of several samples per pixel: not the grid the stages drew
+  if (!final_images("depth.exr", "depth.buffer", "depth", a, b)) return;
   size_t compared = 0;
   for (int j = 0; j < H_; ++j)
     for (int i = 0; i < W_; ++i) {

@@ -29,9 +29,7 @@ void Comparer::raster() {
   const Json *R, *S;
   if (!load(Stage::Raster, R, S)) return;
   const Spans ref = spans_of(R), sub = spans_of(S);
-  const Json* rd = records(ref_, rman_, Stage::Depth);
-  const Json* sd = records(sub_, sman_, Stage::Depth);
-  const Index rdepth = rd ? by_polygon(*rd) : Index{}, sdepth = sd ? by_polygon(*sd) : Index{};
+  const PassedOn depth = passed_on(Stage::Depth);
   std::set<int64_t> polygons;
   for (const auto& [p, s] : ref) polygons.insert(p);
   for (const auto& [p, s] : sub) polygons.insert(p);
@@ -41,7 +39,7 @@ void Comparer::raster() {
     const auto& a = ref.count(p) ? ref.at(p) : none;
     const auto& b = sub.count(p) ? sub.at(p) : none;
     bool good = raster_polygon(p, a, b);
-    if (good && rd && sd) good = raster_passed_on(p, rdepth, sdepth);
+    if (good && depth.both) good = raster_passed_on(p, depth.ref, depth.sub);
     if (!good) bad_.insert(p);
   }
 }

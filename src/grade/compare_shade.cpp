@@ -65,15 +65,7 @@ void Comparer::shade() {
 
 void Comparer::final_colour() {
   Image a, b;
-  if (ref_.size("colour.png") < 0) return;
-  const std::string ea = read_image(ref_, "colour.png", scratch_, 0, 16 * W_ * H_, a);
-  if (!ea.empty()) throw std::runtime_error("the reference trace: " + ea);
-  const std::string eb = read_image(sub_, "colour.png", scratch_, a.width, a.height, b);
-  if (!eb.empty()) {
-    fail("shade.colour", "shade: " + eb);
-    return;
-  }
-  if (a.width != W_ || a.height != H_) return;
+  if (!final_images("colour.png", "shade.colour", "shade", a, b)) return;
   size_t compared = 0;
   for (int j = 0; j < H_; ++j)
     for (int i = 0; i < W_; ++i) {

@@ -123,6 +123,24 @@ const Json* Comparer::records(const TraceFolder& f, const Json* manifest, Stage 
   return r && r->is_array() ? r : nullptr;
 }
 
+bool Comparer::final_images(const std::string& name, const char* check, const char* stage, Image& a, Image& b) {
+  if (ref_.size(name) < 0) return false;
+  const std::string ea = read_image(ref_, name, scratch_, 0, 16 * W_ * H_, a);
+  if (!ea.empty()) throw std::runtime_error("the reference trace: " + ea);
+  const std::string eb = read_image(sub_, name, scratch_, a.width, a.height, b);
+  if (!eb.empty()) {
+    fail(check, std::string(stage) + ": " + eb);
+    return false;
+  }
+  return a.width == W_ && a.height == H_;  // a resolved image of several samples per pixel: not the grid the stages drew
+}
+
+Comparer::PassedOn Comparer::passed_on(Stage s) {
+  const Json* r = records(ref_, rman_, s);
+  const Json* sb = records(sub_, sman_, s);
+  return {r ? by_polygon(*r) : Index{}, sb ? by_polygon(*sb) : Index{}, r && sb};
+}
+
 const Json* Comparer::header(const TraceFolder& f, Stage s, const char* key) {
   std::string err;
   return field(f.json(stage_file(s), err), key);

@@ -63,6 +63,13 @@ class Comparer {
   // Another stage's records, for the evidence of what a stage passed on; nullptr if unreadable.
   const Json* records(const TraceFolder& f, const Json* manifest, Stage s);
   const Json* header(const TraceFolder& f, Stage s, const char* key);
+  // Stage s's records of both traces by polygon, for what the stage before it passed on;
+  // `both`: each trace has them (otherwise there is no evidence to compare).
+  struct PassedOn {
+    Index ref, sub;
+    bool both;
+  };
+  PassedOn passed_on(Stage s);
 
   // The shared loop of the stages with one record per polygon (cull, clip, screen, depth,
   // shade): each reference record with a polygon id, except those of polygons already diverged
@@ -132,6 +139,10 @@ class Comparer {
 
   Divergence depth_divergence(const Diff& d, const Json& a, const Json& b, const Json* span);
 
+  // The final image `name` of both traces, on the grid the stages drew (not a resolved image of
+  // several samples per pixel); false if there is none to compare, with `check` failed (naming
+  // `stage`) where the submission's cannot be read.
+  bool final_images(const std::string& name, const char* check, const char* stage, Image& ref, Image& sub);
   void final_depth();
 
   // ---- shade: E21, E22, E24-E26 ----
