@@ -56,6 +56,7 @@ add_library(pipetrace_core STATIC
   src/pipeline/raster.cpp
   src/pipeline/depth.cpp
   src/pipeline/shade.cpp
+  src/records/cull.cpp
   src/records/clip.cpp
   src/run/pipeline.cpp
   src/report/eye_pictures.cpp

@@ -1,4 +1,5 @@
 // Step 3: backface elimination in eye space (E9).
+// A traced run fills a CullWitness; records/cull.cpp turns it into the records.
 #include <array>
 
 #include "base/parallel.h"
@@ -27,7 +28,7 @@ inline dvec3 newell_normal(const dvec3* p, size_t n) {
 
 // `p` is room for the corners of a polygon with more than kCorners (polygon after polygon).
 constexpr size_t kCorners = 8;
-// Inlined by force: the traced records call it too, and a second caller made GCC keep it out
+// Inlined by force: the traced witness calls it too, and a second caller made GCC keep it out
 // of the untraced loop, a call per polygon (tools/bench-tracing-overhead shows the cost).
 [[gnu::always_inline]] inline Facing facing(const WorldOut& world, const EyeOut& eye, double orient, uint32_t id, std::vector<dvec3>& p) {
   const Topology& t = world.topology;
@@ -52,31 +53,25 @@ std::vector<double> orientations(const Scene& scene, const WorldOut& world) {
   return orient;
 }
 
-void record(const WorldOut& world, const EyeOut& eye, const std::vector<double>& orient, uint32_t id, bool kept, StageLog& log) {
-  const Topology& t = world.topology;
-  if (orient[t.object[id]] == 0) {
-    log.add({{"polygon", id}, {"object", t.object[id]}, {"face", t.face[id]}, {"verdict", "kept"}, {"why", "culling is off for this object"}});
-    return;
-  }
+// What the trace shows of polygon id: E9's vectors again (the same bits), and the verdict.
+CullFacing witnessed(const WorldOut& world, const EyeOut& eye, const std::vector<double>& orient, uint32_t id, bool kept) {
+  const double o = orient[world.topology.object[id]];
+  if (o == 0) return {id, true, dvec3(0.0), dvec3(0.0), dvec3(0.0), 0.0, 0.0, true};
   std::vector<dvec3> p;
-  const Facing f = facing(world, eye, orient[t.object[id]], id, p);
-  ojson rec = {{"polygon", id}, {"object", t.object[id]}, {"face", t.face[id]}, {"eq", "E9"},
-               {"P0", arr(f.P0)}, {"Np", arr(f.Np)}, {"V", arr(f.V)}, {"Np_dot_V", f.d},
-               {"verdict", kept ? "visible" : "culled"}};
-  if (f.orient < 0) rec["orientation"] = -1;
-  log.add(rec);
+  const Facing f = facing(world, eye, o, id, p);
+  return {id, false, f.P0, f.Np, f.V, f.d, f.orient, kept};
 }
 
 }  // namespace
 
-CullOut cull_stage(const Scene& scene, const WorldOut& world, const EyeOut& eye, StageLog* log, CullOut out) {
-  if constexpr (!kTracing) log = nullptr;  // tracing compiled out: the traced branches below go too
+CullOut cull_stage(const Scene& scene, const WorldOut& world, const EyeOut& eye, CullWitness* witness, CullOut out) {
+  if constexpr (!kTracing) witness = nullptr;  // tracing compiled out: the traced branches below go too
   const Topology& t = world.topology;
   // One polygon's verdict does not depend on another's: find them on every thread, then list
   // the visible polygons in draw order.
   const std::vector<double> orient = orientations(scene, world);
   std::vector<uint8_t> kept(t.polygons());
-  parallel_for(t.polygons(), 8192, log != nullptr, [&](size_t b, size_t e) {
+  parallel_for(t.polygons(), 8192, witness != nullptr, [&](size_t b, size_t e) {
     std::vector<dvec3> p;
     for (size_t id = b; id < e; ++id) {
       const double o = orient[t.object[id]];
@@ -87,11 +82,9 @@ CullOut cull_stage(const Scene& scene, const WorldOut& world, const EyeOut& eye,
   out.visible.reserve(t.polygons());
   for (uint32_t id = 0; id < t.polygons(); ++id)
     if (kept[id]) out.visible.push_back(id);
-  if (log) {
+  if (witness)
     for (uint32_t id = 0; id < t.polygons(); ++id)
-      if (log->polygon(id)) record(world, eye, orient, id, kept[id], *log);
-    log->set("eq", ojson::array({"E9"}));
-  }
+      if (witness->filter.polygon(id)) witness->polygons.push_back(witnessed(world, eye, orient, id, kept[id]));
   return out;
 }
 

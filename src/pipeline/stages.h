@@ -17,9 +17,9 @@ std::vector<bool> traced_vertices(const Topology& topology, const StageLog& log)
 
 WorldOut world_stage(const Scene& scene, const Plan& plan, StageLog* log, WorldOut reuse = {});  // E1-E5, E7, E8
 EyeOut eye_stage(const Scene& scene, const WorldOut& world, StageLog* log, EyeOut reuse = {});     // E6
-CullOut cull_stage(const Scene& scene, const WorldOut& world, const EyeOut& eye, StageLog* log,
+// Traced, the cull and clip stages fill `witness` (null: untraced); records/ writes their records.
+CullOut cull_stage(const Scene& scene, const WorldOut& world, const EyeOut& eye, CullWitness* witness,
                    CullOut reuse = {});                                                             // E9
-// Traced, the clip stage fills `witness` (null: untraced); records/clip.cpp writes its records.
 ClipOut clip_stage(const Scene& scene, const Plan& plan, const WorldOut& world, const EyeOut& eye,
                    const CullOut& cull, ClipWitness* witness, ClipOut reuse = {});                  // E10-E13
 ScreenOut screen_stage(const Scene& scene, const ClipOut& clip, StageLog* log, ScreenOut reuse = {});  // E14, E15

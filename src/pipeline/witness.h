@@ -11,6 +11,21 @@
 
 namespace pt {
 
+// Cull (E9): one entry per polygon the trace shows, in id order.
+struct CullFacing {
+  uint32_t id;
+  bool culling_off;    // culling is off for its object: drawn from both sides, no E9
+  dvec3 P0, Np, V;     // its first corner, Newell's normal (times orient), and E - P0
+  double Np_dot_V;
+  double orient;       // -1 where Np was turned around (a mirrored object, or front faces ccw)
+  bool visible;
+};
+struct CullWitness {
+  explicit CullWitness(const TraceFilter& f) : filter(f) {}
+  const TraceFilter& filter;  // which polygons to witness
+  std::vector<CullFacing> polygons;
+};
+
 // Clip (E10-E13): one entry per polygon the trace shows, in the order the stage met them.
 struct ClipCrossing {  // E13: one edge cut by one plane
   uint32_t from, to;   // the edge's inside and outside corner: indices into the polygon as it

@@ -32,7 +32,14 @@ void run_pipeline(const Scene& scene, const Plan& plan, Recorder& rec, RunResult
   StageOutputs& o = r.stages;
   o.world = timed(t[0], [&] { return world_stage(scene, plan, S(Stage::World), std::move(o.world)); });
   o.eye = timed(t[1], [&] { return eye_stage(scene, o.world, S(Stage::Eye), std::move(o.eye)); });
-  o.cull = timed(t[2], [&] { return cull_stage(scene, o.world, o.eye, S(Stage::Cull), std::move(o.cull)); });
+  o.cull = timed(t[2], [&] {
+    StageLog* log = S(Stage::Cull);
+    if (!log) return cull_stage(scene, o.world, o.eye, nullptr, std::move(o.cull));
+    CullWitness seen(log->filter());
+    CullOut out = cull_stage(scene, o.world, o.eye, &seen, std::move(o.cull));
+    record_cull(o.world, seen, *log);
+    return out;
+  });
   o.clip = timed(t[3], [&] {
     StageLog* log = S(Stage::Clip);
     if (!log) return clip_stage(scene, plan, o.world, o.eye, o.cull, nullptr, std::move(o.clip));

@@ -1,5 +1,6 @@
-// Assignment: backface culling (E9). Replace each TODO; keep the function's signature and the
-// trace record it writes (the grader compares your record with the reference's, field by field).
+// Assignment: backface culling (E9). Replace each TODO; keep the function's signature and what
+// it puts in the witness (pipeline/witness.h): the trace's records are written from it, and the
+// grader compares them with the reference's, field by field.
 // Build it in your kit, where this file is cull.cpp at the top:
 //   cmake -S . -B build && cmake --build build && ./grade.sh run
 // See lessons/assignments/cull/README.md for what is graded.
@@ -12,7 +13,8 @@ namespace pt {
 
 // The last argument is this stage's output of the previous run, handed back so that its buffers
 // can be refilled (the reference does, to save allocating them anew each frame). You may ignore it.
-CullOut cull_stage(const Scene& scene, const WorldOut& world, const EyeOut& eye, StageLog* log, CullOut /*reuse*/) {
+// `witness` is null unless the run is traced: then each polygon the trace shows gets an entry.
+CullOut cull_stage(const Scene& scene, const WorldOut& world, const EyeOut& eye, CullWitness* witness, CullOut /*reuse*/) {
   const Topology& t = world.topology;
   CullOut out;
   out.visible.reserve(t.polygons());
@@ -21,8 +23,7 @@ CullOut cull_stage(const Scene& scene, const WorldOut& world, const EyeOut& eye,
     const Object& obj = scene.objects[t.object[id]];
     if (!obj.cull) {
       out.visible.push_back(id);
-      if (log && log->polygon(id))
-        log->add({{"polygon", id}, {"object", t.object[id]}, {"face", t.face[id]}, {"verdict", "kept"}, {"why", "culling is off for this object"}});
+      if (witness && witness->filter.polygon(id)) witness->polygons.push_back({id, true, dvec3(0.0), dvec3(0.0), dvec3(0.0), 0.0, 0.0, true});
       continue;
     }
     p.clear();  // the polygon's corners in eye space, in order
@@ -38,15 +39,8 @@ CullOut cull_stage(const Scene& scene, const WorldOut& world, const EyeOut& eye,
     // TODO (E9): visible iff Np . V > 0. The starter keeps everything.
     const bool visible = true;
     if (visible) out.visible.push_back(id);
-    if (log && log->polygon(id)) {
-      ojson rec = {{"polygon", id}, {"object", t.object[id]}, {"face", t.face[id]}, {"eq", "E9"},
-                   {"P0", arr(p[0])}, {"Np", arr(Np)}, {"V", arr(V)}, {"Np_dot_V", d},
-                   {"verdict", visible ? "visible" : "culled"}};
-      if (orient < 0) rec["orientation"] = -1;
-      log->add(rec);
-    }
+    if (witness && witness->filter.polygon(id)) witness->polygons.push_back({id, false, p[0], Np, V, d, orient, visible});
   }
-  if (log) log->set("eq", ojson::array({"E9"}));
   return out;
 }
 
