@@ -93,7 +93,7 @@ inline std::string numbers(std::initializer_list<double> v) {
 
 inline void check_stages(const pt::Scene& scene, const pt::Plan& plan) {
   const pt::WorldOut world = pt::world_stage(scene, plan, nullptr);
-  const pt::EyeOut eye = pt::eye_stage(scene, world, nullptr);
+  const pt::EyeOut eye = pt::eye_stage(scene, world);
   const pt::CullOut cull = pt::cull_stage(scene, world, eye, nullptr);
   const pt::ClipOut clip = pt::clip_stage(scene, plan, world, eye, cull, nullptr);
   for (size_t k = 0; k < clip.size(); ++k)
@@ -103,7 +103,7 @@ inline void check_stages(const pt::Scene& scene, const pt::Plan& plan) {
         finding("the clip stage emitted the vertex " + numbers({p.x, p.y, p.z, p.w}) + " for polygon " +
                 std::to_string(clip.ids[k]) + " (expected finite, w > 0)");
     }
-  const pt::ScreenOut screen = pt::screen_stage(scene, clip, nullptr);
+  const pt::ScreenOut screen = pt::screen_stage(scene, clip);
   for (size_t k = 0; k < screen.size(); ++k)
     for (uint32_t i = screen.offsets[k]; i < screen.offsets[k + 1]; ++i) {
       const pt::ScreenVertex& v = screen.vertices[i];

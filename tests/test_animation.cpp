@@ -401,7 +401,7 @@ ClipAt clip_at(const Scene& scene, int f, uint32_t id, uint32_t object) {
   const Scene at = scene_at_frame(scene, f);
   const Plan plan = make_plan(at);
   const WorldOut world = world_stage(at, plan, nullptr);
-  const EyeOut eye = eye_stage(at, world, nullptr);
+  const EyeOut eye = eye_stage(at, world);
   const CullOut cull = cull_stage(at, world, eye, nullptr);
   TraceFilter filter;
   StageLog log(Stage::Clip, filter, "unused-trace-dir");

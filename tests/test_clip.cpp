@@ -24,7 +24,7 @@ std::vector<uint32_t> visible_faces(const std::string& json) {
   const Scene s = parse_scene(json, "test.json", ".");
   const Plan plan = make_plan(s);
   const WorldOut world = world_stage(s, plan, nullptr);
-  const EyeOut eye = eye_stage(s, world, nullptr);
+  const EyeOut eye = eye_stage(s, world);
   return cull_stage(s, world, eye, nullptr).visible;
 }
 
@@ -373,7 +373,7 @@ TEST_CASE("E13: a polygon with a vertex behind the eye (w < 0) is clipped to w >
   // No vertex appears twice in a row.
   for (size_t i = 0; i < got.size(); ++i) CHECK_FALSE(near(got[i], got[(i + 1) % got.size()]));
   // After the divide every vertex lands inside the image (no wrap-around through w < 0).
-  const ScreenOut s = screen_stage(clip_scene(), r.out, nullptr);
+  const ScreenOut s = screen_stage(clip_scene(), r.out);
   for (const ScreenVertex& v : s.vertices) {
     CHECK(v.x >= -1e-9);
     CHECK(v.x <= 8 + 1e-9);

@@ -60,10 +60,10 @@ DepthRun run_scene(const std::string& json) {
   const Plan plan = make_plan(s);
   REQUIRE(plan.depth_test);
   const WorldOut world = world_stage(s, plan, nullptr);
-  const EyeOut eye = eye_stage(s, world, nullptr);
+  const EyeOut eye = eye_stage(s, world);
   const CullOut cull = cull_stage(s, world, eye, nullptr);
   const ClipOut clip = clip_stage(s, plan, world, eye, cull, nullptr);
-  const ScreenOut screen = screen_stage(s, clip, nullptr);
+  const ScreenOut screen = screen_stage(s, clip);
   DepthRun r;
   r.raster = raster_stage(s, screen, nullptr);
   r.depth = depth_stage(s, plan, screen, r.raster, nullptr);

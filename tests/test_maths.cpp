@@ -145,7 +145,7 @@ TEST_CASE("E14 E15: screen_stage divides by w and maps to pixel coordinates, row
   ClipOut clip;
   clip.vertices = {{dvec4(1, -0.5, 1.5, 2)}, {dvec4(-2, 2, 0, 2)}, {dvec4(0, 0, 4, 4)}};
   clip.close(7);
-  const ScreenOut out = screen_stage(s, clip, nullptr);
+  const ScreenOut out = screen_stage(s, clip);
   REQUIRE(out.vertices.size() == 3);
   CHECK(out.ids == std::vector<uint32_t>{7});
   // (1, -0.5, 1.5, 2): xs = 0.5, ys = -0.25, zs = 0.75; px = 1.5/2*8 = 6, py = 1.25/2*4 = 2.5.

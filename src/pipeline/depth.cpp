@@ -1,6 +1,6 @@
 // Step 7: hidden surface removal with the z-buffer (E18, E19).
+// A traced run fills a DepthWitness; records/depth.cpp turns it into the records.
 #include <algorithm>
-#include <cstdio>
 
 #include "base/parallel.h"
 #include "pipeline/stages.h"
@@ -30,10 +30,10 @@ struct DepthQuantizer {
 };
 
 // E19 along span si: each pixel's fragment against the z-buffer. With `frags`, the fragments
-// inside the trace's window are listed there. Returns how many fragments were kept.
+// inside the filter's window are listed there. Returns how many fragments were kept.
 // Inlined by force into both loops, traced and untraced (see cull.cpp's facing).
 [[gnu::always_inline]] inline uint32_t test_span(const Span& s, uint32_t si, bool test, const DepthQuantizer& quantize, DepthOut& d,
-                   const StageLog* window, ojson* frags) {
+                   const TraceFilter* filter, std::vector<DepthFragment>* frags) {
   float* Z = &d.z[size_t(s.y) * d.width];
   int32_t* owner = &d.owner[size_t(s.y) * d.width];
   const SpanDepth depth(s);
@@ -43,7 +43,7 @@ struct DepthQuantizer {
     // E19: strictly nearer wins, ties keep the first. Without the test, z < 1 still holds
     // back a polygon on the far plane, as the cleared buffer would.
     const bool keep = z < (test ? Z[i] : 1.0f);
-    if (frags && window->pixel(i, s.y)) frags->push_back({{"pixel", {i, s.y}}, {"z", z}, {"Z_before", Z[i]}, {"kept", keep}});
+    if (frags && filter->pixel(i, s.y)) frags->push_back({i, s.y, z, Z[i], keep});
     if (keep) Z[i] = z, owner[i] = int32_t(si), ++kept;
   }
   return kept;
@@ -66,50 +66,31 @@ void test_all(const RasterOut& raster, bool test, const DepthQuantizer& quantize
 }  // namespace
 
 DepthOut depth_stage(const Scene& scene, const Plan& plan, const ScreenOut& screen, const RasterOut& raster,
-                     StageLog* log, DepthOut d) {
-  if constexpr (!kTracing) log = nullptr;  // tracing compiled out: the traced branches below go too
+                     DepthWitness* witness, DepthOut d) {
+  if constexpr (!kTracing) witness = nullptr;  // tracing compiled out: the traced branches below go too
   d.width = scene.width, d.height = scene.height;
   const bool test = plan.depth_test;
   const DepthQuantizer quantize(scene.depth_format);
-  if (!log) {
+  if (!witness) {
     d.z.resize(size_t(d.width) * d.height), d.owner.resize(d.z.size());
     test_all(raster, test, quantize, d);
     return d;
   }
   d.z.assign(size_t(d.width) * d.height, 1.0f);  // E19: start at the far plane
   d.owner.assign(d.z.size(), -1);
-  double zlo = 1.0, zhi = 0.0;  // one grey scale for every snapshot, from all spans' ends
-  log->set("eq", test ? ojson::array({"E18", "E19"}) : ojson::array({"E18"}));
-  log->set("depth_test", test);
-  log->set("format", to_string(scene.depth_format));
-  for (const Span& s : raster.spans) zlo = std::min({zlo, s.za, s.zb}), zhi = std::max({zhi, s.za, s.zb});
-  log->set("grey_scale", {{"white", zlo}, {"dark", zhi}, {"black", "empty (z = 1)"}});
-  const int every = log->filter().snapshot_every;
+  const TraceFilter& f = witness->filter;
   for (uint32_t k = 0; k < screen.size(); ++k) {
-    const uint32_t id = screen.ids[k];
-    const bool traced = log->polygon(id);
-    uint32_t fragments = 0, kept = 0;
-    const bool window = traced && log->filter().window.has_value();
-    ojson frags;  // null (no allocation) unless a window is traced
+    DepthPolygon p(screen.ids[k]);
+    const bool traced = f.polygon(p.id), window = traced && f.window.has_value();
     for (uint32_t si : raster.spans_of(k)) {
       const Span& s = raster.spans[si];
-      fragments += uint32_t(s.last - s.first + 1);
-      kept += test_span(s, si, test, quantize, d, log, window ? &frags : nullptr);
+      p.fragments += uint32_t(s.last - s.first + 1);
+      p.kept += test_span(s, si, test, quantize, d, &f, window ? &p.window : nullptr);
     }
     if (!traced) continue;
-    ojson rec = {{"polygon", id}, {"eq", test ? "E19" : "E18"}, {"fragments", fragments}, {"kept", kept}, {"rejected", fragments - kept}};
-    if (window) {
-      log->count(frags.size());
-      rec["window_fragments"] = frags.is_null() ? ojson::array() : frags;
-    }
-    if (every > 0 && (k + 1) % every == 0 && k + 1 < screen.size()) {
-      char name[40];
-      std::snprintf(name, sizeof name, "after-polygon-%04u", id);
-      rec["snapshot"] = log->depth_snapshot(name, d.width, d.height, d.z, zlo, zhi);
-    }
-    log->add(rec);
+    if (witness->after_polygon) p.snapshot = witness->after_polygon(k, d.z);
+    witness->polygons.push_back(std::move(p));
   }
-  log->set("final", log->depth_snapshot("final", d.width, d.height, d.z, zlo, zhi));
   return d;
 }
 

@@ -16,16 +16,17 @@ std::vector<bool> traced_vertices(const Topology& topology, const StageLog& log)
 
 
 WorldOut world_stage(const Scene& scene, const Plan& plan, StageLog* log, WorldOut reuse = {});  // E1-E5, E7, E8
-EyeOut eye_stage(const Scene& scene, const WorldOut& world, StageLog* log, EyeOut reuse = {});     // E6
-// Traced, the cull and clip stages fill `witness` (null: untraced); records/ writes their records.
+// The eye and screen stages need no witness: their records are made from their outputs.
+EyeOut eye_stage(const Scene& scene, const WorldOut& world, EyeOut reuse = {});                  // E6
+// Traced, the cull, clip and depth stages fill `witness` (null: untraced); records/ writes their records.
 CullOut cull_stage(const Scene& scene, const WorldOut& world, const EyeOut& eye, CullWitness* witness,
                    CullOut reuse = {});                                                             // E9
 ClipOut clip_stage(const Scene& scene, const Plan& plan, const WorldOut& world, const EyeOut& eye,
                    const CullOut& cull, ClipWitness* witness, ClipOut reuse = {});                  // E10-E13
-ScreenOut screen_stage(const Scene& scene, const ClipOut& clip, StageLog* log, ScreenOut reuse = {});  // E14, E15
+ScreenOut screen_stage(const Scene& scene, const ClipOut& clip, ScreenOut reuse = {});           // E14, E15
 RasterOut raster_stage(const Scene& scene, const ScreenOut& screen, StageLog* log, RasterOut reuse = {});  // E16, E17
 DepthOut depth_stage(const Scene& scene, const Plan& plan, const ScreenOut& screen, const RasterOut& raster,
-                     StageLog* log, DepthOut reuse = {});                                           // E18, E19
+                     DepthWitness* witness, DepthOut reuse = {});                                   // E18, E19
 // The attributes of span `span` at the centre of pixel column i (E21; E26 when perspective):
 // raster.layout.count values into v (room for raster.stride).
 void interpolate_at(const RasterOut& raster, uint32_t span, int32_t i, double* v);

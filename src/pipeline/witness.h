@@ -4,6 +4,8 @@
 // hands none, and the stage does no work for the trace.
 #pragma once
 #include <cstdint>
+#include <functional>
+#include <string>
 #include <vector>
 
 #include "base/vec.h"
@@ -56,6 +58,28 @@ struct ClipWitness {
   const TraceFilter& filter;  // which polygons to witness
   dmat4 P{1.0};               // E10's projection, as the stage built it
   std::vector<ClipPolygon> polygons;
+};
+
+// Depth (E18, E19): one entry per polygon the trace shows, in draw order.
+struct DepthFragment {  // E19 at one pixel inside the trace's window
+  int32_t i, j;
+  float z, Z_before;    // the fragment's depth and the z-buffer's before it
+  bool kept;
+};
+struct DepthPolygon {
+  explicit DepthPolygon(uint32_t polygon) : id(polygon) {}
+  uint32_t id;
+  uint32_t fragments = 0, kept = 0;
+  std::vector<DepthFragment> window;  // only when the trace has a window
+  std::string snapshot;               // the z-buffer picture taken after it, if any
+};
+struct DepthWitness {
+  explicit DepthWitness(const TraceFilter& f) : filter(f) {}
+  const TraceFilter& filter;  // which polygons and pixels to witness
+  // Called after each polygon shown, the k-th drawn, with the z-buffer as it is then: it may
+  // take a picture and returns its name ("" if none). Unset: none.
+  std::function<std::string(size_t k, const std::vector<float>& z)> after_polygon;
+  std::vector<DepthPolygon> polygons;
 };
 
 }  // namespace pt

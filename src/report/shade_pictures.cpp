@@ -46,7 +46,7 @@ RasterOut carry_terms(const Context& c) {
   }
   Plan plan = c.plan;
   plan.attributes = layout;
-  const ScreenOut screen = screen_stage(c.scene, clip_stage(c.scene, plan, w, c.s.eye, c.s.cull, nullptr), nullptr);
+  const ScreenOut screen = screen_stage(c.scene, clip_stage(c.scene, plan, w, c.s.eye, c.s.cull, nullptr));
   RasterOut r = raster_stage(c.scene, screen, nullptr);
   if (r.spans.size() != c.s.raster.spans.size()) throw std::logic_error("pictures: carried spans differ from the frame's; this is a bug in pipetrace");
   return r;

@@ -31,7 +31,11 @@ void run_pipeline(const Scene& scene, const Plan& plan, Recorder& rec, RunResult
   auto S = [&](Stage s) { return rec.stage(s); };
   StageOutputs& o = r.stages;
   o.world = timed(t[0], [&] { return world_stage(scene, plan, S(Stage::World), std::move(o.world)); });
-  o.eye = timed(t[1], [&] { return eye_stage(scene, o.world, S(Stage::Eye), std::move(o.eye)); });
+  o.eye = timed(t[1], [&] {
+    EyeOut out = eye_stage(scene, o.world, std::move(o.eye));
+    if (StageLog* log = S(Stage::Eye)) record_eye(scene, o.world, out, *log);
+    return out;
+  });
   o.cull = timed(t[2], [&] {
     StageLog* log = S(Stage::Cull);
     if (!log) return cull_stage(scene, o.world, o.eye, nullptr, std::move(o.cull));
@@ -48,9 +52,21 @@ void run_pipeline(const Scene& scene, const Plan& plan, Recorder& rec, RunResult
     record_clip(plan, o.world, o.eye, seen, *log);
     return out;
   });
-  o.screen = timed(t[4], [&] { return screen_stage(scene, o.clip, S(Stage::Screen), std::move(o.screen)); });
+  o.screen = timed(t[4], [&] {
+    ScreenOut out = screen_stage(scene, o.clip, std::move(o.screen));
+    if (StageLog* log = S(Stage::Screen)) record_screen(scene, o.clip, out, *log);
+    return out;
+  });
   o.raster = timed(t[5], [&] { return raster_stage(scene, o.screen, S(Stage::Raster), std::move(o.raster)); });
-  o.depth = timed(t[6], [&] { return depth_stage(scene, plan, o.screen, o.raster, S(Stage::Depth), std::move(o.depth)); });
+  o.depth = timed(t[6], [&] {
+    StageLog* log = S(Stage::Depth);
+    if (!log) return depth_stage(scene, plan, o.screen, o.raster, nullptr, std::move(o.depth));
+    DepthWitness seen(log->filter());
+    watch_depth(scene, o.screen, o.raster, *log, seen);
+    DepthOut out = depth_stage(scene, plan, o.screen, o.raster, &seen, std::move(o.depth));
+    record_depth(scene, plan, o.raster, out, seen, *log);
+    return out;
+  });
   r.frame = timed(t[7], [&] { return shade_stage(scene, plan, o.world, o.screen, o.raster, o.depth, S(Stage::Shade), std::move(r.frame)); });
   // Not a lecture step: with several samples per pixel, average them into the image.
   if (scene.sample_side() > 1) r.image = resolve(r.frame, scene.sample_side());

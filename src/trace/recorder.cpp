@@ -143,18 +143,6 @@ class SnapshotWriter {
   std::vector<std::thread> workers_;
 };
 
-bool StageLog::pixel(int i, int j) const {
-  if (!filter_.window) return true;
-  const auto& w = *filter_.window;
-  return i >= w[0] && i < w[2] && j >= w[1] && j < w[3];
-}
-
-bool StageLog::window_overlaps(int x0, int x1, int j) const {
-  if (!filter_.window) return true;
-  const auto& w = *filter_.window;
-  return j >= w[1] && j < w[3] && x1 >= w[0] && x0 < w[2];
-}
-
 std::string StageLog::json_name() const {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%02d-%s", int(stage_) + 1, stage_name(stage_));
@@ -173,7 +161,7 @@ void StageLog::add(ojson record) {
   records_.push_back(std::move(record));
 }
 
-ojson StageLog::depth_snapshot(const std::string& name, int w, int h, const std::vector<float>& z, double zlo, double zhi) {
+std::string StageLog::depth_snapshot(const std::string& name, int w, int h, const std::vector<float>& z, double zlo, double zhi) {
   // Limited by pixels written, not files: a big image fills the disk with few snapshots.
   pixels_ += size_t(w) * h;
   if (files_.size() >= kMaxSnapshots || pixels_ > kMaxSnapshotPixels)
@@ -189,7 +177,7 @@ ojson StageLog::depth_snapshot(const std::string& name, int w, int h, const std:
     write_depth_png(dir_ + "/" + rel + ".png", w, h, z, zlo, zhi);
   }
   files_.push_back(rel);
-  return {{"exr", rel + ".exr"}, {"png", rel + ".png"}};
+  return rel;
 }
 
 ojson StageLog::to_json() const {

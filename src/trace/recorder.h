@@ -28,18 +28,18 @@ class StageLog {
   StageLog(Stage s, const TraceFilter& f, std::string dir, SnapshotWriter* writer = nullptr)
       : stage_(s), filter_(f), dir_(std::move(dir)), writer_(writer) {}
   bool polygon(uint32_t id) const { return filter_.polygon(id); }
-  bool pixel(int i, int j) const;
-  bool window_overlaps(int x0, int x1, int j) const;  // does [x0, x1] on row j meet the window
+  bool pixel(int i, int j) const { return filter_.pixel(i, j); }
+  bool window_overlaps(int x0, int x1, int j) const { return filter_.window_overlaps(x0, x1, j); }
   const TraceFilter& filter() const { return filter_; }
 
   void set(const std::string& key, ojson value) { header_[key] = std::move(value); }
   void add(ojson record);
   void count(size_t n);  // n more entries nested in a record (e.g. fragments): they count too
   // A picture of the z-buffer beside this stage's JSON, as EXR (raw depths) and PNG (grey:
-  // zlo white, zhi dark, empty black); returns the two paths relative to the trace folder.
-  // The files are written from a copy of z, perhaps on another thread, by the time
-  // Recorder::write_stages returns.
-  ojson depth_snapshot(const std::string& name, int w, int h, const std::vector<float>& z, double zlo, double zhi);
+  // zlo white, zhi dark, empty black); returns their path relative to the trace folder, without
+  // the .exr and .png (snapshot_json names both). The files are written from a copy of z,
+  // perhaps on another thread, by the time Recorder::write_stages returns.
+  std::string depth_snapshot(const std::string& name, int w, int h, const std::vector<float>& z, double zlo, double zhi);
 
   Stage stage() const { return stage_; }
   ojson to_json() const;
@@ -79,6 +79,9 @@ class Recorder {
   std::unique_ptr<SnapshotWriter> snapshots_;
   std::vector<StageLog> logs_;
 };
+
+// The two files of a depth snapshot, {"exr": ..., "png": ...}, from the path depth_snapshot returned.
+inline ojson snapshot_json(const std::string& rel) { return {{"exr", rel + ".exr"}, {"png", rel + ".png"}}; }
 
 // Writes JSON deterministically: keys in insertion order, a final newline; one record per line
 // unless `pretty` (indented, for the manifest). Refuses NaN and infinity (nlohmann would write

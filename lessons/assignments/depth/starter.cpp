@@ -1,13 +1,12 @@
-// Assignment: the z-buffer (E18, E19). Replace each TODO; keep the function's signature and the
-// trace records it writes (the grader compares your records with the reference's, field by
-// field). Build it in your kit,
+// Assignment: the z-buffer (E18, E19). Replace each TODO; keep the function's signature and what
+// it puts in the witness (pipeline/witness.h): the trace's records are written from it, and the
+// grader compares them with the reference's, field by field. Build it in your kit,
 // where this file is depth.cpp at the top: cmake -S . -B build && cmake --build build && ./grade.sh run
 // See lessons/assignments/depth/README.md for what is graded.
 //
 // As it is, this starter gives each span one depth (its left end's) and keeps every fragment,
 // so whatever is drawn last is in front.
 #include <algorithm>
-#include <cstdio>
 
 #include "pipeline/stages.h"
 
@@ -42,29 +41,19 @@ struct DepthQuantizer {
 
 // The last argument is this stage's output of the previous run, handed back so that its buffers
 // can be refilled (the reference does, to save allocating them anew each frame). You may ignore it.
+// `witness` is null unless the run is traced: then each polygon the trace shows gets an entry.
 DepthOut depth_stage(const Scene& scene, const Plan& plan, const ScreenOut& screen, const RasterOut& raster,
-                     StageLog* log, DepthOut /*reuse*/) {
+                     DepthWitness* witness, DepthOut /*reuse*/) {
   DepthOut d;
   d.width = scene.width, d.height = scene.height;
   d.z.assign(size_t(d.width) * d.height, 1.0f);  // E19: start at the far plane (given)
   d.owner.assign(d.z.size(), -1);
   const bool test = plan.depth_test;
   const DepthQuantizer quantize(scene.depth_format);
-  double zlo = 1.0, zhi = 0.0;  // one grey scale for every snapshot, from all spans' ends
-  if (log) {
-    log->set("eq", test ? ojson::array({"E18", "E19"}) : ojson::array({"E18"}));
-    log->set("depth_test", test);
-    log->set("format", to_string(scene.depth_format));
-    for (const Span& s : raster.spans) zlo = std::min({zlo, s.za, s.zb}), zhi = std::max({zhi, s.za, s.zb});
-    log->set("grey_scale", {{"white", zlo}, {"dark", zhi}, {"black", "empty (z = 1)"}});
-  }
-  const int every = log ? log->filter().snapshot_every : 0;
   for (uint32_t k = 0; k < screen.size(); ++k) {
-    const uint32_t id = screen.ids[k];
-    const bool traced = log && log->polygon(id);
-    uint32_t fragments = 0, kept = 0;
-    const bool window = traced && log->filter().window.has_value();
-    ojson frags;  // null (no allocation) unless a window is traced
+    DepthPolygon p(screen.ids[k]);  // what the witness notes of this polygon
+    const bool traced = witness && witness->filter.polygon(p.id);
+    const bool window = traced && witness->filter.window.has_value();
     for (uint32_t si : raster.spans_of(k)) {
       const Span& s = raster.spans[si];
       float* Z = &d.z[size_t(s.y) * d.width];
@@ -77,26 +66,15 @@ DepthOut depth_stage(const Scene& scene, const Plan& plan, const ScreenOut& scre
         // starter keeps every fragment: the polygon drawn last wins (the painter's algorithm).
         const bool keep = true;
         (void)test;
-        if (window && log->pixel(i, s.y))
-          frags.push_back({{"pixel", {i, s.y}}, {"z", z}, {"Z_before", Z[i]}, {"kept", keep}});
-        ++fragments;
-        if (keep) Z[i] = z, owner[i] = int32_t(si), ++kept;
+        if (window && witness->filter.pixel(i, s.y)) p.window.push_back({i, s.y, z, Z[i], keep});
+        ++p.fragments;
+        if (keep) Z[i] = z, owner[i] = int32_t(si), ++p.kept;
       }
     }
     if (!traced) continue;
-    ojson rec = {{"polygon", id}, {"eq", test ? "E19" : "E18"}, {"fragments", fragments}, {"kept", kept}, {"rejected", fragments - kept}};
-    if (window) {
-      log->count(frags.size());
-      rec["window_fragments"] = frags.is_null() ? ojson::array() : frags;
-    }
-    if (every > 0 && (k + 1) % every == 0 && k + 1 < screen.size()) {
-      char name[40];
-      std::snprintf(name, sizeof name, "after-polygon-%04u", id);
-      rec["snapshot"] = log->depth_snapshot(name, d.width, d.height, d.z, zlo, zhi);
-    }
-    log->add(rec);
+    if (witness->after_polygon) p.snapshot = witness->after_polygon(k, d.z);  // a picture of the z-buffer (given)
+    witness->polygons.push_back(std::move(p));
   }
-  if (log) log->set("final", log->depth_snapshot("final", d.width, d.height, d.z, zlo, zhi));
   return d;
 }
 
