@@ -60,6 +60,7 @@ add_library(pipetrace_core STATIC
   src/records/cull.cpp
   src/records/clip.cpp
   src/records/screen.cpp
+  src/records/raster.cpp
   src/records/depth.cpp
   src/run/pipeline.cpp
   src/report/eye_pictures.cpp

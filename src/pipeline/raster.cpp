@@ -9,6 +9,8 @@
 // float, double: the lecture's incremental form on the unsnapped vertices: x starts at the
 // edge's first scanline and x += dx/dy on each next one, in that precision. Rounding builds up
 // along long edges, and ties on pixel centres fall either way: the hard cases show where.
+//
+// A traced run fills a RasterWitness; records/raster.cpp turns it into the records.
 #include <algorithm>
 #include <cmath>
 #include <type_traits>
@@ -49,9 +51,8 @@ struct ExactEdge {
     const double ys = double(j * kSub + kHalf), y1 = double(ty), y2 = double(by);
     for (int k = 0; k < n; ++k) out[k] = (ta[k] * (ys - y2) + ba[k] * (y1 - ys)) / (y1 - y2);
   }
-  ojson json() const {
-    return {{"from", {double(tx) / kSub, double(ty) / kSub}}, {"to", {double(bx) / kSub, double(by) / kSub}},
-            {"x", x()}, {"x_num", num}, {"x_den", den() * kSub}};
+  RasterEdge note() const {
+    return {{double(tx) / kSub, double(ty) / kSub}, {double(bx) / kSub, double(by) / kSub}, x(), num, den() * kSub};
   }
 };
 
@@ -78,7 +79,7 @@ struct StepEdge {
     const double ys = double(j) + 0.5, y1 = double(ty), y2 = double(by);
     for (int k = 0; k < n; ++k) out[k] = (ta[k] * (ys - y2) + ba[k] * (y1 - ys)) / (y1 - y2);
   }
-  ojson json() const { return {{"from", {double(tx), double(ty)}}, {"to", {double(bx), double(by)}}, {"x", x()}}; }
+  RasterEdge note() const { return {{double(tx), double(ty)}, {double(bx), double(by)}, x()}; }
 };
 
 template <class N>
@@ -99,8 +100,6 @@ N area2(const std::vector<Corner<N>>& v) {
   return a;
 }
 
-const char* winding(double a2) { return a2 > 0 ? "cw" : a2 < 0 ? "ccw" : "zero area"; }
-
 // Clipping keeps 0 <= x <= W, 0 <= y <= H up to rounding; the clamp only guards it.
 double guard(double v, double hi) { return std::clamp(v, -1.0, hi + 1.0); }
 
@@ -109,8 +108,10 @@ struct ExactMode {
   using N = int64_t;
   using Edge = ExactEdge;
   static N coord(double p) { return int64_t(std::nearbyint(p * kSub)); }  // ties to even
-  static ojson corner_json(const Corner<N>& c) { return {c.x, c.y}; }
-  static constexpr const char* corners_key = "snapped";
+  static void note(const std::vector<Corner<N>>& v, N a2, RasterPolygon& p) {
+    for (const Corner<N>& c : v) p.snapped.push_back({c.x, c.y});
+    p.snapped_area2 = a2;
+  }
   static Edge edge(const Corner<N>& t, const Corner<N>& u, bool left) {
     return {t.x, t.y, u.x, u.y, t.z, u.z, left, ceil_div(t.y - kHalf, kSub), ceil_div(u.y - kHalf, kSub) - 1};
   }
@@ -121,8 +122,10 @@ struct StepMode {
   using N = T;
   using Edge = StepEdge<T>;
   static N coord(double p) { return T(p); }
-  static ojson corner_json(const Corner<N>& c) { return {double(c.x), double(c.y)}; }
-  static constexpr const char* corners_key = "vertices";
+  static void note(const std::vector<Corner<N>>& v, N a2, RasterPolygon& p) {
+    for (const Corner<N>& c : v) p.vertices.push_back({double(c.x), double(c.y)});
+    p.area2 = double(a2);
+  }
   static Edge edge(const Corner<N>& t, const Corner<N>& u, bool left) {
     const T dy = u.y - t.y;
     return {t.x, t.y, u.x, u.y, T(t.z), T(u.z), left, int64_t(std::ceil(t.y - T(0.5))),
@@ -132,11 +135,11 @@ struct StepMode {
 
 // The scanline loop (E16, E17): on each row, the last left edge and the first right edge.
 template <class Edge>
-void spans(std::vector<Edge>& edges, uint32_t k, uint32_t id, int W, int H, RasterOut& out, StageLog* log) {
+void spans(std::vector<Edge>& edges, uint32_t k, uint32_t id, int W, int H, RasterOut& out, RasterWitness* witness) {
   if (edges.empty()) return;
   int64_t j0 = INT64_MAX, j1 = INT64_MIN;
   for (const Edge& e : edges) j0 = std::min(j0, e.j0), j1 = std::max(j1, e.j1);
-  const bool traced = log && log->polygon(id);
+  const bool traced = witness && witness->filter.polygon(id);
   for (int64_t j = j0; j <= j1; ++j) {
     int64_t first = INT64_MIN, last = INT64_MAX;
     const Edge *le = nullptr, *re = nullptr;
@@ -158,18 +161,8 @@ void spans(std::vector<Edge>& edges, uint32_t k, uint32_t id, int W, int H, Rast
       le->values(j, n, ends), re->values(j, n, ends + n);
       out.attributes.insert(out.attributes.end(), ends, ends + 2 * n);
     }
-    if (traced && log->window_overlaps(s.first, s.last, s.y)) {
-      ojson rec = {{"polygon", id}, {"scanline", j}, {"y", double(j) + 0.5}, {"eq", "E16"},
-                   {"edges", {le->json(), re->json()}}, {"xstart", s.xa}, {"xend", s.xb},
-                   {"first", s.first}, {"last", s.last}, {"fill", "E17"}, {"z", {s.za, s.zb}}, {"eq_z", "E18"}};
-      if (n) {
-        const double* ends = &out.attributes[out.attributes.size() - 2 * n];
-        rec["eq_attributes"] = out.perspective ? ojson::array({"E20", "E26"}) : ojson::array({"E20"});  // E26: on a/w and 1/w
-        rec["at_xstart"] = out.layout.named(ends, out.perspective);
-        rec["at_xend"] = out.layout.named(ends + n, out.perspective);
-      }
-      log->add(rec);
-    }
+    if (traced && witness->filter.window_overlaps(s.first, s.last, s.y))
+      witness->spans.push_back({id, uint32_t(out.spans.size() - 1), {le->note(), re->note()}});
   }
 }
 
@@ -177,9 +170,9 @@ void spans(std::vector<Edge>& edges, uint32_t k, uint32_t id, int W, int H, Rast
 template <class Mode>
 class Rasterizer {
  public:
-  Rasterizer(const Scene& scene, RasterOut& out, StageLog* log) : scene_(scene), out_(out), log_(log) {}
+  Rasterizer(const Scene& scene, RasterOut& out, RasterWitness* witness) : scene_(scene), out_(out), witness_(witness) {}
 
-  void polygon(const ScreenOut& screen, uint32_t k, ojson* polys) {
+  void polygon(const ScreenOut& screen, uint32_t k) {
     v_.clear();
     for (uint32_t i : screen.corners(k)) {
       const ScreenVertex& s = screen.vertices[i];
@@ -188,12 +181,7 @@ class Rasterizer {
                     uint32_t(v_.size())});
     }
     const typename Mode::N a2 = area2(v_);
-    if (polys) {
-      ojson corners = ojson::array();
-      for (const auto& c : v_) corners.push_back(Mode::corner_json(c));
-      polys->push_back({{"polygon", screen.ids[k]}, {"eq", "E17"}, {Mode::corners_key, corners}, {"area2", a2},
-                        {"winding", winding(double(a2))}});
-    }
+    if (witness_ && witness_->filter.polygon(screen.ids[k])) Mode::note(v_, a2, witness_->polygons.emplace_back(screen.ids[k]));
     edges_.clear();
     if (a2 == 0 || !holds_a_centre()) return;  // no span can start: skip making its edges
     corner_values(screen, k);
@@ -208,7 +196,7 @@ class Rasterizer {
         edges_.back().ba = &values_[(down ? b : a).i * out_.stride];
       }
     }
-    spans(edges_, k, screen.ids[k], scene_.width, scene_.height, out_, log_);
+    spans(edges_, k, screen.ids[k], scene_.width, scene_.height, out_, witness_);
   }
 
  private:
@@ -241,7 +229,7 @@ class Rasterizer {
 
   const Scene& scene_;
   RasterOut& out_;
-  StageLog* log_;
+  RasterWitness* witness_;
   std::vector<Corner<typename Mode::N>> v_;
   std::vector<typename Mode::Edge> edges_;
   std::vector<double> values_;  // per corner, out_.stride values
@@ -250,10 +238,10 @@ class Rasterizer {
 // Polygons [b, e) of the screen list, their spans appended to `out`; out.offsets gets the end
 // of each polygon's spans.
 template <class Mode>
-void raster_range(const Scene& scene, const ScreenOut& screen, size_t b, size_t e, RasterOut& out, StageLog* log, ojson* polys) {
-  Rasterizer<Mode> r(scene, out, log);
+void raster_range(const Scene& scene, const ScreenOut& screen, size_t b, size_t e, RasterOut& out, RasterWitness* witness) {
+  Rasterizer<Mode> r(scene, out, witness);
   for (uint32_t k = uint32_t(b); k < e; ++k) {
-    r.polygon(screen, k, log && log->polygon(screen.ids[k]) ? polys : nullptr);
+    r.polygon(screen, k);
     out.offsets.push_back(uint32_t(out.spans.size()));
   }
 }
@@ -268,15 +256,16 @@ void start(const Scene& scene, const ScreenOut& screen, RasterOut& out) {
 
 // Polygons are independent until the z-buffer: split the list into ranges, rasterize each on
 // its own thread (the first straight into `out`, the others into out.pieces), then append the
-// pieces in order, so the spans come out exactly as one thread would have made them.
+// pieces in order, so the spans come out exactly as one thread would have made them. Traced, one
+// thread does it all, so that the witness's span indices are those of `out`.
 template <class Mode>
-void raster_all(const Scene& scene, const ScreenOut& screen, RasterOut& out, StageLog* log, ojson* polys) {
-  const Split parts = split(screen.size(), 2048, log != nullptr);
+void raster_all(const Scene& scene, const ScreenOut& screen, RasterOut& out, RasterWitness* witness) {
+  const Split parts = split(screen.size(), 2048, witness != nullptr);
   out.pieces.resize(parts.parts - 1);
   run_parts(parts, [&](int k, size_t b, size_t e) {
     RasterOut& into = k == 0 ? out : out.pieces[k - 1];
     if (k > 0) start(scene, screen, into);
-    raster_range<Mode>(scene, screen, b, e, into, log, polys);
+    raster_range<Mode>(scene, screen, b, e, into, witness);
   });
   for (const RasterOut& piece : out.pieces) {
     const uint32_t base = uint32_t(out.spans.size());
@@ -288,30 +277,15 @@ void raster_all(const Scene& scene, const ScreenOut& screen, RasterOut& out, Sta
 
 }  // namespace
 
-RasterOut raster_stage(const Scene& scene, const ScreenOut& screen, StageLog* log, RasterOut out) {
-  if constexpr (!kTracing) log = nullptr;  // tracing compiled out: the traced branches below go too
+RasterOut raster_stage(const Scene& scene, const ScreenOut& screen, RasterWitness* witness, RasterOut out) {
+  if constexpr (!kTracing) witness = nullptr;  // tracing compiled out: the traced branches below go too
   start(scene, screen, out);
   out.offsets.reserve(screen.size() + 1);
   out.offsets.push_back(0);
-  ojson polys = log ? ojson::array() : ojson();  // no allocation unless traced
   switch (scene.arithmetic) {
-    case Arithmetic::Exact: raster_all<ExactMode>(scene, screen, out, log, &polys); break;
-    case Arithmetic::Float: raster_all<StepMode<float>>(scene, screen, out, log, &polys); break;
-    case Arithmetic::Double: raster_all<StepMode<double>>(scene, screen, out, log, &polys); break;
-  }
-  if (log) {
-    log->set("eq", ojson::array({"E16", "E17"}));
-    if (scene.arithmetic == Arithmetic::Exact)
-      log->set("arithmetic", {{"mode", "exact"}, {"subpixel_bits", 8}, {"snap", "nearest 1/256 pixel, ties to even"},
-                              {"coverage", "64-bit integers: pixel i in span iff xstart <= i + 1/2 < xend"}});
-    else
-      log->set("arithmetic", {{"mode", to_string(scene.arithmetic)}, {"snap", "none"},
-                              {"coverage", "incremental: x += dx/dy per scanline, pixel i in span iff xstart <= i + 1/2 < xend"}});
-    log->set("polygons", polys);
-    if (out.stride)
-      log->set("attributes", {{"slots", out.layout.to_json()}, {"interpolation", to_string(scene.interpolation)},
-                              {"eq", out.perspective ? ojson::array({"E20", "E26"}) : ojson::array({"E20"})},
-                              {"along_edges", out.perspective ? "E20 applied to each value divided by w, and to 1/w" : "E20"}});
+    case Arithmetic::Exact: raster_all<ExactMode>(scene, screen, out, witness); break;
+    case Arithmetic::Float: raster_all<StepMode<float>>(scene, screen, out, witness); break;
+    case Arithmetic::Double: raster_all<StepMode<double>>(scene, screen, out, witness); break;
   }
   return out;
 }

@@ -18,13 +18,13 @@ std::vector<bool> traced_vertices(const Topology& topology, const StageLog& log)
 WorldOut world_stage(const Scene& scene, const Plan& plan, StageLog* log, WorldOut reuse = {});  // E1-E5, E7, E8
 // The eye and screen stages need no witness: their records are made from their outputs.
 EyeOut eye_stage(const Scene& scene, const WorldOut& world, EyeOut reuse = {});                  // E6
-// Traced, the cull, clip and depth stages fill `witness` (null: untraced); records/ writes their records.
+// Traced, the cull, clip, raster and depth stages fill `witness` (null: untraced); records/ writes their records.
 CullOut cull_stage(const Scene& scene, const WorldOut& world, const EyeOut& eye, CullWitness* witness,
                    CullOut reuse = {});                                                             // E9
 ClipOut clip_stage(const Scene& scene, const Plan& plan, const WorldOut& world, const EyeOut& eye,
                    const CullOut& cull, ClipWitness* witness, ClipOut reuse = {});                  // E10-E13
 ScreenOut screen_stage(const Scene& scene, const ClipOut& clip, ScreenOut reuse = {});           // E14, E15
-RasterOut raster_stage(const Scene& scene, const ScreenOut& screen, StageLog* log, RasterOut reuse = {});  // E16, E17
+RasterOut raster_stage(const Scene& scene, const ScreenOut& screen, RasterWitness* witness, RasterOut reuse = {});  // E16, E17
 DepthOut depth_stage(const Scene& scene, const Plan& plan, const ScreenOut& screen, const RasterOut& raster,
                      DepthWitness* witness, DepthOut reuse = {});                                   // E18, E19
 // The attributes of span `span` at the centre of pixel column i (E21; E26 when perspective):

@@ -3,6 +3,7 @@
 // witness and the stage's output into the stage's trace records afterwards. An untraced run
 // hands none, and the stage does no work for the trace.
 #pragma once
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -58,6 +59,32 @@ struct ClipWitness {
   const TraceFilter& filter;  // which polygons to witness
   dmat4 P{1.0};               // E10's projection, as the stage built it
   std::vector<ClipPolygon> polygons;
+};
+
+// Raster (E16, E17): the polygons the trace shows, and their spans inside its window.
+struct RasterPolygon {  // E17's corners and the winding their signed area gives
+  explicit RasterPolygon(uint32_t polygon) : id(polygon) {}
+  uint32_t id;
+  std::vector<std::array<int64_t, 2>> snapped;  // exact arithmetic: the corners in 1/256 pixel
+  std::vector<dvec2> vertices;                  // float, double: the corners as they are
+  int64_t snapped_area2 = 0;  // exact: twice the signed area, in (1/256 pixel)^2; > 0 clockwise
+  double area2 = 0;           // float, double: the same, in pixels^2
+};
+struct RasterEdge {  // E16: one edge on one scanline
+  dvec2 from, to;    // its top and bottom corner, in pixels
+  double x;          // where it crosses the scanline's centre
+  int64_t x_num = 0, x_den = 0;  // exact arithmetic: x = x_num / x_den, both in 1/256 pixel
+};
+struct RasterSpan {
+  uint32_t id;    // the source polygon
+  uint32_t span;  // its index in RasterOut::spans
+  std::vector<RasterEdge> edges;  // the left edge and the right edge that bound it
+};
+struct RasterWitness {
+  explicit RasterWitness(const TraceFilter& f) : filter(f) {}
+  const TraceFilter& filter;  // which polygons and pixels to witness
+  std::vector<RasterPolygon> polygons;
+  std::vector<RasterSpan> spans;
 };
 
 // Depth (E18, E19): one entry per polygon the trace shows, in draw order.

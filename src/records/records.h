@@ -16,6 +16,9 @@ void record_cull(const WorldOut& world, const CullWitness& witness, StageLog& lo
 void record_clip(const Plan& plan, const WorldOut& world, const EyeOut& eye, const ClipWitness& witness, StageLog& log);
 // 05-screen.json: each traced polygon's corners in clip, NDC (E14) and pixel (E15) coordinates.
 void record_screen(const Scene& scene, const ClipOut& clip, const ScreenOut& screen, StageLog& log);
+// 06-raster.json: each traced polygon's corners as E17 sees them, and each of its spans inside
+// the window (E16's edges on that scanline, the span's pixels, and its ends' depth and values).
+void record_raster(const Scene& scene, const RasterOut& raster, const RasterWitness& witness, StageLog& log);
 // 07-depth.json. The z-buffer pictures after every few polygons (--snapshot-every) are taken while
 // the stage runs: watch_depth sets the witness's hook that takes them. record_depth writes each
 // polygon's fragments, kept and rejected (E19), the window's fragments, and the final z-buffer.

@@ -57,7 +57,14 @@ void run_pipeline(const Scene& scene, const Plan& plan, Recorder& rec, RunResult
     if (StageLog* log = S(Stage::Screen)) record_screen(scene, o.clip, out, *log);
     return out;
   });
-  o.raster = timed(t[5], [&] { return raster_stage(scene, o.screen, S(Stage::Raster), std::move(o.raster)); });
+  o.raster = timed(t[5], [&] {
+    StageLog* log = S(Stage::Raster);
+    if (!log) return raster_stage(scene, o.screen, nullptr, std::move(o.raster));
+    RasterWitness seen(log->filter());
+    RasterOut out = raster_stage(scene, o.screen, &seen, std::move(o.raster));
+    record_raster(scene, out, seen, *log);
+    return out;
+  });
   o.depth = timed(t[6], [&] {
     StageLog* log = S(Stage::Depth);
     if (!log) return depth_stage(scene, plan, o.screen, o.raster, nullptr, std::move(o.depth));

@@ -1,6 +1,7 @@
 // Assignment: scanline rasterization and the fill rule (E16, E17, E18, E20). Replace each TODO;
-// keep the function's signature and the trace records it writes (the grader compares your
-// records with the reference's, field by field). Build it in your kit,
+// keep the function's signature and what it puts in the witness (pipeline/witness.h): the
+// trace's records are written from it and from the spans you return, and the grader compares
+// them with the reference's, field by field. Build it in your kit,
 // where this file is raster.cpp at the top: cmake -S . -B build && cmake --build build && ./grade.sh run
 // See lessons/assignments/raster/README.md for what is graded.
 //
@@ -32,14 +33,15 @@ struct Corner {
 
 // The last argument is this stage's output of the previous run, handed back so that its buffers
 // can be refilled (the reference does, to save allocating them anew each frame). You may ignore it.
-RasterOut raster_stage(const Scene& scene, const ScreenOut& screen, StageLog* log, RasterOut /*reuse*/) {
+// `witness` is null unless the run is traced: then each polygon the trace shows gets an entry,
+// and each of its spans inside the trace's window.
+RasterOut raster_stage(const Scene& scene, const ScreenOut& screen, RasterWitness* witness, RasterOut /*reuse*/) {
   RasterOut out;
   out.layout = screen.layout;
   out.perspective = screen.layout.count > 0 && scene.interpolation == Interpolation::Perspective;
   out.stride = screen.layout.count + (out.perspective ? 1 : 0);  // with E26, the values over w, then 1/w
   out.offsets.push_back(0);
   const int n = out.stride;
-  ojson polys = ojson::array();
   std::vector<Corner> v;
   std::vector<double> values;  // per corner, n values: the attributes (divided by w and then 1/w for E26)
   for (uint32_t k = 0; k < screen.size(); ++k) {
@@ -65,12 +67,11 @@ RasterOut raster_stage(const Scene& scene, const ScreenOut& screen, StageLog* lo
     // Twice the signed area, in 1/256 pixel squared (y down): positive is clockwise on screen.
     int64_t area2 = 0;
     for (size_t i = 0; i < v.size(); ++i) area2 += v[i].x * v[(i + 1) % v.size()].y - v[(i + 1) % v.size()].x * v[i].y;
-    const bool traced = log && log->polygon(id);
+    const bool traced = witness && witness->filter.polygon(id);
     if (traced) {
-      ojson corners = ojson::array();
-      for (const Corner& c : v) corners.push_back({c.x, c.y});
-      polys.push_back({{"polygon", id}, {"eq", "E17"}, {"snapped", corners}, {"area2", area2},
-                       {"winding", area2 > 0 ? "cw" : area2 < 0 ? "ccw" : "zero area"}});
+      RasterPolygon& p = witness->polygons.emplace_back(id);
+      for (const Corner& c : v) p.snapped.push_back({c.x, c.y});
+      p.snapped_area2 = area2;
     }
     // TODO (E16, E17): the polygon's edges (a horizontal one owns no scanline); on each scanline
     // j whose centre y = j + 1/2 an edge owns (y1 <= y < y2), its x by E16, exactly as the fraction
@@ -92,31 +93,13 @@ RasterOut raster_stage(const Scene& scene, const ScreenOut& screen, StageLog* lo
         out.attributes.insert(out.attributes.end(), values.begin(), values.begin() + n);
         out.attributes.insert(out.attributes.end(), values.begin(), values.begin() + n);
       }
-      if (traced && log->window_overlaps(s.first, s.last, s.y)) {
-        // Each edge as {"from": [x, y], "to": [x, y] (in pixels), "x": x, "x_num": ..., "x_den": ...}.
-        ojson rec = {{"polygon", id}, {"scanline", j}, {"y", double(j) + 0.5}, {"eq", "E16"}, {"edges", ojson::array()},
-                     {"xstart", s.xa}, {"xend", s.xb}, {"first", s.first}, {"last", s.last}, {"fill", "E17"},
-                     {"z", {s.za, s.zb}}, {"eq_z", "E18"}};
-        if (n) {
-          const double* ends = &out.attributes[out.attributes.size() - 2 * size_t(n)];
-          rec["eq_attributes"] = out.perspective ? ojson::array({"E20", "E26"}) : ojson::array({"E20"});
-          rec["at_xstart"] = out.layout.named(ends, out.perspective);
-          rec["at_xend"] = out.layout.named(ends + n, out.perspective);
-        }
-        log->add(rec);
-      }
+      // TODO (E16): note the span's two edges, left then right, on this scanline: each a
+      // RasterEdge {from (top corner), to (bottom corner), both in pixels; x; x_num, x_den}.
+      // The starter notes none.
+      if (traced && witness->filter.window_overlaps(s.first, s.last, s.y))
+        witness->spans.push_back({id, uint32_t(out.spans.size() - 1), {}});
     }
     out.offsets.push_back(uint32_t(out.spans.size()));
-  }
-  if (log) {
-    log->set("eq", ojson::array({"E16", "E17"}));
-    log->set("arithmetic", {{"mode", "exact"}, {"subpixel_bits", 8}, {"snap", "nearest 1/256 pixel, ties to even"},
-                            {"coverage", "64-bit integers: pixel i in span iff xstart <= i + 1/2 < xend"}});
-    log->set("polygons", polys);
-    if (out.stride)
-      log->set("attributes", {{"slots", out.layout.to_json()}, {"interpolation", to_string(scene.interpolation)},
-                              {"eq", out.perspective ? ojson::array({"E20", "E26"}) : ojson::array({"E20"})},
-                              {"along_edges", out.perspective ? "E20 applied to each value divided by w, and to 1/w" : "E20"}});
   }
   return out;
 }
