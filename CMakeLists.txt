@@ -56,12 +56,15 @@ add_library(pipetrace_core STATIC
   src/pipeline/raster.cpp
   src/pipeline/depth.cpp
   src/pipeline/shade.cpp
+  src/records/world.cpp
   src/records/eye.cpp
+  src/records/reflection.cpp
   src/records/cull.cpp
   src/records/clip.cpp
   src/records/screen.cpp
   src/records/raster.cpp
   src/records/depth.cpp
+  src/records/shade.cpp
   src/run/pipeline.cpp
   src/report/eye_pictures.cpp
   src/report/screen_pictures.cpp

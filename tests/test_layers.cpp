@@ -173,3 +173,46 @@ TEST_CASE("layers: every include in src/ points down the README's layers, and no
   CHECK(level.at("trace") < level.at("pipeline"));
   for (const std::string& p : layer_problems(root / "src", level)) FAIL_CHECK(p);
 }
+
+namespace {
+
+// Each line of the files in `dir` (not below it) that writes JSON or trace records: an include
+// of the JSON library or of the recorder, or a use of ojson or StageLog. Issue 18: a stage
+// computes and fills its witness; records/ writes its records.
+std::vector<std::string> json_lines(const fs::path& dir) {
+  static const std::regex writes(R"re(#\s*include\s*[<"](nlohmann/|base/json\.h|trace/recorder\.h)|\bojson\b|\bStageLog\b)re");
+  std::vector<std::string> out;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string ext = e.path().extension().string();
+    if (!e.is_regular_file() || (ext != ".h" && ext != ".cpp")) continue;
+    std::ifstream in(e.path());
+    int n = 0;
+    for (std::string line; std::getline(in, line);)
+      if (++n, std::regex_search(line, writes)) out.push_back(e.path().filename().string() + ":" + std::to_string(n) + ": " + line);
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("layers: the JSON checker finds the JSON library, the recorder, ojson and StageLog, and nothing in plain code") {
+  Scratch s("layers-json");
+  write(s.dir / "a.cpp", "#include <nlohmann/json.hpp>\nint x;\n");
+  write(s.dir / "b.h", "#include \"trace/recorder.h\"\n");
+  write(s.dir / "c.cpp", "void f(StageLog* log);\nojson j;\n");
+  write(s.dir / "d.cpp", "#include \"base/jsonish.h\"\n// a plain ojsonic word, and a StageLogger\n");
+  const std::vector<std::string> found = json_lines(s.dir);
+  CHECK_MESSAGE(found.size() == 4, found.size());
+  CHECK(has(found, "a.cpp:1: #include <nlohmann/json.hpp>"));
+  CHECK(has(found, "b.h:1:"));
+  CHECK(has(found, "c.cpp:1: void f(StageLog* log);"));
+  CHECK(has(found, "c.cpp:2: ojson j;"));
+}
+
+TEST_CASE("layers: no stage in src/pipeline and no assignment starter writes JSON or a trace record") {
+  const fs::path root = PIPETRACE_SOURCE_DIR;
+  for (const std::string& p : json_lines(root / "src/pipeline")) FAIL_CHECK("src/pipeline/" << p);
+  for (const char* stage : {"cull", "clip", "screen", "raster", "depth", "shade"})
+    for (const std::string& p : json_lines(root / "lessons/assignments" / stage))
+      FAIL_CHECK("lessons/assignments/" << stage << "/" << p);
+}

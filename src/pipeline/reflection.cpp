@@ -7,7 +7,7 @@
 
 namespace pt {
 
-Reflection reflect(const Scene& scene, const Material& m, const dvec3& P, const dvec3& N, const dvec3& E, ojson* terms) {
+Reflection reflect(const Scene& scene, const Material& m, const dvec3& P, const dvec3& N, const dvec3& E, ReflectionTerms* terms) {
   // A surface point at the eye (an edge-on polygon) or at a light has no direction to it:
   // take the normal, rather than normalising a zero vector into NaN. Otherwise v * 1/sqrt(v.v),
   // glm::normalize's own arithmetic, with the square root taken once for the test and the division.
@@ -21,10 +21,7 @@ Reflection reflect(const Scene& scene, const Material& m, const dvec3& P, const 
     if (l.type == Light::Ambient) ambient += l.intensity;
   Reflection r;
   r.A = m.ka * ambient;
-  if (terms)  // the lights' terms go in as they are summed; A and S after them
-    *terms = {{"P", arr(P)}, {"N", arr(N)}, {"V", arr(V)}, {"V_from", "eye - P, normalised"},
-              {"material", {{"ka", m.ka}, {"kd", m.kd}, {"ks", m.ks}, {"n", m.n}}}, {"I_amb", arr(ambient)},
-              {"ka_I_amb", arr(m.ka * ambient)}, {"lights", ojson::array()}};
+  if (terms) *terms = {P, N, V, m.ka, m.kd, m.ks, m.n, ambient, r.A, {}, {}, {}};  // the lights' terms as they are summed
   for (const Light& l : scene.lights) {
     if (l.type == Light::Ambient) continue;
     const dvec3 L = l.type == Light::Point ? unit(l.position - P) : -l.direction;
@@ -36,13 +33,9 @@ Reflection reflect(const Scene& scene, const Material& m, const dvec3& P, const 
     // R.V <= 0 (pow(0, 0) would otherwise be 1 for n = 0).
     const dvec3 specular = NL > 0 && RV > 0 ? l.intensity * m.ks * std::pow(RV, m.n) : dvec3(0.0);
     r.A += diffuse, r.S += specular;
-    if (terms)
-      (*terms)["lights"].push_back({{"type", l.type == Light::Point ? "point" : "directional"}, {"Ii", arr(l.intensity)},
-                        {"L", arr(L)}, {"L_from", l.type == Light::Point ? "light position - P, normalised" : "-(light direction)"},
-                        {"N_dot_L", NL}, {"R", arr(R)}, {"R_from", "2 (N.L) N - L"}, {"R_dot_V", RV},
-                        {"kd_Ii_max0_NL", arr(diffuse)}, {"specular", arr(specular)}});
+    if (terms) terms->lights.push_back({l.type == Light::Point, l.intensity, L, NL, R, RV, diffuse, specular});
   }
-  if (terms) (*terms)["A"] = arr(r.A), (*terms)["S"] = arr(r.S), (*terms)["I_is"] = "C * A + S (E24)";
+  if (terms) terms->A = r.A, terms->S = r.S;
   return r;
 }
 

@@ -4,6 +4,7 @@
 //   Phong (E22): normals (and positions) interpolated, normalised, E24 at every pixel.
 // Interpolation along a span is E21, on the values the rasterizer left at its ends; when the
 // scene asks for perspective-correct interpolation those are a/w and 1/w, divided here (E26).
+// A traced run fills a ShadeWitness; records/shade.cpp turns it into the records.
 #include <algorithm>
 #include <cmath>
 
@@ -14,32 +15,6 @@
 
 namespace pt {
 namespace {
-
-const char* model_eq(Shading m) {  // the equation a model applies at a pixel (none when unlit)
-  switch (m) {
-    case Shading::None: return nullptr;
-    case Shading::Flat: return "E25";
-    case Shading::Gouraud: return "E21";
-    case Shading::Phong: return "E22";
-  }
-  return nullptr;
-}
-
-ojson record(uint32_t id, Shading m, const char* name) {
-  ojson r = {{"polygon", id}, {"shading", name}};
-  if (model_eq(m)) r["eq"] = model_eq(m);
-  return r;
-}
-
-// The slots a model reads (the plan may carry others for other objects): only these are shown.
-Attributes used_by(const Attributes& a, Shading m, bool textured) {
-  Attributes u = a;
-  if (m != Shading::Gouraud || textured) u.I = -1;
-  if (m != Shading::Gouraud || !textured) u.A = u.S = -1;
-  if (m != Shading::Phong) u.N = u.P = -1;
-  if (!textured) u.uv = -1;
-  return u;
-}
 
 // How an object's polygons are shaded.
 struct ObjectShading {
@@ -57,18 +32,15 @@ struct PolygonShading {
 
 class Shader {
  public:
-  Shader(const Scene& scene, const WorldOut& world, const ScreenOut& screen, const RasterOut& raster, StageLog* log)
+  Shader(const Scene& scene, const WorldOut& world, const ScreenOut& screen, const RasterOut& raster)
       : scene_(scene), world_(world), screen_(screen), raster_(raster), a_(raster.layout) {
     for (const Object& obj : scene.objects) objects_.push_back(object_shading(obj));
-    if (log)
-      for (uint32_t k = 0; k < screen.size(); ++k)
-        if (log->polygon(screen.ids[k])) record_polygon(k, *log);
   }
 
   // What polygon k of the screen stage's list needs at every pixel; with `terms`, E25's terms.
   // Made afresh when asked (E25 for a flat one), the same every time. Inlined by force: it is
   // asked once per polygon that is not Gouraud-shaded, and a call would cost more than its work.
-  [[gnu::always_inline]] PolygonShading polygon(uint32_t k, ojson* terms = nullptr) const {
+  [[gnu::always_inline]] PolygonShading polygon(uint32_t k, ReflectionTerms* terms = nullptr) const {
     const uint32_t id = screen_.ids[k];
     const Object& obj = scene_.objects[world_.topology.object[id]];
     PolygonShading ps{how(k), {}, {}};
@@ -81,17 +53,15 @@ class Shader {
   // How polygon k of the screen stage's list is shaded: its object's way.
   [[gnu::always_inline]] const ObjectShading& how(uint32_t k) const { return objects_[world_.topology.object[screen_.ids[k]]]; }
 
-  // The colour of span si's fragment at pixel column i, ps being its polygon's; with `trace`,
+  // The colour of span si's fragment at pixel column i, ps being its polygon's; with `note`,
   // everything that went in.
-  dvec3 colour(const PolygonShading& ps, uint32_t si, int32_t i, ojson* trace) const {
-    if (!ps.how.per_pixel && !trace) return ps.colour;
-    const Span& s = raster_.spans[si];
+  dvec3 colour(const PolygonShading& ps, uint32_t si, int32_t i, ShadeFragment* note) const {
+    if (!ps.how.per_pixel && !note) return ps.colour;
     const Material& material = *ps.how.material;
     double v[kMax];
     interpolate_at(raster_, si, i, v);
     const dvec2 uv = a_.uv >= 0 ? dvec2(v[a_.uv], v[a_.uv + 1]) : dvec2(0.0);
     const dvec3 C = surface_colour(material, uv);
-    ojson terms;
     dvec3 I;
     switch (ps.how.model) {
       case Shading::None: I = C; break;
@@ -103,60 +73,41 @@ class Shader {
       case Shading::Phong: {
         const dvec3 N(v[a_.N], v[a_.N + 1], v[a_.N + 2]), P(v[a_.P], v[a_.P + 1], v[a_.P + 2]);
         // E22: the interpolated normal is shorter than 1 between the vertices: normalise it.
-        I = reflect(scene_, material, P, unit_or_zero(N), scene_.camera.eye, trace ? &terms : nullptr).I(C);
-        if (trace) terms["N_interpolated"] = arr(N), terms["N_length"] = glm::length(N), terms["N_from"] = "interpolated (E22), normalised";
+        I = reflect(scene_, material, P, unit_or_zero(N), scene_.camera.eye, note ? &note->reflection : nullptr).I(C);
+        if (note) note->phong = true, note->N_interpolated = N;
         break;
       }
     }
-    if (trace) {
-      const uint32_t id = screen_.ids[s.polygon];
-      *trace = record(id, ps.how.model, shading_name(ps.how.model));
-      (*trace)["object"] = world_.topology.object[id];
-      const Attributes used = used_by(a_, ps.how.model, material.texture != nullptr);
-      if (used.I >= 0 || used.A >= 0 || used.N >= 0 || used.uv >= 0) {
-        // E21 on each value; perspective-correct: on a/w and 1/w, then divided (E26).
-        (*trace)["eq_interpolation"] = raster_.perspective ? ojson::array({"E21", "E26"}) : ojson::array({"E21"});
-        (*trace)["xs"] = i + 0.5, (*trace)["xa"] = s.xa, (*trace)["xb"] = s.xb;
-        (*trace)["values"] = used.named(v);
-      }
-      if (material.texture) (*trace)["texel"] = arr(C), (*trace)["uv"] = {uv.x, uv.y};
-      if (!terms.is_null()) (*trace)["reflection"] = terms;
-      (*trace)["colour"] = arr(I);
+    if (note) {
+      note->span = si, note->i = i, note->model = ps.how.model, note->C = C, note->uv = uv, note->I = I;
+      std::copy_n(v, raster_.stride, note->values.begin());
     }
     return I;
   }
 
-  // The equations and the shading models of the polygons drawn, for the stage's header.
-  ojson equations(bool perspective) const {
-    bool any[4] = {}, values = false;
-    for (const ObjectShading& o : drawn()) {
-      any[int(o.model)] = true;
-      values |= (o.per_pixel && o.model != Shading::Flat) || o.material->texture != nullptr;
+  // Which shading models the polygons drawn use, and whether any interpolates values along its
+  // spans (intensities, normals or texture coordinates: E21), for the stage's header.
+  void drawn(ShadeWitness& w) const {
+    std::vector<bool> seen(objects_.size());
+    for (uint32_t id : screen_.ids) {
+      const uint32_t o = world_.topology.object[id];
+      if (seen[o]) continue;
+      seen[o] = true;
+      w.drawn[int(objects_[o].model)] = true;
+      w.interpolated |= (objects_[o].per_pixel && objects_[o].model != Shading::Flat) || objects_[o].material->texture != nullptr;
     }
-    ojson eqs = ojson::array();
-    if (any[1] || any[2] || any[3]) eqs.push_back("E24");
-    if (values) eqs.push_back("E21");  // intensities, normals or texture coordinates along spans
-    if (any[3]) eqs.push_back("E22");
-    if (any[1]) eqs.push_back("E25");
-    if (values && perspective) eqs.push_back("E26");
-    return eqs;
   }
-  ojson models() const {
-    bool any[4] = {};
-    for (const ObjectShading& o : drawn()) any[int(o.model)] = true;
-    ojson m = ojson::array();
-    for (Shading k : {Shading::None, Shading::Flat, Shading::Gouraud, Shading::Phong})
-      if (any[int(k)]) m.push_back(shading_name(k));
-    return m;
+
+  // Polygon k as the trace shows it: how it is shaded, and E25's terms when flat.
+  ShadePolygon note(uint32_t k) const {
+    ShadePolygon p(screen_.ids[k]);
+    const PolygonShading ps = polygon(k, &p.flat);
+    p.model = ps.how.model, p.per_pixel = ps.how.per_pixel, p.colour = ps.colour;
+    return p;
   }
 
  private:
   static constexpr int kMax = 18;  // every Attributes slot, and 1/w
-
-  static const char* shading_name(Shading m) {
-    const char* names[] = {"unlit", "flat", "gouraud", "phong"};
-    return names[int(m)];
-  }
 
   ObjectShading object_shading(const Object& obj) const {
     ObjectShading o;
@@ -164,37 +115,6 @@ class Shader {
     o.model = scene_.shading_of(obj);
     o.per_pixel = obj.material.texture || o.model == Shading::Gouraud || o.model == Shading::Phong;
     return o;
-  }
-
-  // The shading of each object with a polygon on the screen.
-  std::vector<ObjectShading> drawn() const {
-    std::vector<bool> seen(objects_.size());
-    std::vector<ObjectShading> out;
-    for (uint32_t id : screen_.ids) {
-      const uint32_t o = world_.topology.object[id];
-      if (!seen[o]) seen[o] = true, out.push_back(objects_[o]);
-    }
-    return out;
-  }
-
-  void record_polygon(uint32_t k, StageLog& log) const {
-    const uint32_t id = screen_.ids[k];
-    const Object& obj = scene_.objects[world_.topology.object[id]];
-    ojson terms;
-    const PolygonShading ps = polygon(k, &terms);
-    ojson rec = record(id, ps.how.model, shading_name(ps.how.model));
-    if (ps.how.model == Shading::None) rec["why"] = "unlit: the material (or texel) colour as it is";
-    if (ps.how.model == Shading::Flat) {
-      rec["model"] = "E24", rec["at"] = "centroid";
-      for (auto it = terms.begin(); it != terms.end(); ++it) rec[it.key()] = it.value();
-      rec["N_from"] = "the polygon's face normal (E9's Newell normal, carried by E7)";
-    }
-    if (ps.how.model == Shading::Gouraud) rec["why"] = "E24 at each vertex (world stage), I interpolated along edges (E20) and spans (E21)";
-    if (ps.how.model == Shading::Phong) rec["why"] = "N and P interpolated (E20, E21 applied to them), N normalised, E24 at each pixel (E22)";
-    if (obj.material.texture) rec["C"] = std::string("the texel colour, per pixel (") + to_string(obj.material.texture->sampling) + " sampling)";
-    else rec["C"] = arr(obj.material.colour);
-    if (!ps.how.per_pixel) rec["I"] = arr(ps.colour);
-    log.add(rec);
   }
 
   const Scene& scene_;
@@ -205,24 +125,24 @@ class Shader {
   std::vector<ObjectShading> objects_;  // per object of the scene
 };
 
-// For the trace's pixel window: every fragment that reached each pixel, shaded as it would be
-// had it won, in draw order, marked visible or not (the pixel history of `pipetrace explain`).
-void trace_window(const Shader& shader, const RasterOut& raster, const ScreenOut& screen, const DepthOut& depth, StageLog& log) {
-  ojson fragments = ojson::array();
+// What the trace shows: the polygons it names, and for its pixel window every fragment that
+// reached each pixel, shaded as it would be had it won, in draw order, marked visible or not
+// (the pixel history of `pipetrace explain`).
+void witness(const Shader& shader, const RasterOut& raster, const ScreenOut& screen, const DepthOut& depth, ShadeWitness& w) {
+  shader.drawn(w);
+  for (uint32_t k = 0; k < screen.size(); ++k)
+    if (w.filter.polygon(screen.ids[k])) w.polygons.push_back(shader.note(k));
+  if (!w.filter.window) return;
   for (uint32_t si = 0; si < raster.spans.size(); ++si) {
     const Span& s = raster.spans[si];
-    if (!log.polygon(screen.ids[s.polygon]) || !log.window_overlaps(s.first, s.last, s.y)) continue;
+    if (!w.filter.polygon(screen.ids[s.polygon]) || !w.filter.window_overlaps(s.first, s.last, s.y)) continue;
     for (int32_t i = s.first; i <= s.last; ++i) {
-      if (!log.pixel(i, s.y)) continue;
-      ojson rec;
-      shader.colour(shader.polygon(s.polygon), si, i, &rec);
-      rec["pixel"] = {i, s.y};
-      rec["visible"] = depth.owner[size_t(s.y) * depth.width + i] == int32_t(si);
-      fragments.push_back(rec);
+      if (!w.filter.pixel(i, s.y)) continue;
+      ShadeFragment& f = w.fragments.emplace_back();
+      shader.colour(shader.polygon(s.polygon), si, i, &f);
+      f.visible = depth.owner[size_t(s.y) * depth.width + i] == int32_t(si);
     }
   }
-  log.count(fragments.size());
-  log.set("window_fragments", fragments);
 }
 
 // The pixels of span si that it won (E19), in the general case: Shader::colour at each.
@@ -318,22 +238,15 @@ void interpolate_at(const RasterOut& raster, uint32_t si, int32_t i, double* v) 
 // The plan is not read: how each object is shaded is the scene's (Scene::shading_of), and the
 // values the plan laid out arrive in raster.layout.
 Frame shade_stage(const Scene& scene, const Plan& /*plan*/, const WorldOut& world, const ScreenOut& screen,
-                  const RasterOut& raster, const DepthOut& depth, StageLog* log, Frame f) {
-  if constexpr (!kTracing) log = nullptr;  // tracing compiled out: the traced branches below go too
-  const Shader shader(scene, world, screen, raster, log);
+                  const RasterOut& raster, const DepthOut& depth, ShadeWitness* w, Frame f) {
+  if constexpr (!kTracing) w = nullptr;  // tracing compiled out: the traced branches below go too
+  const Shader shader(scene, world, screen, raster);
   f.width = depth.width, f.height = depth.height;
   f.rgb.resize(size_t(f.width) * f.height * 3);
   f.depth.resize(depth.z.size());
   // Each pixel's colour depends on that pixel alone: the rows may be shared out.
-  for_row_bands(f.height, log != nullptr, [&](RowBand band) { shade_rows(shader, scene.background, raster, depth, band, f); });
-  if (log) {
-    log->set("eq", shader.equations(raster.perspective));
-    log->set("shading", shader.models());
-    log->set("interpolation", to_string(scene.interpolation));
-    log->set("space", "world: P, N, L, V and R are world-space vectors; the eye is the camera's position");
-    log->set("colour", "I = C * A + S per channel (E24); C is the material colour, or the texel colour where there is a texture");
-    if (log->filter().window) trace_window(shader, raster, screen, depth, *log);
-  }
+  for_row_bands(f.height, w != nullptr, [&](RowBand band) { shade_rows(shader, scene.background, raster, depth, band, f); });
+  if (w) witness(shader, raster, screen, depth, *w);
   return f;
 }
 

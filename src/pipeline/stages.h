@@ -1,21 +1,21 @@
 // The lecture's pipeline, one function per step, each in the file named after it:
-//   out = stage(in, ..., recorder log or nullptr)
-// A null log means the stage is not traced and records nothing. `reuse` is the stage's output
-// of the previous run, if any: it is refilled in place, so its buffers need no new memory
+//   out = stage(in, ..., witness or nullptr)
+// A null witness means the stage is not traced and notes nothing; a traced run's recorders
+// (records/) turn the witnesses and the outputs into the trace's records. `reuse` is the stage's
+// output of the previous run, if any: it is refilled in place, so its buffers need no new memory
 // (see types.h). Untraced, a stage may share its work out to several threads (parallel.h).
 #pragma once
 #include "pipeline/types.h"
 #include "pipeline/witness.h"
 #include "plan/plan.h"
-#include "trace/recorder.h"
 
 namespace pt {
 
 // The vertices a trace shows: those of the polygons it shows (all, unless --polygons).
-std::vector<bool> traced_vertices(const Topology& topology, const StageLog& log);
+std::vector<bool> traced_vertices(const Topology& topology, const TraceFilter& filter);
 
 
-WorldOut world_stage(const Scene& scene, const Plan& plan, StageLog* log, WorldOut reuse = {});  // E1-E5, E7, E8
+WorldOut world_stage(const Scene& scene, const Plan& plan, WorldWitness* witness, WorldOut reuse = {});  // E1-E5, E7, E8
 // The eye and screen stages need no witness: their records are made from their outputs.
 EyeOut eye_stage(const Scene& scene, const WorldOut& world, EyeOut reuse = {});                  // E6
 // Traced, the cull, clip, raster and depth stages fill `witness` (null: untraced); records/ writes their records.
@@ -31,6 +31,6 @@ DepthOut depth_stage(const Scene& scene, const Plan& plan, const ScreenOut& scre
 // raster.layout.count values into v (room for raster.stride).
 void interpolate_at(const RasterOut& raster, uint32_t span, int32_t i, double* v);
 Frame shade_stage(const Scene& scene, const Plan& plan, const WorldOut& world, const ScreenOut& screen,
-                  const RasterOut& raster, const DepthOut& depth, StageLog* log, Frame reuse = {});  // E24, E25
+                  const RasterOut& raster, const DepthOut& depth, ShadeWitness* witness, Frame reuse = {});  // E24, E25
 
 }  // namespace pt

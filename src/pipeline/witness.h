@@ -6,13 +6,23 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "base/vec.h"
+#include "pipeline/reflection.h"
 #include "trace/filter.h"
 
 namespace pt {
+
+// World (E1-E8, E23, E24): what the trace shows beyond the stage's output.
+struct WorldWitness {
+  explicit WorldWitness(const TraceFilter& f) : filter(f) {}
+  const TraceFilter& filter;  // which polygons (and so which vertices) to witness
+  std::vector<std::vector<uint32_t>> around;            // per vertex: the polygons E23 summed
+  std::vector<std::optional<ReflectionTerms>> light;    // per vertex: E24's terms, at a traced Gouraud vertex
+};
 
 // Cull (E9): one entry per polygon the trace shows, in id order.
 struct CullFacing {
@@ -107,6 +117,37 @@ struct DepthWitness {
   // take a picture and returns its name ("" if none). Unset: none.
   std::function<std::string(size_t k, const std::vector<float>& z)> after_polygon;
   std::vector<DepthPolygon> polygons;
+};
+
+// Shade (E21-E25): the polygons the trace shows, and every fragment inside its window.
+struct ShadePolygon {  // what the polygon needs at every pixel
+  explicit ShadePolygon(uint32_t polygon) : id(polygon) {}
+  uint32_t id;
+  Shading model = Shading::None;
+  bool per_pixel = false;  // false: one colour for the whole polygon
+  ReflectionTerms flat;    // flat: E25, E24 at the centroid
+  dvec3 colour{0.0};       // the one colour, when not per pixel
+};
+struct ShadeFragment {  // a fragment in the window, shaded as it would be had it won the pixel
+  uint32_t span;
+  int32_t i;                     // its pixel column (the row is the span's)
+  Shading model = Shading::None;
+  std::array<double, 18> values{};  // the attributes E21 (and E26) gave at the pixel centre, raster.layout's slots
+  dvec3 C{0.0};                  // the surface colour: the material's, or the texel's
+  dvec2 uv{0.0};
+  bool phong = false;            // Phong: E24 at the pixel, with these terms
+  ReflectionTerms reflection;
+  dvec3 N_interpolated{0.0};     // Phong: the normal as interpolated, before E22 normalised it
+  dvec3 I{0.0};                  // its colour
+  bool visible = false;          // it won the pixel (E19)
+};
+struct ShadeWitness {
+  explicit ShadeWitness(const TraceFilter& f) : filter(f) {}
+  const TraceFilter& filter;  // which polygons and pixels to witness
+  std::array<bool, 4> drawn{};  // the shading models (Shading's order) of the polygons drawn
+  bool interpolated = false;    // a drawn polygon interpolates values along its spans (E21)
+  std::vector<ShadePolygon> polygons;
+  std::vector<ShadeFragment> fragments;
 };
 
 }  // namespace pt

@@ -1,5 +1,7 @@
 // Step 1 of the lecture: polygons leave the database and are placed in world space.
+// A traced run fills a WorldWitness; records/world.cpp turns it and the output into the records.
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 #include "base/newell.h"
@@ -7,17 +9,9 @@
 #include "pipeline/reflection.h"
 #include "pipeline/stages.h"
 #include "scene/transforms.h"
-#include "scene/surfaces.h"
 
 namespace pt {
 namespace {
-
-const char* step_eq(const std::string& kind) {
-  if (kind == "translate") return "E2";
-  if (kind == "scale") return "E3";
-  if (kind == "matrix") return "E5";
-  return "E4";
-}
 
 // Vertices and polygons per thread below which one thread does it all (base/parallel.h).
 constexpr size_t kGrain = 4096;
@@ -57,38 +51,15 @@ void world_positions(const Scene& scene, WorldOut& out, bool serial) {
   }
 }
 
-ojson object_json(const Object& obj, size_t index, const dmat4& world, bool normals) {
-  ojson steps = ojson::array();
-  for (const TransformStep& s : obj.transform)
-    steps.push_back({{"eq", step_eq(s.kind)}, {"step", s.kind}, {"value", s.value}, {"matrix", rows(s.matrix)}});
-  ojson rec = {{"object", index}, {"name", obj.name}, {"path", obj.path}, {"parent", obj.parent},
-               {"transform", steps}, {"eq", "E5"}, {"M_local", rows(obj.local)}, {"M_world", rows(world)},
-               {"det", glm::determinant(dmat3(world))}};
-  if (obj.state) {  // E5's time-varying transformation, at this frame
-    const AnimationState& st = *obj.state;
-    rec["animation"] = {{"frame", st.frame}, {"t", st.t}, {"M_anim", rows(st.matrix)}, {"is", "M_anim = T(t) R(t) S(t); M_local = M_anim * M_still"},
-                        {"M_still", rows(obj.still)}, {"tracks", st.tracks}};
-  }
-  if (normals) {
-    // E8's cross products against GLM's general inverse: a second method, in the trace.
-    const dmat3 by_e8 = normal_matrix(world), by_glm = glm::transpose(glm::inverse(dmat3(world)));
-    double diff = 0;
-    for (int c = 0; c < 3; ++c)
-      for (int r = 0; r < 3; ++r) diff = std::max(diff, std::abs(by_e8[c][r] - by_glm[c][r]));
-    rec["normal_matrix"] = {{"eq", "E7"}, {"via", "E8"}, {"matrix", rows(by_e8)}, {"glm_inverse_transpose", rows(by_glm)},
-                            {"max_difference", diff}};
-  }
-  return rec;
-}
-
 // E23: a vertex's normal is the normalised sum of the unit normals of the polygons around it;
 // a mesh's own normals are carried to the world by the normal matrix instead (E7).
-void vertex_normals(const Scene& scene, const std::vector<dmat3>& nm, WorldOut& out, std::vector<ojson>* from) {
+// With `around`, each vertex's list of the polygons summed for it.
+void vertex_normals(const Scene& scene, const std::vector<dmat3>& nm, WorldOut& out, std::vector<std::vector<uint32_t>>* around) {
   // The sums run polygon by polygon in draw order on one thread (a sum's rounding depends on
   // its order); normalising is per vertex, so it may be split.
   const Topology& t = out.topology;
   out.vertex_normals.assign(t.vertices, dvec3(0.0));
-  std::vector<std::vector<uint32_t>> around(from ? t.vertices : 0);
+  if (around) around->assign(t.vertices, {});
   // No face normals: an untraced run that made none because no drawn, lit object needs E23
   // (face_normals_needed); the objects without normals of their own are then never lit.
   const size_t summed = out.face_normals.empty() ? 0 : t.polygons();
@@ -100,29 +71,26 @@ void vertex_normals(const Scene& scene, const std::vector<dmat3>& nm, WorldOut& 
     }
     for (uint32_t v : t.corners(p)) {
       out.vertex_normals[v] += out.face_normals[p];
-      if (from) around[v].push_back(uint32_t(p));
+      if (around) (*around)[v].push_back(uint32_t(p));
     }
   }
   for (size_t o = 0; o < scene.objects.size(); ++o) {
     const Object& obj = scene.objects[o];
-    parallel_for(obj.vertices.size(), kGrain, from != nullptr, [&](size_t b, size_t e) {
-    for (size_t v = b; v < e; ++v) {
-      dvec3& n = out.vertex_normals[t.first_vertex[o] + v];
-      if (!obj.normals.empty()) n = nm[o] * unit_or_zero(obj.normals[v]);
-      n = unit_or_zero(n);  // zero for a vertex of zero-area polygons only: never lit by it
-      if (from)
-        (*from)[t.first_vertex[o] + v] = obj.normals.empty()
-            ? ojson{{"eq", "E23"}, {"polygons", around[t.first_vertex[o] + v]}}
-            : ojson{{"eq", "E7"}, {"from", obj.surface ? "the surface's exact normal (" + std::string(obj.surface->kind == Surface::Sphere ? "position / radius" : "cross(dS/du, dS/dv)") + "), by the normal matrix"
-                                                    : std::string("the scene's normal, by the normal matrix")}, {"model", arr(obj.normals[v])}};
-    }
+    parallel_for(obj.vertices.size(), kGrain, false, [&](size_t b, size_t e) {
+      for (size_t v = b; v < e; ++v) {
+        dvec3& n = out.vertex_normals[t.first_vertex[o] + v];
+        if (!obj.normals.empty()) n = nm[o] * unit_or_zero(obj.normals[v]);
+        n = unit_or_zero(n);  // zero for a vertex of zero-area polygons only: never lit by it
+      }
     });
   }
 }
 
 // The values each vertex carries to the clipper (the plan's Attributes): E24 at the vertex for
 // Gouraud, the normal and position for Phong, texture coordinates for a texture.
-void vertex_attributes(const Scene& scene, const Plan& plan, WorldOut& out, std::vector<ojson>* light) {
+// With `light`, E24's terms at each Gouraud vertex that `wanted` names.
+void vertex_attributes(const Scene& scene, const Plan& plan, WorldOut& out, std::vector<std::optional<ReflectionTerms>>* light,
+                       const std::vector<bool>& wanted) {
   const Attributes& a = plan.attributes;
   const Topology& t = out.topology;
   out.attributes.assign(t.vertices * a.count, 0.0);
@@ -132,7 +100,7 @@ void vertex_attributes(const Scene& scene, const Plan& plan, WorldOut& out, std:
     const Object& obj = scene.objects[o];
     const Shading model = scene.shading_of(obj);
     const bool textured = obj.material.texture != nullptr;
-    auto vertex = [&](size_t v, ojson& terms) {
+    auto vertex = [&](size_t v) {
       const size_t id = t.first_vertex[o] + v;
       double* at = &out.attributes[id * a.count];
       auto put = [&](int slot, const auto& value) {
@@ -140,25 +108,16 @@ void vertex_attributes(const Scene& scene, const Plan& plan, WorldOut& out, std:
         for (int c = 0; c < value.length(); ++c) at[slot + c] = value[c];
       };
       if (model == Shading::Gouraud) {
-        const Reflection r = reflect(scene, obj.material, out.positions[id], out.vertex_normals[id], scene.camera.eye,
-                                     light ? &terms : nullptr);
+        ReflectionTerms* terms = light && wanted[id] ? &(*light)[id].emplace() : nullptr;
+        const Reflection r = reflect(scene, obj.material, out.positions[id], out.vertex_normals[id], scene.camera.eye, terms);
         if (textured) put(a.A, r.A), put(a.S, r.S);
         else put(a.I, r.I(obj.material.colour));
-        if (light) {
-          terms["N_from"] = glm::length(out.vertex_normals[id]) == 0 ? "none: no polygon with an area uses this vertex, so N = 0"
-                            : obj.normals.empty()                    ? "the vertex normal (E23)"
-                                                                     : "the scene's vertex normal (E7)";
-          terms["C"] = textured ? ojson("the texel colour, per pixel") : arr(obj.material.colour);
-          if (!textured) terms["I"] = arr(r.I(obj.material.colour));
-          (*light)[id] = terms;
-        }
       }
       if (model == Shading::Phong) put(a.N, out.vertex_normals[id]), put(a.P, out.positions[id]);
       if (textured) put(a.uv, obj.uv[v]);
     };
     parallel_for(obj.vertices.size(), kGrain, light != nullptr, [&](size_t b, size_t e) {
-      ojson terms;  // E24's terms when traced (reflect() overwrites them), made once, not per vertex
-      for (size_t v = b; v < e; ++v) vertex(v, terms);
+      for (size_t v = b; v < e; ++v) vertex(v);
     });
   }
 }
@@ -198,61 +157,30 @@ bool face_normals_needed(const Scene& scene, const Plan& plan) {
 
 }  // namespace
 
-std::vector<bool> traced_vertices(const Topology& t, const StageLog& log) {
-  std::vector<bool> wanted(t.vertices, !log.filter().polygons);
-  if (log.filter().polygons)
-    for (uint32_t id : *log.filter().polygons)
+std::vector<bool> traced_vertices(const Topology& t, const TraceFilter& filter) {
+  std::vector<bool> wanted(t.vertices, !filter.polygons);
+  if (filter.polygons)
+    for (uint32_t id : *filter.polygons)
       if (id < t.polygons())
         for (uint32_t v : t.corners(id)) wanted[v] = true;
   return wanted;
 }
 
-WorldOut world_stage(const Scene& scene, const Plan& plan, StageLog* log, WorldOut out) {
-  if constexpr (!kTracing) log = nullptr;  // tracing compiled out: the traced branches below go too
+WorldOut world_stage(const Scene& scene, const Plan& plan, WorldWitness* witness, WorldOut out) {
+  if constexpr (!kTracing) witness = nullptr;  // tracing compiled out: the traced branches below go too
   out.clear();
   build_topology(scene, out.topology);
   out.matrices = world_matrices(scene);  // E5
   for (const dmat4& m : out.matrices) out.orientation.push_back(glm::determinant(dmat3(m)) < 0 ? -1.0 : 1.0);
-  world_positions(scene, out, log != nullptr);  // E1
+  world_positions(scene, out, false);  // E1
   std::vector<dmat3> nm;
   for (const dmat4& m : out.matrices) nm.push_back(normal_matrix(m));
-  if (plan.lighting && (log || face_normals_needed(scene, plan))) face_normals(scene, nm, out, log != nullptr);
-  std::vector<ojson> normal_from, light;
-  if (log) normal_from.resize(plan.vertex_normals ? out.topology.vertices : 0), light.resize(out.topology.vertices);
-  if (plan.vertex_normals) vertex_normals(scene, nm, out, log ? &normal_from : nullptr);
-  if (plan.attributes.count) vertex_attributes(scene, plan, out, log ? &light : nullptr);
-  if (log) {
-    ojson eqs = {"E1", "E2", "E3", "E4", "E5"};
-    if (plan.lighting) eqs.push_back("E7"), eqs.push_back("E8");
-    if (plan.vertex_normals) eqs.push_back("E23");
-    if (plan.vertex_lighting) eqs.push_back("E24");
-    log->set("eq", eqs);
-    ojson objects = ojson::array();
-    for (size_t o = 0; o < scene.objects.size(); ++o) objects.push_back(object_json(scene.objects[o], o, out.matrices[o], plan.lighting));
-    log->set("objects", objects);
-    if (ojson surfaces = surfaces_json(scene); !surfaces.empty()) log->set("surfaces", surfaces);  // where the normals come from
-    const std::vector<bool> wanted = traced_vertices(out.topology, *log);
-    for (size_t o = 0; o < scene.objects.size(); ++o)
-      for (size_t v = 0; v < scene.objects[o].vertices.size(); ++v) {
-        const size_t id = out.topology.first_vertex[o] + v;
-        if (!wanted[id]) continue;
-        ojson rec = {{"vertex", id}, {"object", o}, {"index", v}, {"eq", "E1"}, {"model", arr(scene.objects[o].vertices[v])},
-                     {"world", arr(out.positions[id])}};
-        if (!normal_from.empty() && glm::length(out.vertex_normals[id]) > 0)
-          rec["normal"] = arr(out.vertex_normals[id]), rec["normal_from"] = normal_from[id];
-        if (!light[id].is_null()) rec["eq_light"] = "E24", rec["light"] = light[id];
-        if (plan.attributes.uv >= 0 && !scene.objects[o].uv.empty())
-          rec["uv"] = {scene.objects[o].uv[v].x, scene.objects[o].uv[v].y};
-        log->add(rec);
-      }
-    if (plan.lighting) {
-      ojson normals = ojson::array();
-      for (size_t p = 0; p < out.topology.polygons(); ++p)
-        if (log->polygon(uint32_t(p)))
-          normals.push_back({{"polygon", p}, {"eq", "E7"}, {"normal", arr(out.face_normals[p])}, {"centroid", arr(out.centroids[p])}});
-      log->set("face_normals", normals);
-    }
-  }
+  // Traced, the face normals are made for the trace to show even where no drawn object needs them.
+  if (plan.lighting && (witness || face_normals_needed(scene, plan))) face_normals(scene, nm, out, false);
+  if (plan.vertex_normals) vertex_normals(scene, nm, out, witness ? &witness->around : nullptr);
+  const std::vector<bool> wanted = witness ? traced_vertices(out.topology, witness->filter) : std::vector<bool>();
+  if (witness) witness->light.assign(out.topology.vertices, std::nullopt);
+  if (plan.attributes.count) vertex_attributes(scene, plan, out, witness ? &witness->light : nullptr, wanted);
   return out;
 }
 

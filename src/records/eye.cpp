@@ -11,7 +11,7 @@ void record_eye(const Scene& scene, const WorldOut& world, const EyeOut& eye, St
                      {"M_view", rows(view.matrix)}});
   if (const auto& st = scene.camera.state)  // an animated camera: where its keys put it now
     log.set("animation", {{"frame", st->frame}, {"t", st->t}, {"tracks", st->tracks}});
-  const std::vector<bool> wanted = traced_vertices(world.topology, log);
+  const std::vector<bool> wanted = traced_vertices(world.topology, log.filter());
   for (size_t v = 0; v < eye.positions.size(); ++v)
     if (wanted[v]) log.add({{"vertex", v}, {"eq", "E6"}, {"world", arr(world.positions[v])}, {"eye", arr(eye.positions[v])}});
 }

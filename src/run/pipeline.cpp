@@ -30,7 +30,14 @@ void run_pipeline(const Scene& scene, const Plan& plan, Recorder& rec, RunResult
   auto& t = r.seconds;
   auto S = [&](Stage s) { return rec.stage(s); };
   StageOutputs& o = r.stages;
-  o.world = timed(t[0], [&] { return world_stage(scene, plan, S(Stage::World), std::move(o.world)); });
+  o.world = timed(t[0], [&] {
+    StageLog* log = S(Stage::World);
+    if (!log) return world_stage(scene, plan, nullptr, std::move(o.world));
+    WorldWitness seen(log->filter());
+    WorldOut out = world_stage(scene, plan, &seen, std::move(o.world));
+    record_world(scene, plan, out, seen, *log);
+    return out;
+  });
   o.eye = timed(t[1], [&] {
     EyeOut out = eye_stage(scene, o.world, std::move(o.eye));
     if (StageLog* log = S(Stage::Eye)) record_eye(scene, o.world, out, *log);
@@ -74,7 +81,14 @@ void run_pipeline(const Scene& scene, const Plan& plan, Recorder& rec, RunResult
     record_depth(scene, plan, o.raster, out, seen, *log);
     return out;
   });
-  r.frame = timed(t[7], [&] { return shade_stage(scene, plan, o.world, o.screen, o.raster, o.depth, S(Stage::Shade), std::move(r.frame)); });
+  r.frame = timed(t[7], [&] {
+    StageLog* log = S(Stage::Shade);
+    if (!log) return shade_stage(scene, plan, o.world, o.screen, o.raster, o.depth, nullptr, std::move(r.frame));
+    ShadeWitness seen(log->filter());
+    Frame out = shade_stage(scene, plan, o.world, o.screen, o.raster, o.depth, &seen, std::move(r.frame));
+    record_shade(scene, o.world, o.screen, o.raster, seen, *log);
+    return out;
+  });
   // Not a lecture step: with several samples per pixel, average them into the image.
   if (scene.sample_side() > 1) r.image = resolve(r.frame, scene.sample_side());
   else r.image = Frame{};
