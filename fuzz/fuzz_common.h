@@ -97,7 +97,7 @@ inline void check_stages(const pt::Scene& scene, const pt::Plan& plan) {
   const pt::CullOut cull = pt::cull_stage(scene, world, eye, nullptr);
   const pt::ClipOut clip = pt::clip_stage(scene, plan, world, eye, cull, nullptr);
   for (size_t k = 0; k < clip.size(); ++k)
-    for (uint32_t i = clip.offsets[k]; i < clip.offsets[k + 1]; ++i) {
+    for (uint32_t i : clip.corners(k)) {
       const pt::dvec4& p = clip.vertices[i].p;
       if (!(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z) && std::isfinite(p.w) && p.w > 0))
         finding("the clip stage emitted the vertex " + numbers({p.x, p.y, p.z, p.w}) + " for polygon " +
@@ -105,7 +105,7 @@ inline void check_stages(const pt::Scene& scene, const pt::Plan& plan) {
     }
   const pt::ScreenOut screen = pt::screen_stage(scene, clip);
   for (size_t k = 0; k < screen.size(); ++k)
-    for (uint32_t i = screen.offsets[k]; i < screen.offsets[k + 1]; ++i) {
+    for (uint32_t i : screen.corners(k)) {
       const pt::ScreenVertex& v = screen.vertices[i];
       if (!(std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z)))
         finding("the screen stage made the vertex " + numbers({v.x, v.y, v.z}) + " of polygon " +

@@ -70,19 +70,22 @@ void clip_plane(int plane, const Attributes& layout, const std::vector<Corner>& 
 
 // E10 once per vertex, not once per polygon corner: every polygon that shares a vertex sees
 // the same clip coordinates, and E11's signs (one bit per plane, set where b < 0).
-void project_vertices(const Plan& plan, const dmat4& P, const WorldOut& world, const EyeOut& eye, bool serial,
-                      std::vector<dvec4>& clip, std::vector<uint8_t>& outside) {
+void project_vertices(const Plan& plan, const dmat4& P, const WorldOut& world, const EyeOut& eye,
+                      std::vector<ClipVertex>& clip, std::vector<uint8_t>& outside) {
   const Topology& topo = world.topology;
   const size_t n = eye.positions.size();  // every vertex of every object (topo.vertices)
   clip.resize(n);
   outside.resize(n);
   for (size_t o = 0; o < topo.first_vertex.size(); ++o) {
-    if (plan.object_clip[o] == ObjectClip::Reject) continue;  // none of its polygons is drawn
     const size_t first = topo.first_vertex[o], end = o + 1 < topo.first_vertex.size() ? topo.first_vertex[o + 1] : n;
-    parallel_for(end - first, 8192, serial, [&](size_t b, size_t e) {
+    if (plan.object_clip[o] == ObjectClip::Reject) {  // none of its polygons is drawn
+      std::fill(clip.begin() + first, clip.begin() + end, ClipVertex{dvec4(0, 0, 0, 1)});
+      continue;
+    }
+    parallel_for(end - first, 8192, false, [&](size_t b, size_t e) {
       for (size_t v = first + b; v < first + e; ++v) {
-        clip[v] = P * dvec4(eye.positions[v], 1.0);
-        outside[v] = outside_bits(clip[v]);
+        clip[v].p = P * dvec4(eye.positions[v], 1.0);
+        outside[v] = outside_bits(clip[v].p);
       }
     });
   }
@@ -99,7 +102,7 @@ std::string short_number(double v) {
 class Clipper {
  public:
   Clipper(const Scene& scene, const Plan& plan, const WorldOut& world, const ClipOut& projection, ClipWitness* witness)
-      : scene_(scene), plan_(plan), topo_(world.topology), attributes_(world.attributes), clip_(projection.projected),
+      : scene_(scene), plan_(plan), topo_(world.topology), attributes_(world.attributes), clip_(projection.vertices),
         outside_(projection.outside), stride_(plan.attributes.count), witness_(witness) {}
 
   // E11-E13 for polygon id: appended to `out` unless rejected or clipped away.
@@ -116,10 +119,10 @@ class Clipper {
     for (uint32_t v : topo_.corners(id))
       all_out &= outside_[v], any_out |= outside_[v];
     if (seen)
-      for (uint32_t v : topo_.corners(id)) seen->clip.push_back(clip_[v]);
+      for (uint32_t v : topo_.corners(id)) seen->clip.push_back(clip_[v].p);
     if (decision == ObjectClip::Accept || !any_out) {
       if (seen) seen->by_object = decision == ObjectClip::Accept;  // otherwise E12's trivial accept
-      return emit_unclipped(id, out);
+      return out.add(id, topo_.corners(id));  // inside every plane: its own vertices, shared
     }
     if (all_out) {
       if (seen) seen->verdict = ClipVerdict::Reject, seen->outside = all_out;
@@ -139,7 +142,7 @@ class Clipper {
   void check_precision(uint32_t id, int any_out) const {
     double far = 0, near_w = INFINITY;
     for (uint32_t v : topo_.corners(id)) {
-      const dvec4& p = clip_[v];
+      const dvec4& p = clip_[v].p;
       far = std::max({far, std::abs(p.x), std::abs(p.y), std::abs(p.z), std::abs(p.w)});
     }
     for (const Corner& v : poly_) near_w = std::min(near_w, v.p.w);
@@ -158,7 +161,7 @@ class Clipper {
   void clip(uint32_t id, int any_out, ClipPolygon* seen) {
     poly_.clear();
     for (uint32_t v : topo_.corners(id)) {
-      poly_.push_back({clip_[v], {}});
+      poly_.push_back({clip_[v].p, {}});
       std::copy_n(attributes_.begin() + size_t(v) * stride_, stride_, poly_.back().a.begin());
     }
     for (int plane = 0; plane < 6 && poly_.size() >= 3; ++plane) {
@@ -172,16 +175,8 @@ class Clipper {
     if (seen) seen->verdict = poly_.size() >= 3 ? ClipVerdict::Clipped : ClipVerdict::ClippedAway;
   }
 
-  // A polygon inside every plane goes out as it came in: its vertices' clip coordinates and
-  // attributes, with no copy through the clipper's corners.
-  void emit_unclipped(uint32_t id, ClipOut& out) const {
-    for (uint32_t v : topo_.corners(id)) {
-      out.vertices.push_back({clip_[v]});
-      out.attributes.insert(out.attributes.end(), attributes_.begin() + size_t(v) * stride_, attributes_.begin() + size_t(v + 1) * stride_);
-    }
-    out.close(id);
-  }
-
+  // A clipped polygon's corners are new vertices, even those it kept: a corner E13 did not
+  // move is the same value as its world vertex's, and is stored again.
   void emit(uint32_t id, ClipOut& out) const {
     for (const Corner& v : poly_) {
       out.vertices.push_back({v.p});
@@ -194,7 +189,7 @@ class Clipper {
   const Plan& plan_;
   const Topology& topo_;
   const std::vector<double>& attributes_;
-  const std::vector<dvec4>& clip_;
+  const std::vector<ClipVertex>& clip_;
   const std::vector<uint8_t>& outside_;
   const int stride_;
   ClipWitness* witness_;
@@ -210,12 +205,13 @@ ClipOut clip_stage(const Scene& scene, const Plan& plan, const WorldOut& world, 
   if (witness) witness->P = P;
   out.clear();
   out.layout = plan.attributes;
-  project_vertices(plan, P, world, eye, witness != nullptr, out.projected, out.outside);
-  // One thread: most polygons pass whole, and the copying is what costs, so a second thread
-  // clipping half the list into a buffer of its own, then appended, saves nothing (bench
-  // --scaling's 1M-triangle rows show it). The projection above is split.
+  project_vertices(plan, P, world, eye, out.vertices, out.outside);
+  out.attributes = world.attributes;  // the world vertices' own; the clipped ones' are appended
+  out.fresh = uint32_t(out.vertices.size());
+  // One thread: most polygons pass whole and only their corners' indices are copied; the
+  // projection above is split.
   const size_t n = cull.visible.size();
-  out.vertices.reserve(3 * n), out.attributes.reserve(3 * n * plan.attributes.count);
+  out.corner_vertex.reserve(world.topology.corner_vertex.size());
   out.ids.reserve(n), out.offsets.reserve(n + 1);
   Clipper clipper(scene, plan, world, out, witness);
   for (uint32_t id : cull.visible) clipper.polygon(id, out);

@@ -10,10 +10,11 @@ ScreenOut screen_stage(const Scene& scene, const ClipOut& clip, ScreenOut out) {
   const double W = scene.width, H = scene.height;
   out.clear();
   out.offsets = clip.offsets;  // copies into the buffers kept from the last run
+  out.corner_vertex = clip.corner_vertex;
   out.ids = clip.ids;
   out.attributes = clip.attributes;  // unchanged: E26 divides them by w only where they are interpolated
   out.layout = clip.layout;
-  out.vertices.resize(clip.vertices.size());
+  out.vertices.resize(clip.vertices.size());  // E14 and E15 once per vertex, not per corner
   parallel_for(clip.vertices.size(), 8192, false, [&](size_t b, size_t e) {
     for (size_t i = b; i < e; ++i) {
       const dvec4& p = clip.vertices[i].p;

@@ -62,22 +62,36 @@ struct CullOut {
   void clear() { visible.clear(); }
 };
 
-// Polygons whose corners are stored one after another (clipping makes new vertices).
+// Polygons whose corners refer to shared vertices. The clipper's list starts with one vertex per
+// world vertex (E10 once per vertex, not once per corner), and a polygon it passes whole keeps
+// referring to those; only clipping makes new vertices (E13), each stored once with its
+// attributes.
 template <class Vertex>
 struct PolygonList {
   std::vector<Vertex> vertices;
-  std::vector<double> attributes;  // per vertex, layout.count values
+  std::vector<double> attributes;       // per vertex, layout.count values
   Attributes layout;
-  std::vector<uint32_t> offsets{0};  // polygon k: vertices[offsets[k] .. offsets[k+1])
-  std::vector<uint32_t> ids;         // the source polygon of each
+  std::vector<uint32_t> corner_vertex;  // corner by corner, polygon by polygon: its vertex
+  std::vector<uint32_t> offsets{0};     // polygon k: corner_vertex[offsets[k] .. offsets[k+1])
+  std::vector<uint32_t> ids;            // the source polygon of each
+  uint32_t fresh = 0;                   // the first vertex that no polygon has taken yet (close)
   size_t size() const { return ids.size(); }
   // Polygon k's corners: each an index into vertices (and, layout.count values apart, attributes).
-  IndexRange corners(size_t k) const { return {offsets[k], offsets[k + 1]}; }
-  void close(uint32_t id) {
-    ids.push_back(id);
-    offsets.push_back(uint32_t(vertices.size()));
+  std::span<const uint32_t> corners(size_t k) const {
+    return {corner_vertex.data() + offsets[k], corner_vertex.data() + offsets[k + 1]};
   }
-  void clear() { vertices.clear(), attributes.clear(), layout = {}, offsets.assign(1, 0), ids.clear(); }
+  // Polygon `id`, whose corners are these vertices, already in the list.
+  void add(uint32_t id, std::span<const uint32_t> corners) {
+    corner_vertex.insert(corner_vertex.end(), corners.begin(), corners.end());
+    ids.push_back(id), offsets.push_back(uint32_t(corner_vertex.size()));
+  }
+  // Polygon `id`, whose corners are the vertices appended since the last close, in order.
+  void close(uint32_t id) {
+    for (uint32_t v = fresh; v < vertices.size(); ++v) corner_vertex.push_back(v);
+    fresh = uint32_t(vertices.size());
+    ids.push_back(id), offsets.push_back(uint32_t(corner_vertex.size()));
+  }
+  void clear() { vertices.clear(), attributes.clear(), layout = {}, corner_vertex.clear(), offsets.assign(1, 0), ids.clear(), fresh = 0; }
 };
 
 // clip: homogeneous clip coordinates (E10) after Sutherland-Hodgman (E11-E13); a new vertex's
@@ -85,13 +99,13 @@ struct PolygonList {
 struct ClipVertex {
   dvec4 p;
 };
+// Its first vertices are the world stage's, in order: E10 done once for all the polygons that
+// share one (not done for an object the plan rejects: those vertices are (0, 0, 0, 1)).
 struct ClipOut : PolygonList<ClipVertex> {
-  // Per vertex of the world stage, E10 and E11 done once for all the polygons that share it:
-  // its clip coordinates, and one bit per plane (left, right, bottom, top, near, far: bit 0 to
-  // 5) set where its boundary value is negative. Not filled for an object the plan rejects.
-  std::vector<dvec4> projected;
+  // Per vertex of the world stage, E11 done once: one bit per plane (left, right, bottom, top,
+  // near, far: bit 0 to 5) set where its boundary value is negative.
   std::vector<uint8_t> outside;
-  void clear() { PolygonList<ClipVertex>::clear(), projected.clear(), outside.clear(); }
+  void clear() { PolygonList<ClipVertex>::clear(), outside.clear(); }
 };
 
 // screen: after the divide (E14) and the viewport (E15): pixel x, y and depth zs.

@@ -124,7 +124,7 @@ struct ShadePolygon {  // what the polygon needs at every pixel
   explicit ShadePolygon(uint32_t polygon) : id(polygon) {}
   uint32_t id;
   Shading model = Shading::None;
-  bool per_pixel = false;  // false: one colour for the whole polygon
+  bool per_pixel = false;  // its colour is found pixel by pixel (else `colour` is all of it)
   ReflectionTerms flat;    // flat: E25, E24 at the centroid
   dvec3 colour{0.0};       // the one colour, when not per pixel
 };

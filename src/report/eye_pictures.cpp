@@ -148,8 +148,9 @@ ojson clip_eye_picture(const Context& c, const std::string& folder, EyeAxis axis
     std::vector<dvec3> p;
     for (uint32_t i : clip.corners(k)) p.push_back(clip_to_eye(c, clip.vertices[i].p, src[i]));
     outline_eye(cv, f, p, object_colour(c.s.world.topology.object[clip.ids[k]]), width);
+    size_t corner = 0;
     for (uint32_t i : clip.corners(k))
-      if (src[i] < 0) cv.mark(f.at(p[i - clip.offsets[k]]), 4, okabe_ito::black, false);
+      if (const dvec3& q = p[corner++]; src[i] < 0) cv.mark(f.at(q), 4, okabe_ito::black, false);
   }
   return save(cv, c, folder, axis_name(axis),
               std::string("eye space after clipping, seen from ") + (axis == EyeAxis::Top ? "above (x-z)" : "the side (y-z)") +

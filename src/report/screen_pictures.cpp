@@ -75,9 +75,9 @@ void outline_projected(Canvas& cv, const Context& c, const Mapping& map, const s
 
 // Screen polygon k's outline, as the screen stage left it.
 void outline_screen(Canvas& cv, const ScreenOut& scr, size_t k, const Mapping& map, Rgb colour, int width) {
-  const uint32_t a = scr.offsets[k], n = scr.offsets[k + 1] - a;
-  for (uint32_t i = 0; i < n; ++i) {
-    const ScreenVertex &p = scr.vertices[a + i], &q = scr.vertices[a + (i + 1) % n];
+  const std::span<const uint32_t> corner = scr.corners(k);
+  for (size_t i = 0; i < corner.size(); ++i) {
+    const ScreenVertex &p = scr.vertices[corner[i]], &q = scr.vertices[corner[(i + 1) % corner.size()]];
     cv.line(map(p.x, p.y), map(q.x, q.y), colour, width);
   }
 }
@@ -197,7 +197,7 @@ ojson screen_picture(const Context& c, const std::string& folder) {
       if (!c.drawn(scr.ids[k])) continue;
       dvec2 m(0.0);
       for (uint32_t i : scr.corners(k)) m += dvec2(scr.vertices[i].x, scr.vertices[i].y);
-      m /= double(scr.offsets[k + 1] - scr.offsets[k]);
+      m /= double(scr.corners(k).size());
       placed.add(cv, f.map(m.x, m.y), std::to_string(scr.ids[k]), object_colour(c.s.world.topology.object[scr.ids[k]]), true);
     }
   for (const auto& [p, text] : labels) cv.mark(f.map(p.first, p.second), 2, okabe_ito::black, true);

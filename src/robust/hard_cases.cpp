@@ -303,7 +303,7 @@ struct AfterClip {
 
 AfterClip after_clip(const Stages& st, int w, int h) {
   AfterClip r;
-  for (size_t k = 0; k < st.clip.vertices.size(); ++k) {
+  for (uint32_t k : st.clip.corner_vertex) {  // every corner drawn, as before the vertices were shared
     const dvec4& p = st.clip.vertices[k].p;
     const ScreenVertex& s = st.screen.vertices[k];
     ++r.vertices;
