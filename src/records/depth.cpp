@@ -8,10 +8,13 @@ namespace pt {
 namespace {
 
 // One grey scale for every snapshot, from all spans' ends: zlo white, zhi dark.
-std::pair<double, double> grey_scale(const RasterOut& raster) {
+struct GreyScale {
   double zlo = 1.0, zhi = 0.0;
-  for (const Span& s : raster.spans) zlo = std::min({zlo, s.za, s.zb}), zhi = std::max({zhi, s.za, s.zb});
-  return {zlo, zhi};
+};
+GreyScale grey_scale(const RasterOut& raster) {
+  GreyScale g;
+  for (const Span& s : raster.spans) g.zlo = std::min({g.zlo, s.za, s.zb}), g.zhi = std::max({g.zhi, s.za, s.zb});
+  return g;
 }
 
 }  // namespace
@@ -19,25 +22,25 @@ std::pair<double, double> grey_scale(const RasterOut& raster) {
 void watch_depth(const Scene& scene, const ScreenOut& screen, const RasterOut& raster, StageLog& log, DepthWitness& witness) {
   const int every = log.filter().snapshot_every;
   if (every <= 0) return;  // only the final picture
-  const auto [zlo, zhi] = grey_scale(raster);
+  const GreyScale g = grey_scale(raster);
   const size_t polygons = screen.size();
   const int w = scene.width, h = scene.height;
-  witness.after_polygon = [&screen, &log, every, polygons, zlo, zhi, w, h](size_t k, const std::vector<float>& z) {
+  witness.after_polygon = [&screen, &log, every, polygons, g, w, h](size_t k, const std::vector<float>& z) {
     if ((k + 1) % every != 0 || k + 1 >= polygons) return std::string();
     char name[40];
     std::snprintf(name, sizeof name, "after-polygon-%04u", screen.ids[k]);
-    return log.depth_snapshot(name, w, h, z, zlo, zhi);
+    return log.depth_snapshot(name, w, h, z, g.zlo, g.zhi);
   };
 }
 
 void record_depth(const Scene& scene, const Plan& plan, const RasterOut& raster, const DepthOut& depth,
                   const DepthWitness& witness, StageLog& log) {
   const bool test = plan.depth_test;
-  const auto [zlo, zhi] = grey_scale(raster);
+  const GreyScale g = grey_scale(raster);
   log.set("eq", test ? ojson::array({"E18", "E19"}) : ojson::array({"E18"}));
   log.set("depth_test", test);
   log.set("format", to_string(scene.depth_format));
-  log.set("grey_scale", {{"white", zlo}, {"dark", zhi}, {"black", "empty (z = 1)"}});
+  log.set("grey_scale", {{"white", g.zlo}, {"dark", g.zhi}, {"black", "empty (z = 1)"}});
   const bool window = log.filter().window.has_value();
   for (const DepthPolygon& p : witness.polygons) {
     ojson rec = {{"polygon", p.id}, {"eq", test ? "E19" : "E18"}, {"fragments", p.fragments}, {"kept", p.kept},
@@ -52,7 +55,7 @@ void record_depth(const Scene& scene, const Plan& plan, const RasterOut& raster,
     if (!p.snapshot.empty()) rec["snapshot"] = snapshot_json(p.snapshot);
     log.add(rec);
   }
-  log.set("final", snapshot_json(log.depth_snapshot("final", depth.width, depth.height, depth.z, zlo, zhi)));
+  log.set("final", snapshot_json(log.depth_snapshot("final", depth.width, depth.height, depth.z, g.zlo, g.zhi)));
 }
 
 }  // namespace pt
