@@ -259,7 +259,7 @@ TEST_CASE("E12: a polygon wholly outside the right plane is rejected, naming it"
   // w - x = 1.5 - 3 = -1.5, 1.5 - 4 = -2.5, -2.5: all outside right; left, top, bottom, near, far inside.
   const ClipRun r = run_clip({{3, 0, 1.5}, {4, 1, 1.5}, {4, -1, 1.5}});
   CHECK(r.out.size() == 0);
-  CHECK(r.out.vertices.empty());
+  CHECK(r.out.corner_vertex.empty());  // no corner refers to any vertex
   CHECK(r.record["verdict"] == "reject");
   CHECK(r.record["outside"] == ojson::array({"right"}));
 }
@@ -374,7 +374,9 @@ TEST_CASE("E13: a polygon with a vertex behind the eye (w < 0) is clipped to w >
   for (size_t i = 0; i < got.size(); ++i) CHECK_FALSE(near(got[i], got[(i + 1) % got.size()]));
   // After the divide every vertex lands inside the image (no wrap-around through w < 0).
   const ScreenOut s = screen_stage(clip_scene(), r.out);
-  for (const ScreenVertex& v : s.vertices) {
+  REQUIRE(s.size() == 1);
+  for (uint32_t i : s.corners(0)) {
+    const ScreenVertex& v = s.vertices[i];
     CHECK(v.x >= -1e-9);
     CHECK(v.x <= 8 + 1e-9);
     CHECK(v.y >= -1e-9);

@@ -171,11 +171,15 @@ ClipResult clip_triangle(const std::vector<dvec3>& eye_pts, const std::vector<st
   return r;
 }
 
+// Corner i of the clipped polygon (the only one): its position and attributes.
 void check_vertex(const ClipOut& c, uint32_t i, const dvec4& p, const std::vector<double>& a) {
-  INFO("clipped vertex " << i);
-  for (int k = 0; k < 4; ++k) CHECK(c.vertices[i].p[k] == doctest::Approx(p[k]).epsilon(1e-12));
+  INFO("clipped corner " << i);
+  REQUIRE(c.size() == 1);
+  REQUIRE(i < c.corners(0).size());
+  const uint32_t v = c.corners(0)[i];
+  for (int k = 0; k < 4; ++k) CHECK(c.vertices[v].p[k] == doctest::Approx(p[k]).epsilon(1e-12));
   REQUIRE(c.layout.count == int(a.size()));
-  for (size_t k = 0; k < a.size(); ++k) CHECK(c.attributes[i * a.size() + k] == doctest::Approx(a[k]).epsilon(1e-12));
+  for (size_t k = 0; k < a.size(); ++k) CHECK(c.attributes[v * a.size() + k] == doctest::Approx(a[k]).epsilon(1e-12));
 }
 
 }  // namespace

@@ -94,10 +94,12 @@ void check_same(const RunResult& got, const RunResult& want) {
   CHECK(same_bytes(g.cull.visible, w.cull.visible));
   CHECK(same_bytes(g.clip.vertices, w.clip.vertices));
   CHECK(same_bytes(g.clip.attributes, w.clip.attributes));
+  CHECK(same_bytes(g.clip.corner_vertex, w.clip.corner_vertex));
   CHECK(same_bytes(g.clip.offsets, w.clip.offsets));
   CHECK(same_bytes(g.clip.ids, w.clip.ids));
   CHECK(same_bytes(g.screen.vertices, w.screen.vertices));
   CHECK(same_bytes(g.screen.attributes, w.screen.attributes));
+  CHECK(same_bytes(g.screen.corner_vertex, w.screen.corner_vertex));
   CHECK(same_spans(g.raster.spans, w.raster.spans));
   CHECK(same_bytes(g.raster.attributes, w.raster.attributes));
   CHECK(same_bytes(g.raster.offsets, w.raster.offsets));
@@ -138,7 +140,7 @@ TEST_CASE("threads: splits and reused buffers give every stage's output of one t
   REQUIRE(plan.object_clip[0] == ObjectClip::Clip);
   const RunResult one = render(s, plan, 1);
   REQUIRE(one.stages.clip.size() > 3 * 64);  // enough on the screen for the rasterizer to split them 3 ways
-  REQUIRE(one.stages.clip.vertices.size() > 3 * one.stages.clip.size());  // some polygons were clipped into more corners
+  REQUIRE(one.stages.clip.corner_vertex.size() > 3 * one.stages.clip.size());  // some polygons were clipped into more corners
   for (int threads : {2, 3}) {
     CAPTURE(threads);
     const RunResult many = render(s, plan, threads);
