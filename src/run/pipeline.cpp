@@ -17,6 +17,17 @@ auto timed(double& seconds, F&& f) {
   return out;
 }
 
+// A stage that witnesses: untraced (no log), run with no witness; traced, run with one, then
+// its recorder turns the witness and the output into the stage's records.
+template <class Witness, class Run, class Record>
+auto witnessed(StageLog* log, Run&& run, Record&& record) {
+  if (!log) return run(static_cast<Witness*>(nullptr));
+  Witness seen(log->filter());
+  auto out = run(&seen);
+  record(out, seen, *log);
+  return out;
+}
+
 }  // namespace
 
 RunResult run_pipeline(const Scene& scene, const Plan& plan, Recorder& rec) {
@@ -31,12 +42,9 @@ void run_pipeline(const Scene& scene, const Plan& plan, Recorder& rec, RunResult
   auto S = [&](Stage s) { return rec.stage(s); };
   StageOutputs& o = r.stages;
   o.world = timed(t[0], [&] {
-    StageLog* log = S(Stage::World);
-    if (!log) return world_stage(scene, plan, nullptr, std::move(o.world));
-    WorldWitness seen(log->filter());
-    WorldOut out = world_stage(scene, plan, &seen, std::move(o.world));
-    record_world(scene, plan, out, seen, *log);
-    return out;
+    return witnessed<WorldWitness>(
+        S(Stage::World), [&](WorldWitness* w) { return world_stage(scene, plan, w, std::move(o.world)); },
+        [&](const WorldOut& out, const WorldWitness& w, StageLog& log) { record_world(scene, plan, out, w, log); });
   });
   o.eye = timed(t[1], [&] {
     EyeOut out = eye_stage(scene, o.world, std::move(o.eye));
@@ -44,20 +52,14 @@ void run_pipeline(const Scene& scene, const Plan& plan, Recorder& rec, RunResult
     return out;
   });
   o.cull = timed(t[2], [&] {
-    StageLog* log = S(Stage::Cull);
-    if (!log) return cull_stage(scene, o.world, o.eye, nullptr, std::move(o.cull));
-    CullWitness seen(log->filter());
-    CullOut out = cull_stage(scene, o.world, o.eye, &seen, std::move(o.cull));
-    record_cull(o.world, seen, *log);
-    return out;
+    return witnessed<CullWitness>(
+        S(Stage::Cull), [&](CullWitness* w) { return cull_stage(scene, o.world, o.eye, w, std::move(o.cull)); },
+        [&](const CullOut&, const CullWitness& w, StageLog& log) { record_cull(o.world, w, log); });
   });
   o.clip = timed(t[3], [&] {
-    StageLog* log = S(Stage::Clip);
-    if (!log) return clip_stage(scene, plan, o.world, o.eye, o.cull, nullptr, std::move(o.clip));
-    ClipWitness seen{log->filter()};
-    ClipOut out = clip_stage(scene, plan, o.world, o.eye, o.cull, &seen, std::move(o.clip));
-    record_clip(plan, o.world, o.eye, seen, *log);
-    return out;
+    return witnessed<ClipWitness>(
+        S(Stage::Clip), [&](ClipWitness* w) { return clip_stage(scene, plan, o.world, o.eye, o.cull, w, std::move(o.clip)); },
+        [&](const ClipOut&, const ClipWitness& w, StageLog& log) { record_clip(plan, o.world, o.eye, w, log); });
   });
   o.screen = timed(t[4], [&] {
     ScreenOut out = screen_stage(scene, o.clip, std::move(o.screen));
@@ -65,29 +67,25 @@ void run_pipeline(const Scene& scene, const Plan& plan, Recorder& rec, RunResult
     return out;
   });
   o.raster = timed(t[5], [&] {
-    StageLog* log = S(Stage::Raster);
-    if (!log) return raster_stage(scene, o.screen, nullptr, std::move(o.raster));
-    RasterWitness seen(log->filter());
-    RasterOut out = raster_stage(scene, o.screen, &seen, std::move(o.raster));
-    record_raster(scene, out, seen, *log);
-    return out;
+    return witnessed<RasterWitness>(
+        S(Stage::Raster), [&](RasterWitness* w) { return raster_stage(scene, o.screen, w, std::move(o.raster)); },
+        [&](const RasterOut& out, const RasterWitness& w, StageLog& log) { record_raster(scene, out, w, log); });
   });
   o.depth = timed(t[6], [&] {
     StageLog* log = S(Stage::Depth);
-    if (!log) return depth_stage(scene, plan, o.screen, o.raster, nullptr, std::move(o.depth));
-    DepthWitness seen(log->filter());
-    watch_depth(scene, o.screen, o.raster, *log, seen);
-    DepthOut out = depth_stage(scene, plan, o.screen, o.raster, &seen, std::move(o.depth));
-    record_depth(scene, plan, o.raster, out, seen, *log);
-    return out;
+    return witnessed<DepthWitness>(
+        log,
+        [&](DepthWitness* w) {
+          if (w) watch_depth(scene, o.screen, o.raster, *log, *w);  // the z-buffer pictures, taken as it runs
+          return depth_stage(scene, plan, o.screen, o.raster, w, std::move(o.depth));
+        },
+        [&](const DepthOut& out, const DepthWitness& w, StageLog& l) { record_depth(scene, plan, o.raster, out, w, l); });
   });
   r.frame = timed(t[7], [&] {
-    StageLog* log = S(Stage::Shade);
-    if (!log) return shade_stage(scene, plan, o.world, o.screen, o.raster, o.depth, nullptr, std::move(r.frame));
-    ShadeWitness seen(log->filter());
-    Frame out = shade_stage(scene, plan, o.world, o.screen, o.raster, o.depth, &seen, std::move(r.frame));
-    record_shade(scene, o.world, o.screen, o.raster, seen, *log);
-    return out;
+    return witnessed<ShadeWitness>(
+        S(Stage::Shade),
+        [&](ShadeWitness* w) { return shade_stage(scene, plan, o.world, o.screen, o.raster, o.depth, w, std::move(r.frame)); },
+        [&](const Frame&, const ShadeWitness& w, StageLog& log) { record_shade(scene, o.world, o.screen, o.raster, w, log); });
   });
   // Not a lecture step: with several samples per pixel, average them into the image.
   if (scene.sample_side() > 1) r.image = resolve(r.frame, scene.sample_side());
