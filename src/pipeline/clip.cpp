@@ -17,12 +17,10 @@ namespace pt {
 namespace {
 
 // A corner being clipped: its position and the attributes that go with it (E13).
-constexpr int kMaxAttributes = 17;  // I 3, A 3, S 3, N 3, P 3, uv 2
 struct Corner {
   dvec4 p;
   std::array<double, kMaxAttributes> a;
 };
-static_assert(kMaxAttributes >= 17, "room for every Attributes slot");
 
 // The new vertex lies on the plane; rounding in P0 + t (P1 - P0) can leave it a hair outside
 // (w - z = -7e-15, so zs = 1.0000000000000002). Put it exactly on.

@@ -54,7 +54,7 @@ std::vector<double> orientations(const Scene& scene, const WorldOut& world) {
 }
 
 // What the trace shows of polygon id: E9's vectors again (the same bits), and the verdict.
-CullFacing witnessed(const WorldOut& world, const EyeOut& eye, const std::vector<double>& orient, uint32_t id, bool kept) {
+CullFacing noted(const WorldOut& world, const EyeOut& eye, const std::vector<double>& orient, uint32_t id, bool kept) {
   const double o = orient[world.topology.object[id]];
   if (o == 0) return {id, true, dvec3(0.0), dvec3(0.0), dvec3(0.0), 0.0, 0.0, true};
   std::vector<dvec3> p;
@@ -84,7 +84,7 @@ CullOut cull_stage(const Scene& scene, const WorldOut& world, const EyeOut& eye,
     if (kept[id]) out.visible.push_back(id);
   if (witness)
     for (uint32_t id = 0; id < t.polygons(); ++id)
-      if (witness->filter.polygon(id)) witness->polygons.push_back(witnessed(world, eye, orient, id, kept[id]));
+      if (witness->filter.polygon(id)) witness->polygons.push_back(noted(world, eye, orient, id, kept[id]));
   return out;
 }
 

@@ -23,7 +23,6 @@ namespace {
 
 constexpr int64_t kSub = 256;   // sub-pixel steps per pixel (8 bits)
 constexpr int64_t kHalf = 128;  // a pixel centre, i + 1/2, in sub-pixel units
-constexpr int kMaxStride = 18;  // values per span end: every Attributes slot (17), and 1/w
 
 int64_t ceil_div(int64_t a, int64_t b) {  // b > 0
   return a >= 0 ? (a + b - 1) / b : -((-a) / b);
@@ -157,7 +156,7 @@ void spans(std::vector<Edge>& edges, uint32_t k, uint32_t id, int W, int H, Rast
     out.spans.push_back(s);
     const int n = out.stride;
     if (n) {
-      double ends[2 * kMaxStride];
+      double ends[2 * kMaxValues];  // the values at each span end
       le->values(j, n, ends), re->values(j, n, ends + n);
       out.attributes.insert(out.attributes.end(), ends, ends + 2 * n);
     }

@@ -58,7 +58,7 @@ class Shader {
   dvec3 colour(const PolygonShading& ps, uint32_t si, int32_t i, ShadeFragment* note) const {
     if (!ps.how.per_pixel && !note) return ps.colour;
     const Material& material = *ps.how.material;
-    double v[kMax];
+    double v[kMaxValues];
     interpolate_at(raster_, si, i, v);
     const dvec2 uv = a_.uv >= 0 ? dvec2(v[a_.uv], v[a_.uv + 1]) : dvec2(0.0);
     const dvec3 C = surface_colour(material, uv);
@@ -107,8 +107,6 @@ class Shader {
   }
 
  private:
-  static constexpr int kMax = 18;  // every Attributes slot, and 1/w
-
   ObjectShading object_shading(const Object& obj) const {
     ObjectShading o;
     o.material = &obj.material;

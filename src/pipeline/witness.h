@@ -6,12 +6,13 @@
 #include <array>
 #include <cstdint>
 #include <functional>
-#include <optional>
+#include <map>
 #include <string>
 #include <vector>
 
 #include "base/vec.h"
 #include "pipeline/reflection.h"
+#include "plan/attributes.h"
 #include "trace/filter.h"
 
 namespace pt {
@@ -21,7 +22,7 @@ struct WorldWitness {
   explicit WorldWitness(const TraceFilter& f) : filter(f) {}
   const TraceFilter& filter;  // which polygons (and so which vertices) to witness
   std::vector<std::vector<uint32_t>> around;            // per vertex: the polygons E23 summed
-  std::vector<std::optional<ReflectionTerms>> light;    // per vertex: E24's terms, at a traced Gouraud vertex
+  std::map<uint32_t, ReflectionTerms> light;            // by vertex: E24's terms at each traced Gouraud vertex
 };
 
 // Cull (E9): one entry per polygon the trace shows, in id order.
@@ -132,7 +133,7 @@ struct ShadeFragment {  // a fragment in the window, shaded as it would be had i
   uint32_t span;
   int32_t i;                     // its pixel column (the row is the span's)
   Shading model = Shading::None;
-  std::array<double, 18> values{};  // the attributes E21 (and E26) gave at the pixel centre, raster.layout's slots
+  std::array<double, kMaxValues> values{};  // the attributes E21 (and E26) gave at the pixel centre, raster.layout's slots
   dvec3 C{0.0};                  // the surface colour: the material's, or the texel's
   dvec2 uv{0.0};
   bool phong = false;            // Phong: E24 at the pixel, with these terms

@@ -1,7 +1,7 @@
 // Step 1 of the lecture: polygons leave the database and are placed in world space.
 // A traced run fills a WorldWitness; records/world.cpp turns it and the output into the records.
 #include <cmath>
-#include <optional>
+#include <map>
 #include <stdexcept>
 
 #include "base/newell.h"
@@ -39,13 +39,13 @@ void build_topology(const Scene& scene, Topology& t) {
 }
 
 // E1 for every vertex of every object.
-void world_positions(const Scene& scene, WorldOut& out, bool serial) {
+void world_positions(const Scene& scene, WorldOut& out) {
   out.positions.resize(out.topology.vertices);
   for (size_t o = 0; o < scene.objects.size(); ++o) {
     const dmat4& m = out.matrices[o];
     const std::vector<dvec3>& model = scene.objects[o].vertices;
     dvec3* world = out.positions.data() + out.topology.first_vertex[o];
-    parallel_for(model.size(), kGrain, serial, [&](size_t b, size_t e) {
+    parallel_for(model.size(), kGrain, false, [&](size_t b, size_t e) {
       for (size_t v = b; v < e; ++v) world[v] = dvec3(m * dvec4(model[v], 1.0));
     });
   }
@@ -89,7 +89,7 @@ void vertex_normals(const Scene& scene, const std::vector<dmat3>& nm, WorldOut& 
 // The values each vertex carries to the clipper (the plan's Attributes): E24 at the vertex for
 // Gouraud, the normal and position for Phong, texture coordinates for a texture.
 // With `light`, E24's terms at each Gouraud vertex that `wanted` names.
-void vertex_attributes(const Scene& scene, const Plan& plan, WorldOut& out, std::vector<std::optional<ReflectionTerms>>* light,
+void vertex_attributes(const Scene& scene, const Plan& plan, WorldOut& out, std::map<uint32_t, ReflectionTerms>* light,
                        const std::vector<bool>& wanted) {
   const Attributes& a = plan.attributes;
   const Topology& t = out.topology;
@@ -108,7 +108,7 @@ void vertex_attributes(const Scene& scene, const Plan& plan, WorldOut& out, std:
         for (int c = 0; c < value.length(); ++c) at[slot + c] = value[c];
       };
       if (model == Shading::Gouraud) {
-        ReflectionTerms* terms = light && wanted[id] ? &(*light)[id].emplace() : nullptr;
+        ReflectionTerms* terms = light && wanted[id] ? &(*light)[uint32_t(id)] : nullptr;
         const Reflection r = reflect(scene, obj.material, out.positions[id], out.vertex_normals[id], scene.camera.eye, terms);
         if (textured) put(a.A, r.A), put(a.S, r.S);
         else put(a.I, r.I(obj.material.colour));
@@ -123,11 +123,11 @@ void vertex_attributes(const Scene& scene, const Plan& plan, WorldOut& out, std:
 }
 
 // E7: the model-space face normal carried by (M3^-1)^T stays perpendicular to the face.
-void face_normals(const Scene& scene, const std::vector<dmat3>& nm, WorldOut& out, bool serial) {
+void face_normals(const Scene& scene, const std::vector<dmat3>& nm, WorldOut& out) {
   const Topology& t = out.topology;
   out.face_normals.resize(t.polygons());
   out.centroids.resize(t.polygons());
-  parallel_for(t.polygons(), kGrain, serial, [&](size_t b, size_t e) {
+  parallel_for(t.polygons(), kGrain, false, [&](size_t b, size_t e) {
     std::vector<dvec3> corners;  // one per thread, reused polygon after polygon
     for (size_t p = b; p < e; ++p) {
       const Object& obj = scene.objects[t.object[p]];
@@ -172,14 +172,13 @@ WorldOut world_stage(const Scene& scene, const Plan& plan, WorldWitness* witness
   build_topology(scene, out.topology);
   out.matrices = world_matrices(scene);  // E5
   for (const dmat4& m : out.matrices) out.orientation.push_back(glm::determinant(dmat3(m)) < 0 ? -1.0 : 1.0);
-  world_positions(scene, out, false);  // E1
+  world_positions(scene, out);  // E1
   std::vector<dmat3> nm;
   for (const dmat4& m : out.matrices) nm.push_back(normal_matrix(m));
   // Traced, the face normals are made for the trace to show even where no drawn object needs them.
-  if (plan.lighting && (witness || face_normals_needed(scene, plan))) face_normals(scene, nm, out, false);
+  if (plan.lighting && (witness || face_normals_needed(scene, plan))) face_normals(scene, nm, out);
   if (plan.vertex_normals) vertex_normals(scene, nm, out, witness ? &witness->around : nullptr);
   const std::vector<bool> wanted = witness ? traced_vertices(out.topology, witness->filter) : std::vector<bool>();
-  if (witness) witness->light.assign(out.topology.vertices, std::nullopt);
   if (plan.attributes.count) vertex_attributes(scene, plan, out, witness ? &witness->light : nullptr, wanted);
   return out;
 }

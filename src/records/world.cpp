@@ -84,7 +84,8 @@ void record_world(const Scene& scene, const Plan& plan, const WorldOut& out, con
                    {"world", arr(out.positions[id])}};
       if (plan.vertex_normals && glm::length(out.vertex_normals[id]) > 0)
         rec["normal"] = arr(out.vertex_normals[id]), rec["normal_from"] = normal_from(obj, v, witness.around[id]);
-      if (witness.light[id]) rec["eq_light"] = "E24", rec["light"] = light_json(obj, *witness.light[id], out.vertex_normals[id]);
+      if (const auto it = witness.light.find(uint32_t(id)); it != witness.light.end())
+        rec["eq_light"] = "E24", rec["light"] = light_json(obj, it->second, out.vertex_normals[id]);
       if (plan.attributes.uv >= 0 && !obj.uv.empty()) rec["uv"] = {obj.uv[v].x, obj.uv[v].y};
       log.add(rec);
     }

@@ -28,8 +28,6 @@ class StageLog {
   StageLog(Stage s, const TraceFilter& f, std::string dir, SnapshotWriter* writer = nullptr)
       : stage_(s), filter_(f), dir_(std::move(dir)), writer_(writer) {}
   bool polygon(uint32_t id) const { return filter_.polygon(id); }
-  bool pixel(int i, int j) const { return filter_.pixel(i, j); }
-  bool window_overlaps(int x0, int x1, int j) const { return filter_.window_overlaps(x0, x1, j); }
   const TraceFilter& filter() const { return filter_; }
 
   void set(const std::string& key, ojson value) { header_[key] = std::move(value); }

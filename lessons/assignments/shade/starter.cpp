@@ -63,7 +63,7 @@ class Shader {
     const Span& s = raster_.spans[si];
     const PolygonShading& ps = polys_[s.polygon];
     if (!ps.per_pixel && !note) return ps.colour;
-    double v[kMax];
+    double v[kMaxValues];
     interpolate_at(raster_, si, i, v);
     const dvec2 uv = a_.uv >= 0 ? dvec2(v[a_.uv], v[a_.uv + 1]) : dvec2(0.0);
     const dvec3 C = surface_colour(*ps.material, uv);
@@ -101,8 +101,6 @@ class Shader {
   }
 
  private:
-  static constexpr int kMax = 18;  // every Attributes slot, and 1/w
-
   void setup(uint32_t k, ShadeWitness* witness) {
     const uint32_t id = screen_.ids[k];
     const Object& obj = scene_.objects[world_.topology.object[id]];
