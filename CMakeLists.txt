@@ -28,6 +28,7 @@ add_library(pipetrace_core STATIC
   src/base/matrices.cpp
   src/base/boundaries.cpp
   src/base/parallel.cpp
+  src/frame/image_module.cpp
   src/frame/image_io.cpp
   src/frame/resolve.cpp
   src/frame/covered.cpp
@@ -87,7 +88,20 @@ option(PIPETRACE_TRACING "compile the tracer's calls in (OFF: pipetrace cannot t
 target_compile_definitions(pipetrace_core PUBLIC PIPETRACE_TRACING=$<BOOL:${PIPETRACE_TRACING}>)
 target_compile_options(pipetrace_core PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(pipetrace_core PUBLIC glm::glm nlohmann_json::nlohmann_json
-                      tinyobjloader::tinyobjloader_double PkgConfig::OIIO Threads::Threads)
+                      tinyobjloader::tinyobjloader_double Threads::Threads ${CMAKE_DL_LIBS})
+
+# OpenImageIO, in a module of its own that a run loads only when it reads or writes an image
+# (frame/image_module.h says why). A student kit links its object in instead.
+add_library(pipetrace_images_objects OBJECT src/frame/oiio_module.cpp)
+set_target_properties(pipetrace_images_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(pipetrace_images_objects PRIVATE src)
+target_compile_options(pipetrace_images_objects PRIVATE -Wall -Wextra -Wpedantic)
+target_link_libraries(pipetrace_images_objects PRIVATE PkgConfig::OIIO)
+add_library(pipetrace_images MODULE $<TARGET_OBJECTS:pipetrace_images_objects>)
+set_target_properties(pipetrace_images PROPERTIES PREFIX lib OUTPUT_NAME pipetrace_images)
+target_link_libraries(pipetrace_images PRIVATE PkgConfig::OIIO)
+target_compile_definitions(pipetrace_core PRIVATE PIPETRACE_IMAGE_MODULE="$<TARGET_FILE:pipetrace_images>")
+add_dependencies(pipetrace_core pipetrace_images)
 
 add_executable(pipetrace src/cli/main.cpp src/cli/bench.cpp src/cli/explain.cpp src/cli/view.cpp src/cli/frames.cpp src/cli/output.cpp src/cli/batch.cpp
                src/cli/llvmpipe.cpp)

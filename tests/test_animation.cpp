@@ -17,10 +17,10 @@
 #include <string>
 #include <vector>
 
-#include <OpenImageIO/imageio.h>
 #include <nlohmann/json.hpp>
 
 #include "pipeline/stages.h"
+#include "images.h"
 #include "records/records.h"
 #include "scene/transforms.h"
 #include "plan/plan.h"
@@ -671,13 +671,9 @@ const int kMiddle[4] = {8, 13, 18, 23};
 int red(const std::vector<unsigned char>& px, int w, int i, int j) { return px[(size_t(j) * w + i) * 3]; }
 
 std::vector<unsigned char> read_png(const std::string& path, int& w, int& h) {
-  auto in = OIIO::ImageInput::open(path);
-  REQUIRE_MESSAGE(in, path << ": " << OIIO::geterror());
-  w = in->spec().width, h = in->spec().height;
-  REQUIRE(in->spec().nchannels >= 3);
-  std::vector<unsigned char> px(size_t(w) * h * 3);
-  REQUIRE(in->read_image(0, 0, 0, 3, OIIO::TypeDesc::UINT8, px.data()));
-  in->close();
+  pt::ImageFormat f;
+  std::vector<unsigned char> px = pt::test::read_image<unsigned char>(path, f, 3);
+  w = f.width, h = f.height;
   return px;
 }
 
@@ -717,22 +713,16 @@ TEST_CASE("animation: render --frames 0:3 writes a PNG per frame, a 4-frame GIF 
   CHECK_FALSE(fs::exists(dir / "out/colour.png"));
 
   // The GIF: 4 subimages, in frame order.
-  auto in = OIIO::ImageInput::open(dir / "out/animation.gif");
-  REQUIRE_MESSAGE(in, OIIO::geterror());
-  int subimages = 0;
-  while (in->seek_subimage(subimages, 0)) {
-    CAPTURE(subimages);
-    const OIIO::ImageSpec& spec = in->spec();
+  const auto gif = pt::test::read_subimages<unsigned char>(dir / "out/animation.gif");
+  for (size_t k = 0; k < gif.size() && k < 4; ++k) {
+    CAPTURE(k);
+    const pt::ImageFormat& spec = gif[k].format;
+    const std::vector<unsigned char>& px = gif[k].px;
     REQUIRE(spec.width == 32);
     REQUIRE(spec.height == 24);
-    std::vector<unsigned char> px(size_t(32) * 24 * spec.nchannels);
-    REQUIRE(in->read_image(subimages, 0, 0, spec.nchannels, OIIO::TypeDesc::UINT8, px.data()));
-    if (subimages < 4)
-      for (int g = 0; g < 4; ++g) CHECK((px[(size_t(12) * 32 + kMiddle[g]) * spec.nchannels] > 128) == (g == subimages));
-    ++subimages;
+    for (size_t g = 0; g < 4; ++g) CHECK((px[(size_t(12) * 32 + kMiddle[g]) * spec.channels] > 128) == (g == k));
   }
-  CHECK(subimages == 4);
-  in->close();
+  CHECK(gif.size() == 4);
 
   const json frames = read_json(dir / "out/frames.json");
   CHECK(frames["pipetrace_frames"] == 1);

@@ -23,13 +23,14 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <OpenImageIO/imageio.h>
 #include <nlohmann/json.hpp>
 
+#include "frame/image_io.h"
 #include "run/pipeline.h"
 #include "plan/plan.h"
 #include "scene/load.h"
 #include "cli_helpers.h"
+#include "images.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -49,16 +50,12 @@ std::set<std::string> files_under(const fs::path& dir) {
 }
 
 template <class T>
-std::vector<T> read_image(const std::string& path, OIIO::TypeDesc type, int& w, int& h, int& nch, std::string* names = nullptr) {
-  auto in = OIIO::ImageInput::open(path);
-  REQUIRE_MESSAGE(in, path << ": " << OIIO::geterror());
-  const OIIO::ImageSpec& spec = in->spec();
-  w = spec.width, h = spec.height, nch = spec.nchannels;
+std::vector<T> read_image(const std::string& path, int& w, int& h, int& nch, std::string* names = nullptr) {
+  pt::ImageFormat f;
+  std::vector<T> px = pt::test::read_image<T>(path, f);
+  w = f.width, h = f.height, nch = f.channels;
   if (names)
-    for (const auto& n : spec.channelnames) *names += n;
-  std::vector<T> px(size_t(w) * h * nch);
-  REQUIRE(in->read_image(0, 0, 0, nch, type, px.data()));
-  in->close();
+    for (const auto& n : f.channel_names) *names += n;
   return px;
 }
 
@@ -150,8 +147,8 @@ TEST_CASE("e2e: trace of the lesson scene writes every file") {
   // The final snapshot is the z-buffer, which is also the frame's depth.exr.
   int w1, h1, c1, w2, h2, c2;
   std::string names;
-  auto a = read_image<float>((out / depth["final"]["exr"].get<std::string>()).string(), OIIO::TypeDesc::FLOAT, w1, h1, c1);
-  auto b = read_image<float>((out / "depth.exr").string(), OIIO::TypeDesc::FLOAT, w2, h2, c2, &names);
+  auto a = read_image<float>((out / depth["final"]["exr"].get<std::string>()).string(), w1, h1, c1);
+  auto b = read_image<float>((out / "depth.exr").string(), w2, h2, c2, &names);
   CHECK(w1 == 64);
   CHECK(h1 == 48);
   CHECK(c1 == 1);
@@ -402,7 +399,7 @@ TEST_CASE("e2e: a triangle 2e14 across seen from 5 away covers the half of the v
   Run r = pipetrace("trace " + quote(s / "huge.json") + " -o " + quote(s / "out"), s);
   REQUIRE_MESSAGE(r.code == 0, r.err);
   int w = 0, h = 0, nch = 0;
-  auto z = read_image<float>(s / "out/depth.exr", OIIO::TypeDesc::FLOAT, w, h, nch);
+  auto z = read_image<float>(s / "out/depth.exr", w, h, nch);
   REQUIRE((w == W && h == H && nch == 1));
   long wrong = 0, covered = 0;
   for (int j = 0; j < H; ++j)
@@ -514,7 +511,7 @@ TEST_CASE("e2e: render writes the images only, and colour.png and depth.exr are 
   pt::Frame frame = pt::run_pipeline(scene, pt::make_plan(scene), off).frame;
 
   int w, h, nch;
-  auto png = read_image<unsigned char>(s / "out/colour.png", OIIO::TypeDesc::UINT8, w, h, nch);
+  auto png = read_image<unsigned char>(s / "out/colour.png", w, h, nch);
   REQUIRE(w == frame.width);
   REQUIRE(h == frame.height);
   REQUIRE(nch == 3);
@@ -527,7 +524,7 @@ TEST_CASE("e2e: render writes the images only, and colour.png and depth.exr are 
   CHECK(wrong == 0);
 
   std::string names;
-  auto z = read_image<float>(s / "out/depth.exr", OIIO::TypeDesc::FLOAT, w, h, nch, &names);
+  auto z = read_image<float>(s / "out/depth.exr", w, h, nch, &names);
   CHECK(nch == 1);
   CHECK(names == "Z");
   CHECK(z == frame.depth);
@@ -574,4 +571,41 @@ TEST_CASE("e2e: bad filter options are refused") {
   CHECK(b.code != 0);
   CHECK(b.err.find("--polygons") != std::string::npos);
   CHECK_FALSE(fs::exists(s.dir / "out" / "trace.json"));
+}
+
+namespace {
+bool oiio_loaded() {
+  std::ifstream maps("/proc/self/maps");
+  for (std::string line; std::getline(maps, line);)
+    if (line.find("libOpenImageIO.so") != std::string::npos) return true;
+  return false;
+}
+}  // namespace
+
+// frame/image_module.h: OpenImageIO's libraries cost a process about 0.3 s and 116 MB when they
+// load, so only a run that reads or writes an image loads them. Checked in a child process, which
+// starts without them unless this process already has them (the whole suite run in one process).
+TEST_CASE("e2e: an untraced render loads no OpenImageIO, and writing its colour PNG then does") {
+  const pid_t child = fork();
+  REQUIRE(child >= 0);
+  if (child == 0) {
+    if (oiio_loaded()) _exit(2);
+    pt::Scene scene = pt::load_scene(kLesson);
+    pt::Recorder off;
+    const pt::Frame frame = pt::run_pipeline(scene, pt::make_plan(scene), off).frame;
+    if (oiio_loaded()) _exit(3);
+    Scratch s("e2e-no-oiio");
+    pt::write_rgb_png((s.dir / "colour.png").string(), frame.width, frame.height, frame.rgb);
+    _exit(oiio_loaded() ? 0 : 4);
+  }
+  int status = 0;
+  REQUIRE(waitpid(child, &status, 0) == child);
+  REQUIRE(WIFEXITED(status));
+  if (WEXITSTATUS(status) == 2) {
+    MESSAGE("not checked: this process had loaded OpenImageIO before the test began (run it alone, as ctest does)");
+    return;
+  }
+  CHECK_MESSAGE(WEXITSTATUS(status) != 3, "the untraced render loaded OpenImageIO");
+  CHECK_MESSAGE(WEXITSTATUS(status) != 4, "writing the PNG did not load OpenImageIO (is the check looking for the right library?)");
+  CHECK(WEXITSTATUS(status) == 0);
 }

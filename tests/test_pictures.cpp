@@ -11,10 +11,10 @@
 #include <string>
 #include <vector>
 
-#include <OpenImageIO/imageio.h>
 #include <nlohmann/json.hpp>
 
 #include "cli_helpers.h"
+#include "images.h"
 #include "grade/gen.h"
 #include "run/pipeline.h"
 #include "report/trace_folder.h"
@@ -69,13 +69,11 @@ struct Picture {
 };
 
 Picture read_picture(const std::string& path) {
-  auto in = OIIO::ImageInput::open(path);
-  REQUIRE_MESSAGE(in, path << ": " << OIIO::geterror());
+  pt::ImageFormat f;
   Picture p;
-  p.w = in->spec().width, p.h = in->spec().height;
-  REQUIRE(in->spec().nchannels == 3);
-  p.px.resize(size_t(p.w) * p.h * 3);
-  REQUIRE(in->read_image(0, 0, 0, 3, OIIO::TypeDesc::UINT8, p.px.data()));
+  p.px = pt::test::read_image<unsigned char>(path, f);
+  p.w = f.width, p.h = f.height;
+  REQUIRE(f.channels == 3);
   return p;
 }
 

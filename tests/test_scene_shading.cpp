@@ -21,9 +21,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <OpenImageIO/imageio.h>
 
 #include "scratch.h"
+#include "images.h"
 #include "pipeline/reflection.h"
 #include "scene/load.h"
 #include "scene/scene.h"
@@ -121,15 +121,8 @@ void expect_error(const std::string& text, const std::vector<std::string>& parts
 template <class T>
 void write_image(const std::string& path, int w, int h, int nch, const std::vector<T>& px) {
   REQUIRE(px.size() == size_t(w) * h * nch);
-  const OIIO::TypeDesc type = sizeof(T) == 1 ? OIIO::TypeDesc::UINT8 : sizeof(T) == 2 ? OIIO::TypeDesc::UINT16 : OIIO::TypeDesc::FLOAT;
-  auto out = OIIO::ImageOutput::create(path);
-  REQUIRE_MESSAGE(out, path << ": " << OIIO::geterror());
-  OIIO::ImageSpec spec(w, h, nch, type);
-  if (nch == 2) spec.channelnames = {"Y", "A"}, spec.alpha_channel = 1;
-  if (nch == 4) spec.alpha_channel = 3;
-  REQUIRE_MESSAGE(out->open(path, spec), out->geterror());
-  REQUIRE_MESSAGE(out->write_image(type, px.data()), out->geterror());
-  REQUIRE_MESSAGE(out->close(), out->geterror());
+  if (nch == 2) return pt::test::write_image(path, w, h, nch, px.data(), {"Y", "A"}, 1);
+  pt::test::write_image(path, w, h, nch, px.data(), {}, nch == 4 ? 3 : -1);
 }
 
 std::string slurp(const std::string& path) {
@@ -300,12 +293,9 @@ struct Picture {
 
 Picture read_png(const std::string& path) {
   Picture p;
-  auto in = OIIO::ImageInput::open(path);
-  REQUIRE_MESSAGE(in, path << ": " << OIIO::geterror());
-  p.w = in->spec().width, p.h = in->spec().height, p.nch = in->spec().nchannels;
-  p.px.resize(size_t(p.w) * p.h * p.nch);
-  REQUIRE(in->read_image(0, 0, 0, p.nch, OIIO::TypeDesc::UINT8, p.px.data()));
-  in->close();
+  pt::ImageFormat f;
+  p.px = pt::test::read_image<unsigned char>(path, f);
+  p.w = f.width, p.h = f.height, p.nch = f.channels;
   return p;
 }
 

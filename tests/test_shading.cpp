@@ -19,9 +19,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <OpenImageIO/imageio.h>
 
 #include "run/pipeline.h"
+#include "images.h"
 #include "pipeline/reflection.h"
 #include "pipeline/stages.h"
 #include "records/records.h"
@@ -753,14 +753,7 @@ TEST_CASE("shading: a PNG texture is read with row 0 at the top, values k/255") 
   Scratch scratch("png");
   const std::string path = (scratch.dir / "tiny.png").string();
   const unsigned char px[2][3][3] = {{{255, 0, 0}, {0, 255, 0}, {0, 0, 255}}, {{51, 102, 153}, {204, 0, 255}, {255, 255, 255}}};
-  {
-    auto out = OIIO::ImageOutput::create(path);
-    REQUIRE(out);
-    const OIIO::ImageSpec spec(3, 2, 3, OIIO::TypeDesc::UINT8);
-    REQUIRE(out->open(path, spec));
-    REQUIRE(out->write_image(OIIO::TypeDesc::UINT8, &px[0][0][0]));
-    REQUIRE(out->close());
-  }
+  test::write_image(path, 3, 2, 3, &px[0][0][0]);
   ojson j = ojson::parse(R"({
     "pipetrace": 1,
     "objects": [ { "material": { "texture": { "sampling": "nearest" } },

@@ -41,8 +41,10 @@ function(pipetrace_kit stage)
     list(APPEND localize --localize-symbol=${sym})
   endforeach()
   # Every object pipetrace links, less the stage's own (its file is src/pipeline/STAGE.cpp) and
-  # the precompiled headers, which CMake lists among a target's objects.
+  # the precompiled headers, which CMake lists among a target's objects; and the image module's,
+  # linked in (the student's pipetrace then loads no module).
   set(objects "$<FILTER:$<TARGET_OBJECTS:pipetrace_core>,EXCLUDE,(/src/pipeline/${stage}\\.cpp\\.o|\\.gch)$>"
+              "$<TARGET_OBJECTS:pipetrace_images_objects>"
               "$<FILTER:$<TARGET_OBJECTS:pipetrace_grade>,EXCLUDE,\\.gch$>"
               "$<FILTER:$<TARGET_OBJECTS:pipetrace_cli>,EXCLUDE,\\.gch$>")
   add_custom_command(
@@ -57,6 +59,7 @@ function(pipetrace_kit stage)
     COMMENT "pipetrace kit: every stage but ${stage}, in one library")
   add_custom_target(pipetrace-kit-${stage}
     COMMAND ${CMAKE_COMMAND} -DSTAGE=${stage} -DSOURCE=${PROJECT_SOURCE_DIR} -DLIB=${lib} -DREFERENCE=$<TARGET_FILE:pipetrace>
+            -DIMAGES=$<TARGET_FILE:pipetrace_images>
             -DOUT=${CMAKE_BINARY_DIR}/kits/${stage} -DOBJCOPY=${PIPETRACE_OBJCOPY}
             "-DHEADERS_LEFT_OUT=${PIPETRACE_KIT_HEADERS_${stage}}" "-DLESSONS=${PIPETRACE_KIT_LESSONS_${stage}}"
             -DCXX_ID=${CMAKE_CXX_COMPILER_ID} -DCXX_VERSION=${CMAKE_CXX_COMPILER_VERSION}

@@ -1,5 +1,5 @@
 // The drawing surface of every picture: a white Canvas drawn on only through OpenImageIO's
-// ImageBufAlgo (render_line, render_box, render_text), with the sheet every picture is laid out
+// ImageBufAlgo (render_line, render_box, render_text, in the image module), with the sheet every picture is laid out
 // on (a title, the drawing, a legend of keys) and the labels that keep out of each other's way.
 #pragma once
 #include <algorithm>
@@ -9,15 +9,10 @@
 #include <string>
 #include <vector>
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
-#include <OpenImageIO/imageio.h>
-
+#include "frame/image_module.h"
 #include "report/pictures.h"
 
 namespace pt::pictures {
-
-namespace IBA = OIIO::ImageBufAlgo;
 
 // ---------------------------------------------------------------------------------- layout
 
@@ -80,18 +75,18 @@ inline bool clip_segment(dvec2& a, dvec2& b, double x0, double y0, double x1, do
 // the clip rectangle (the drawing area, once the sheet has drawn its title and legend).
 class Canvas {
  public:
-  Canvas(int w, int h) : buf_(OIIO::ImageSpec(w, h, 3, OIIO::TypeDesc::UINT8)), roi_(buf_.roi()) { IBA::fill(buf_, f(kWhite), OIIO::ROI(), 1); }
+  Canvas(int w, int h) : buf_(image_module().surface(w, h, f(kWhite))), w_(w), h_(h), roi_{0, w, 0, h} {}
 
-  void clip(int x, int y, int w, int h) { roi_ = OIIO::ROI(x, x + w, y, y + h, 0, 1, 0, 3); }
+  void clip(int x, int y, int w, int h) { roi_ = {x, x + w, y, y + h}; }
 
   // Does the box of pixels i0..i1, j0..j1 meet the clip rectangle? OIIO's render_box asserts
   // (and aborts) on a box wholly outside its ROI: a label beside the title area is such a box.
   bool meets_clip(int i0, int j0, int i1, int j1) const {
-    return i1 >= roi_.xbegin && i0 < roi_.xend && j1 >= roi_.ybegin && j0 < roi_.yend;
+    return i1 >= roi_.x0 && i0 < roi_.x1 && j1 >= roi_.y0 && j0 < roi_.y1;
   }
 
   void line(dvec2 a, dvec2 b, Rgb c, int width = 1, bool dashed = false) {
-    if (!clip_segment(a, b, roi_.xbegin, roi_.ybegin, roi_.xend - 1e-6, roi_.yend - 1e-6)) return;
+    if (!clip_segment(a, b, roi_.x0, roi_.y0, roi_.x1 - 1e-6, roi_.y1 - 1e-6)) return;
     const double len = glm::length(b - a);
     if (!dashed || len == 0) return solid(a, b, c, width);
     const dvec2 d = (b - a) / len;
@@ -101,24 +96,23 @@ class Canvas {
   // Picture pixels floor(x0) .. floor(x1) - 1 across, likewise down: the square [x0, x1) x [y0, y1).
   void box(double x0, double y0, double x1, double y1, Rgb c, bool fill = true) {
     const int i0 = int(std::floor(x0)), j0 = int(std::floor(y0)), i1 = int(std::floor(x1)) - 1, j1 = int(std::floor(y1)) - 1;
-    if (i1 >= i0 && j1 >= j0 && meets_clip(i0, j0, i1, j1)) IBA::render_box(buf_, i0, j0, i1, j1, f(c), fill, roi_, 1);
+    if (i1 >= i0 && j1 >= j0 && meets_clip(i0, j0, i1, j1)) buf_->box(i0, j0, i1, j1, f(c), fill, roi_);
   }
 
   // A square mark of side 2 half + 1 centred on the picture pixel holding p.
   void mark(dvec2 p, int half, Rgb c, bool fill) {
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || std::abs(p.x) > 1e6 || std::abs(p.y) > 1e6) return;
     const int x = int(std::floor(p.x)), y = int(std::floor(p.y));
-    if (meets_clip(x - half, y - half, x + half, y + half)) IBA::render_box(buf_, x - half, y - half, x + half, y + half, f(c), fill, roi_, 1);
+    if (meets_clip(x - half, y - half, x + half, y + half)) buf_->box(x - half, y - half, x + half, y + half, f(c), fill, roi_);
   }
 
-  void text(double x, double y, const std::string& s, Rgb c, int size = kFont, IBA::TextAlignX ax = IBA::TextAlignX::Left,
-            IBA::TextAlignY ay = IBA::TextAlignY::Baseline) {
+  void text(double x, double y, const std::string& s, Rgb c, int size = kFont, AlignX ax = AlignX::Left, AlignY ay = AlignY::Baseline) {
     // OIIO's render_text asserts on text anchored off the picture (a vertex projected from
     // just in front of the eye lands far outside): such a label is not drawn.
-    const OIIO::ImageSpec& spec = buf_.spec();
-    if (!(x >= 0 && y >= 0 && x < spec.width && y < spec.height)) return;
-    if (!IBA::render_text(buf_, int(std::floor(x)), int(std::floor(y)), s, size, font(), f(c), ax, ay, 0, roi_, 1))
-      throw std::runtime_error("pictures: cannot draw text with the font DejaVuSansMono (" + buf_.geterror() +
+    if (!(x >= 0 && y >= 0 && x < w_ && y < h_)) return;
+    const std::string error = buf_->text(int(std::floor(x)), int(std::floor(y)), s, size, font(), f(c), ax, ay, roi_);
+    if (!error.empty())
+      throw std::runtime_error("pictures: cannot draw text with the font DejaVuSansMono (" + error +
                                "); install the Debian package fonts-dejavu-core (tools/deps does), or trace with --no-pictures");
   }
 
@@ -127,25 +121,18 @@ class Canvas {
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || std::abs(p.x) > 1e6 || std::abs(p.y) > 1e6) return;
     const dvec2 e = label_size(s, size);
     box(p.x - e.x / 2, p.y - e.y / 2, p.x + e.x / 2, p.y + e.y / 2, kWhite);
-    text(p.x, p.y, s, c, size, IBA::TextAlignX::Center, IBA::TextAlignY::Center);
+    text(p.x, p.y, s, c, size, AlignX::Center, AlignY::Center);
   }
   // A label's box: DejaVu Sans Mono is 0.6 em a character.
   static dvec2 label_size(const std::string& s, int size = kFont) { return {0.61 * size * double(s.size()) + 4, size + 2.0}; }
 
   // An image of w x h linear RGB floats, each pixel an m x m square, top-left corner at (x, y).
-  void image(int x, int y, int w, int h, const std::vector<float>& rgb, int m) {
-    OIIO::ImageBuf src(OIIO::ImageSpec(w, h, 3, OIIO::TypeDesc::FLOAT), const_cast<float*>(rgb.data()));
-    const OIIO::ImageBuf big = IBA::resample(src, false, OIIO::ROI(0, w * m, 0, h * m, 0, 1, 0, 3), 1);  // nearest: exact
-    IBA::paste(buf_, x, y, 0, 0, big, OIIO::ROI(), 1);
-  }
+  void image(int x, int y, int w, int h, const std::vector<float>& rgb, int m) { buf_->image(x, y, w, h, rgb.data(), m); }
 
-  // 8-bit RGB as drawn; a fresh spec carries no time stamp, so the bytes depend on the pixels only.
+  // 8-bit RGB as drawn, the bytes depending on the pixels only.
   void save(const std::string& path) const {
-    OIIO::ImageSpec spec = buf_.spec();
-    spec.attribute("png:filter", 8);  // no row filter: twice as fast to write, and flat pictures still compress well
-    auto out = OIIO::ImageOutput::create(path);
-    if (!out || !out->open(path, spec) || !out->write_image(OIIO::TypeDesc::UINT8, buf_.localpixels()) || !out->close())
-      throw std::runtime_error(path + ": cannot write the picture: " + (out ? out->geterror() : OIIO::geterror()));
+    const std::string error = buf_->save(path);
+    if (!error.empty()) throw std::runtime_error(path + ": cannot write the picture: " + error);
   }
 
  private:
@@ -155,13 +142,14 @@ class Canvas {
     const bool steep = std::abs(b.y - a.y) > std::abs(b.x - a.x);
     for (int k = -(width - 1) / 2; k <= width / 2; ++k) {  // thicker lines: copies side by side
       const int dx = steep ? k : 0, dy = steep ? 0 : k;
-      IBA::render_line(buf_, int(std::floor(a.x)) + dx, int(std::floor(a.y)) + dy, int(std::floor(b.x)) + dx,
-                       int(std::floor(b.y)) + dy, f(c), false, roi_, 1);
+      buf_->line(int(std::floor(a.x)) + dx, int(std::floor(a.y)) + dy, int(std::floor(b.x)) + dx, int(std::floor(b.y)) + dy,
+                 f(c), roi_);
     }
   }
 
-  OIIO::ImageBuf buf_;
-  OIIO::ROI roi_;
+  std::unique_ptr<ImageSurface> buf_;
+  int w_, h_;
+  Roi roi_;
 };
 
 // Labels that do not cover one another: each goes to the first free spot of a few around its

@@ -22,9 +22,9 @@ Canvas cell_sheet(const std::string& title, const Area& a, int m, const std::vec
 void number_cells(Canvas& cv, const Mapping& map, const Area& a, int m) {
   const int step = std::max(1, int(nice_step(36.0 / m)));
   for (int i = (a.x0 + step - 1) / step * step; i < a.x1; i += step)
-    cv.text(map(i + 0.5, a.y0).x, map(i, a.y0).y - 4, std::to_string(i), kGridText, 10, IBA::TextAlignX::Center);
+    cv.text(map(i + 0.5, a.y0).x, map(i, a.y0).y - 4, std::to_string(i), kGridText, 10, AlignX::Center);
   for (int j = (a.y0 + step - 1) / step * step; j < a.y1; j += step)
-    cv.text(map(a.x0, j).x - 4, map(a.x0, j + 0.5).y + 4, std::to_string(j), kGridText, 10, IBA::TextAlignX::Right);
+    cv.text(map(a.x0, j).x - 4, map(a.x0, j + 0.5).y + 4, std::to_string(j), kGridText, 10, AlignX::Right);
   const dvec2 p = map(a.x0, a.y0);
   cv.clip(int(p.x), int(p.y), m * (a.x1 - a.x0), m * (a.y1 - a.y0));
 }

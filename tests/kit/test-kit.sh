@@ -115,7 +115,7 @@ if [ "$stage" = clip ]; then
   "visible": {"generate": [{"seed": 31, "difficulty": "hard"}]}}}}
 JSON
   compiler=$(sed -n 's/^compiler: \([^ ]*\) \([^ ]*\) .*/\1;\2/p' "$kit/PLATFORM")
-  cmake -DSTAGE=clip -DSOURCE="$src" -DLIB="$build/kit-work/clip/libpipetrace-clip.a" -DREFERENCE="$build/pipetrace" -DOUT="$work/course-kit" \
+  cmake -DSTAGE=clip -DSOURCE="$src" -DLIB="$build/kit-work/clip/libpipetrace-clip.a" -DREFERENCE="$build/pipetrace" -DIMAGES="$build/libpipetrace_images.so" -DOUT="$work/course-kit" \
         -DOBJCOPY=objcopy -DHEADERS_LEFT_OUT= "-DLESSONS=01-pipeline;05-clipping" -DCXX_ID="${compiler%;*}" -DCXX_VERSION="${compiler#*;}" \
         -DARCH="$(uname -m)" -DVERSION=0 -DTRACING=1 -DCOURSE="$work/course.json" -P "$src/lessons/assignments/kit/layout.cmake" > "$work/layout.log" 2>&1 ||
     { cat "$work/layout.log"; fail "the kit with a course config was not laid out"; }

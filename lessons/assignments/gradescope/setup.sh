@@ -60,7 +60,7 @@ fi
 # ran it would hand in the reference's trace), pipetrace's build and source, the bundle.
 rm -rf "$private" "$kit" "$subbuild"
 mkdir -p "$private" && chmod 0700 "$private"
-cp "$build/pipetrace" "$private/pipetrace"
+cp "$build/pipetrace" "$build/libpipetrace_images.so" "$private/"  # the image module, loaded from beside pipetrace
 cp -r "$build/kits/$stage" "$kit" && rm -rf "$kit/bin" && chmod -R a+rX "$kit"
 chmod 0700 "$here"
 [ "${PIPETRACE_SHARED_BUILD:-0}" = 1 ] || chmod 0700 "$build" "$src"

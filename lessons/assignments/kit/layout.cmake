@@ -1,5 +1,5 @@
 # Lays out a student kit (src/grade/kit.cmake runs this with cmake -P). Inputs: STAGE, SOURCE
-# (pipetrace's tree), LIB (every stage but STAGE, one library), REFERENCE (pipetrace), OUT, OBJCOPY,
+# (pipetrace's tree), LIB (every stage but STAGE, one library), REFERENCE (pipetrace), IMAGES (its image module), OUT, OBJCOPY,
 # HEADERS_LEFT_OUT, LESSONS, CXX_ID, CXX_VERSION, ARCH, VERSION, TRACING, COURSE (a course config, or "").
 cmake_minimum_required(VERSION 3.25)
 set(kit ${SOURCE}/lessons/assignments/kit)
@@ -38,6 +38,7 @@ endwhile()
 
 file(COPY ${LIB} DESTINATION ${OUT}/lib)
 file(COPY_FILE ${REFERENCE} ${OUT}/bin/pipetrace-reference)
+file(COPY_FILE ${IMAGES} ${OUT}/bin/libpipetrace_images.so)  # the reference loads it from beside itself
 execute_process(COMMAND ${OBJCOPY} --strip-all ${OUT}/bin/pipetrace-reference RESULT_VARIABLE stripped)
 if(NOT stripped EQUAL 0)
   message(FATAL_ERROR "objcopy --strip-all ${OUT}/bin/pipetrace-reference failed")
