@@ -186,9 +186,19 @@ TEST_CASE("plan: the depth test comes back when culling cannot solve visibility 
     std::string why;
     CHECK_FALSE(pt::closed_convex(s.objects[0], why));
     CHECK(has(why, "not closed"));
+    // Face 5 was 0-1-5-4: of the edges left without a twin, 0->4 (of face 2, 0-4-7-3) comes first.
+    CHECK(has(why, "edge 0-4 does not"));
     pt::Plan p = pt::make_plan(s);
     CHECK(p.depth_test);
     CHECK(has(p.why[int(Stage::Depth)], "not closed"));
+  }
+  SUBCASE("the cube with a face twice is not closed") {
+    // Face 0 (0-3-2-1) again: its edges appear twice, so their twins (0->1 first) have two opposites.
+    ojson j = lone_cube();
+    j["objects"][0]["faces"].push_back(j["objects"][0]["faces"][0]);
+    std::string why;
+    CHECK_FALSE(pt::closed_convex(parse(j).objects[0], why));
+    CHECK(has(why, "edge 0-1 does not"));
   }
   SUBCASE("an L-shaped prism is closed but not convex") {
     ojson j = simple_scene();

@@ -1,7 +1,7 @@
 #include "plan/plan.h"
 
 #include <algorithm>
-#include <map>
+#include <vector>
 
 #include "base/boundaries.h"
 #include "base/newell.h"
@@ -92,19 +92,28 @@ void plan_attributes(const Scene& scene, const std::vector<size_t>& drawn, Plan&
 
 bool closed_convex(const Object& obj, std::string& why) {
   const size_t faces = obj.face_count();
-  // Closed: each directed edge a->b appears once and its twin b->a once.
-  std::map<std::pair<uint32_t, uint32_t>, int> edges;
+  // Closed: each directed edge a->b appears once and its twin b->a once. The edges as a->b in
+  // one sorted array (a in the high half): 8 bytes an edge, where a map took about 64.
+  std::vector<uint64_t> edges;
+  edges.reserve(obj.corners.size());
   for (size_t f = 0; f < faces; ++f) {
     uint32_t s = obj.face_offsets[f], e = obj.face_offsets[f + 1];
-    for (uint32_t k = s; k < e; ++k) ++edges[{obj.corners[k], obj.corners[k + 1 < e ? k + 1 : s]}];
+    for (uint32_t k = s; k < e; ++k) edges.push_back(uint64_t(obj.corners[k]) << 32 | obj.corners[k + 1 < e ? k + 1 : s]);
   }
-  for (const auto& [edge, count] : edges) {
-    auto twin = edges.find({edge.second, edge.first});
-    if (count != 1 || twin == edges.end() || twin->second != 1) {
-      why = "it is not closed: edge " + std::to_string(edge.first) + "-" + std::to_string(edge.second) +
+  std::sort(edges.begin(), edges.end());
+  auto count = [&](uint64_t edge) {
+    const auto [lo, hi] = std::equal_range(edges.begin(), edges.end(), edge);
+    return hi - lo;
+  };
+  for (size_t i = 0; i < edges.size();) {  // each distinct edge once, in order
+    const uint64_t edge = edges[i];
+    const auto n = count(edge);
+    if (n != 1 || count(edge << 32 | edge >> 32) != 1) {
+      why = "it is not closed: edge " + std::to_string(edge >> 32) + "-" + std::to_string(uint32_t(edge)) +
             " does not have exactly one opposite neighbour";
       return false;
     }
+    i += size_t(n);
   }
   if (faces * obj.vertices.size() > kConvexityBudget) {
     why = "it has too many polygons to prove it convex cheaply";
