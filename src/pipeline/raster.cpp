@@ -245,12 +245,17 @@ void raster_range(const Scene& scene, const ScreenOut& screen, size_t b, size_t 
   }
 }
 
-// An empty output, laid out for this screen list's attributes.
-void start(const Scene& scene, const ScreenOut& screen, RasterOut& out) {
+// An empty output, laid out for this screen list's attributes, with room for one span per
+// polygon of `polygons`. A fine mesh has fewer spans than polygons; growing a vector by doubling
+// to that size left each smaller buffer it outgrew resident (about 40 MB at 1M triangles), and
+// room never written costs no memory.
+void start(const Scene& scene, const ScreenOut& screen, size_t polygons, RasterOut& out) {
   out.clear();
   out.layout = screen.layout;
   out.perspective = screen.layout.count > 0 && scene.interpolation == Interpolation::Perspective;
   out.stride = screen.layout.count + (out.perspective ? 1 : 0);
+  out.spans.reserve(polygons);
+  out.attributes.reserve(polygons * 2 * size_t(out.stride));
 }
 
 // Polygons are independent until the z-buffer: split the list into ranges, rasterize each on
@@ -263,7 +268,7 @@ void raster_all(const Scene& scene, const ScreenOut& screen, RasterOut& out, Ras
   out.pieces.resize(parts.parts - 1);
   run_parts(parts, [&](int k, size_t b, size_t e) {
     RasterOut& into = k == 0 ? out : out.pieces[k - 1];
-    if (k > 0) start(scene, screen, into);
+    if (k > 0) start(scene, screen, e - b, into);
     raster_range<Mode>(scene, screen, b, e, into, witness);
   });
   for (const RasterOut& piece : out.pieces) {
@@ -278,7 +283,7 @@ void raster_all(const Scene& scene, const ScreenOut& screen, RasterOut& out, Ras
 
 RasterOut raster_stage(const Scene& scene, const ScreenOut& screen, RasterWitness* witness, RasterOut out) {
   if constexpr (!kTracing) witness = nullptr;  // tracing compiled out: the traced branches below go too
-  start(scene, screen, out);
+  start(scene, screen, screen.size(), out);
   out.offsets.reserve(screen.size() + 1);
   out.offsets.push_back(0);
   switch (scene.arithmetic) {
