@@ -102,6 +102,15 @@ set_target_properties(pipetrace_images PROPERTIES PREFIX lib OUTPUT_NAME pipetra
 target_link_libraries(pipetrace_images PRIVATE PkgConfig::OIIO)
 target_compile_definitions(pipetrace_core PRIVATE PIPETRACE_IMAGE_MODULE="$<TARGET_FILE:pipetrace_images>")
 add_dependencies(pipetrace_core pipetrace_images)
+# tools/sanitize links it in instead: gcc 12's LeakSanitizer crashes at exit ("Tracer caught
+# signal 11") scanning the thread-local storage of libraries loaded with dlopen.
+option(PIPETRACE_LINK_IMAGES "link the image module into every program rather than load it on first use" OFF)
+if(PIPETRACE_LINK_IMAGES)
+  add_library(pipetrace_images_linked STATIC $<TARGET_OBJECTS:pipetrace_images_objects>)
+  target_link_libraries(pipetrace_images_linked PUBLIC PkgConfig::OIIO)
+  target_link_libraries(pipetrace_core PUBLIC pipetrace_images_linked)
+  target_compile_definitions(pipetrace_core PRIVATE PIPETRACE_IMAGES_LINKED=1)
+endif()
 
 add_executable(pipetrace src/cli/main.cpp src/cli/bench.cpp src/cli/explain.cpp src/cli/view.cpp src/cli/frames.cpp src/cli/output.cpp src/cli/batch.cpp
                src/cli/llvmpipe.cpp)

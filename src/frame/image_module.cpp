@@ -6,13 +6,21 @@
 #include <stdexcept>
 #include <system_error>
 
-// A program that links the module's object in (a student kit's pipetrace) has the entry point
-// already, and loads nothing; in any other it is null.
+// A program that links the module's object in (a student kit's pipetrace, and every program of
+// a PIPETRACE_LINK_IMAGES build) has the entry point already, and loads nothing; in any other it
+// is null. Weak, it would not pull the module out of a static library: linked in, it is strong.
+#if PIPETRACE_IMAGES_LINKED
+extern "C" const pt::ImageModule* pipetrace_image_module();
+#else
 extern "C" const pt::ImageModule* pipetrace_image_module() __attribute__((weak));
+#endif
 
 namespace pt {
 namespace {
 
+#if PIPETRACE_IMAGES_LINKED
+const ImageModule* load() { return pipetrace_image_module(); }
+#else
 constexpr const char* kModuleFile = "libpipetrace_images.so";
 constexpr const char* kEntry = "pipetrace_image_module";
 
@@ -44,10 +52,13 @@ const ImageModule* load() {
     const char* why = dlerror();
     tried += "\n  " + path + ": " + (why ? why : "no entry point");
   }
-  throw std::runtime_error(std::string("pipetrace cannot load its image module ") + kModuleFile +
-                           " (OpenImageIO, for every image it reads or writes); tried:" + tried +
-                           "\nIt is built with pipetrace: run cmake --build build, and keep it beside the pipetrace program.");
+  throw std::runtime_error(
+      std::string("pipetrace cannot load its image module ") + kModuleFile +
+      " (OpenImageIO, for every image it reads or writes); tried:" + tried +
+      "\nIt is built with pipetrace: run cmake --build build, and keep it beside "
+      "the pipetrace program.");
 }
+#endif
 
 }  // namespace
 

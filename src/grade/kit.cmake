@@ -44,7 +44,7 @@ function(pipetrace_kit stage)
   # the precompiled headers, which CMake lists among a target's objects; and the image module's,
   # linked in (the student's pipetrace then loads no module).
   set(objects "$<FILTER:$<TARGET_OBJECTS:pipetrace_core>,EXCLUDE,(/src/pipeline/${stage}\\.cpp\\.o|\\.gch)$>"
-              "$<TARGET_OBJECTS:pipetrace_images_objects>"
+              "$<$<NOT:$<BOOL:${PIPETRACE_LINK_IMAGES}>>:$<TARGET_OBJECTS:pipetrace_images_objects>>"
               "$<FILTER:$<TARGET_OBJECTS:pipetrace_grade>,EXCLUDE,\\.gch$>"
               "$<FILTER:$<TARGET_OBJECTS:pipetrace_cli>,EXCLUDE,\\.gch$>")
   add_custom_command(
