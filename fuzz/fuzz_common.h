@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "run/pipeline.h"
 #include "pipeline/stages.h"
 #include "plan/plan.h"
+#include "run/pipeline.h"
 #include "scene/load.h"
 
 namespace fuzz {
@@ -46,21 +46,24 @@ inline bool names_a_mesh(const std::string& text) {
 }
 
 inline std::string pixel_name(const pt::Frame& f, size_t p) {
-  return "pixel (" + std::to_string(p % size_t(f.width)) + ", " + std::to_string(p / size_t(f.width)) + ")";
+  return "pixel (" + std::to_string(p % size_t(f.width)) + ", " +
+         std::to_string(p / size_t(f.width)) + ")";
 }
 
 // The frame's invariants: its size, no NaN in colour or depth, every depth in [0, 1].
 inline void check_frame(const pt::Scene& scene, const pt::Frame& f) {
   if (f.width != scene.width || f.height != scene.height)
-    finding("frame is " + std::to_string(f.width) + " x " + std::to_string(f.height) + ", scene asks for " +
-            std::to_string(scene.width) + " x " + std::to_string(scene.height));
+    finding("frame is " + std::to_string(f.width) + " x " + std::to_string(f.height) +
+            ", scene asks for " + std::to_string(scene.width) + " x " +
+            std::to_string(scene.height));
   const size_t n = size_t(f.width) * size_t(f.height);
   if (f.rgb.size() != 3 * n || f.depth.size() != n)
     finding("frame buffers have the wrong size: rgb " + std::to_string(f.rgb.size()) + ", depth " +
             std::to_string(f.depth.size()) + " for " + std::to_string(n) + " pixels");
   for (size_t p = 0; p < n; ++p) {
     for (int c = 0; c < 3; ++c)
-      if (std::isnan(f.rgb[3 * p + c])) finding("NaN in Frame.rgb at " + pixel_name(f, p) + " channel " + std::to_string(c));
+      if (std::isnan(f.rgb[3 * p + c]))
+        finding("NaN in Frame.rgb at " + pixel_name(f, p) + " channel " + std::to_string(c));
     const float z = f.depth[p];
     if (std::isnan(z)) finding("NaN in Frame.depth at " + pixel_name(f, p));
     if (!(z >= 0.0f && z <= 1.0f)) {
@@ -99,9 +102,10 @@ inline void check_stages(const pt::Scene& scene, const pt::Plan& plan) {
   for (size_t k = 0; k < clip.size(); ++k)
     for (uint32_t i : clip.corners(k)) {
       const pt::dvec4& p = clip.vertices[i].p;
-      if (!(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z) && std::isfinite(p.w) && p.w > 0))
-        finding("the clip stage emitted the vertex " + numbers({p.x, p.y, p.z, p.w}) + " for polygon " +
-                std::to_string(clip.ids[k]) + " (expected finite, w > 0)");
+      if (!(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z) && std::isfinite(p.w) &&
+            p.w > 0))
+        finding("the clip stage emitted the vertex " + numbers({p.x, p.y, p.z, p.w}) +
+                " for polygon " + std::to_string(clip.ids[k]) + " (expected finite, w > 0)");
     }
   const pt::ScreenOut screen = pt::screen_stage(scene, clip);
   for (size_t k = 0; k < screen.size(); ++k)
@@ -110,7 +114,8 @@ inline void check_stages(const pt::Scene& scene, const pt::Plan& plan) {
       if (!(std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z)))
         finding("the screen stage made the vertex " + numbers({v.x, v.y, v.z}) + " of polygon " +
                 std::to_string(screen.ids[k]) + " from clip " +
-                numbers({clip.vertices[i].p.x, clip.vertices[i].p.y, clip.vertices[i].p.z, clip.vertices[i].p.w}) +
+                numbers({clip.vertices[i].p.x, clip.vertices[i].p.y, clip.vertices[i].p.z,
+                         clip.vertices[i].p.w}) +
                 "; the rasterizer skips such a polygon, so it is not drawn");
     }
 }
@@ -130,7 +135,8 @@ inline pt::Frame render_checked(const pt::Scene& scene) {
     for (size_t p = 0; p < n; ++p)
       for (int c = 0; c < 3; ++c)
         if (r.frame.rgb[3 * p + c] != ref.frame.rgb[3 * p + c])
-          finding("the reduced plan and the full plan draw different colours at " + pixel_name(r.frame, p));
+          finding("the reduced plan and the full plan draw different colours at " +
+                  pixel_name(r.frame, p));
   }
   return std::move(r.frame);
 }

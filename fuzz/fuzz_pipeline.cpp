@@ -3,11 +3,11 @@
 // scene validation applies, then drawn with make_plan + run_pipeline. A scene the validator
 // refuses is simply skipped. Findings: a crash or sanitizer error, a NaN in Frame.rgb or
 // Frame.depth, a depth outside [0, 1] (see fuzz_common.h).
+#include <array>
 #include <cfloat>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <array>
 #include <cstdlib>
 #include <cstring>
 #include <iterator>
@@ -29,17 +29,23 @@ class Gen {
 
   bool flag() { return in_.ConsumeBool(); }
   template <class T>
-  T pick(T lo, T hi) { return in_.ConsumeIntegralInRange<T>(lo, hi); }
+  T pick(T lo, T hi) {
+    return in_.ConsumeIntegralInRange<T>(lo, hi);
+  }
   double range(double lo, double hi) { return in_.ConsumeFloatingPointInRange<double>(lo, hi); }
 
   // One coordinate: mostly ordinary values, some huge, tiny, negative, or any finite bit pattern.
   double number() {
-    static const double kSpecial[] = {0.0, -0.0, 1.0, -1.0, 0.5, 1.0 / 3.0, 1e-8, -1e-8, 1e-300, -1e-300,
-                                      5e-324, -5e-324, DBL_MIN, 1e8, -1e8, 1e15, 1e154, -1e154, 1e300,
-                                      -1e300, DBL_MAX, -DBL_MAX, 16777217.0, 0.1};
+    static const double kSpecial[] = {0.0,     -0.0,   1.0,     -1.0,     0.5,        1.0 / 3.0,
+                                      1e-8,    -1e-8,  1e-300,  -1e-300,  5e-324,     -5e-324,
+                                      DBL_MIN, 1e8,    -1e8,    1e15,     1e154,      -1e154,
+                                      1e300,   -1e300, DBL_MAX, -DBL_MAX, 16777217.0, 0.1};
     switch (pick<int>(0, 9)) {
-      case 0: case 1: case 2: return double(pick<int>(-8, 8));
-      case 3: case 4: return range(-10.0, 10.0);
+      case 0:
+      case 1:
+      case 2: return double(pick<int>(-8, 8));
+      case 3:
+      case 4: return range(-10.0, 10.0);
       case 5: return range(-1e6, 1e6);
       case 6: return kSpecial[pick<size_t>(0, std::size(kSpecial) - 1)];
       case 7: {
@@ -73,7 +79,7 @@ class Gen {
     ojson c = ojson::object();
     switch (pick<int>(0, 3)) {
       case 0: c = {{"eye", {0, 0, -5}}, {"target", {0, 0, 0}}}; break;  // the lesson's view
-      case 1: break;                                                      // every default
+      case 1: break;                                                    // every default
       case 2: c["eye"] = vec(), c["target"] = {0, 0, 0}; break;
       default: c["eye"] = vec(), c["target"] = vec(); break;
     }
@@ -98,7 +104,9 @@ class Gen {
     for (int n = pick<int>(0, 3); n > 0; --n) {
       switch (pick<int>(0, 4)) {
         case 0: steps.push_back({{"translate", vec()}}); break;
-        case 1: steps.push_back({{"scale", flag() ? ojson(positive() * (flag() ? 1 : -1)) : vec()}}); break;
+        case 1:
+          steps.push_back({{"scale", flag() ? ojson(positive() * (flag() ? 1 : -1)) : vec()}});
+          break;
         case 2: steps.push_back({{"rotate_x", number()}}); break;
         case 3: steps.push_back({{"rotate_y", range(-360, 360)}}); break;
         default: steps.push_back({{"rotate_z", pick<int>(-4, 4) * 90}}); break;
@@ -121,7 +129,8 @@ class Gen {
     for (int f = pick<int>(1, 6); f > 0; --f) {
       const auto any = [&] { return pick<uint32_t>(0, uint32_t(v.size() - 1)); };
       switch (pick<int>(0, 3)) {
-        case 0: case 1: faces.push_back({any(), any(), any()}); break;
+        case 0:
+        case 1: faces.push_back({any(), any(), any()}); break;
         case 2: {
           const uint32_t a = any(), b = any(), c = any();
           const auto &A = v[a], &B = v[b], &C = v[c];
@@ -151,8 +160,12 @@ class Gen {
     if (flag()) o["transform"] = transform();
     if (flag()) o["cull"] = flag();
     if (flag()) o["front_face"] = flag() ? "cw" : "ccw";
-    if (flag()) o["material"] = {{"color", colour(1)}, {"ka", range(0, 1)}, {"kd", range(0, 1)},
-                                 {"ks", range(0, 1)}, {"n", flag() ? range(0, 100) : positive()}};
+    if (flag())
+      o["material"] = {{"color", colour(1)},
+                       {"ka", range(0, 1)},
+                       {"kd", range(0, 1)},
+                       {"ks", range(0, 1)},
+                       {"n", flag() ? range(0, 100) : positive()}};
     static const char* kShading[] = {"none", "flat", "gouraud", "phong"};
     if (flag()) o["shading"] = kShading[pick<int>(0, 3)];
     if (flag()) {  // a checkerboard, and texture coordinates of any size
@@ -160,8 +173,9 @@ class Gen {
       for (size_t i = 0; i < v.size(); ++i) uv.push_back({number(), number()});
       o["uv"] = uv;
       if (!o.contains("material")) o["material"] = ojson::object();
-      o["material"]["texture"] = {{"checker", {{"squares", 1 << pick<int>(0, 2)}, {"size", 4 * pick<int>(1, 4)}}},
-                                  {"sampling", flag() ? "nearest" : "bilinear"}};
+      o["material"]["texture"] = {
+          {"checker", {{"squares", 1 << pick<int>(0, 2)}, {"size", 4 * pick<int>(1, 4)}}},
+          {"sampling", flag() ? "nearest" : "bilinear"}};
     }
     if (flag()) {  // vertex normals of any direction and size (zero ones are refused)
       ojson normals = ojson::array();
@@ -173,8 +187,11 @@ class Gen {
 
   ojson scene() {
     ojson s = {{"pipetrace", 1}};
-    if (flag()) s["image"] = {{"width", 32}, {"height", 24}};
-    else s["image"] = {{"width", pick<int>(1, 40)}, {"height", pick<int>(1, 40)}, {"background", colour(1)}};
+    if (flag())
+      s["image"] = {{"width", 32}, {"height", 24}};
+    else
+      s["image"] = {
+          {"width", pick<int>(1, 40)}, {"height", pick<int>(1, 40)}, {"background", colour(1)}};
     s["camera"] = camera();
     static const char* kShading[] = {"none", "flat", "gouraud", "phong"};
     s["shading"] = kShading[pick<int>(0, 3)];
@@ -189,8 +206,13 @@ class Gen {
     for (int n = pick<int>(0, 2); n > 0; --n) {
       switch (pick<int>(0, 2)) {
         case 0: lights.push_back({{"type", "ambient"}, {"intensity", colour(1)}}); break;
-        case 1: lights.push_back({{"type", "point"}, {"position", vec()}, {"intensity", colour(2)}}); break;
-        default: lights.push_back({{"type", "directional"}, {"direction", vec()}, {"intensity", colour(2)}}); break;
+        case 1:
+          lights.push_back({{"type", "point"}, {"position", vec()}, {"intensity", colour(2)}});
+          break;
+        default:
+          lights.push_back(
+              {{"type", "directional"}, {"direction", vec()}, {"intensity", colour(2)}});
+          break;
       }
     }
     s["lights"] = lights;
@@ -208,7 +230,8 @@ class Gen {
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text = Gen(data, size).scene().dump();
-  static const bool show = std::getenv("PIPETRACE_FUZZ_SHOW") != nullptr;  // to see a reproducer's scene
+  // to see a reproducer's scene
+  static const bool show = std::getenv("PIPETRACE_FUZZ_SHOW") != nullptr;
   if (show) std::fprintf(stderr, "%s\n", text.c_str());
   pt::Scene scene;
   try {

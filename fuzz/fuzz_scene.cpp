@@ -23,7 +23,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   } catch (const pt::InputError&) {
     return 0;
   }
-  if ((long long)scene.width * scene.height <= kMaxRenderPixels && scene.polygon_count() <= kMaxRenderPolygons)
+  if ((long long)scene.width * scene.height <= kMaxRenderPixels &&
+      scene.polygon_count() <= kMaxRenderPolygons)
     fuzz::render_checked(scene);
   return 0;
 }

@@ -27,6 +27,21 @@ endif()
 # lists, and the entry then matched nothing and passed without checking anything.
 doctest_discover_tests(pipetrace_tests PROPERTIES FAIL_REGULAR_EXPRESSION "test cases: +0 [|]")
 
+# The house style: every C++ file as clang-format writes it with .clang-format (Debian 12's
+# clang-format 14; another version may lay some lines out otherwise). Fix a file with
+# `clang-format -i FILE`.
+find_program(PIPETRACE_CLANG_FORMAT NAMES clang-format-14 clang-format
+             DOC "clang-format, which checks the house style (.clang-format)")
+file(GLOB_RECURSE pipetrace_cxx_files CONFIGURE_DEPENDS
+     ${PROJECT_SOURCE_DIR}/src/*.cpp ${PROJECT_SOURCE_DIR}/src/*.h ${PROJECT_SOURCE_DIR}/tests/*.cpp
+     ${PROJECT_SOURCE_DIR}/tests/*.h ${PROJECT_SOURCE_DIR}/lessons/*.cpp ${PROJECT_SOURCE_DIR}/lessons/*.h
+     ${PROJECT_SOURCE_DIR}/fuzz/*.cpp ${PROJECT_SOURCE_DIR}/fuzz/*.h)
+if(PIPETRACE_CLANG_FORMAT)
+  add_test(NAME style.clang-format COMMAND ${PIPETRACE_CLANG_FORMAT} --dry-run --Werror ${pipetrace_cxx_files})
+else()
+  add_test(NAME style.clang-format COMMAND sh -c "echo 'no clang-format to check the house style: install it (tools/deps)'; exit 1")
+endif()
+
 # The trace of the default lesson scene must validate against the published JSON Schema (ajv).
 find_program(NODE node REQUIRED)
 set(trace_dir ${CMAKE_CURRENT_BINARY_DIR}/schema-trace)

@@ -20,7 +20,6 @@ namespace {
 
 const std::string kBinary = PIPETRACE_BINARY;
 
-
 std::string quote(const std::string& s) {
   std::string q = "'";
   for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
@@ -45,7 +44,8 @@ Run run_binary(const std::string& binary, const std::string& args, const Scratch
   const std::string cmd = quote(binary) + " " + args + " > " + quote(out) + " 2> " + quote(err);
   const int status = std::system(cmd.c_str());
   Run r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+  r.code =
+      WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
   r.out = slurp(out);
   r.err = slurp(err);
   fs::remove(out);
@@ -54,7 +54,9 @@ Run run_binary(const std::string& binary, const std::string& args, const Scratch
 }
 
 // Runs `pipetrace ARGS`, capturing stdout and stderr into files in `logs`.
-Run pipetrace(const std::string& args, const Scratch& logs) { return run_binary(kBinary, args, logs); }
+Run pipetrace(const std::string& args, const Scratch& logs) {
+  return run_binary(kBinary, args, logs);
+}
 
 nlohmann::json read_json(const std::string& path) {
   std::ifstream in(path);

@@ -53,8 +53,8 @@ std::vector<T> read_image(const std::string& path, ImageFormat& format, int chan
 
 // Writes w x h pixels of nch channels of T, row 0 at the top; `alpha`: which channel is alpha.
 template <class T>
-void write_image(const std::string& path, int w, int h, int nch, const T* px, std::vector<std::string> names = {},
-                 int alpha = -1) {
+void write_image(const std::string& path, int w, int h, int nch, const T* px,
+                 std::vector<std::string> names = {}, int alpha = -1) {
   ImageFormat f;
   f.width = w, f.height = h, f.channels = nch, f.type = pixel_type<T>();
   f.channel_names = std::move(names), f.alpha_channel = alpha;

@@ -10,7 +10,8 @@ namespace {
 struct Scratch {
   std::filesystem::path dir;
   explicit Scratch(const std::string& name) {
-    dir = std::filesystem::temp_directory_path() / ("pipetrace-test-" + std::to_string(::getpid()) + "-" + name);
+    dir = std::filesystem::temp_directory_path() /
+          ("pipetrace-test-" + std::to_string(::getpid()) + "-" + name);
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
   }

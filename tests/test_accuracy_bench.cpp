@@ -20,18 +20,23 @@ TEST_CASE("bench --accuracy: an unlit square filling the view has no error in an
   Scratch s("accuracy-square");
   // The square reaches past the frustum on every side (|x|, |y| <= 2 ze h / D = 4 at ze = 2), so
   // every pixel sees it: colour (0.25, 0.5, 0.75) everywhere in the reference and in each setting.
-  write(s / "square.json", R"({"pipetrace": 1, "image": {"width": 16, "height": 12}, "camera": {"D": 1, "F": 10, "h": 1},
+  write(
+      s / "square.json",
+      R"({"pipetrace": 1, "image": {"width": 16, "height": 12}, "camera": {"D": 1, "F": 10, "h": 1},
     "shading": "none", "objects": [{"vertices": [[-9, -9, 2], [-9, 9, 2], [9, 9, 2], [9, -9, 2]], "faces": [[0, 1, 2, 3]],
     "material": {"color": [0.25, 0.5, 0.75]}}]})");
-  Run r = pipetrace("bench --accuracy " + quote(s / "square.json") + " -o " + quote(s / "out") + " --runs 1 --reference-rays 2", s);
+  Run r = pipetrace("bench --accuracy " + quote(s / "square.json") + " -o " + quote(s / "out") +
+                        " --runs 1 --reference-rays 2",
+                    s);
   REQUIRE_MESSAGE(r.code == 0, r.err);
   auto j = read_json(s / "out/accuracy.json");
   // The baseline, then every other value of each knob but tessellation (no curved surface).
   std::vector<std::string> ids;
   for (auto& set : j["settings"]) ids.push_back(set["id"]);
-  CHECK(ids == std::vector<std::string>{"baseline", "shading-flat", "shading-gouraud", "shading-phong", "interpolation-perspective",
-                                        "arithmetic-float", "arithmetic-double", "samples-4", "samples-16", "depth-unorm16",
-                                        "depth-unorm24"});
+  CHECK(ids == std::vector<std::string>{"baseline", "shading-flat", "shading-gouraud",
+                                        "shading-phong", "interpolation-perspective",
+                                        "arithmetic-float", "arithmetic-double", "samples-4",
+                                        "samples-16", "depth-unorm16", "depth-unorm24"});
   CHECK(j["left_out"][0].get<std::string>().find("tessellation") == 0);
   CHECK(j["reference"]["rays_per_pixel"] == 4);
   for (auto& set : j["settings"]) {
@@ -48,14 +53,18 @@ TEST_CASE("bench --accuracy: an unlit square filling the view has no error in an
 
 TEST_CASE("bench --accuracy: 9 timed runs per setting, as every bench, unless --runs says") {
   Scratch s("accuracy-runs");
-  write(s / "tiny.json", R"({"pipetrace": 1, "image": {"width": 4, "height": 4}, "camera": {"D": 1, "F": 10, "h": 1},
+  write(s / "tiny.json",
+        R"({"pipetrace": 1, "image": {"width": 4, "height": 4}, "camera": {"D": 1, "F": 10, "h": 1},
     "shading": "none", "objects": [{"vertices": [[-9, -9, 2], [-9, 9, 2], [9, 9, 2]], "faces": [[0, 1, 2]]}]})");
   // No structured binding: the fuzz and sanitizer builds' clang 14 cannot capture one in CAPTURE.
-  for (const auto& run : std::vector<std::pair<std::string, int>>{{"", 9}, {" --runs 5", 5}, {" --runs 2", 2}}) {
+  for (const auto& run :
+       std::vector<std::pair<std::string, int>>{{"", 9}, {" --runs 5", 5}, {" --runs 2", 2}}) {
     const std::string& given = run.first;
     const int expected = run.second;
     CAPTURE(given);
-    Run r = pipetrace("bench --accuracy " + quote(s / "tiny.json") + " -o " + quote(s / "out") + " --reference-rays 1" + given, s);
+    Run r = pipetrace("bench --accuracy " + quote(s / "tiny.json") + " -o " + quote(s / "out") +
+                          " --reference-rays 1" + given,
+                      s);
     REQUIRE_MESSAGE(r.code == 0, r.err);
     auto j = read_json(s / "out/accuracy.json");
     CHECK(j["runs"] == expected);
@@ -67,11 +76,15 @@ TEST_CASE("bench --accuracy: 9 timed runs per setting, as every bench, unless --
 
 TEST_CASE("bench --accuracy: a lit sphere, its tessellation and the Pareto front") {
   Scratch s("accuracy-sphere");
-  write(s / "sphere.json", R"({"pipetrace": 1, "image": {"width": 48, "height": 36}, "camera": {"D": 1, "F": 10, "h": 0.5},
+  write(
+      s / "sphere.json",
+      R"({"pipetrace": 1, "image": {"width": 48, "height": 36}, "camera": {"D": 1, "F": 10, "h": 0.5},
     "shading": "gouraud", "lights": [{"type": "ambient", "intensity": [0.1, 0.1, 0.1]}, {"type": "point", "position": [-2, 3, -1]}],
     "objects": [{"surface": {"kind": "sphere", "radius": 1, "tessellation": 4}, "transform": [{"translate": [0, 0, 3]}],
                  "material": {"color": [0.9, 0.5, 0.2], "ks": 0.5, "n": 20}}]})");
-  Run r = pipetrace("bench --accuracy " + quote(s / "sphere.json") + " -o " + quote(s / "out") + " --runs 1 --reference-rays 2", s);
+  Run r = pipetrace("bench --accuracy " + quote(s / "sphere.json") + " -o " + quote(s / "out") +
+                        " --runs 1 --reference-rays 2",
+                    s);
   REQUIRE_MESSAGE(r.code == 0, r.err);
   auto j = read_json(s / "out/accuracy.json");
   std::map<std::string, nlohmann::json> by_id;
@@ -81,19 +94,23 @@ TEST_CASE("bench --accuracy: a lit sphere, its tessellation and the Pareto front
   REQUIRE(by_id.count("tessellation-2"));
   REQUIRE(by_id.count("tessellation-32"));
   CHECK(!by_id.count("tessellation-4"));
-  CHECK(by_id["tessellation-2"]["error"]["coverage_wrong"] > by_id["tessellation-32"]["error"]["coverage_wrong"]);
-  CHECK(by_id["tessellation-2"]["error"]["rmse_mean"] > by_id["tessellation-32"]["error"]["rmse_mean"]);
-  CHECK(by_id["tessellation-2"]["polygons"] == 80);     // 20 f^2
+  CHECK(by_id["tessellation-2"]["error"]["coverage_wrong"] >
+        by_id["tessellation-32"]["error"]["coverage_wrong"]);
+  CHECK(by_id["tessellation-2"]["error"]["rmse_mean"] >
+        by_id["tessellation-32"]["error"]["rmse_mean"]);
+  CHECK(by_id["tessellation-2"]["polygons"] == 80);  // 20 f^2
   CHECK(by_id["tessellation-32"]["polygons"] == 20480);
   // Pareto: a setting is on the front iff no other is as fast and as right, and better in one;
   // as fast: their ranges of run times meet; faster: its slowest run beat the other's fastest.
   // Recomputed here from the table.
   for (auto& a : j["settings"]) {
     bool beaten = false;
-    const double amin = a["time_range_ms"]["total"][0], amax = a["time_range_ms"]["total"][1], ea = a["error"]["rmse_mean"];
+    const double amin = a["time_range_ms"]["total"][0], amax = a["time_range_ms"]["total"][1],
+                 ea = a["error"]["rmse_mean"];
     for (auto& b : j["settings"]) {
       if (a["id"] == b["id"]) continue;
-      const double bmin = b["time_range_ms"]["total"][0], bmax = b["time_range_ms"]["total"][1], eb = b["error"]["rmse_mean"];
+      const double bmin = b["time_range_ms"]["total"][0], bmax = b["time_range_ms"]["total"][1],
+                   eb = b["error"]["rmse_mean"];
       const bool faster = bmax < amin, as_fast = faster || (bmin <= amax && amin <= bmax);
       beaten = beaten || (as_fast && eb <= ea && (faster || eb < ea));
     }
@@ -104,15 +121,21 @@ TEST_CASE("bench --accuracy: a lit sphere, its tessellation and the Pareto front
 
 TEST_CASE("bench --accuracy: the table names the baseline's knobs and times it first and last") {
   Scratch s("accuracy-baseline");
-  write(s / "sphere.json", R"({"pipetrace": 1, "image": {"width": 24, "height": 18}, "camera": {"D": 1, "F": 10, "h": 0.5},
+  write(
+      s / "sphere.json",
+      R"({"pipetrace": 1, "image": {"width": 24, "height": 18}, "camera": {"D": 1, "F": 10, "h": 0.5},
     "shading": "gouraud", "objects": [{"surface": {"kind": "sphere", "radius": 1, "tessellation": 3},
     "transform": [{"translate": [0, 0, 3]}]}]})");
-  Run r = pipetrace("bench --accuracy " + quote(s / "sphere.json") + " -o " + quote(s / "out") + " --runs 3 --reference-rays 1", s);
+  Run r = pipetrace("bench --accuracy " + quote(s / "sphere.json") + " -o " + quote(s / "out") +
+                        " --runs 3 --reference-rays 1",
+                    s);
   REQUIRE_MESSAGE(r.code == 0, r.err);
   // The scene says gouraud and tessellation 3; the rest are the scene format's defaults (affine is
   // the lecture's interpolation, E20).
-  CHECK(r.out.find("baseline: shading gouraud, interpolation affine, arithmetic exact, samples 1, tessellation 3, "
-                   "depth float32") != std::string::npos);
+  CHECK(
+      r.out.find(
+          "baseline: shading gouraud, interpolation affine, arithmetic exact, samples 1, tessellation 3, "
+          "depth float32") != std::string::npos);
   CHECK(r.out.find("baseline       timed first") != std::string::npos);
   CHECK(r.out.find("baseline       timed last") != std::string::npos);
   auto j = read_json(s / "out/accuracy.json");
@@ -133,7 +156,9 @@ TEST_CASE("bench --accuracy: the table names the baseline's knobs and times it f
 
 TEST_CASE("bench --accuracy: needs an output folder") {
   Scratch s("accuracy-noout");
-  Run r = pipetrace("bench --accuracy " + quote(std::string(PIPETRACE_SOURCE_DIR) + "/lessons/01-pipeline/scene.json"), s);
+  Run r = pipetrace("bench --accuracy " + quote(std::string(PIPETRACE_SOURCE_DIR) +
+                                                "/lessons/01-pipeline/scene.json"),
+                    s);
   CHECK(r.code == 1);
   CHECK(r.err.find("-o DIR") != std::string::npos);
 }
@@ -144,7 +169,9 @@ TEST_CASE("bench --accuracy: needs an output folder") {
 TEST_CASE("lesson 13: every number its README quotes is what bench --accuracy measures") {
   Scratch s("accuracy-lesson13");
   const std::string lesson = std::string(PIPETRACE_SOURCE_DIR) + "/lessons/13-accuracy/";
-  Run r = pipetrace("bench --accuracy " + quote(lesson + "scene.json") + " -o " + quote(s / "out") + " --runs 1", s);
+  Run r = pipetrace(
+      "bench --accuracy " + quote(lesson + "scene.json") + " -o " + quote(s / "out") + " --runs 1",
+      s);
   REQUIRE_MESSAGE(r.code == 0, r.err);
   auto j = read_json(s / "out/accuracy.json");
   std::map<std::string, nlohmann::json> by_id;
@@ -162,14 +189,16 @@ TEST_CASE("lesson 13: every number its README quotes is what bench --accuracy me
     const double value = ((*it)[2] == "-" ? -1.0 : 1.0) * v.get<double>();
     // The printed precision: the last quoted digit's place.
     const size_t dot = quoted.find('.');
-    const double ulp = dot == std::string::npos ? 1.0 : std::pow(10.0, -double(quoted.size() - dot - 1));
+    const double ulp =
+        dot == std::string::npos ? 1.0 : std::pow(10.0, -double(quoted.size() - dot - 1));
     CHECK(std::abs(value - std::stod(quoted)) <= ulp / 2 + 1e-12);
   }
   CHECK(checked >= 15);
 
   // The quoted table (tools/lesson13-numbers writes it): a row per setting, and the baseline timed
   // last. Its errors and polygon counts are every machine's; its times are not checked.
-  const size_t from = text.find("<!-- accuracy table -->"), to = text.find("<!-- end of accuracy table -->");
+  const size_t from = text.find("<!-- accuracy table -->"),
+               to = text.find("<!-- end of accuracy table -->");
   REQUIRE(from != std::string::npos);
   REQUIRE(to > from);
   std::istringstream table(text.substr(from, to - from));
@@ -201,7 +230,8 @@ TEST_CASE("lesson 13: every number its README quotes is what bench --accuracy me
     CHECK(std::abs(std::stod(cell[6]) - e["max_mean"].get<double>()) <= 0.5e-4 + 1e-12);
     CHECK(std::stol(cell[7]) == e["coverage_wrong"].get<long>());
     CHECK(std::stol(cell[8]) == e["depth_order_wrong"].get<long>());
-    CHECK(std::abs(std::stod(cell[9]) - e["highlight"]["difference"].get<double>()) <= 0.5e-4 + 1e-12);
+    CHECK(std::abs(std::stod(cell[9]) - e["highlight"]["difference"].get<double>()) <=
+          0.5e-4 + 1e-12);
     double median = 0, low = 0, high = 0;
     REQUIRE(std::sscanf(cell[4].c_str(), "%lf (%lf-%lf)", &median, &low, &high) == 3);
     quoted.push_back({id, low, high, e["rmse_mean"].get<double>(), cell[10] == "*"});

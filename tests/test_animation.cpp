@@ -19,21 +19,22 @@
 
 #include <nlohmann/json.hpp>
 
-#include "pipeline/stages.h"
+#include "cli_helpers.h"
 #include "images.h"
-#include "records/records.h"
-#include "scene/transforms.h"
+#include "pipeline/stages.h"
 #include "plan/plan.h"
+#include "records/records.h"
 #include "scene/animation.h"
 #include "scene/load.h"
-#include "cli_helpers.h"
+#include "scene/transforms.h"
 
 using namespace pt;
 using nlohmann::json;
 
 namespace {
 
-const std::string kLesson12 = std::string(PIPETRACE_SOURCE_DIR) + "/lessons/12-animation/scene.json";
+const std::string kLesson12 =
+    std::string(PIPETRACE_SOURCE_DIR) + "/lessons/12-animation/scene.json";
 
 // ---- matrices by hand -----------------------------------------------------------------------
 
@@ -64,8 +65,12 @@ dmat4 Rz(double d) {
   const double c = std::cos(rad(d)), s = std::sin(rad(d));
   return from_rows({{c, -s, 0, 0}, {s, c, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}});
 }
-dmat4 T(double x, double y, double z) { return from_rows({{1, 0, 0, x}, {0, 1, 0, y}, {0, 0, 1, z}, {0, 0, 0, 1}}); }
-dmat4 S(double x, double y, double z) { return from_rows({{x, 0, 0, 0}, {0, y, 0, 0}, {0, 0, z, 0}, {0, 0, 0, 1}}); }
+dmat4 T(double x, double y, double z) {
+  return from_rows({{1, 0, 0, x}, {0, 1, 0, y}, {0, 0, 1, z}, {0, 0, 0, 1}});
+}
+dmat4 S(double x, double y, double z) {
+  return from_rows({{x, 0, 0, 0}, {0, y, 0, 0}, {0, 0, z, 0}, {0, 0, 0, 1}});
+}
 
 bool close(const dmat4& a, const dmat4& b, double eps = 1e-12) {
   for (int c = 0; c < 4; ++c)
@@ -109,7 +114,9 @@ ojson with_animate(ojson animate, double fps = 1, int last = 4) {
 Scene parse(const ojson& j) { return parse_scene(j.dump(), "anim.json", "."); }
 
 // The object's M_local at frame f.
-dmat4 local_at(const ojson& j, int f, int object = 0) { return scene_at_frame(parse(j), f).objects[object].local; }
+dmat4 local_at(const ojson& j, int f, int object = 0) {
+  return scene_at_frame(parse(j), f).objects[object].local;
+}
 
 dvec3 world_point(const Scene& s, int object, dvec3 p) {
   const std::vector<dmat4> w = world_matrices(s);
@@ -139,9 +146,12 @@ std::string frame_error_of(const ojson& j, int f) {
   return "<no error>";
 }
 
-bool has(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+bool has(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
 
-#define CHECK_HAS(msg, part) CHECK_MESSAGE(has(msg, part), "message: " << (msg) << "\n  expected to contain: " << (part))
+#define CHECK_HAS(msg, part) \
+  CHECK_MESSAGE(has(msg, part), "message: " << (msg) << "\n  expected to contain: " << (part))
 
 }  // namespace
 
@@ -149,14 +159,24 @@ bool has(const std::string& s, const std::string& part) { return s.find(part) !=
 
 TEST_CASE("animation: at a keyframe M_anim is the key - translate, scale, rotate and all three") {
   // One track at a time, fps 1, so frame f is at t = f.
-  CHECK_MAT(local_at(with_animate({{"translate", {{{"t", 0}, {"value", {0, 0, 0}}}, {{"t", 2}, {"value", {1, 2, 3}}}}}}), 2),
+  CHECK_MAT(local_at(with_animate(
+                         {{"translate",
+                           {{{"t", 0}, {"value", {0, 0, 0}}}, {{"t", 2}, {"value", {1, 2, 3}}}}}}),
+                     2),
             T(1, 2, 3));
-  CHECK_MAT(local_at(with_animate({{"scale", {{{"t", 0}, {"value", 1}}, {{"t", 1}, {"value", {2, 3, 4}}}}}}), 1), S(2, 3, 4));
-  CHECK_MAT(local_at(with_animate({{"scale", {{{"t", 0}, {"value", 1}}, {{"t", 1}, {"value", 0.5}}}}}), 1), S(0.5, 0.5, 0.5));
+  CHECK_MAT(local_at(with_animate(
+                         {{"scale", {{{"t", 0}, {"value", 1}}, {{"t", 1}, {"value", {2, 3, 4}}}}}}),
+                     1),
+            S(2, 3, 4));
+  CHECK_MAT(
+      local_at(with_animate({{"scale", {{{"t", 0}, {"value", 1}}, {{"t", 1}, {"value", 0.5}}}}}),
+               1),
+      S(0.5, 0.5, 0.5));
   // Rotation keys about different axes; the axis need not be unit ([0, 2, 0] is y).
-  const ojson rot = with_animate({{"rotate", {{{"t", 0}, {"axis", {0, 2, 0}}, {"degrees", 30}},
-                                              {{"t", 1}, {"axis", {1, 0, 0}}, {"degrees", 90}},
-                                              {{"t", 2}, {"axis", {0, 0, -1}}, {"degrees", 45}}}}});
+  const ojson rot = with_animate({{"rotate",
+                                   {{{"t", 0}, {"axis", {0, 2, 0}}, {"degrees", 30}},
+                                    {{"t", 1}, {"axis", {1, 0, 0}}, {"degrees", 90}},
+                                    {{"t", 2}, {"axis", {0, 0, -1}}, {"degrees", 45}}}}});
   CHECK_MAT(local_at(rot, 0), Ry(30));
   CHECK_MAT(local_at(rot, 1), Rx(90));
   CHECK_MAT(local_at(rot, 2), Rz(-45));  // 45 degrees about -z is -45 about +z
@@ -181,12 +201,17 @@ TEST_CASE("animation: at a keyframe M_anim is the key - translate, scale, rotate
 TEST_CASE("animation: linear translate and scale halfway and a quarter of the way between keys") {
   // translate [0,0,0] at t = 0 to [2,4,-6] at t = 2; fps 2, so frame 1 is t = 0.5, u = 0.25,
   // and frame 2 is t = 1, u = 0.5.
-  const ojson tr = with_animate({{"translate", {{{"t", 0}, {"value", {0, 0, 0}}}, {{"t", 2}, {"value", {2, 4, -6}}}}}}, 2, 4);
+  const ojson tr = with_animate(
+      {{"translate", {{{"t", 0}, {"value", {0, 0, 0}}}, {{"t", 2}, {"value", {2, 4, -6}}}}}}, 2, 4);
   CHECK_MAT(local_at(tr, 1), T(0.5, 1, -1.5));
   CHECK_MAT(local_at(tr, 2), T(1, 2, -3));
   // scale 1 (a number: uniform) to [3, 2, 5] over t 0..1, fps 2: frame 1 is u = 0.5:
   // (1 + 3) / 2 = 2, (1 + 2) / 2 = 1.5, (1 + 5) / 2 = 3.
-  CHECK_MAT(local_at(with_animate({{"scale", {{{"t", 0}, {"value", 1}}, {{"t", 1}, {"value", {3, 2, 5}}}}}}, 2), 1), S(2, 1.5, 3));
+  CHECK_MAT(
+      local_at(with_animate(
+                   {{"scale", {{{"t", 0}, {"value", 1}}, {{"t", 1}, {"value", {3, 2, 5}}}}}}, 2),
+               1),
+      S(2, 1.5, 3));
 
   // The trace's account of the translate track at frame 1.
   const Scene s = scene_at_frame(parse(tr), 1);
@@ -201,16 +226,21 @@ TEST_CASE("animation: smooth translate is Catmull-Rom through four keys, the end
   // Keys at t = 0, 1, 2, 3: p0 = [0,0,0], p1 = [2,1,0], p2 = [2,3,0], p3 = [0,4,0].
   // Catmull-Rom between p1 and p2 at u: 0.5 (2 p1 + (p2 - p0) u + (2 p0 - 5 p1 + 4 p2 - p3) u^2
   // + (3 p1 - p0 - 3 p2 + p3) u^3), i.e. weights
-  //   w0 = (-u + 2u^2 - u^3)/2, w1 = (2 - 5u^2 + 3u^3)/2, w2 = (u + 4u^2 - 3u^3)/2, w3 = (u^3 - u^2)/2.
+  //   w0 = (-u + 2u^2 - u^3)/2, w1 = (2 - 5u^2 + 3u^3)/2, w2 = (u + 4u^2 - 3u^3)/2, w3 = (u^3 -
+  //   u^2)/2.
   // u = 1/2: w = (-1, 9, 9, -1)/16: x = (18 + 18)/16 = 2.25 (overshoots the keys' 2: a curve,
   // not a straight line), y = (9 + 27 - 4)/16 = 2.
   // u = 1/4: w = (-0.0703125, 0.8671875, 0.2265625, -0.0234375):
-  //   x = 2 (0.8671875 + 0.2265625) = 2.1875, y = 0.8671875 + 3 (0.2265625) - 4 (0.0234375) = 1.453125.
-  const ojson j = with_animate({{"translate", {{{"t", 0}, {"value", {0, 0, 0}}}, {{"t", 1}, {"value", {2, 1, 0}}},
-                                               {{"t", 2}, {"value", {2, 3, 0}}}, {{"t", 3}, {"value", {0, 4, 0}}}}},
+  //   x = 2 (0.8671875 + 0.2265625) = 2.1875, y = 0.8671875 + 3 (0.2265625) - 4 (0.0234375)
+  //   = 1.453125.
+  const ojson j = with_animate({{"translate",
+                                 {{{"t", 0}, {"value", {0, 0, 0}}},
+                                  {{"t", 1}, {"value", {2, 1, 0}}},
+                                  {{"t", 2}, {"value", {2, 3, 0}}},
+                                  {{"t", 3}, {"value", {0, 4, 0}}}}},
                                 {"interpolation", "smooth"}},
                                4, 12);
-  CHECK_MAT(local_at(j, 6), T(2.25, 2, 0));      // t = 1.5
+  CHECK_MAT(local_at(j, 6), T(2.25, 2, 0));           // t = 1.5
   CHECK_MAT(local_at(j, 5), T(2.1875, 1.453125, 0));  // t = 1.25
   // In the first segment p0 is p1 repeated: at t = 0.5, w = (-1, 9, 9, -1)/16 on (p0, p0, p1, p2):
   //   x = (0 + 0 + 18 - 2)/16 = 1, y = (9 - 3)/16 = 0.375.
@@ -223,24 +253,32 @@ TEST_CASE("animation: smooth translate is Catmull-Rom through four keys, the end
   CHECK_MAT(local_at(j, 8), T(2, 3, 0));
 
   // Two keys, smooth: p0 = p1 and p3 = p2, so the value is p1 (w0 + w1) + p2 (w2 + w3); at
-  // u = 1/2 that is the midpoint, at u = 1/4 it is 0.203125 of the way (w2 + w3 = 0.2265625 - 0.0234375).
-  const ojson two = with_animate({{"translate", {{{"t", 0}, {"value", {0, 0, 0}}}, {{"t", 1}, {"value", {8, 0, 0}}}}},
-                                  {"interpolation", "smooth"}},
-                                 4);
+  // u = 1/2 that is the midpoint, at u = 1/4 it is 0.203125 of the way (w2 + w3 = 0.2265625 -
+  // 0.0234375).
+  const ojson two = with_animate(
+      {{"translate", {{{"t", 0}, {"value", {0, 0, 0}}}, {{"t", 1}, {"value", {8, 0, 0}}}}},
+       {"interpolation", "smooth"}},
+      4);
   CHECK_MAT(local_at(two, 2), T(4, 0, 0));
   CHECK_MAT(local_at(two, 1), T(8 * 0.203125, 0, 0));
 }
 
-TEST_CASE("animation: rotations are slerped - 45 degrees halfway, smoothstep eased, the short way through 0") {
+TEST_CASE(
+    "animation: rotations are slerped - 45 degrees halfway, smoothstep eased, the short way through 0") {
   // 0 to 90 degrees about y over t 0..1, fps 4: frame 2 is u = 0.5: 45 degrees; frame 1, 22.5.
-  const ojson lin = with_animate({{"rotate", {{{"t", 0}, {"axis", {0, 1, 0}}, {"degrees", 0}}, {{"t", 1}, {"axis", {0, 1, 0}}, {"degrees", 90}}}}}, 4);
+  const ojson lin = with_animate({{"rotate",
+                                   {{{"t", 0}, {"axis", {0, 1, 0}}, {"degrees", 0}},
+                                    {{"t", 1}, {"axis", {0, 1, 0}}, {"degrees", 90}}}}},
+                                 4);
   CHECK_MAT(local_at(lin, 2), Ry(45));
   CHECK_MAT(local_at(lin, 1), Ry(22.5));
-  // The track's quaternion (w, x, y, z) for 45 degrees about y: (cos 22.5, 0, sin 22.5, 0), up to sign.
+  // The track's quaternion (w, x, y, z) for 45 degrees about y: (cos 22.5, 0, sin 22.5, 0), up to
+  // sign.
   {
     const Scene s = scene_at_frame(parse(lin), 2);
     const ojson& q = s.objects[0].state->tracks["rotate"]["quaternion"];
-    const double dot = q[0].get<double>() * std::cos(rad(22.5)) + q[2].get<double>() * std::sin(rad(22.5));
+    const double dot =
+        q[0].get<double>() * std::cos(rad(22.5)) + q[2].get<double>() * std::sin(rad(22.5));
     CHECK(std::abs(dot) == doctest::Approx(1.0));
     CHECK(s.objects[0].state->tracks["rotate"]["eased"] == false);
   }
@@ -256,20 +294,30 @@ TEST_CASE("animation: rotations are slerped - 45 degrees halfway, smoothstep eas
 
   // 10 degrees then 350: the short way is back through 0 (20 degrees), not forward through 180
   // (340 degrees). Halfway is 0 degrees (the identity); a quarter of the way is 5 degrees.
-  const ojson wrap = with_animate({{"rotate", {{{"t", 0}, {"axis", {0, 1, 0}}, {"degrees", 10}}, {{"t", 1}, {"axis", {0, 1, 0}}, {"degrees", 350}}}}}, 4);
+  const ojson wrap = with_animate({{"rotate",
+                                    {{{"t", 0}, {"axis", {0, 1, 0}}, {"degrees", 10}},
+                                     {{"t", 1}, {"axis", {0, 1, 0}}, {"degrees", 350}}}}},
+                                  4);
   CHECK_MAT(local_at(wrap, 2), dmat4(1.0));
   CHECK_MAT(local_at(wrap, 1), Ry(5));
   CHECK_MAT(local_at(wrap, 3), Ry(-5));
   CHECK_FALSE(close(local_at(wrap, 2), Ry(180)));
 }
 
-TEST_CASE("animation: keys a full turn apart make no turn - the short way - so a spin needs keys under 180 degrees apart") {
+TEST_CASE(
+    "animation: keys a full turn apart make no turn - the short way - so a spin needs keys under 180 degrees apart") {
   // 0 and 360 degrees are the same orientation: the short way between them is no way at all.
-  const ojson full = with_animate({{"rotate", {{{"t", 0}, {"axis", {0, 1, 0}}, {"degrees", 0}}, {{"t", 1}, {"axis", {0, 1, 0}}, {"degrees", 360}}}}}, 4);
+  const ojson full = with_animate({{"rotate",
+                                    {{{"t", 0}, {"axis", {0, 1, 0}}, {"degrees", 0}},
+                                     {{"t", 1}, {"axis", {0, 1, 0}}, {"degrees", 360}}}}},
+                                  4);
   for (int f : {1, 2, 3}) CHECK_MAT(local_at(full, f), dmat4(1.0));
   // Keys every 120 degrees: linear, at t = 0.5 it is 60 degrees, at t = 1.5 180, at t = 2.75 330.
-  const ojson spin = with_animate({{"rotate", {{{"t", 0}, {"axis", {0, 1, 0}}, {"degrees", 0}}, {{"t", 1}, {"axis", {0, 1, 0}}, {"degrees", 120}},
-                                               {{"t", 2}, {"axis", {0, 1, 0}}, {"degrees", 240}}, {{"t", 3}, {"axis", {0, 1, 0}}, {"degrees", 360}}}}},
+  const ojson spin = with_animate({{"rotate",
+                                    {{{"t", 0}, {"axis", {0, 1, 0}}, {"degrees", 0}},
+                                     {{"t", 1}, {"axis", {0, 1, 0}}, {"degrees", 120}},
+                                     {{"t", 2}, {"axis", {0, 1, 0}}, {"degrees", 240}},
+                                     {{"t", 3}, {"axis", {0, 1, 0}}, {"degrees", 360}}}}},
                                   4, 12);
   CHECK_MAT(local_at(spin, 2), Ry(60));
   CHECK_MAT(local_at(spin, 6), Ry(180));
@@ -277,8 +325,10 @@ TEST_CASE("animation: keys a full turn apart make no turn - the short way - so a
 }
 
 TEST_CASE("animation: a still render shows the first frame of animation.frames, not frame 0") {
-  // frames [2, 4] at fps 4: the still is frame 2, t = 0.5; translate [0,0,0] -> [4,0,0] over t 0..1: x = 2.
-  ojson j = with_animate({{"translate", {{{"t", 0}, {"value", {0, 0, 0}}}, {{"t", 1}, {"value", {4, 0, 0}}}}}}, 4);
+  // frames [2, 4] at fps 4: the still is frame 2, t = 0.5; translate [0,0,0] -> [4,0,0] over t
+  // 0..1: x = 2.
+  ojson j = with_animate(
+      {{"translate", {{{"t", 0}, {"value", {0, 0, 0}}}, {{"t", 1}, {"value", {4, 0, 0}}}}}}, 4);
   j["animation"]["frames"] = {2, 4};
   const Scene s = parse(j);
   REQUIRE(s.objects[0].state);
@@ -290,10 +340,13 @@ TEST_CASE("animation: a still render shows the first frame of animation.frames, 
 TEST_CASE("animation: values are held at the first key before it and at the last after it") {
   // Keys at t = 1 and t = 2, fps 2: frames 0 and 1 (t = 0, 0.5) come before the first key,
   // frame 6 (t = 3) after the last.
-  const ojson j = with_animate({{"translate", {{{"t", 1}, {"value", {1, 0, 0}}}, {{"t", 2}, {"value", {3, 0, 0}}}}},
-                                {"rotate", {{{"t", 1}, {"axis", {1, 0, 0}}, {"degrees", 20}}, {{"t", 2}, {"axis", {1, 0, 0}}, {"degrees", 60}}}},
-                                {"interpolation", "smooth"}},
-                               2, 6);
+  const ojson j = with_animate(
+      {{"translate", {{{"t", 1}, {"value", {1, 0, 0}}}, {{"t", 2}, {"value", {3, 0, 0}}}}},
+       {"rotate",
+        {{{"t", 1}, {"axis", {1, 0, 0}}, {"degrees", 20}},
+         {{"t", 2}, {"axis", {1, 0, 0}}, {"degrees", 60}}}},
+       {"interpolation", "smooth"}},
+      2, 6);
   CHECK_MAT(local_at(j, 0), T(1, 0, 0) * Rx(20));
   CHECK_MAT(local_at(j, 1), T(1, 0, 0) * Rx(20));
   CHECK_MAT(local_at(j, 6), T(3, 0, 0) * Rx(60));
@@ -315,8 +368,9 @@ TEST_CASE("animation: the camera's eye and target move with their keys") {
   j["objects"][0]["vertices"] = ojson::parse("[[-0.1, -0.1, 5], [0, 0.1, 5], [0.1, -0.1, 5]]");
   j["camera"]["eye"] = {0, 0, -4};
   j["camera"]["target"] = {0, 0, 0};
-  j["camera"]["animate"] = {{"eye", {{{"t", 0}, {"value", {0, 0, -4}}}, {{"t", 1}, {"value", {4, 0, 0}}}}},
-                            {"target", {{{"t", 0}, {"value", {0, 0, 0}}}, {{"t", 1}, {"value", {0, 2, 0}}}}}};
+  j["camera"]["animate"] = {
+      {"eye", {{{"t", 0}, {"value", {0, 0, -4}}}, {{"t", 1}, {"value", {4, 0, 0}}}}},
+      {"target", {{{"t", 0}, {"value", {0, 0, 0}}}, {{"t", 1}, {"value", {0, 2, 0}}}}}};
   const Scene s = scene_at_frame(parse(j), 1);
   CHECK_VEC(s.camera.eye, dvec3(2, 0, -2));
   CHECK_VEC(s.camera.target, dvec3(0, 1, 0));
@@ -337,12 +391,15 @@ TEST_CASE("animation: the camera's eye and target move with their keys") {
   CHECK_FALSE(s.objects[0].state);
 }
 
-TEST_CASE("animation: M_local = M_anim (Mn ... M1) - the keys act after the static transform list") {
+TEST_CASE(
+    "animation: M_local = M_anim (Mn ... M1) - the keys act after the static transform list") {
   // transform: rotate_z 90, then translate [1,0,0]; animate: scale 2, translate [0,0,5].
   // Vertex (1,0,0): rotate_z 90 -> (0,1,0); translate -> (1,1,0); then M_anim = T S:
   // scale 2 -> (2,2,0), translate -> (2,2,5). (The other order would give (1,2,5).)
-  ojson j = with_animate({{"translate", {{{"t", 0}, {"value", {0, 0, 5}}}}}, {"scale", {{{"t", 0}, {"value", 2}}}}});
-  j["objects"][0]["transform"] = ojson::parse(R"([{ "rotate_z": 90 }, { "translate": [1, 0, 0] }])");
+  ojson j = with_animate(
+      {{"translate", {{{"t", 0}, {"value", {0, 0, 5}}}}}, {"scale", {{{"t", 0}, {"value", 2}}}}});
+  j["objects"][0]["transform"] =
+      ojson::parse(R"([{ "rotate_z": 90 }, { "translate": [1, 0, 0] }])");
   const Scene s = scene_at_frame(parse(j), 0);
   CHECK_VEC(world_point(s, 0, {1, 0, 0}), dvec3(2, 2, 5));
   CHECK_MAT(s.objects[0].still, T(1, 0, 0) * Rz(90));
@@ -424,7 +481,8 @@ bool names_plane(const ojson& record, const std::string& plane) {
 
 }  // namespace
 
-TEST_CASE("animation: a triangle flying through the near plane is clipped in exactly the frames it straddles ze = D") {
+TEST_CASE(
+    "animation: a triangle flying through the near plane is clipped in exactly the frames it straddles ze = D") {
   // Triangle corners (model) z = -0.5, 0, +0.5 (x, y within 0.1 of the axis); translate z from
   // 3.25 at t = 0 to -0.75 at t = 1, fps 8: frame f is u = f/8, z = 3.25 - 4 f/8 = 3.25 - f/2.
   // Eye space = world space, so the corners' ze are 2.75 - f/2, 3.25 - f/2, 3.75 - f/2; D = 1.
@@ -435,13 +493,15 @@ TEST_CASE("animation: a triangle flying through the near plane is clipped in exa
   // The planner sees the same through the bounding box (z +-0.5, the same ze range).
   ojson j = base_scene(8, 8);
   j["objects"][0]["vertices"] = ojson::parse("[[-0.1, -0.1, -0.5], [0, 0.1, 0], [0.1, -0.1, 0.5]]");
-  j["objects"][0]["animate"] = {{"translate", {{{"t", 0}, {"value", {0, 0, 3.25}}}, {{"t", 1}, {"value", {0, 0, -0.75}}}}}};
+  j["objects"][0]["animate"] = {
+      {"translate", {{{"t", 0}, {"value", {0, 0, 3.25}}}, {{"t", 1}, {"value", {0, 0, -0.75}}}}}};
   const Scene scene = parse(j);
   const double D = 1.0;
   std::set<int> straddling;
   for (int f = 0; f <= 8; ++f) {
     CAPTURE(f);
-    const double lo = -0.5 + 3.25 - f / 2.0, hi = 0.5 + 3.25 - f / 2.0;  // the corners' smallest and largest ze
+    // the corners' smallest and largest ze
+    const double lo = -0.5 + 3.25 - f / 2.0, hi = 0.5 + 3.25 - f / 2.0;
     const ClipAt c = clip_at(scene, f, 0, 0);
     if (lo < D && hi > D) {
       straddling.insert(f);
@@ -480,10 +540,12 @@ TEST_CASE("animation: a triangle flying through the near plane is clipped in exa
   CHECK(c5[1]["t"].get<double>() == doctest::Approx(0.25).epsilon(1e-12));
 }
 
-TEST_CASE("animation: lesson 12's sail meets the near plane in frames 6 and 7 and is behind it in frame 8") {
+TEST_CASE(
+    "animation: lesson 12's sail meets the near plane in frames 6 and 7 and is behind it in frame 8") {
   // The sail's corners (-0.5,-0.4,-0.6), (0,0.5,0), (0.5,-0.4,0.6) are translated by
   // [0.4, 0, -5 t/2] (keys [0.4,0,0] at t 0, [0.4,0,-5] at t 2), fps 4: z = -0.625 f. The eye is
-  // at [0,0,-5] looking down +z, so ze = z_world + 5: corners 4.4 - 0.625 f, 5 - 0.625 f, 5.6 - 0.625 f.
+  // at [0,0,-5] looking down +z, so ze = z_world + 5: corners 4.4 - 0.625 f, 5 - 0.625 f, 5.6 -
+  // 0.625 f.
   //   f 5: 1.275, 1.875, 2.475: all in front of D = 1.
   //   f 6: 0.65, 1.25, 1.85 and f 7: 0.025, 0.625, 1.225: straddle ze = 1.
   //   f 8: -0.6, 0, 0.6: all behind.
@@ -503,14 +565,18 @@ TEST_CASE("animation: lesson 12's sail meets the near plane in frames 6 and 7 an
   CHECK(f8.record["by"] == "object");
 }
 
-TEST_CASE("animation: the planner decides afresh each frame - an object leaving the frustum is rejected in that frame only") {
+TEST_CASE(
+    "animation: the planner decides afresh each frame - an object leaving the frustum is rejected in that frame only") {
   // A triangle (|x|, |y| <= 0.1) at z = 5 moves x 0 -> 10 -> 0 over keys t 0, 1, 2, fps 2:
   // x = 0, 5, 10, 5, 0 at frames 0..4. E10: x_clip = xe / a = 0.75 xe, w = ze = 5; the right
   // boundary w - x_clip: at x = 10, 5 - 0.75 (9.9) = -2.425 < 0 for every corner: rejected;
   // at x = 5, 5 - 0.75 (5.1) = 1.175 > 0: inside. A second, still triangle stays at the centre.
   ojson j = base_scene(2, 4);
   j["objects"][0]["vertices"] = ojson::parse("[[-0.1, -0.1, 0], [0, 0.1, 0], [0.1, -0.1, 0]]");
-  j["objects"][0]["animate"] = {{"translate", {{{"t", 0}, {"value", {0, 0, 5}}}, {{"t", 1}, {"value", {10, 0, 5}}}, {{"t", 2}, {"value", {0, 0, 5}}}}}};
+  j["objects"][0]["animate"] = {{"translate",
+                                 {{{"t", 0}, {"value", {0, 0, 5}}},
+                                  {{"t", 1}, {"value", {10, 0, 5}}},
+                                  {{"t", 2}, {"value", {0, 0, 5}}}}}};
   j["objects"].push_back(ojson::parse(R"({ "name": "still", "cull": false,
       "vertices": [[-0.1, -0.1, 5], [0, 0.1, 5], [0.1, -0.1, 5]], "faces": [[0, 1, 2]] })"));
   const Scene scene = parse(j);
@@ -527,10 +593,13 @@ TEST_CASE("animation: the planner decides afresh each frame - an object leaving 
 
 TEST_CASE("animation: bad keys are refused naming the file, the JSON path and the fix") {
   auto anim = [](ojson animate) { return with_animate(std::move(animate)).dump(); };
-  std::string e = error_of(anim({{"translate", {{{"t", 1}, {"value", {0, 0, 0}}}, {{"t", 1}, {"value", {1, 0, 0}}}}}}));
+  std::string e = error_of(
+      anim({{"translate", {{{"t", 1}, {"value", {0, 0, 0}}}, {{"t", 1}, {"value", {1, 0, 0}}}}}}));
   CHECK_HAS(e, "bad.json: objects[0].animate.translate[1].t:");
   CHECK_HAS(e, "increasing time");
-  e = error_of(anim({{"rotate", {{{"t", 2}, {"axis", {0, 1, 0}}, {"degrees", 0}}, {{"t", 1}, {"axis", {0, 1, 0}}, {"degrees", 9}}}}}));
+  e = error_of(anim({{"rotate",
+                      {{{"t", 2}, {"axis", {0, 1, 0}}, {"degrees", 0}},
+                       {{"t", 1}, {"axis", {0, 1, 0}}, {"degrees", 9}}}}}));
   CHECK_HAS(e, "bad.json: objects[0].animate.rotate[1].t:");
   CHECK_HAS(e, "increasing time");
   e = error_of(anim({{"scale", ojson::array()}}));
@@ -556,7 +625,8 @@ TEST_CASE("animation: bad keys are refused naming the file, the JSON path and th
   e = error_of(anim({{"scales", {{{"t", 0}, {"value", 1}}}}}));
   CHECK_HAS(e, "bad.json: objects[0].animate:");
   CHECK_HAS(e, "did you mean \"scale\"");
-  e = error_of(anim({{"translate", {{{"t", 0}, {"value", {0, 0, 0}}}}}, {"interpolation", "cubic"}}));
+  e = error_of(
+      anim({{"translate", {{{"t", 0}, {"value", {0, 0, 0}}}}}, {"interpolation", "cubic"}}));
   CHECK_HAS(e, "bad.json: objects[0].animate.interpolation:");
   CHECK_HAS(e, "\"linear\", \"smooth\"");
   // The camera's keys are read the same way.
@@ -593,34 +663,43 @@ TEST_CASE("animation: bad animation frames and fps are refused") {
   CHECK_HAS(e, "did you mean \"fps\"");
 }
 
-TEST_CASE("animation: a scale interpolated through 0 is refused at the frame where it is 0, naming the frame") {
+TEST_CASE(
+    "animation: a scale interpolated through 0 is refused at the frame where it is 0, naming the frame") {
   // Uniform scale 1 at t = 0 to -1 at t = 1, fps 4: 1 - 2u, which is 0 at u = 1/2, frame 2.
-  const ojson j = with_animate({{"scale", {{{"t", 0}, {"value", 1}}, {{"t", 1}, {"value", -1}}}}}, 4);
-  for (int f : {0, 1, 3, 4}) CHECK(frame_error_of(j, f) == "<no error>");  // 0.5, -0.5: drawn (mirrored)
+  const ojson j =
+      with_animate({{"scale", {{{"t", 0}, {"value", 1}}, {{"t", 1}, {"value", -1}}}}}, 4);
+  // 0.5, -0.5: drawn (mirrored)
+  for (int f : {0, 1, 3, 4}) CHECK(frame_error_of(j, f) == "<no error>");
   const std::string e = frame_error_of(j, 2);
   CHECK_HAS(e, "bad.json");
   CHECK_HAS(e, "frame 2");
   CHECK_HAS(e, "t = 0.5");
   // One axis only, through 0 at frame 2 as well: [1,1,1] -> [1,-1,1].
-  const ojson axis = with_animate({{"scale", {{{"t", 0}, {"value", 1}}, {{"t", 1}, {"value", {1, -1, 1}}}}}}, 4);
+  const ojson axis =
+      with_animate({{"scale", {{{"t", 0}, {"value", 1}}, {{"t", 1}, {"value", {1, -1, 1}}}}}}, 4);
   CHECK_HAS(frame_error_of(axis, 2), "frame 2");
 }
 
-TEST_CASE("animation: the error for a scale through 0 names the animate.scale keys, not the transform list") {
+TEST_CASE(
+    "animation: the error for a scale through 0 names the animate.scale keys, not the transform list") {
   // This object has no transform list: the animate.scale keys are at fault, and the message
   // must say so rather than blame "objects[0].transform".
-  const ojson j = with_animate({{"scale", {{{"t", 0}, {"value", 1}}, {{"t", 1}, {"value", -1}}}}}, 4);
+  const ojson j =
+      with_animate({{"scale", {{{"t", 0}, {"value", 1}}, {{"t", 1}, {"value", -1}}}}}, 4);
   const std::string e = frame_error_of(j, 2);
   CHECK_HAS(e, "objects[0].animate.scale");
 }
 
-TEST_CASE("animation: the camera's eye reaching its target at some frame is refused, naming the frame") {
-  // eye [0,0,-2] -> [0,0,2] over t 0..1, fps 4, target [0,0,0]: the eye is at the target at u = 1/2, frame 2.
+TEST_CASE(
+    "animation: the camera's eye reaching its target at some frame is refused, naming the frame") {
+  // eye [0,0,-2] -> [0,0,2] over t 0..1, fps 4, target [0,0,0]: the eye is at the target at u =
+  // 1/2, frame 2.
   ojson j = base_scene(4, 4);
   j["objects"][0]["vertices"] = ojson::parse("[[-0.1, -0.1, 5], [0, 0.1, 5], [0.1, -0.1, 5]]");
   j["camera"]["eye"] = {0, 0, -2};
   j["camera"]["target"] = {0, 0, 0};
-  j["camera"]["animate"] = {{"eye", {{{"t", 0}, {"value", {0, 0, -2}}}, {{"t", 1}, {"value", {0, 0, 2}}}}}};
+  j["camera"]["animate"] = {
+      {"eye", {{{"t", 0}, {"value", {0, 0, -2}}}, {{"t", 1}, {"value", {0, 0, 2}}}}}};
   CHECK(frame_error_of(j, 1) == "<no error>");
   const std::string e = frame_error_of(j, 2);
   CHECK_HAS(e, "bad.json");
@@ -668,7 +747,9 @@ ojson moving_square() {
 const int kMiddle[4] = {8, 13, 18, 23};
 
 // The red channel of pixel (i, j) of an 8-bit RGB image.
-int red(const std::vector<unsigned char>& px, int w, int i, int j) { return px[(size_t(j) * w + i) * 3]; }
+int red(const std::vector<unsigned char>& px, int w, int i, int j) {
+  return px[(size_t(j) * w + i) * 3];
+}
 
 std::vector<unsigned char> read_png(const std::string& path, int& w, int& h) {
   pt::ImageFormat f;
@@ -682,10 +763,14 @@ std::vector<unsigned char> read_png(const std::string& path, int& w, int& h) {
 // is unchanged, so the verdicts are too): target z = 1 + t/2 = 1 + f/4 over t 0..2, fps 2.
 ojson leaving_scene() {
   ojson j = base_scene(2, 4);
-  j["objects"][0]["animate"] = {{"translate", {{{"t", 0}, {"value", {0, 0, 5}}}, {{"t", 1}, {"value", {10, 0, 5}}}, {{"t", 2}, {"value", {0, 0, 5}}}}}};
+  j["objects"][0]["animate"] = {{"translate",
+                                 {{{"t", 0}, {"value", {0, 0, 5}}},
+                                  {{"t", 1}, {"value", {10, 0, 5}}},
+                                  {{"t", 2}, {"value", {0, 0, 5}}}}}};
   j["objects"].push_back(ojson::parse(R"({ "name": "still", "cull": false,
       "vertices": [[-0.1, -0.1, 5], [0, 0.1, 5], [0.1, -0.1, 5]], "faces": [[0, 1, 2]] })"));
-  j["camera"]["animate"] = {{"target", {{{"t", 0}, {"value", {0, 0, 1}}}, {{"t", 2}, {"value", {0, 0, 2}}}}}};
+  j["camera"]["animate"] = {
+      {"target", {{{"t", 0}, {"value", {0, 0, 1}}}, {{"t", 2}, {"value", {0, 0, 2}}}}}};
   return j;
 }
 
@@ -694,7 +779,8 @@ ojson leaving_scene() {
 TEST_CASE("animation: render --frames 0:3 writes a PNG per frame, a 4-frame GIF and frames.json") {
   Scratch dir("anim-render");
   const std::string scene = write_scene(dir, "square.json", moving_square());
-  const Run r = pipetrace("render " + quote(scene) + " -o " + quote(dir / "out") + " --frames 0:3", dir);
+  const Run r =
+      pipetrace("render " + quote(scene) + " -o " + quote(dir / "out") + " --frames 0:3", dir);
   REQUIRE_MESSAGE(r.code == 0, r.err);
   for (int f = 0; f < 4; ++f) {
     CAPTURE(f);
@@ -704,7 +790,8 @@ TEST_CASE("animation: render --frames 0:3 writes a PNG per frame, a 4-frame GIF 
     const std::vector<unsigned char> px = read_png(dir / ("out/" + std::string(name)), w, h);
     REQUIRE(w == 32);
     REQUIRE(h == 24);
-    for (int g = 0; g < 4; ++g) CHECK(red(px, w, kMiddle[g], 12) == (g == f ? 255 : 0));  // the square is where frame f puts it
+    // the square is where frame f puts it
+    for (int g = 0; g < 4; ++g) CHECK(red(px, w, kMiddle[g], 12) == (g == f ? 255 : 0));
     CHECK(red(px, w, kMiddle[f], 10) == 255);
     CHECK(red(px, w, kMiddle[f], 9) == 0);  // rows 10-13 only
     CHECK(red(px, w, kMiddle[f], 14) == 0);
@@ -720,7 +807,8 @@ TEST_CASE("animation: render --frames 0:3 writes a PNG per frame, a 4-frame GIF 
     const std::vector<unsigned char>& px = gif[k].px;
     REQUIRE(spec.width == 32);
     REQUIRE(spec.height == 24);
-    for (size_t g = 0; g < 4; ++g) CHECK((px[(size_t(12) * 32 + kMiddle[g]) * spec.channels] > 128) == (g == k));
+    for (size_t g = 0; g < 4; ++g)
+      CHECK((px[(size_t(12) * 32 + kMiddle[g]) * spec.channels] > 128) == (g == k));
   }
   CHECK(gif.size() == 4);
 
@@ -738,10 +826,12 @@ TEST_CASE("animation: render --frames 0:3 writes a PNG per frame, a 4-frame GIF 
   }
 }
 
-TEST_CASE("animation: trace --frames writes animation.json and a complete trace per frame, with M(t) in it") {
+TEST_CASE(
+    "animation: trace --frames writes animation.json and a complete trace per frame, with M(t) in it") {
   Scratch dir("anim-trace");
   const std::string scene = write_scene(dir, "leaving.json", leaving_scene());
-  const Run r = pipetrace("trace " + quote(scene) + " -o " + quote(dir / "out") + " --frames 0:4", dir);
+  const Run r =
+      pipetrace("trace " + quote(scene) + " -o " + quote(dir / "out") + " --frames 0:4", dir);
   REQUIRE_MESSAGE(r.code == 0, r.err);
   const json a = read_json(dir / "out/animation.json");
   CHECK(a["pipetrace_animation"] == 1);
@@ -763,9 +853,11 @@ TEST_CASE("animation: trace --frames writes animation.json and a complete trace 
     REQUIRE(fs::exists(sub + "/trace.json"));  // written last: the frame's trace is complete
     const json manifest = read_json(sub + "/trace.json");
     for (const json& st : manifest["stages"])
-      if (st["traced"] == true) CHECK_MESSAGE(fs::exists(sub + "/" + st["file"].get<std::string>()), st["file"]);
+      if (st["traced"] == true)
+        CHECK_MESSAGE(fs::exists(sub + "/" + st["file"].get<std::string>()), st["file"]);
     CHECK(manifest["plan"]["objects"][0]["clip"] == (f == 2 ? "reject" : "accept"));
-    for (const char* img : {"colour.png", "depth.exr", "depth.png"}) CHECK(fs::exists(sub + "/" + img));
+    for (const char* img : {"colour.png", "depth.exr", "depth.png"})
+      CHECK(fs::exists(sub + "/" + img));
 
     const json world = read_json(sub + "/01-world.json");
     const json& anim = world["objects"][0]["animation"];
@@ -780,14 +872,19 @@ TEST_CASE("animation: trace --frames writes animation.json and a complete trace 
     const json eye = read_json(sub + "/02-eye.json");
     REQUIRE(eye.contains("animation"));
     CHECK(eye["animation"]["frame"] == f);
-    CHECK(eye["animation"]["tracks"]["target"]["value"][2].get<double>() == doctest::Approx(1 + f / 4.0));
+    CHECK(eye["animation"]["tracks"]["target"]["value"][2].get<double>() ==
+          doctest::Approx(1 + f / 4.0));
     CHECK_FALSE(eye["animation"]["tracks"].contains("eye"));
   }
   // At t = 0 the first key is held; at t = 2, the last.
-  CHECK(read_json(dir / "out/frame-0000/02-eye.json")["animation"]["tracks"]["target"]["held"] == "before the first key");
-  CHECK(read_json(dir / "out/frame-0004/02-eye.json")["animation"]["tracks"]["target"]["held"] == "after the last key");
-  CHECK(read_json(dir / "out/frame-0002/02-eye.json")["animation"]["tracks"]["target"]["u"].get<double>() == 0.5);
-  // The frame's own 01-world.json and the planner agree: frame 2's clip stage rejects object 0's polygon.
+  CHECK(read_json(dir / "out/frame-0000/02-eye.json")["animation"]["tracks"]["target"]["held"] ==
+        "before the first key");
+  CHECK(read_json(dir / "out/frame-0004/02-eye.json")["animation"]["tracks"]["target"]["held"] ==
+        "after the last key");
+  CHECK(read_json(dir / "out/frame-0002/02-eye.json")["animation"]["tracks"]["target"]["u"]
+            .get<double>() == 0.5);
+  // The frame's own 01-world.json and the planner agree: frame 2's clip stage rejects object 0's
+  // polygon.
   const json clip2 = read_json(dir / "out/frame-0002/04-clip.json");
   CHECK(clip2["records"][0]["verdict"] == "reject");
   CHECK(clip2["records"][0]["by"] == "object");
@@ -797,7 +894,8 @@ TEST_CASE("animation: a second --frames run into the same folder replaces the fi
   Scratch dir("anim-again");
   const std::string scene = write_scene(dir, "leaving.json", leaving_scene());
   const std::string out = dir / "out";
-  REQUIRE(pipetrace("trace " + quote(scene) + " -o " + quote(out) + " --frames 0:4", dir).code == 0);
+  REQUIRE(pipetrace("trace " + quote(scene) + " -o " + quote(out) + " --frames 0:4", dir).code ==
+          0);
   const Run again = pipetrace("trace " + quote(scene) + " -o " + quote(out) + " --frames 1:2", dir);
   REQUIRE_MESSAGE(again.code == 0, again.err);
   CHECK_FALSE(fs::exists(out + "/frame-0000"));
@@ -806,7 +904,8 @@ TEST_CASE("animation: a second --frames run into the same folder replaces the fi
   CHECK(fs::exists(out + "/frame-0002/trace.json"));
   CHECK(read_json(out + "/animation.json")["frames"].size() == 2);
   // A render into it replaces the traces too: everything there is pipetrace's own.
-  const Run render = pipetrace("render " + quote(scene) + " -o " + quote(out) + " --frames 0:1", dir);
+  const Run render =
+      pipetrace("render " + quote(scene) + " -o " + quote(out) + " --frames 0:1", dir);
   REQUIRE_MESSAGE(render.code == 0, render.err);
   CHECK_FALSE(fs::exists(out + "/animation.json"));
   CHECK_FALSE(fs::exists(out + "/frame-0002"));
@@ -820,27 +919,31 @@ TEST_CASE("animation: a second --frames run into the same folder replaces the fi
   CHECK(fs::exists(out + "/trace.json"));
   // Someone else's file at the top makes it not ours: refused, and left as it is.
   std::ofstream(out + "/notes.txt") << "mine";
-  const Run refused = pipetrace("trace " + quote(scene) + " -o " + quote(out) + " --frames 0:1", dir);
+  const Run refused =
+      pipetrace("trace " + quote(scene) + " -o " + quote(out) + " --frames 0:1", dir);
   CHECK(refused.code == 1);
   CHECK_HAS(refused.err, "notes.txt");
   CHECK(fs::exists(out + "/trace.json"));
   CHECK(slurp(out + "/notes.txt") == "mine");
 }
 
-TEST_CASE("animation: someone's file inside a frame-NNNN folder is not taken for pipetrace output") {
+TEST_CASE(
+    "animation: someone's file inside a frame-NNNN folder is not taken for pipetrace output") {
   // A folder named frame-NNNN is pipetrace's only if everything in it is (src/cli/output.cpp);
   // otherwise the whole output is left alone, the student's file with it.
   Scratch dir("anim-foreign");
   const std::string scene = write_scene(dir, "leaving.json", leaving_scene());
   const std::string out = dir / "out";
-  REQUIRE(pipetrace("trace " + quote(scene) + " -o " + quote(out) + " --frames 0:1", dir).code == 0);
+  REQUIRE(pipetrace("trace " + quote(scene) + " -o " + quote(out) + " --frames 0:1", dir).code ==
+          0);
   std::ofstream(out + "/frame-0001/my-notes.txt") << "mine";
   const Run r = pipetrace("trace " + quote(scene) + " -o " + quote(out) + " --frames 0:1", dir);
   CHECK(r.code == 1);
   CHECK(fs::exists(out + "/frame-0001/my-notes.txt"));
 }
 
-TEST_CASE("animation: --frames is refused on a still scene, backwards, malformed, or too many - and nothing is written") {
+TEST_CASE(
+    "animation: --frames is refused on a still scene, backwards, malformed, or too many - and nothing is written") {
   Scratch dir("anim-cli-errors");
   ojson still = moving_square();
   still.erase("animation");
@@ -854,11 +957,15 @@ TEST_CASE("animation: --frames is refused on a still scene, backwards, malformed
   const std::vector<Case> cases = {
       {"render " + quote(still_scene) + " -o " + quote(out) + " --frames 0:3", "nothing animated"},
       {"trace " + quote(still_scene) + " -o " + quote(out) + " --frames all", "nothing animated"},
-      {"render " + quote(scene) + " -o " + quote(out) + " --frames 3:1", "the last frame comes before the first"},
+      {"render " + quote(scene) + " -o " + quote(out) + " --frames 3:1",
+       "the last frame comes before the first"},
       {"trace " + quote(scene) + " -o " + quote(out) + " --frames 3", "expected A:B"},
-      {"trace " + quote(scene) + " -o " + quote(out) + " --frames x:2", "\"x\" is not a frame number"},
-      {"trace " + quote(scene) + " -o " + quote(out) + " --frames 0:1000", "1001 frames is more than 1000"},
-      {"render " + quote(scene) + " -o " + quote(out) + " --frames 0:10000", "10001 frames is more than 10000"},
+      {"trace " + quote(scene) + " -o " + quote(out) + " --frames x:2",
+       "\"x\" is not a frame number"},
+      {"trace " + quote(scene) + " -o " + quote(out) + " --frames 0:1000",
+       "1001 frames is more than 1000"},
+      {"render " + quote(scene) + " -o " + quote(out) + " --frames 0:10000",
+       "10001 frames is more than 10000"},
   };
   for (const Case& c : cases) {
     CAPTURE(c.args);
@@ -869,14 +976,17 @@ TEST_CASE("animation: --frames is refused on a still scene, backwards, malformed
     CHECK_FALSE(fs::exists(out));
   }
   // "nothing animated" names the scene file.
-  CHECK_HAS(pipetrace("render " + quote(still_scene) + " -o " + quote(out) + " --frames 0:3", dir).err, "still.json");
+  CHECK_HAS(
+      pipetrace("render " + quote(still_scene) + " -o " + quote(out) + " --frames 0:3", dir).err,
+      "still.json");
 }
 
 TEST_CASE("animation: --frames 0:2147483647 is refused with the true number of frames") {
   // 2147483648 frames: the count must be computed without int overflow (src/cli/frames.cpp).
   Scratch dir("anim-cli-overflow");
   const std::string scene = write_scene(dir, "square.json", moving_square());
-  const Run r = pipetrace("render " + quote(scene) + " -o " + quote(dir / "out") + " --frames 0:2147483647", dir);
+  const Run r = pipetrace(
+      "render " + quote(scene) + " -o " + quote(dir / "out") + " --frames 0:2147483647", dir);
   CHECK(r.code == 1);
   CHECK_HAS(r.err, "2147483648 frames is more than 10000");
   CHECK_FALSE(has(r.err, "-2147483648"));
@@ -886,17 +996,21 @@ TEST_CASE("animation: render --frames stops at a frame the keys make impossible,
   // The scale of the moving square goes 1 -> -1 over t 0..2, fps 1: 0 at frame 1.
   Scratch dir("anim-cli-zero");
   ojson j = moving_square();
-  j["objects"][0]["animate"]["scale"] = ojson::parse(R"([{ "t": 0, "value": 1 }, { "t": 2, "value": -1 }])");
+  j["objects"][0]["animate"]["scale"] =
+      ojson::parse(R"([{ "t": 0, "value": 1 }, { "t": 2, "value": -1 }])");
   const std::string scene = write_scene(dir, "flat.json", j);
-  const Run r = pipetrace("render " + quote(scene) + " -o " + quote(dir / "out") + " --frames 0:3", dir);
+  const Run r =
+      pipetrace("render " + quote(scene) + " -o " + quote(dir / "out") + " --frames 0:3", dir);
   CHECK(r.code == 1);
   CHECK_HAS(r.err, "flat.json");
   CHECK_HAS(r.err, "frame 1");
 }
 
-TEST_CASE("animation: trace --frames all on lesson 12 traces frames 0 to 8, its clip verdicts as the lesson says") {
+TEST_CASE(
+    "animation: trace --frames all on lesson 12 traces frames 0 to 8, its clip verdicts as the lesson says") {
   Scratch dir("anim-lesson");
-  const Run r = pipetrace("trace " + quote(kLesson12) + " -o " + quote(dir / "out") + " --frames all", dir);
+  const Run r =
+      pipetrace("trace " + quote(kLesson12) + " -o " + quote(dir / "out") + " --frames all", dir);
   REQUIRE_MESSAGE(r.code == 0, r.err);
   const json a = read_json(dir / "out/animation.json");
   REQUIRE(a["frames"].size() == 9);
@@ -905,8 +1019,8 @@ TEST_CASE("animation: trace --frames all on lesson 12 traces frames 0 to 8, its 
   // [4.4, 5.6] - 0.625 f (see the test above). E10 with h = 0.5, D = 1, a = 4/3: w = 0.5 ze,
   // x_clip = 0.75 x. Right boundary at the corner x = 0.9 nearest the eye: 0.5 ze_min - 0.675,
   //   f 4: ze_min 1.9: 0.275 > 0 (and top, 0.95 - 0.5 > 0): every corner inside: accept;
-  //   f 5: ze_min 1.275: -0.0375 < 0, other corners inside: clip; f 6, 7 straddle the near plane: clip;
-  //   f 8: ze_max 0.6 < D: every corner behind the near plane: reject.
+  //   f 5: ze_min 1.275: -0.0375 < 0, other corners inside: clip; f 6, 7 straddle the near plane:
+  //   clip; f 8: ze_max 0.6 < D: every corner behind the near plane: reject.
   for (int f = 0; f <= 8; ++f) {
     CAPTURE(f);
     CHECK(a["frames"][f]["objects"][1] == (f <= 4 ? "accept" : f <= 7 ? "clip" : "reject"));

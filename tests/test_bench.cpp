@@ -32,8 +32,9 @@ std::vector<Row> rows(const std::string& out) {
     std::vector<std::string> f;
     for (std::string w; in >> w;) f.push_back(w);
     if (f.size() != 26 || f[0].find_first_not_of("0123456789") != std::string::npos) continue;
-    r.push_back({std::stoi(f[0]), std::stoi(f[3]), std::stol(f[1]), std::stol(f[17]), std::stol(f[22]), f[2] == "on", f[19], f[21],
-                 f[23], f[24], f[12], f[13], f[18], f[25]});
+    r.push_back({std::stoi(f[0]), std::stoi(f[3]), std::stol(f[1]), std::stol(f[17]),
+                 std::stol(f[22]), f[2] == "on", f[19], f[21], f[23], f[24], f[12], f[13], f[18],
+                 f[25]});
   }
   return r;
 }
@@ -45,7 +46,8 @@ TEST_CASE("bench --scaling: the sphere series, culling on and off, with fragment
   Run r = pipetrace("bench --scaling --sizes 64 --runs 1", s);
   REQUIRE_MESSAGE(r.code == 0, r.err);
   const bool measured = !std::string(PIPETRACE_LLVMPIPE_BINARY).empty();
-  CHECK(r.out.find(measured ? "llvmpipe: Mesa's llvmpipe (OSMesa) drawing the same scene" : "llvmpipe: not measured (pipetrace-llvmpipe was not built") !=
+  CHECK(r.out.find(measured ? "llvmpipe: Mesa's llvmpipe (OSMesa) drawing the same scene"
+                            : "llvmpipe: not measured (pipetrace-llvmpipe was not built") !=
         std::string::npos);
   CHECK(r.out.find("(issue 6)") == std::string::npos);  // the quoted constants are gone
   const std::vector<Row> table = rows(r.out);
@@ -70,8 +72,10 @@ TEST_CASE("bench --scaling: the sphere series, culling on and off, with fragment
     // triangle, 4 bytes each); the comparator's process too, where it ran.
     CHECK(std::stod(row.peak) >= 3.0 * 4 * row.triangles / (1 << 20));
     CHECK(std::stod(row.peak) < 4096);
-    if (measured) CHECK(std::stod(row.llvmpipe_peak) >= 3.0 * 4 * row.triangles / (1 << 20));
-    else CHECK(row.llvmpipe_peak == "-");
+    if (measured)
+      CHECK(std::stod(row.llvmpipe_peak) >= 3.0 * 4 * row.triangles / (1 << 20));
+    else
+      CHECK(row.llvmpipe_peak == "-");
   }
   for (long f : {7, 22, 71, 224})
     for (bool cull : {true, false}) CHECK(one_thread.count({20 * f * f, cull}) == 1);
@@ -115,10 +119,14 @@ TEST_CASE("bench --scaling: bad options are refused with the fix") {
   Run alone = pipetrace("bench --sizes 64", s);
   CHECK(alone.code == 1);
   CHECK(alone.err.find("--sizes goes with --scaling") != std::string::npos);
-  Run both = pipetrace("bench --scaling " + quote(std::string(PIPETRACE_SOURCE_DIR) + "/lessons/01-pipeline/scene.json"), s);
+  Run both = pipetrace("bench --scaling " + quote(std::string(PIPETRACE_SOURCE_DIR) +
+                                                  "/lessons/01-pipeline/scene.json"),
+                       s);
   CHECK(both.code == 1);
   CHECK(both.err.find("not both") != std::string::npos);
-  Run scene_only = pipetrace("bench --no-llvmpipe " + quote(std::string(PIPETRACE_SOURCE_DIR) + "/lessons/01-pipeline/scene.json"), s);
+  Run scene_only = pipetrace("bench --no-llvmpipe " + quote(std::string(PIPETRACE_SOURCE_DIR) +
+                                                            "/lessons/01-pipeline/scene.json"),
+                             s);
   CHECK(scene_only.code == 1);
   CHECK(scene_only.err.find("--no-llvmpipe goes with --scaling") != std::string::npos);
   Run none = pipetrace("bench", s);

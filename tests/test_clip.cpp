@@ -7,12 +7,12 @@
 
 #include <doctest/doctest.h>
 
-#include "pipeline/stages.h"
-#include "records/records.h"
 #include "base/boundaries.h"
-#include "scene/transforms.h"
+#include "pipeline/stages.h"
 #include "plan/plan.h"
+#include "records/records.h"
 #include "scene/load.h"
+#include "scene/transforms.h"
 
 using namespace pt;
 
@@ -104,7 +104,8 @@ bool near(const dvec4& a, const dvec4& b, double eps = 1e-12) {
 std::string show(const std::vector<dvec4>& p) {
   std::string s;
   for (const dvec4& v : p)
-    s += "(" + std::to_string(v.x) + ", " + std::to_string(v.y) + ", " + std::to_string(v.z) + ", " + std::to_string(v.w) + ") ";
+    s += "(" + std::to_string(v.x) + ", " + std::to_string(v.y) + ", " + std::to_string(v.z) +
+         ", " + std::to_string(v.w) + ") ";
   return s;
 }
 
@@ -129,7 +130,8 @@ std::vector<Crossing> crossings(const ojson& rec, const std::string& plane) {
   if (!rec.contains("planes")) return c;
   for (const ojson& p : rec["planes"])
     if (p["plane"] == plane)
-      for (const ojson& x : p["crossings"]) c.push_back({x["b0"].get<double>(), x["b1"].get<double>(), x["t"].get<double>()});
+      for (const ojson& x : p["crossings"])
+        c.push_back({x["b0"].get<double>(), x["b1"].get<double>(), x["t"].get<double>()});
   return c;
 }
 
@@ -171,17 +173,20 @@ TEST_CASE("E9: a triangle clockwise as the viewer sees it is visible, counter-cl
 }
 
 TEST_CASE("E9: with front_face ccw for the scene the verdicts are reversed") {
-  CHECK(visible_faces(two_sided_triangle(R"("front_face": "ccw", )", "")) == std::vector<uint32_t>{1});
+  CHECK(visible_faces(two_sided_triangle(R"("front_face": "ccw", )", "")) ==
+        std::vector<uint32_t>{1});
 }
 
 TEST_CASE("E9: with front_face ccw for one object the verdicts are reversed") {
-  CHECK(visible_faces(two_sided_triangle("", R"("front_face": "ccw", )")) == std::vector<uint32_t>{1});
+  CHECK(visible_faces(two_sided_triangle("", R"("front_face": "ccw", )")) ==
+        std::vector<uint32_t>{1});
 }
 
 TEST_CASE("E9: a mirrored triangle (scale -1,1,1) keeps its front face visible") {
   // Mirrored in x the front face's outward normal (0,0,-1) is unchanged: it still faces the eye,
   // although its corners (0,1,5), (-1,-1,5), (1,-1,5) now run counter-clockwise on screen.
-  CHECK(visible_faces(two_sided_triangle("", R"("transform": [{"scale": [-1, 1, 1]}], )")) == std::vector<uint32_t>{0});
+  CHECK(visible_faces(two_sided_triangle("", R"("transform": [{"scale": [-1, 1, 1]}], )")) ==
+        std::vector<uint32_t>{0});
 }
 
 TEST_CASE("E9: with culling off both sides are kept") {
@@ -201,7 +206,8 @@ TEST_CASE("E9: a mirrored cube still culls its back faces: the mirror shows face
   // eye. Face 3: P = (1,-1,4), (1,1,4), (1,1,6), (1,-1,6); Newell (0,2,0)x(0,2,2) + (0,2,2)x(0,0,2)
   // = (8,0,0); det < 0 turns it to (-8,0,0); V = (-1,1,-4): Np.V = 8 > 0, visible. Without the
   // turn, the visible set would be the back faces {1, 2, 4, 5}.
-  CHECK(visible_faces(cube(R"([{"scale": [-1, 1, 1]}, {"translate": [2, 0, 5]}])")) == std::vector<uint32_t>{0, 3});
+  CHECK(visible_faces(cube(R"([{"scale": [-1, 1, 1]}, {"translate": [2, 0, 5]}])")) ==
+        std::vector<uint32_t>{0, 3});
 }
 
 TEST_CASE("E9: a cube seen from inside shows nothing, with or without a mirror") {
@@ -256,7 +262,8 @@ TEST_CASE("E12: a polygon touching a plane (b = 0) but inside is accepted unchan
 }
 
 TEST_CASE("E12: a polygon wholly outside the right plane is rejected, naming it") {
-  // w - x = 1.5 - 3 = -1.5, 1.5 - 4 = -2.5, -2.5: all outside right; left, top, bottom, near, far inside.
+  // w - x = 1.5 - 3 = -1.5, 1.5 - 4 = -2.5, -2.5: all outside right; left, top, bottom, near, far
+  // inside.
   const ClipRun r = run_clip({{3, 0, 1.5}, {4, 1, 1.5}, {4, -1, 1.5}});
   CHECK(r.out.size() == 0);
   CHECK(r.out.corner_vertex.empty());  // no corner refers to any vertex
@@ -264,7 +271,8 @@ TEST_CASE("E12: a polygon wholly outside the right plane is rejected, naming it"
   CHECK(r.record["outside"] == ojson::array({"right"}));
 }
 
-TEST_CASE("E12: a polygon behind the eye is rejected by near and by every other plane it is wholly outside") {
+TEST_CASE(
+    "E12: a polygon behind the eye is rejected by near and by every other plane it is wholly outside") {
   // (0,0,-1): clip (0,0,-4,-1); (1,0,-1): (1,0,-4,-1); (0,1,-2): (0,1,-6,-2).
   // left w+x: -1, 0, -2 (not all < 0); right w-x: -1, -2, -2; bottom w+y: -1, -1, -1;
   // top w-y: -1, -1, -3; near z: -4, -4, -6; far w-z: 3, 3, 4.
@@ -287,19 +295,22 @@ TEST_CASE("E12: the plan's object-level reject and accept are honoured") {
 // one plane; edges A->B and C->A cross it; B->C is inside.
 
 TEST_CASE("E13: an edge crossing the left plane gets t = b0/(b0-b1)") {
-  // A (-2.5,0,1.5) -> clip (-2.5,0,1,1.5), left b = -1; B (0.5,1,1.5): b = 2; C (0.5,-1,1.5): b = 2.
-  // A->B: t = -1/(-1-2) = 1/3, P = A + (B-A)/3 = (-1.5, 1/3, 1, 1.5)   (x = -w)
-  // C->A: t = 2/(2+1) = 2/3, P = C + 2/3 (A-C) = (0.5-2, -1+2/3, 1, 1.5) = (-1.5, -1/3, 1, 1.5)
+  // A (-2.5,0,1.5) -> clip (-2.5,0,1,1.5), left b = -1; B (0.5,1,1.5): b = 2; C (0.5,-1,1.5): b
+  // = 2. A->B: t = -1/(-1-2) = 1/3, P = A + (B-A)/3 = (-1.5, 1/3, 1, 1.5)   (x = -w) C->A: t =
+  // 2/(2+1) = 2/3, P = C + 2/3 (A-C) = (0.5-2, -1+2/3, 1, 1.5) = (-1.5, -1/3, 1, 1.5)
   const ClipRun r = run_clip({{-2.5, 0, 1.5}, {0.5, 1, 1.5}, {0.5, -1, 1.5}});
-  check_clipped(r, {{-1.5, 1.0 / 3, 1, 1.5}, {0.5, 1, 1, 1.5}, {0.5, -1, 1, 1.5}, {-1.5, -1.0 / 3, 1, 1.5}});
+  check_clipped(
+      r, {{-1.5, 1.0 / 3, 1, 1.5}, {0.5, 1, 1, 1.5}, {0.5, -1, 1, 1.5}, {-1.5, -1.0 / 3, 1, 1.5}});
   check_crossings(r.record, "left", {{-1, 2, 1.0 / 3}, {2, -1, 2.0 / 3}});
 }
 
 TEST_CASE("E13: an edge crossing the right plane gets t = b0/(b0-b1)") {
   // A (2.5,0,1.5): right b = w - x = -1; B (-0.5,-1,1.5), C (-0.5,1,1.5): b = 2.
-  // A->B: t = 1/3, P = (2.5-1, -1/3) = (1.5, -1/3); C->A: t = 2/3, P = (-0.5+2, 1-2/3) = (1.5, 1/3).
+  // A->B: t = 1/3, P = (2.5-1, -1/3) = (1.5, -1/3); C->A: t = 2/3, P = (-0.5+2, 1-2/3) = (1.5,
+  // 1/3).
   const ClipRun r = run_clip({{2.5, 0, 1.5}, {-0.5, -1, 1.5}, {-0.5, 1, 1.5}});
-  check_clipped(r, {{1.5, -1.0 / 3, 1, 1.5}, {-0.5, -1, 1, 1.5}, {-0.5, 1, 1, 1.5}, {1.5, 1.0 / 3, 1, 1.5}});
+  check_clipped(
+      r, {{1.5, -1.0 / 3, 1, 1.5}, {-0.5, -1, 1, 1.5}, {-0.5, 1, 1, 1.5}, {1.5, 1.0 / 3, 1, 1.5}});
   check_crossings(r.record, "right", {{-1, 2, 1.0 / 3}, {2, -1, 2.0 / 3}});
 }
 
@@ -307,7 +318,8 @@ TEST_CASE("E13: an edge crossing the bottom plane gets t = b0/(b0-b1)") {
   // A (0,-2.5,1.5): bottom b = w + y = -1; B (1,0.5,1.5), C (-1,0.5,1.5): b = 2.
   // A->B: t = 1/3, P = (1/3, -1.5); C->A: t = 2/3, P = (-1+2/3, 0.5-2) = (-1/3, -1.5).
   const ClipRun r = run_clip({{0, -2.5, 1.5}, {1, 0.5, 1.5}, {-1, 0.5, 1.5}});
-  check_clipped(r, {{1.0 / 3, -1.5, 1, 1.5}, {1, 0.5, 1, 1.5}, {-1, 0.5, 1, 1.5}, {-1.0 / 3, -1.5, 1, 1.5}});
+  check_clipped(
+      r, {{1.0 / 3, -1.5, 1, 1.5}, {1, 0.5, 1, 1.5}, {-1, 0.5, 1, 1.5}, {-1.0 / 3, -1.5, 1, 1.5}});
   check_crossings(r.record, "bottom", {{-1, 2, 1.0 / 3}, {2, -1, 2.0 / 3}});
 }
 
@@ -315,7 +327,8 @@ TEST_CASE("E13: an edge crossing the top plane gets t = b0/(b0-b1)") {
   // A (0,2.5,1.5): top b = w - y = -1; B (-1,-0.5,1.5), C (1,-0.5,1.5): b = 2.
   // A->B: t = 1/3, P = (-1/3, 1.5); C->A: t = 2/3, P = (1-2/3, -0.5+2) = (1/3, 1.5).
   const ClipRun r = run_clip({{0, 2.5, 1.5}, {-1, -0.5, 1.5}, {1, -0.5, 1.5}});
-  check_clipped(r, {{-1.0 / 3, 1.5, 1, 1.5}, {-1, -0.5, 1, 1.5}, {1, -0.5, 1, 1.5}, {1.0 / 3, 1.5, 1, 1.5}});
+  check_clipped(
+      r, {{-1.0 / 3, 1.5, 1, 1.5}, {-1, -0.5, 1, 1.5}, {1, -0.5, 1, 1.5}, {1.0 / 3, 1.5, 1, 1.5}});
   check_crossings(r.record, "top", {{-1, 2, 1.0 / 3}, {2, -1, 2.0 / 3}});
 }
 
@@ -325,7 +338,8 @@ TEST_CASE("E13: an edge crossing the near plane gets t = b0/(b0-b1)") {
   // A->B: t = -1/(-1-1.5) = 0.4, P = A + 0.4 (0.5, 0, 2.5, 1.25) = (0.2, 0, 0, 1)
   // C->A: t = 0.5/(0.5+1) = 1/3, P = C + (0, 0.5, -1.5, -0.75)/3 = (0, -1/3, 0, 1)
   const ClipRun r = run_clip({{0, 0, 0.5}, {0.5, 0, 1.75}, {0, -0.5, 1.25}});
-  check_clipped(r, {{0.2, 0, 0, 1}, {0.5, 0, 1.5, 1.75}, {0, -0.5, 0.5, 1.25}, {0, -1.0 / 3, 0, 1}});
+  check_clipped(r,
+                {{0.2, 0, 0, 1}, {0.5, 0, 1.5, 1.75}, {0, -0.5, 0.5, 1.25}, {0, -1.0 / 3, 0, 1}});
   check_crossings(r.record, "near", {{-1, 1.5, 0.4}, {0.5, -1, 1.0 / 3}});
 }
 
@@ -335,7 +349,8 @@ TEST_CASE("E13: an edge crossing the far plane gets t = b0/(b0-b1)") {
   // A->B: t = -1/(-1-0.5) = 2/3, P = A + 2/3 (0.5, 0, -3, -1.5) = (1/3, 0, 2, 2)        (z = w)
   // C->A: t = 0.75/1.75 = 3/7, P = C + 3/7 (0, 0.5, 3.5, 1.75) = (0, -2/7, 2, 2)
   const ClipRun r = run_clip({{0, 0, 3}, {0.5, 0, 1.5}, {0, -0.5, 1.25}});
-  check_clipped(r, {{1.0 / 3, 0, 2, 2}, {0.5, 0, 1, 1.5}, {0, -0.5, 0.5, 1.25}, {0, -2.0 / 7, 2, 2}});
+  check_clipped(r,
+                {{1.0 / 3, 0, 2, 2}, {0.5, 0, 1, 1.5}, {0, -0.5, 0.5, 1.25}, {0, -2.0 / 7, 2, 2}});
   check_crossings(r.record, "far", {{-1, 0.5, 2.0 / 3}, {0.75, -1, 3.0 / 7}});
 }
 
@@ -367,7 +382,9 @@ TEST_CASE("E13: a polygon with a vertex behind the eye (w < 0) is clipped to w >
   // so the result is the quad (0.4,0.4,1), B, C, (-0.4,0.4,1), in clip coordinates:
   check_clipped(r, {{0.4, 0.4, 0, 1}, {0.5, 0.5, 1, 1.5}, {-0.5, 0.5, 1, 1.5}, {-0.4, 0.4, 0, 1}});
   // B and C are inside every plane and survive as they were.
-  auto has = [&](const dvec4& p) { return std::any_of(got.begin(), got.end(), [&](const dvec4& v) { return near(v, p); }); };
+  auto has = [&](const dvec4& p) {
+    return std::any_of(got.begin(), got.end(), [&](const dvec4& v) { return near(v, p); });
+  };
   CHECK(has(clip_of(e[1])));
   CHECK(has(clip_of(e[2])));
   // No vertex appears twice in a row.

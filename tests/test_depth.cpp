@@ -73,13 +73,15 @@ DepthRun run_scene(const std::string& json) {
 // A square at eye depth ze spanning xe in [x0, x1], ye in [y0, y1], clockwise as seen.
 std::string eye_square(double x0, double x1, double y0, double y1, double ze) {
   auto n = [](double v) { return ojson(v).dump(); };
-  return R"({"vertices": [[)" + n(x0) + "," + n(y1) + "," + n(ze) + "],[" + n(x1) + "," + n(y1) + "," + n(ze) + "],[" +
-         n(x1) + "," + n(y0) + "," + n(ze) + "],[" + n(x0) + "," + n(y0) + "," + n(ze) + R"(]], "faces": [[0, 1, 2, 3]]})";
+  return R"({"vertices": [[)" + n(x0) + "," + n(y1) + "," + n(ze) + "],[" + n(x1) + "," + n(y1) +
+         "," + n(ze) + "],[" + n(x1) + "," + n(y0) + "," + n(ze) + "],[" + n(x0) + "," + n(y0) +
+         "," + n(ze) + R"(]], "faces": [[0, 1, 2, 3]]})";
 }
 
 // Camera for the scene tests: D = 1, F = 5, h = 1 on a 4 x 4 image (a = 1), so E14 gives
 //   xs = xe/ze, ys = ye/ze, zs = F(1 - D/ze)/(F - D) = 1.25 (1 - 1/ze).
-const std::string kCamera = R"("image": {"width": 4, "height": 4}, "camera": {"D": 1, "F": 5, "h": 1}, )";
+const std::string kCamera =
+    R"("image": {"width": 4, "height": 4}, "camera": {"D": 1, "F": 5, "h": 1}, )";
 
 }  // namespace
 
@@ -97,7 +99,8 @@ TEST_CASE("E19: the nearer polygon wins when it is drawn last") {
   const DepthRun r = run_depth(4, 4, {square(0, 0, 4, 4, 0.5), square(1, 1, 3, 3, 0.25)});
   for (int j = 0; j < 4; ++j)
     for (int i = 0; i < 4; ++i) {
-      CAPTURE(i); CAPTURE(j);
+      CAPTURE(i);
+      CAPTURE(j);
       CHECK(r.owner(i, j) == (in_small(i, j) ? 1 : 0));
       CHECK(r.z(i, j) == doctest::Approx(in_small(i, j) ? 0.25 : 0.5).epsilon(1e-7));
     }
@@ -107,7 +110,8 @@ TEST_CASE("E19: the nearer polygon wins when it is drawn first") {
   const DepthRun r = run_depth(4, 4, {square(1, 1, 3, 3, 0.25), square(0, 0, 4, 4, 0.5)});
   for (int j = 0; j < 4; ++j)
     for (int i = 0; i < 4; ++i) {
-      CAPTURE(i); CAPTURE(j);
+      CAPTURE(i);
+      CAPTURE(j);
       CHECK(r.owner(i, j) == (in_small(i, j) ? 0 : 1));
       CHECK(r.z(i, j) == doctest::Approx(in_small(i, j) ? 0.25 : 0.5).epsilon(1e-7));
     }
@@ -118,8 +122,9 @@ TEST_CASE("E19: on exactly equal depth the first drawn wins") {
   const DepthRun ba = run_depth(4, 4, {square(1, 1, 3, 3, 0.5), square(0, 0, 4, 4, 0.5)});
   for (int j = 0; j < 4; ++j)
     for (int i = 0; i < 4; ++i) {
-      CAPTURE(i); CAPTURE(j);
-      CHECK(ab.owner(i, j) == 0);                        // big first: it keeps every pixel
+      CAPTURE(i);
+      CAPTURE(j);
+      CHECK(ab.owner(i, j) == 0);                         // big first: it keeps every pixel
       CHECK(ba.owner(i, j) == (in_small(i, j) ? 0 : 1));  // small first: it keeps its own
       CHECK(ab.z(i, j) == 0.5f);
     }
@@ -153,7 +158,8 @@ TEST_CASE("E18: depth along a span is linear in screen space, at pixel centres")
   CHECK(r.z(3, 3) == doctest::Approx(0.725).epsilon(1e-6));
   for (int j = 0; j < 4; ++j)
     for (int i = 0; i < 4; ++i) {
-      CAPTURE(i); CAPTURE(j);
+      CAPTURE(i);
+      CAPTURE(j);
       CHECK(r.z(i, j) == doctest::Approx(0.2 + 0.1 * (i + 0.5) + 0.05 * (j + 0.5)).epsilon(1e-6));
     }
 }
@@ -161,11 +167,13 @@ TEST_CASE("E18: depth along a span is linear in screen space, at pixel centres")
 TEST_CASE("E19: two triangles crossing in depth each win where they are nearer") {
   // Both cover [0,4]^2. A: z = 0.2 + 0.1 x (0.25 .. 0.55 at centres); B: z = 0.6 - 0.1 x
   // (0.55 .. 0.25). They cross at x = 2, between centres 1.5 and 2.5: A owns columns 0, 1.
-  const DepthRun r = run_depth(4, 4, {{{0, 0, 0.2}, {4, 0, 0.6}, {4, 4, 0.6}, {0, 4, 0.2}},
-                                      {{0, 0, 0.6}, {4, 0, 0.2}, {4, 4, 0.2}, {0, 4, 0.6}}});
+  const DepthRun r = run_depth(4, 4,
+                               {{{0, 0, 0.2}, {4, 0, 0.6}, {4, 4, 0.6}, {0, 4, 0.2}},
+                                {{0, 0, 0.6}, {4, 0, 0.2}, {4, 4, 0.2}, {0, 4, 0.6}}});
   for (int j = 0; j < 4; ++j)
     for (int i = 0; i < 4; ++i) {
-      CAPTURE(i); CAPTURE(j);
+      CAPTURE(i);
+      CAPTURE(j);
       CHECK(r.owner(i, j) == (i < 2 ? 0 : 1));
       const double za = 0.2 + 0.1 * (i + 0.5), zb = 0.6 - 0.1 * (i + 0.5);
       CHECK(r.z(i, j) == doctest::Approx(std::min(za, zb)).epsilon(1e-6));
@@ -181,12 +189,13 @@ TEST_CASE("E19 E14: the nearer of two squares wins through the pipeline, zs from
   //   zs = 1.25 (1 - 0.8) = 0.25.
   // Object 2 "mid": ze = 2, xe in [-2, 0], ye in [-2, 2]: xs in [-1, 0] -> px in [0, 2], all rows;
   //   zs = 1.25 (1 - 0.5) = 0.625. Drawn after "near", so near is first and must still win.
-  const DepthRun r = run_scene(R"({"pipetrace": 1, )" + kCamera + R"("objects": [)" +
-                               eye_square(-5, 5, -5, 5, 5) + "," + eye_square(-0.625, 0.625, -0.625, 0.625, 1.25) + "," +
-                               eye_square(-2, 0, -2, 2, 2) + "]}");
+  const DepthRun r = run_scene(
+      R"({"pipetrace": 1, )" + kCamera + R"("objects": [)" + eye_square(-5, 5, -5, 5, 5) + "," +
+      eye_square(-0.625, 0.625, -0.625, 0.625, 1.25) + "," + eye_square(-2, 0, -2, 2, 2) + "]}");
   for (int j = 0; j < 4; ++j)
     for (int i = 0; i < 4; ++i) {
-      CAPTURE(i); CAPTURE(j);
+      CAPTURE(i);
+      CAPTURE(j);
       const size_t p = size_t(j) * 4 + i;
       const int32_t span = r.depth.owner[p];
       if (in_small(i, j)) {
@@ -205,11 +214,13 @@ TEST_CASE("E19 E14: the nearer of two squares wins through the pipeline, zs from
 TEST_CASE("E19 E14: coplanar squares from two objects: the first drawn wins through the pipeline") {
   // Both at ze = 2 (zs = 0.625), the first covers the left half (px [0,2]), the second the whole
   // image: the first keeps its pixels, the second gets the rest.
-  const DepthRun r = run_scene(R"({"pipetrace": 1, )" + kCamera + R"("objects": [)" + eye_square(-2, 0, -2, 2, 2) +
-                               "," + eye_square(-2, 2, -2, 2, 2) + "]}");
+  const DepthRun r =
+      run_scene(R"({"pipetrace": 1, )" + kCamera + R"("objects": [)" + eye_square(-2, 0, -2, 2, 2) +
+                "," + eye_square(-2, 2, -2, 2, 2) + "]}");
   for (int j = 0; j < 4; ++j)
     for (int i = 0; i < 4; ++i) {
-      CAPTURE(i); CAPTURE(j);
+      CAPTURE(i);
+      CAPTURE(j);
       CHECK(r.owner(i, j) == (i < 2 ? 0 : 1));
       CHECK(r.z(i, j) == doctest::Approx(0.625).epsilon(1e-7));
     }
@@ -223,16 +234,20 @@ TEST_CASE("E18 E14: a tilted plane's depth at each pixel centre is F(1 - D/ze)/(
   // at xs = -1.5, ze = 2/1.375 = 16/11; at xs = 1.5, ze = 2/0.625 = 3.2; xe = xs ze, ye = ys ze.
   const double z1 = 16.0 / 11.0, z2 = 3.2;
   auto n = [](double v) { return ojson(v).dump(); };
-  auto vtx = [&](double xs, double ys, double ze) { return "[" + n(xs * ze) + "," + n(ys * ze) + "," + n(ze) + "]"; };
-  const std::string quad = R"({"vertices": [)" + vtx(-1.5, 1.5, z1) + "," + vtx(1.5, 1.5, z2) + "," + vtx(1.5, -1.5, z2) +
-                           "," + vtx(-1.5, -1.5, z1) + R"(], "faces": [[0, 1, 2, 3]]})";
+  auto vtx = [&](double xs, double ys, double ze) {
+    return "[" + n(xs * ze) + "," + n(ys * ze) + "," + n(ze) + "]";
+  };
+  const std::string quad = R"({"vertices": [)" + vtx(-1.5, 1.5, z1) + "," + vtx(1.5, 1.5, z2) +
+                           "," + vtx(1.5, -1.5, z2) + "," + vtx(-1.5, -1.5, z1) +
+                           R"(], "faces": [[0, 1, 2, 3]]})";
   // A second object far behind it, so the planner keeps the z-buffer.
   const DepthRun r = run_scene(R"({"pipetrace": 1, )" + kCamera + R"("objects": [)" + quad + "," +
                                eye_square(-4.5, 4.5, -4.5, 4.5, 4.5) + "]}");
   const double want[4] = {0.5078125, 0.5859375, 0.6640625, 0.7421875};
   for (int j = 0; j < 4; ++j)
     for (int i = 0; i < 4; ++i) {
-      CAPTURE(i); CAPTURE(j);
+      CAPTURE(i);
+      CAPTURE(j);
       CHECK(r.owner(i, j) == 0);
       CHECK(r.z(i, j) == doctest::Approx(want[i]).epsilon(1e-6));
     }

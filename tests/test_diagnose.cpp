@@ -18,7 +18,8 @@ namespace {
 struct Case {
   oj e, g, r = oj::object(), s = oj::object();
   Divergence d;
-  Case(const char* check, const char* path, oj expected, oj got) : e(std::move(expected)), g(std::move(got)) {
+  Case(const char* check, const char* path, oj expected, oj got)
+      : e(std::move(expected)), g(std::move(got)) {
     d.check = check, d.path = path;
   }
   Diagnosis run() {
@@ -27,7 +28,9 @@ struct Case {
   }
 };
 
-bool has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+bool has(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
 
 }  // namespace
 
@@ -41,7 +44,8 @@ TEST_CASE("diagnose: every rule speaks for a check the grader has") {
 TEST_CASE("diagnose: the message gets the diagnosis after a dash, and stays as it is without one") {
   Case c("cull.normal", "Np", oj{-1, 2, 3}, oj{1, -2, -3});
   c.run();
-  CHECK(with_diagnosis("cull: polygon 0: Np: ...", c.d).rfind("cull: polygon 0: Np: ... \u2014 Np is turned round", 0) == 0);
+  CHECK(with_diagnosis("cull: polygon 0: Np: ...", c.d)
+            .rfind("cull: polygon 0: Np: ... \u2014 Np is turned round", 0) == 0);
   Case n("cull.normal", "Np", oj{-1, 2, 3}, oj{1, -2, -2.9});
   n.run();
   CHECK(with_diagnosis("cull: polygon 0: Np: ...", n.d) == "cull: polygon 0: Np: ...");
@@ -75,7 +79,8 @@ TEST_CASE("diagnose cull: Np turned round or normalised, V turned round") {
   CHECK(v.run().rule == "cull.V-turned-round");
 }
 
-TEST_CASE("diagnose cull: the verdict inverted on every polygon, or against the submission's own Np . V") {
+TEST_CASE(
+    "diagnose cull: the verdict inverted on every polygon, or against the submission's own Np . V") {
   Case c("cull.verdict", "verdict", "visible", "culled");
   c.s = {{"Np_dot_V", 2}, {"verdict", "culled"}};
   c.d.polygons = 3, c.d.inverted = 3;
@@ -88,7 +93,8 @@ TEST_CASE("diagnose cull: the verdict inverted on every polygon, or against the 
   CHECK(has(g.text, "your own Np . V = 2 is > 0, yet culled"));
   c.d.polygons = 1, c.d.inverted = 1;  // one polygon says nothing of the others
   CHECK(c.run().rule == "cull.verdict-against-own-Np.V");
-  SUBCASE("the submission's verdict agrees with its own (wrong) Np . V: the normal is to blame, not the test") {
+  SUBCASE(
+      "the submission's verdict agrees with its own (wrong) Np . V: the normal is to blame, not the test") {
     c.s["Np_dot_V"] = -2;
     CHECK(c.run().rule == "");
   }
@@ -115,7 +121,9 @@ TEST_CASE("diagnose clip: t from the wrong end, t negated, the vertex not made w
   // Right plane of the triangle A = (0, 0, 0.5, 1), B = (3, 0, 0.5, 1), C = (0, 1, 0.5, 1): on
   // edge A -> B, b0 = 1, b1 = -2, t = 1/3 (test_grade.cpp's clip_record).
   const oj before = {{0, 0, 0.5, 1}, {3, 0, 0.5, 1}, {0, 1, 0.5, 1}};
-  auto crossing = [](double t, oj vertex) { return oj{{"edge", {0, 1}}, {"b0", 1}, {"b1", -2}, {"t", t}, {"vertex", vertex}}; };
+  auto crossing = [](double t, oj vertex) {
+    return oj{{"edge", {0, 1}}, {"b0", 1}, {"b1", -2}, {"t", t}, {"vertex", vertex}};
+  };
   Case c("clip.crossings", "t", 1.0 / 3, 2.0 / 3);
   c.r = crossing(1.0 / 3, {1, 0, 0.5, 1}), c.s = crossing(2.0 / 3, {2, 0, 0.5, 1});
   Diagnosis g = c.run();
@@ -133,7 +141,8 @@ TEST_CASE("diagnose clip: t from the wrong end, t negated, the vertex not made w
   neg.r = c.r, neg.s = crossing(-1.0 / 3, {-1, 0, 0.5, 1});
   CHECK(neg.run().rule == "clip.t-negated");
 
-  // t agrees; the vertex is B + t (A - B) = (3 - 1, 0, 0.5, 1) = (2, 0, 0.5, 1): from the outside end.
+  // t agrees; the vertex is B + t (A - B) = (3 - 1, 0, 0.5, 1) = (2, 0, 0.5, 1): from the outside
+  // end.
   Case v("clip.crossings", "vertex", oj{1, 0, 0.5, 1}, oj{2, 0, 0.5, 1});
   v.r = crossing(1.0 / 3, {1, 0, 0.5, 1}), v.s = crossing(1.0 / 3, {2, 0, 0.5, 1});
   v.d.before = &before;
@@ -144,7 +153,8 @@ TEST_CASE("diagnose clip: t from the wrong end, t negated, the vertex not made w
   g = v.run();
   CHECK(g.rule == "clip.vertex-not-with-t");
   CHECK(has(g.text, "is not P0 + t (P1 - P0) = [1, 0, 0.5, 1]"));
-  SUBCASE("a vertex off by 1e-7: beyond the tolerance, but within what the tolerated t could explain") {
+  SUBCASE(
+      "a vertex off by 1e-7: beyond the tolerance, but within what the tolerated t could explain") {
     v.g = {1 + 1e-7, 0, 0.5, 1};
     CHECK(v.run().rule == "");
   }
@@ -199,7 +209,9 @@ TEST_CASE("diagnose raster: the pixels against the span E17 gives, from xstart t
     d.ref = &ref, d.missing = {{21, 21}}, d.extra = {{23, 23}};
     const Diagnosis g = diagnose(d);
     CHECK(g.rule == "raster.against-E17");
-    CHECK(has(g.text, "pixel 21's centre 21.5 is exactly on xstart; pixel 23's centre 23.5 is exactly on xend"));
+    CHECK(has(
+        g.text,
+        "pixel 21's centre 21.5 is exactly on xstart; pixel 23's centre 23.5 is exactly on xend"));
     CHECK(has(g.text, "top-left rule"));
   }
   SUBCASE("no span in the reference: the submission's own xend") {
@@ -217,14 +229,16 @@ TEST_CASE("diagnose raster: the pixels against the span E17 gives, from xstart t
     CHECK(has(g.text, "pixel 23's centre 23.5 is in [xstart, xend) = [21.4, 23.6)"));
     CHECK(has(g.text, "pixels 19 to 20 (centres 19.5 to 20.5) are left of xstart = 21.4"));
   }
-  SUBCASE("a whole span missing says no more than the message, unless its one pixel's centre is on xstart") {
+  SUBCASE(
+      "a whole span missing says no more than the message, unless its one pixel's centre is on xstart") {
     oj ref = {{"xstart", 21.5}, {"xend", 22.2}, {"first", 21}, {"last", 21}};
     d.ref = &ref, d.missing = {{21, 21}};
     CHECK(has(diagnose(d).text, "pixel 21's centre 21.5 is exactly on xstart"));
     ref["xstart"] = 21.4;
     CHECK(diagnose(d).rule == "");
   }
-  SUBCASE("a near miss: E17 with these ends would hold the pixel the reference leaves out, so something else is wrong") {
+  SUBCASE(
+      "a near miss: E17 with these ends would hold the pixel the reference leaves out, so something else is wrong") {
     const oj ref = {{"xstart", 21.4}, {"xend", 23.6}, {"first", 21}, {"last", 22}};
     d.ref = &ref, d.extra = {{23, 23}};
     CHECK(diagnose(d).rule == "");
@@ -232,16 +246,22 @@ TEST_CASE("diagnose raster: the pixels against the span E17 gives, from xstart t
   SUBCASE("pixels beyond the image's right side") {
     const oj ref = {{"xstart", 60.2}, {"xend", 66.7}, {"first", 60}, {"last", 63}};
     d.ref = &ref, d.extra = {{64, 65}};
-    CHECK(diagnose(d).text == "pixels 64 to 65 (centres 64.5 to 65.5) are outside the image (columns 0 to 63): a span holds only the image's pixels");
+    CHECK(
+        diagnose(d).text ==
+        "pixels 64 to 65 (centres 64.5 to 65.5) are outside the image (columns 0 to 63): a span holds only the image's pixels");
     d.extra = {{63, 64}};  // half in, half out: no sure story
     CHECK(diagnose(d).rule == "");
   }
 }
 
-TEST_CASE("diagnose raster: xstart at the row's top or bottom instead of the scanline through the centres") {
-  // The left edge (10, 10) -> (20, 30): x(y) = 10 + (y - 10) / 2, so x(17.5) = 13.75, x(17) = 13.5, x(18) = 14.
+TEST_CASE(
+    "diagnose raster: xstart at the row's top or bottom instead of the scanline through the centres") {
+  // The left edge (10, 10) -> (20, 30): x(y) = 10 + (y - 10) / 2, so x(17.5) = 13.75, x(17) = 13.5,
+  // x(18) = 14.
   Case c("raster.edges", "xstart", 13.75, 13.5);
-  c.r = {{"scanline", 17}, {"edges", {{{"from", {10, 10}}, {"to", {20, 30}}}, {{"from", {30, 10}}, {"to", {30, 30}}}}}};
+  c.r = {
+      {"scanline", 17},
+      {"edges", {{{"from", {10, 10}}, {"to", {20, 30}}}, {{"from", {30, 10}}, {"to", {30, 30}}}}}};
   Diagnosis g = c.run();
   CHECK(g.rule == "raster.x-off-the-centres");
   CHECK(has(g.text, "xstart is the left edge's x at y = 17, the pixel row's top"));
@@ -255,10 +275,10 @@ TEST_CASE("diagnose raster: xstart at the row's top or bottom instead of the sca
 }
 
 TEST_CASE("diagnose depth: perspective-correct depth, depth at the pixel's edge") {
-  // The span x = 0 .. 4, zs = 0.2 .. 0.6, F = 2 D so (F - D)/F = 0.5; pixel 1, centre 1.5, t = 0.375.
-  // E18: 0.2 + 0.375 * 0.4 = 0.35. E26 with 1/ze ~ 1 - zs/2: ia = 0.9, ib = 0.7:
-  // (0.625 * 0.2 * 0.9 + 0.375 * 0.6 * 0.7) / (0.625 * 0.9 + 0.375 * 0.7) = 0.27 / 0.825 = 18/55.
-  // At the pixel's left edge, x = 1: 0.2 + 0.25 * 0.4 = 0.3.
+  // The span x = 0 .. 4, zs = 0.2 .. 0.6, F = 2 D so (F - D)/F = 0.5; pixel 1, centre 1.5, t =
+  // 0.375. E18: 0.2 + 0.375 * 0.4 = 0.35. E26 with 1/ze ~ 1 - zs/2: ia = 0.9, ib = 0.7: (0.625 *
+  // 0.2 * 0.9 + 0.375 * 0.6 * 0.7) / (0.625 * 0.9 + 0.375 * 0.7) = 0.27 / 0.825 = 18/55. At the
+  // pixel's left edge, x = 1: 0.2 + 0.25 * 0.4 = 0.3.
   const oj span = {{"xstart", 0}, {"xend", 4}, {"z", {0.2, 0.6}}};
   Case c("depth.z", "z", double(float(0.35)), double(float(18.0 / 55)));
   c.r = {{"pixel", {1, 5}}};
@@ -276,9 +296,10 @@ TEST_CASE("diagnose depth: perspective-correct depth, depth at the pixel's edge"
   const Diagnosis g = c.run();
   CHECK(g.rule == "depth.at-the-left-edge");
   CHECK(has(g.text, "E18 at x = 1, the pixel's left edge"));
-  SUBCASE("the depth starter's za everywhere is za, not E18 at the left edge, though the clamp takes that to za too") {
-    // The span x = 0.4 .. 4.4, zs = 0.2 .. 0.6; pixel 0: E18 at its centre 0.5 is 0.2 + 0.1 / 4 * 0.4
-    // = 0.21; at its left edge x = 0, left of xstart, 0.16 is clamped to za = 0.2.
+  SUBCASE(
+      "the depth starter's za everywhere is za, not E18 at the left edge, though the clamp takes that to za too") {
+    // The span x = 0.4 .. 4.4, zs = 0.2 .. 0.6; pixel 0: E18 at its centre 0.5 is 0.2 + 0.1 / 4 *
+    // 0.4 = 0.21; at its left edge x = 0, left of xstart, 0.16 is clamped to za = 0.2.
     const oj off = {{"xstart", 0.4}, {"xend", 4.4}, {"z", {0.2, 0.6}}};
     Case z("depth.z", "z", double(float(0.21)), double(float(0.2)));
     z.r = {{"pixel", {0, 5}}};
@@ -310,7 +331,8 @@ TEST_CASE("diagnose depth: the buffer cleared wrong, a tie kept, the test turned
   g = t.run();
   CHECK(g.rule == "depth.farther-kept");
   CHECK(has(g.text, "your z = 0.7 is farther than your Z = 0.5"));
-  SUBCASE("a near miss: kept, and nearer by the submission's own numbers (its z within the tolerance of the reference's)") {
+  SUBCASE(
+      "a near miss: kept, and nearer by the submission's own numbers (its z within the tolerance of the reference's)") {
     t.s = {{"z", 0.5}, {"Z_before", 0.50000001}};
     CHECK(t.run().rule == "");
   }
@@ -319,7 +341,8 @@ TEST_CASE("diagnose depth: the buffer cleared wrong, a tie kept, the test turned
   CHECK(r.run().rule == "depth.nearer-rejected");
 }
 
-TEST_CASE("diagnose shade: N not of length 1, a vector turned round, a negative diffuse term, specular behind") {
+TEST_CASE(
+    "diagnose shade: N not of length 1, a vector turned round, a negative diffuse term, specular behind") {
   // 0.99 (0, 0.6, 0.8) = (0, 0.594, 0.792).
   Case c("shade.terms", "reflection.N", oj{0, 0.6, 0.8}, oj{0, 0.594, 0.792});
   Diagnosis g = c.run();
@@ -332,16 +355,19 @@ TEST_CASE("diagnose shade: N not of length 1, a vector turned round, a negative 
   CHECK(v.run().text == "|V| = 5: V is not normalised; E24 takes unit vectors");
   v.g = {3, 0, 4};
   CHECK(v.run().text == "|V| = 5: E24 takes unit vectors");
-  Case values("shade.values", "values.N", oj{0, 0.6, 0.8}, oj{0, 0.594, 0.792});  // the interpolated N is not unit
+  // the interpolated N is not unit
+  Case values("shade.values", "values.N", oj{0, 0.6, 0.8}, oj{0, 0.594, 0.792});
   CHECK(values.run().rule == "");
-  Case turned("shade.terms", "reflection.N", oj{0, 0.6, 0.8}, oj{0.6, 0, 0.8});  // unit, another direction
+  // unit, another direction
+  Case turned("shade.terms", "reflection.N", oj{0, 0.6, 0.8}, oj{0.6, 0, 0.8});
   CHECK(turned.run().rule == "");
 
   Case l("shade.terms", "lights[0].L", oj{0.6, 0, 0.8}, oj{-0.6, 0, -0.8});
   CHECK(has(l.run().text, "L is turned round"));
   Case r("shade.terms", "reflection.lights[1].R", oj{0.6, 0, 0.8}, oj{-0.6, 0, -0.8});
   CHECK(has(r.run().text, "R is turned round"));
-  Case near_l("shade.terms", "lights[0].L", oj{0.6, 0, 0.8}, oj{-0.8, 0, -0.6});  // unit, but not -L
+  // unit, but not -L
+  Case near_l("shade.terms", "lights[0].L", oj{0.6, 0, 0.8}, oj{-0.8, 0, -0.6});
   CHECK(near_l.run().rule == "");
 
   Case dif("shade.terms", "lights[0].kd_Ii_max0_NL", oj{0, 0, 0}, oj{-0.1, -0.1, -0.1});
@@ -358,16 +384,19 @@ TEST_CASE("diagnose shade: N not of length 1, a vector turned round, a negative 
   CHECK(spec.run().rule == "");
 }
 
-TEST_CASE("diagnose: hostile values (strings, NaN, wrong sizes, missing records) get no diagnosis and no crash") {
+TEST_CASE(
+    "diagnose: hostile values (strings, NaN, wrong sizes, missing records) get no diagnosis and no crash") {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   for (const DiagnosisRule& rule : diagnosis_rules()) {
     CAPTURE(rule.name);
-    for (const oj& v : {oj("x"), oj(nan), oj::array(), oj{1, "y", 3}, oj{nan, nan, nan, nan}, oj(nullptr), oj::object()}) {
+    for (const oj& v : {oj("x"), oj(nan), oj::array(), oj{1, "y", 3}, oj{nan, nan, nan, nan},
+                        oj(nullptr), oj::object()}) {
       Divergence d;
       d.check = rule.check, d.path = "Np";
       d.expected = &v, d.got = &v;
-      for (const char* path : {"Np", "V", "t", "vertex", "clip[0]", "ndc", "inv_w", "pixel", "xstart", "z", "Z_before", "kept", "verdict",
-                               "reflection.N", "lights[0].L", "lights[9].specular", "lights[x].specular"}) {
+      for (const char* path : {"Np", "V", "t", "vertex", "clip[0]", "ndc", "inv_w", "pixel",
+                               "xstart", "z", "Z_before", "kept", "verdict", "reflection.N",
+                               "lights[0].L", "lights[9].specular", "lights[x].specular"}) {
         d.path = path;
         d.ref = &v, d.sub = &v, d.before = &v, d.span = &v;
         CHECK(diagnose(d).rule == "");

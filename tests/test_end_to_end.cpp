@@ -25,12 +25,12 @@
 
 #include <nlohmann/json.hpp>
 
-#include "frame/image_io.h"
-#include "run/pipeline.h"
-#include "plan/plan.h"
-#include "scene/load.h"
 #include "cli_helpers.h"
+#include "frame/image_io.h"
 #include "images.h"
+#include "plan/plan.h"
+#include "run/pipeline.h"
+#include "scene/load.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -38,8 +38,9 @@ using nlohmann::json;
 namespace {
 
 const std::string kLesson = std::string(PIPETRACE_SOURCE_DIR) + "/lessons/01-pipeline/scene.json";
-const char* const kStageFiles[8] = {"01-world.json", "02-eye.json",    "03-cull.json",  "04-clip.json",
-                                    "05-screen.json", "06-raster.json", "07-depth.json", "08-shade.json"};
+const char* const kStageFiles[8] = {"01-world.json", "02-eye.json",    "03-cull.json",
+                                    "04-clip.json",  "05-screen.json", "06-raster.json",
+                                    "07-depth.json", "08-shade.json"};
 
 // Every regular file under dir, as paths relative to it.
 std::set<std::string> files_under(const fs::path& dir) {
@@ -50,7 +51,8 @@ std::set<std::string> files_under(const fs::path& dir) {
 }
 
 template <class T>
-std::vector<T> read_image(const std::string& path, int& w, int& h, int& nch, std::string* names = nullptr) {
+std::vector<T> read_image(const std::string& path, int& w, int& h, int& nch,
+                          std::string* names = nullptr) {
   pt::ImageFormat f;
   std::vector<T> px = pt::test::read_image<T>(path, f);
   w = f.width, h = f.height, nch = f.channels;
@@ -62,9 +64,13 @@ std::vector<T> read_image(const std::string& path, int& w, int& h, int& nch, std
 using V3 = std::array<double, 3>;
 using V4 = std::array<double, 4>;
 V3 v3(const json& j) { return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()}; }
-V4 v4(const json& j) { return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>(), j[3].get<double>()}; }
+V4 v4(const json& j) {
+  return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>(), j[3].get<double>()};
+}
 V3 sub(V3 a, V3 b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-V3 cross(V3 a, V3 b) { return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}; }
+V3 cross(V3 a, V3 b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
 double dot(V3 a, V3 b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
 // E11's boundary values, in the lecture's order left, right, bottom, top, near, far.
@@ -86,7 +92,9 @@ int plane_index(const std::string& name) {
   return -1;
 }
 
-bool near_eq(double a, double b, double scale) { return std::abs(a - b) <= 1e-12 * std::max(1.0, scale); }
+bool near_eq(double a, double b, double scale) {
+  return std::abs(a - b) <= 1e-12 * std::max(1.0, scale);
+}
 
 // One trace of the lesson scene, shared by the checks of (a).
 const fs::path& lesson_trace() {
@@ -109,7 +117,8 @@ const fs::path& lesson_trace() {
 TEST_CASE("e2e: trace of the lesson scene writes every file") {
   const fs::path& out = lesson_trace();
   for (const char* f : kStageFiles) CHECK_MESSAGE(fs::is_regular_file(out / f), f);
-  for (const char* f : {"trace.json", "colour.png", "depth.exr", "depth.png"}) CHECK_MESSAGE(fs::is_regular_file(out / f), f);
+  for (const char* f : {"trace.json", "colour.png", "depth.exr", "depth.png"})
+    CHECK_MESSAGE(fs::is_regular_file(out / f), f);
 
   json m = read_json((out / "trace.json").string());
   CHECK(m["pipetrace_trace"] == 1);
@@ -136,7 +145,8 @@ TEST_CASE("e2e: trace of the lesson scene writes every file") {
   name(depth["final"]);
   for (const auto& r : depth["records"])
     if (r.contains("snapshot")) name(r["snapshot"]);
-  for (const auto& pic : depth["pictures"]) named.insert(pic["file"].get<std::string>());  // report/pictures.h
+  // report/pictures.h
+  for (const auto& pic : depth["pictures"]) named.insert(pic["file"].get<std::string>());
   CHECK(named.size() >= 4);  // the final buffer and at least one snapshot, each as EXR and PNG
   for (const std::string& f : named) CHECK_MESSAGE(fs::is_regular_file(out / f), f);
   std::set<std::string> written;
@@ -187,7 +197,8 @@ TEST_CASE("e2e: the cull stage's records satisfy E9, recomputed from the eye sta
     for (int k = 0; k < 3; ++k) CHECK(V[k] == -P0[k]);
     // A second method: Newell's normal from the eye stage's vertices and the scene's face.
     std::vector<V3> c;
-    for (const auto& i : scene["objects"][o]["faces"][f]) c.push_back(P.at(first[o] + i.get<int>()));
+    for (const auto& i : scene["objects"][o]["faces"][f])
+      c.push_back(P.at(first[o] + i.get<int>()));
     CHECK(P0 == c[0]);
     V3 nw{0, 0, 0};
     for (size_t i = 0; i < c.size(); ++i) {
@@ -226,7 +237,8 @@ ClipCounts check_clip_records(const json& clip) {
     std::vector<V4> prev;
     for (const auto& v : rec["clip"]) prev.push_back(v4(v));
     for (size_t i = 0; i < prev.size(); ++i)
-      for (int p = 0; p < 6; ++p) CHECK(rec["boundaries"][i][p].get<double>() == boundary(prev[i], p));
+      for (int p = 0; p < 6; ++p)
+        CHECK(rec["boundaries"][i][p].get<double>() == boundary(prev[i], p));
     if (!rec.contains("planes")) continue;
     CHECK(rec["verdict"].get<std::string>().rfind("clipped", 0) == 0);
     for (const auto& pl : rec["planes"]) {
@@ -246,8 +258,10 @@ ClipCounts check_clip_records(const json& clip) {
           const V4 &f = fwd ? a : b, &g = fwd ? b : a;
           const double bf = fwd ? b0 : b1, bg = fwd ? b1 : b0;
           const double t = bf / (bf - bg);
-          mine.push_back({f[0] + t * (g[0] - f[0]), f[1] + t * (g[1] - f[1]), f[2] + t * (g[2] - f[2]), f[3] + t * (g[3] - f[3])});
-          edges.push_back(fwd ? std::array<size_t, 2>{i, (i + 1) % sz} : std::array<size_t, 2>{(i + 1) % sz, i});
+          mine.push_back({f[0] + t * (g[0] - f[0]), f[1] + t * (g[1] - f[1]),
+                          f[2] + t * (g[2] - f[2]), f[3] + t * (g[3] - f[3])});
+          edges.push_back(fwd ? std::array<size_t, 2>{i, (i + 1) % sz}
+                              : std::array<size_t, 2>{(i + 1) % sz, i});
         }
       }
       // Each recorded crossing: its edge, b0, b1 from the previous vertices; t = b0/(b0-b1);
@@ -291,9 +305,11 @@ TEST_CASE("e2e: the clip stage's records satisfy E10-E13, redone plane by plane"
 
   // E10 with the lesson camera D = 1, F = 20, h = 0.5 and a = 64/48: rows
   // [1/a, 0, 0, 0], [0, 1, 0, 0], [0, 0, hF/(D(F-D)), -hF/(F-D)], [0, 0, h/D, 0].
-  const double expect_P[4][4] = {{0.75, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 10.0 / 19, -10.0 / 19}, {0, 0, 0.5, 0}};
+  const double expect_P[4][4] = {
+      {0.75, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 10.0 / 19, -10.0 / 19}, {0, 0, 0.5, 0}};
   for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c) CHECK(clip["P"][r][c].get<double>() == doctest::Approx(expect_P[r][c]).epsilon(1e-15));
+    for (int c = 0; c < 4; ++c)
+      CHECK(clip["P"][r][c].get<double>() == doctest::Approx(expect_P[r][c]).epsilon(1e-15));
 
   ClipCounts n = check_clip_records(clip);
   // The floor runs from behind the eye (world z = -10, the eye at z = -5) to beyond it: it has
@@ -312,7 +328,10 @@ TEST_CASE("e2e: a polygon cut by the near plane, with t worked out by hand") {
   // edge 3 -> 0: t = (20/9)/(20/9 + 5/9) = 0.8; both new vertices at ze = 3 - 0.8 * 2.5 = 1 = D:
   // w = 1, z = 0.
   Scratch s("near-cut");
-  Run r = pipetrace("trace " + quote(std::string(PIPETRACE_SOURCE_DIR) + "/tests/scenes/near_cut.json") + " -o " + quote(s / "out"), s);
+  Run r = pipetrace("trace " +
+                        quote(std::string(PIPETRACE_SOURCE_DIR) + "/tests/scenes/near_cut.json") +
+                        " -o " + quote(s / "out"),
+                    s);
   INFO("stderr: " << r.err);
   REQUIRE(r.code == 0);
   json clip = read_json(s / "out/04-clip.json");
@@ -343,7 +362,8 @@ TEST_CASE("e2e: the depth stage rejects fragments where polygons overlap in dept
   CHECK(depth["depth_test"] == true);  // three objects
   unsigned rejected = 0;
   for (const auto& r : depth["records"]) {
-    CHECK(r["fragments"].get<unsigned>() == r["kept"].get<unsigned>() + r["rejected"].get<unsigned>());
+    CHECK(r["fragments"].get<unsigned>() ==
+          r["kept"].get<unsigned>() + r["rejected"].get<unsigned>());
     rejected += r["rejected"].get<unsigned>();
   }
   CHECK(rejected >= 1);
@@ -382,7 +402,8 @@ TEST_CASE("e2e: a malformed scene is refused, naming the file, and no trace is w
   CHECK_FALSE(fs::exists(s.dir / "out" / "trace.json"));
 }
 
-TEST_CASE("e2e: a triangle 2e14 across seen from 5 away covers the half of the view worked out by hand, and at 2e16 it is refused") {
+TEST_CASE(
+    "e2e: a triangle 2e14 across seen from 5 away covers the half of the view worked out by hand, and at 2e16 it is refused") {
   // Corners at +-1e14 in x and y, z = 5. The edge from (-1e14, 1e14) to (1e14, -1e14) is the
   // line x + y = 0, so the triangle covers the view where x + y < 0. At pixel centre
   // (i + 1/2, j + 1/2), E15 undone gives xs = (2i + 1 - W) / W and ys = (H - 2j - 1) / H, and on
@@ -392,8 +413,10 @@ TEST_CASE("e2e: a triangle 2e14 across seen from 5 away covers the half of the v
   Scratch s("huge-triangle");
   const int W = 32, H = 23;
   auto write = [&](const std::string& name, const std::string& f) {
-    std::ofstream(s / name) << R"({"pipetrace": 1, "image": {"width": 32, "height": 23}, "camera": {"D": 1, "F": 10, "h": 1},
-      "shading": "none", "objects": [{"faces": [[0, 1, 2]], "vertices": [[-)" + f + ", -" + f + ", 5], [-" + f + ", " + f + ", 5], [" + f + ", -" + f + ", 5]]}]}";
+    std::ofstream(s / name)
+        << R"({"pipetrace": 1, "image": {"width": 32, "height": 23}, "camera": {"D": 1, "F": 10, "h": 1},
+      "shading": "none", "objects": [{"faces": [[0, 1, 2]], "vertices": [[-)" +
+               f + ", -" + f + ", 5], [-" + f + ", " + f + ", 5], [" + f + ", -" + f + ", 5]]}]}";
   };
   write("huge.json", "1e14");
   Run r = pipetrace("trace " + quote(s / "huge.json") + " -o " + quote(s / "out"), s);
@@ -413,10 +436,12 @@ TEST_CASE("e2e: a triangle 2e14 across seen from 5 away covers the half of the v
   // wrong before this was refused).
   write("huger.json", "1e16");
   for (const char* command : {"trace", "render"}) {
-    Run bad = pipetrace(std::string(command) + " " + quote(s / "huger.json") + " -o " + quote(s / "out2"), s);
+    Run bad = pipetrace(
+        std::string(command) + " " + quote(s / "huger.json") + " -o " + quote(s / "out2"), s);
     INFO(command << ": " << bad.err);
     CHECK(bad.code == 1);
-    for (const char* part : {"huger.json: objects[0], face 0", "E13", "pixels", "split it"}) CHECK(bad.err.find(part) != std::string::npos);
+    for (const char* part : {"huger.json: objects[0], face 0", "E13", "pixels", "split it"})
+      CHECK(bad.err.find(part) != std::string::npos);
     CHECK_FALSE(fs::exists(s.dir / "out2" / "trace.json"));
   }
 }
@@ -425,10 +450,12 @@ TEST_CASE("e2e: coordinates past 1e150 are refused before any stage runs, naming
   // 1e307 is a finite double, but its cross products (1e614) are not: the trace of such a
   // scene used to stop at the cull stage with a non-finite value.
   Scratch s("past-1e150");
-  std::ofstream(s / "far.json") << R"({"pipetrace": 1, "image": {"width": 8, "height": 8}, "camera": {"D": 1, "F": 10, "h": 1},
+  std::ofstream(s / "far.json")
+      << R"({"pipetrace": 1, "image": {"width": 8, "height": 8}, "camera": {"D": 1, "F": 10, "h": 1},
     "objects": [{"vertices": [[-1, -1, 5], [-1, 1e307, 5], [1, -1, 5]], "faces": [[0, 1, 2]]}]})";
   for (const char* command : {"trace", "render"}) {
-    Run r = pipetrace(std::string(command) + " " + quote(s / "far.json") + " -o " + quote(s / "out"), s);
+    Run r = pipetrace(
+        std::string(command) + " " + quote(s / "far.json") + " -o " + quote(s / "out"), s);
     INFO(command << ": " << r.err);
     CHECK(r.code == 1);
     CHECK(r.err.find("far.json: objects[0].vertices[1]") != std::string::npos);
@@ -464,7 +491,8 @@ TEST_CASE("e2e: a non-empty folder that is not pipetrace output is refused and l
   }
 }
 
-TEST_CASE("e2e: a folder holding someone's colour.png among other files is not taken for pipetrace output") {
+TEST_CASE(
+    "e2e: a folder holding someone's colour.png among other files is not taken for pipetrace output") {
   // A pipetrace folder holds only what pipetrace writes; a folder with other files in it is the
   // user's, even if one of them happens to be called colour.png. Refuse it, delete nothing.
   Scratch s("colour-png");
@@ -494,7 +522,8 @@ TEST_CASE("e2e: an earlier pipetrace output folder may be written again") {
 
 // ---------------------------------------------------------------------------------- (d)
 
-TEST_CASE("e2e: render writes the images only, and colour.png and depth.exr are the rendered frame") {
+TEST_CASE(
+    "e2e: render writes the images only, and colour.png and depth.exr are the rendered frame") {
   Scratch s("render");
   Run r = pipetrace("render " + quote(kLesson) + " -o " + quote(s / "out"), s);
   INFO("stderr: " << r.err);
@@ -503,7 +532,8 @@ TEST_CASE("e2e: render writes the images only, and colour.png and depth.exr are 
   CHECK(files.count("colour.png") == 1);
   CHECK(files.count("depth.exr") == 1);
   CHECK(files.count("trace.json") == 0);
-  for (const std::string& f : files) CHECK_MESSAGE((f == "colour.png" || f == "depth.exr" || f == "depth.png"), f);
+  for (const std::string& f : files)
+    CHECK_MESSAGE((f == "colour.png" || f == "depth.exr" || f == "depth.png"), f);
 
   // The same scene rendered here, in process.
   pt::Scene scene = pt::load_scene(kLesson);
@@ -537,7 +567,8 @@ TEST_CASE("e2e: --stages cull writes only the cull stage's file") {
   Run r = pipetrace("trace " + quote(kLesson) + " -o " + quote(s / "out") + " --stages cull", s);
   INFO("stderr: " << r.err);
   REQUIRE(r.code == 0);
-  for (const char* f : kStageFiles) CHECK_MESSAGE(fs::exists(s.dir / "out" / f) == (std::string(f) == "03-cull.json"), f);
+  for (const char* f : kStageFiles)
+    CHECK_MESSAGE(fs::exists(s.dir / "out" / f) == (std::string(f) == "03-cull.json"), f);
   CHECK_FALSE(fs::exists(s.dir / "out" / "07-depth"));
   CHECK(fs::exists(s.dir / "out" / "trace.json"));
   json m = read_json(s / "out/trace.json");
@@ -555,9 +586,11 @@ TEST_CASE("e2e: --polygons 1 leaves only polygon 1's records") {
   CHECK(cull["records"][0]["polygon"] == 1);
   CHECK(cull["records"][0]["object"] == 1);  // the floor is polygon 0; the cube's first face is 1
   CHECK(cull["records"][0]["face"] == 0);
-  for (const char* f : {"04-clip.json", "05-screen.json", "06-raster.json", "07-depth.json", "08-shade.json"}) {
+  for (const char* f :
+       {"04-clip.json", "05-screen.json", "06-raster.json", "07-depth.json", "08-shade.json"}) {
     CAPTURE(f);
-    const json stage = read_json(s / ("out/" + std::string(f)));  // kept alive while we loop over it
+    // kept alive while we loop over it
+    const json stage = read_json(s / ("out/" + std::string(f)));
     for (const auto& rec : stage["records"]) CHECK(rec["polygon"] == 1);
   }
 }
@@ -602,10 +635,13 @@ TEST_CASE("e2e: an untraced render loads no OpenImageIO, and writing its colour 
   REQUIRE(waitpid(child, &status, 0) == child);
   REQUIRE(WIFEXITED(status));
   if (WEXITSTATUS(status) == 2) {
-    MESSAGE("not checked: this process had loaded OpenImageIO before the test began (run it alone, as ctest does)");
+    MESSAGE(
+        "not checked: this process had loaded OpenImageIO before the test began (run it alone, as ctest does)");
     return;
   }
   CHECK_MESSAGE(WEXITSTATUS(status) != 3, "the untraced render loaded OpenImageIO");
-  CHECK_MESSAGE(WEXITSTATUS(status) != 4, "writing the PNG did not load OpenImageIO (is the check looking for the right library?)");
+  CHECK_MESSAGE(
+      WEXITSTATUS(status) != 4,
+      "writing the PNG did not load OpenImageIO (is the check looking for the right library?)");
   CHECK(WEXITSTATUS(status) == 0);
 }

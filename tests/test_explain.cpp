@@ -34,13 +34,17 @@ void write_file(const std::string& path, const std::string& text) {
 
 }  // namespace
 
-TEST_CASE("explain: a pixel in the overlap of two squares lists both fragments, the far one failing the depth test") {
+TEST_CASE(
+    "explain: a pixel in the overlap of two squares lists both fragments, the far one failing the depth test") {
   Scratch s("explain-overlap");
   write_file(s / "scene.json", kTwoSquares);
   // Pixel (10, 10): centre (10.5, 10.5) is 0.5 px right of and below the image centre; the near
   // square spans xs = D xe / (a h ze) in [-1/3, 1/3], px = (xs + 1) / 2 * 20 in [20/3, 40/3] =
   // [6.67, 13.33], so it covers it.
-  REQUIRE(pipetrace("trace " + quote(s / "scene.json") + " -o " + quote(s / "t") + " --window 9,9,12,12", s).code == 0);
+  REQUIRE(
+      pipetrace(
+          "trace " + quote(s / "scene.json") + " -o " + quote(s / "t") + " --window 9,9,12,12", s)
+          .code == 0);
   const Run r = pipetrace("explain " + quote(s / "t") + " --pixel 10,10 --json", s);
   INFO(r.err);
   REQUIRE(r.code == 0);
@@ -61,7 +65,8 @@ TEST_CASE("explain: a pixel in the overlap of two squares lists both fragments, 
   CHECK(f[0]["kept"] == true);
   CHECK(f[1]["polygon"] == 1);
   CHECK(f[1]["z"].get<double>() == doctest::Approx(float(zs(5))));
-  CHECK(f[1]["Z_before"].get<double>() == doctest::Approx(float(zs(3))));  // what the near square left
+  // what the near square left
+  CHECK(f[1]["Z_before"].get<double>() == doctest::Approx(float(zs(3))));
   CHECK(f[1]["kept"] == false);
   // Shading: unlit, the material colour as it is; only the near one is shown.
   CHECK(f[0]["shade"]["visible"] == true);
@@ -83,7 +88,9 @@ TEST_CASE("explain: a pixel outside both squares shows the background") {
   Scratch s("explain-background");
   write_file(s / "scene.json", kTwoSquares);
   // Pixel (0, 0): the far square spans xs in [-0.4, 0.4], pixels 6 .. 14: (0, 0) is uncovered.
-  REQUIRE(pipetrace("trace " + quote(s / "scene.json") + " -o " + quote(s / "t") + " --window 0,0,2,2", s).code == 0);
+  REQUIRE(pipetrace(
+              "trace " + quote(s / "scene.json") + " -o " + quote(s / "t") + " --window 0,0,2,2", s)
+              .code == 0);
   const Run r = pipetrace("explain " + quote(s / "t") + " --pixel 0,0 --json", s);
   REQUIRE(r.code == 0);
   const json h = json::parse(r.out);
@@ -95,8 +102,12 @@ TEST_CASE("explain: a pixel outside both squares shows the background") {
 TEST_CASE("explain: clear errors, never a crash") {
   Scratch s("explain-errors");
   write_file(s / "scene.json", kTwoSquares);
-  REQUIRE(pipetrace("trace " + quote(s / "scene.json") + " -o " + quote(s / "nowindow"), s).code == 0);
-  REQUIRE(pipetrace("trace " + quote(s / "scene.json") + " -o " + quote(s / "w") + " --window 9,9,12,12", s).code == 0);
+  REQUIRE(pipetrace("trace " + quote(s / "scene.json") + " -o " + quote(s / "nowindow"), s).code ==
+          0);
+  REQUIRE(
+      pipetrace(
+          "trace " + quote(s / "scene.json") + " -o " + quote(s / "w") + " --window 9,9,12,12", s)
+          .code == 0);
   auto fails_with = [&](const std::string& args, std::initializer_list<const char*> parts) {
     const Run r = pipetrace("explain " + args, s);
     INFO("explain " << args << " -> " << r.code << ": " << r.err);
@@ -111,9 +122,12 @@ TEST_CASE("explain: clear errors, never a crash") {
   fails_with(quote(s / "w") + " --pixel 20,3", {"outside the 20 x 20 image"});
   fails_with(quote(s / "nope") + " --pixel 1,1", {"nope", "no such trace folder"});
   fails_with(quote(s / "w") + " --pixel 1", {"--pixel", "I,J"});
-  // a trace file of the wrong shape (hostile or broken): scanline as a string, a record not an object
-  write_file(s / "w/06-raster.json", R"({"records": [{"scanline": "ten", "first": 0, "last": 30}, 7]})");
-  fails_with(quote(s / "w") + " --pixel 10,10", {"w", "does not have the shape", "trace the scene again"});
+  // a trace file of the wrong shape (hostile or broken): scanline as a string, a record not an
+  // object
+  write_file(s / "w/06-raster.json",
+             R"({"records": [{"scanline": "ten", "first": 0, "last": 30}, 7]})");
+  fails_with(quote(s / "w") + " --pixel 10,10",
+             {"w", "does not have the shape", "trace the scene again"});
   // a manifest that is not JSON
   write_file(s / "w/trace.json", "{ not json");
   fails_with(quote(s / "w") + " --pixel 10,10", {"trace.json", "not valid JSON"});

@@ -13,16 +13,19 @@
 
 using namespace pt::grade;
 
-TEST_CASE("gen: every medium and hard scene has a corner on a plane, an edge cut by two planes, a corner behind the eye and short Phong normals") {
+TEST_CASE(
+    "gen: every medium and hard scene has a corner on a plane, an edge cut by two planes, a corner behind the eye and short Phong normals") {
   Scratch s("gen-guarantees");
   for (Difficulty d : {Difficulty::Medium, Difficulty::Hard})
     for (uint64_t seed : {1, 2, 3, 4}) {
       CAPTURE(to_string(d));
       CAPTURE(seed);
-      const std::string scene = s / "scene.json", dir = s / ("trace-" + std::to_string(seed) + to_string(d));
+      const std::string scene = s / "scene.json",
+                        dir = s / ("trace-" + std::to_string(seed) + to_string(d));
       std::ofstream(scene) << scene_text(seed, d);
       reference_trace(scene, dir);
-      const nlohmann::json clip = read_json(dir + "/04-clip.json"), shade = read_json(dir + "/08-shade.json");
+      const nlohmann::json clip = read_json(dir + "/04-clip.json"),
+                           shade = read_json(dir + "/08-shade.json");
       bool on_plane = false, two_planes = false, behind = false;
       for (const auto& r : clip["records"]) {
         const bool clipped = r.contains("planes") && !r["planes"].empty();
@@ -39,11 +42,13 @@ TEST_CASE("gen: every medium and hard scene has a corner on a plane, an edge cut
       }
       double shortest = 1;
       for (const auto& f : shade["window_fragments"])
-        if (f.contains("reflection") && f["reflection"].contains("N_length")) shortest = std::min(shortest, f["reflection"]["N_length"].get<double>());
+        if (f.contains("reflection") && f["reflection"].contains("N_length"))
+          shortest = std::min(shortest, f["reflection"]["N_length"].get<double>());
       CHECK(on_plane);
       CHECK(two_planes);
       CHECK(behind);
-      // An icosahedron's normals are 63 degrees apart: half-way between two, |N| = cos(31.7 deg) = 0.85.
+      // An icosahedron's normals are 63 degrees apart: half-way between two, |N| = cos(31.7 deg) =
+      // 0.85.
       CHECK(shortest < 0.9);
     }
 }

@@ -2,8 +2,8 @@
 // ended with it, and, when the grader is root, as an unprivileged user who cannot read the
 // hidden scenes or the grader's files. Each submission is a shell script that does something a
 // hostile build might, then runs the real pipetrace so that its trace is good.
-#include <fcntl.h>
 #include <doctest/doctest.h>
+#include <fcntl.h>
 #include <pwd.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -36,13 +36,15 @@ std::string open_folder(const Scratch& s) {
 }
 
 // Grades the script `body` (then the real pipetrace on its arguments) on the one-triangle scene.
-std::vector<SceneResult> grade_body(const Scratch& s, const std::string& body, double timeout = 60, const std::string& hidden = "") {
+std::vector<SceneResult> grade_body(const Scratch& s, const std::string& body, double timeout = 60,
+                                    const std::string& hidden = "") {
   fs::create_directories(s / "scenes");
   put(s / "scenes/one.json", kTriangle);
   const std::string script = s / "submission.sh";
   put(script, "#!/bin/sh\n" + body + "\nexec " + quote(kBinary) + " \"$@\"\n", 0755);
   BinaryOptions o;
-  o.scenes = s / "scenes", o.hidden = hidden, o.binary = script, o.timeout = timeout, o.work = s.str();
+  o.scenes = s / "scenes", o.hidden = hidden, o.binary = script, o.timeout = timeout,
+  o.work = s.str();
   return grade_binary(o);
 }
 
@@ -52,7 +54,8 @@ bool running(const std::string& token) {
   for (const auto& e : fs::directory_iterator("/proc", ec)) {
     std::string cmd = slurp((e.path() / "cmdline").string());
     for (char& c : cmd) c = c ? c : ' ';
-    if (cmd.find(token) != std::string::npos && e.path().filename() != std::to_string(::getpid())) return true;
+    if (cmd.find(token) != std::string::npos && e.path().filename() != std::to_string(::getpid()))
+      return true;
   }
   return false;
 }
@@ -69,12 +72,15 @@ std::string refusal(const BinaryOptions& o) {
 
 }  // namespace
 
-TEST_CASE("grade: the submitted build runs in a folder of its own, not the grader's working folder") {
+TEST_CASE(
+    "grade: the submitted build runs in a folder of its own, not the grader's working folder") {
   Scratch s("grade-sandbox-cwd");
   const std::string open = open_folder(s);
   const fs::path here = fs::current_path() / "left-by-the-submission.txt";
   fs::remove(here);
-  const auto r = grade_body(s, "echo hi > left-by-the-submission.txt\npwd > " + quote(open + "/pwd.txt") + "\necho \"$HOME\" > " + quote(open + "/home.txt"));
+  const auto r =
+      grade_body(s, "echo hi > left-by-the-submission.txt\npwd > " + quote(open + "/pwd.txt") +
+                        "\necho \"$HOME\" > " + quote(open + "/home.txt"));
   REQUIRE(r.size() == 1);
   CHECK(r[0].first == "");
   CHECK_FALSE(fs::exists(here));
@@ -83,13 +89,16 @@ TEST_CASE("grade: the submitted build runs in a folder of its own, not the grade
   const std::string pwd = slurp(open + "/pwd.txt");
   CHECK(pwd.rfind(s / "pipetrace-grade-", 0) == 0);
   CHECK(slurp(open + "/home.txt") == pwd);
-  for (const auto& e : fs::recursive_directory_iterator(s.dir)) CHECK(e.path().filename() != "left-by-the-submission.txt");
+  for (const auto& e : fs::recursive_directory_iterator(s.dir))
+    CHECK(e.path().filename() != "left-by-the-submission.txt");
 }
 
-TEST_CASE("grade: every process the submitted build starts is ended with it, even one in a session of its own") {
+TEST_CASE(
+    "grade: every process the submitted build starts is ended with it, even one in a session of its own") {
   Scratch s("grade-sandbox-reap");
   const std::string open = open_folder(s);
-  const std::string after_exit = open + "/touched-after-exit", after_timeout = open + "/touched-after-timeout";
+  const std::string after_exit = open + "/touched-after-exit",
+                    after_timeout = open + "/touched-after-timeout";
   // It starts a process that leaves its group and session, and exits (with a good trace).
   auto r = grade_body(s, "setsid sh -c 'sleep 3; touch " + after_exit + "' &");
   REQUIRE(r.size() == 1);
@@ -106,9 +115,11 @@ TEST_CASE("grade: every process the submitted build starts is ended with it, eve
   CHECK_FALSE(fs::exists(after_timeout));
 }
 
-TEST_CASE("grade: a grader running as root runs the submitted build as nobody, who cannot read the hidden scenes or the grader's files") {
+TEST_CASE(
+    "grade: a grader running as root runs the submitted build as nobody, who cannot read the hidden scenes or the grader's files") {
   if (::geteuid() != 0) {
-    MESSAGE("skipped: the test runs as uid " << ::geteuid() << ", not root, so the grader has no privilege to drop");
+    MESSAGE("skipped: the test runs as uid "
+            << ::geteuid() << ", not root, so the grader has no privilege to drop");
     return;
   }
   const passwd* nobody = ::getpwnam("nobody");
@@ -123,12 +134,15 @@ TEST_CASE("grade: a grader running as root runs the submitted build as nobody, w
   // It reports who it is and what it could read; reading its own scene and listing its own
   // folder are the controls (the same commands do work where they may).
   const std::string seen = quote(open + "/seen.txt");
-  const std::string body = "id -u >> " + seen + "\nid -G >> " + seen + "\ntry() { if \"$@\" >/dev/null 2>&1; then echo \"could $*\" >> " + seen +
-                           "; fi; }\ntry cat \"$2\"\ntry ls .\ntry cat " + quote(s / "hidden/hard-7.json") + "\ntry cat " + quote(secret) +
-                           "\ntry ls ..\ntry ls ../grader\ntry cat ../grader/output-0-one.txt\n"
-                           // The hidden scene's folder, by its name, while the visible scene runs: not made yet.
-                           "case \"$2\" in */one.json) try cat ../box-1-hidden-1/hidden-1.json ;; esac\n"
-                           "echo written > sub-wrote.txt || exit 9";
+  const std::string body =
+      "id -u >> " + seen + "\nid -G >> " + seen +
+      "\ntry() { if \"$@\" >/dev/null 2>&1; then echo \"could $*\" >> " + seen +
+      "; fi; }\ntry cat \"$2\"\ntry ls .\ntry cat " + quote(s / "hidden/hard-7.json") +
+      "\ntry cat " + quote(secret) +
+      "\ntry ls ..\ntry ls ../grader\ntry cat ../grader/output-0-one.txt\n"
+      // The hidden scene's folder, by its name, while the visible scene runs: not made yet.
+      "case \"$2\" in */one.json) try cat ../box-1-hidden-1/hidden-1.json ;; esac\n"
+      "echo written > sub-wrote.txt || exit 9";
   const auto r = grade_body(s, body, 60, s / "hidden");
   REQUIRE(r.size() == 2);
   CHECK(r[0].first == "");
@@ -139,7 +153,8 @@ TEST_CASE("grade: a grader running as root runs the submitted build as nobody, w
   // Twice (the visible scene, then the hidden one): nobody's user and group, no other groups,
   // its own scene and folder readable, nothing else.
   const std::string uid = std::to_string(nobody->pw_uid), gid = std::to_string(nobody->pw_gid);
-  const std::vector<std::string> once = {uid, gid, "could cat " + s.str() + "/pipetrace-grade-", "could ls ."};
+  const std::vector<std::string> once = {uid, gid, "could cat " + s.str() + "/pipetrace-grade-",
+                                         "could ls ."};
   REQUIRE(got.size() == 8);
   for (int run = 0; run < 2; ++run) {
     CHECK(got[4 * run + 0] == uid);
@@ -150,10 +165,12 @@ TEST_CASE("grade: a grader running as root runs the submitted build as nobody, w
   CHECK(uid != "0");
   // An unknown --run-as is refused, naming the option; a hidden folder nobody can read, too.
   BinaryOptions o;
-  o.scenes = s / "scenes", o.binary = s / "submission.sh", o.work = s.str(), o.run_as = "no-such-user-pt16";
+  o.scenes = s / "scenes", o.binary = s / "submission.sh", o.work = s.str(),
+  o.run_as = "no-such-user-pt16";
   CHECK(refusal(o).rfind("--run-as no-such-user-pt16: no such user", 0) == 0);
   o.run_as = "root";
-  CHECK(refusal(o) == "--run-as root: that is root; the submission must run as an unprivileged user");
+  CHECK(refusal(o) ==
+        "--run-as root: that is root; the submission must run as an unprivileged user");
   o.run_as = "", o.hidden = s / "hidden";
   ::chmod((s / "hidden").c_str(), 0755);
   CHECK(refusal(o).find("who can read " + s.str() + "/hidden/hard-7.json;") != std::string::npos);
@@ -162,21 +179,25 @@ TEST_CASE("grade: a grader running as root runs the submitted build as nobody, w
   fs::create_directories(s / "closed");
   ::chmod((s / "closed").c_str(), 0700);
   o.work = s / "closed";
-  CHECK(refusal(o).find("who cannot reach its folder there: the user nobody cannot pass through the folder " + s.str() + "/closed (mode 0700)") !=
-        std::string::npos);
+  CHECK(refusal(o).find(
+            "who cannot reach its folder there: the user nobody cannot pass through the folder " +
+            s.str() + "/closed (mode 0700)") != std::string::npos);
   o.work = s.str();
   fs::copy_file(s / "submission.sh", s / "closed/submission.sh");
   o.binary = s / "closed/submission.sh";
-  CHECK(refusal(o).find("who cannot run it: the user nobody cannot pass through the folder " + s.str() + "/closed (mode 0700)") != std::string::npos);
+  CHECK(refusal(o).find("who cannot run it: the user nobody cannot pass through the folder " +
+                        s.str() + "/closed (mode 0700)") != std::string::npos);
 }
 
-TEST_CASE("grade: a submitted build that points its trace folder at the reference's trace fails the scene") {
+TEST_CASE(
+    "grade: a submitted build that points its trace folder at the reference's trace fails the scene") {
   // Its folder's parent is the grader's scratch, where the reference's traces are, by a name it
   // can work out: a symlink there would have the grader compare the reference with itself.
   Scratch s("grade-sandbox-link");
-  const std::string body = "out=; prev=; for a in \"$@\"; do [ \"$prev\" = -o ] && out=$a; prev=$a; done\n"
-                           "box=$(basename \"$(dirname \"$out\")\")\n"
-                           "ln -s \"../grader/reference-${box#box-}\" \"$out\" && exit 0\nexit 9";
+  const std::string body =
+      "out=; prev=; for a in \"$@\"; do [ \"$prev\" = -o ] && out=$a; prev=$a; done\n"
+      "box=$(basename \"$(dirname \"$out\")\")\n"
+      "ln -s \"../grader/reference-${box#box-}\" \"$out\" && exit 0\nexit 9";
   const auto r = grade_body(s, body);
   REQUIRE(r.size() == 1);
   CHECK(r[0].error.find("is a symlink") != std::string::npos);

@@ -22,10 +22,20 @@ using namespace pt;
 namespace {
 
 const std::vector<std::string> kIds = {
-    "watertight-fan", "watertight-strip", "watertight-split-quads", "watertight-rotated-grid",
-    "vertex-order",   "integer-shift",    "near-centre-vertices",   "near-plane",
-    "huge-coordinates", "slivers-needles", "zero-area",             "long-edge-drift",
-    "t-junction",     "non-finite-input",
+    "watertight-fan",
+    "watertight-strip",
+    "watertight-split-quads",
+    "watertight-rotated-grid",
+    "vertex-order",
+    "integer-shift",
+    "near-centre-vertices",
+    "near-plane",
+    "huge-coordinates",
+    "slivers-needles",
+    "zero-area",
+    "long-edge-drift",
+    "t-junction",
+    "non-finite-input",
 };
 
 HardCaseResult exact(const std::string& id) {
@@ -46,12 +56,14 @@ void covered_exactly_once(const HardCaseResult& r) {
 
 PixelPoint P(double x, double y) { return {x, y}; }
 
-RasterOut raster(int w, int h, const std::vector<Outline>& polys, Arithmetic a = Arithmetic::Exact) {
+RasterOut raster(int w, int h, const std::vector<Outline>& polys,
+                 Arithmetic a = Arithmetic::Exact) {
   Scene s;
   s.width = w, s.height = h, s.arithmetic = a;
   ScreenOut screen;
   for (uint32_t k = 0; k < polys.size(); ++k) {
-    for (const PixelPoint& p : polys[k]) screen.vertices.push_back({double(p.x), double(p.y), 0.5, 1.0});
+    for (const PixelPoint& p : polys[k])
+      screen.vertices.push_back({double(p.x), double(p.y), 0.5, 1.0});
     screen.close(k);
   }
   return raster_stage(s, screen, nullptr);
@@ -59,7 +71,8 @@ RasterOut raster(int w, int h, const std::vector<Outline>& polys, Arithmetic a =
 
 std::filesystem::path temp_dir() {
   std::random_device rd;
-  const auto dir = std::filesystem::temp_directory_path() / ("pipetrace-test-hard-" + std::to_string(rd()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("pipetrace-test-hard-" + std::to_string(rd()));
   std::filesystem::create_directories(dir);
   return dir;
 }
@@ -76,14 +89,20 @@ TEST_CASE("hard cases: the ids come in a stable order, and an unknown id is refu
 
 // ---- Every case holds in exact arithmetic, one test per case ------------------------------------
 
-TEST_CASE("hard case watertight-fan holds in exact") { covered_exactly_once(exact("watertight-fan")); }
-TEST_CASE("hard case watertight-strip holds in exact") { covered_exactly_once(exact("watertight-strip")); }
+TEST_CASE("hard case watertight-fan holds in exact") {
+  covered_exactly_once(exact("watertight-fan"));
+}
+TEST_CASE("hard case watertight-strip holds in exact") {
+  covered_exactly_once(exact("watertight-strip"));
+}
 TEST_CASE("hard case watertight-split-quads holds in exact") {
   const HardCaseResult r = exact("watertight-split-quads");
   covered_exactly_once(r);
   CHECK(r.numbers.at("differ") == 0);
 }
-TEST_CASE("hard case watertight-rotated-grid holds in exact") { covered_exactly_once(exact("watertight-rotated-grid")); }
+TEST_CASE("hard case watertight-rotated-grid holds in exact") {
+  covered_exactly_once(exact("watertight-rotated-grid"));
+}
 TEST_CASE("hard case vertex-order holds in exact") {
   const HardCaseResult r = exact("vertex-order");
   covered_exactly_once(r);  // in exact the first order also matches the reference
@@ -94,7 +113,9 @@ TEST_CASE("hard case integer-shift holds in exact") {
   CHECK(r.numbers.at("differ_x") == 0);
   CHECK(r.numbers.at("differ_y") == 0);
 }
-TEST_CASE("hard case near-centre-vertices holds in exact") { covered_exactly_once(exact("near-centre-vertices")); }
+TEST_CASE("hard case near-centre-vertices holds in exact") {
+  covered_exactly_once(exact("near-centre-vertices"));
+}
 TEST_CASE("hard case near-plane holds in exact") {
   const HardCaseResult r = exact("near-plane");
   CHECK(r.numbers.at("w_not_positive") == 0);
@@ -141,7 +162,8 @@ TEST_CASE("hard case non-finite-input holds in exact") {
   CHECK(r.numbers.at("refused") == r.numbers.at("cases"));
 }
 
-// ---- Case 8: depth precision against E14 ---------------------------------------------------------
+// ---- Case 8: depth precision against E14
+// ---------------------------------------------------------
 
 namespace {
 
@@ -178,7 +200,8 @@ TEST_CASE("depth precision: measured separations agree with E14 within a factor 
 
 TEST_CASE("depth precision: the separation grows with ze and with F / D as E14 says") {
   std::map<std::tuple<int, double, double>, double> m;  // (format, F, ze) -> measured
-  for (const DepthPrecisionRow& r : depth_precision_table()) m[{int(r.format), r.F, r.ze}] = r.smallest_separation;
+  for (const DepthPrecisionRow& r : depth_precision_table())
+    m[{int(r.format), r.F, r.ze}] = r.smallest_separation;
   for (DepthFormat f : {DepthFormat::Float32, DepthFormat::Unorm16, DepthFormat::Unorm24}) {
     const std::string format = to_string(f);
     CAPTURE(format);
@@ -186,7 +209,8 @@ TEST_CASE("depth precision: the separation grows with ze and with F / D as E14 s
     // from ze = 2 to 10 the measured ratio is near the predicted one, about 25.
     for (double F : {1e3, 1e4, 1e5}) {
       CAPTURE(F);
-      const double m2 = m.at({int(f), F, 2.0}), m10 = m.at({int(f), F, 10.0}), m100 = m.at({int(f), F, 100.0});
+      const double m2 = m.at({int(f), F, 2.0}), m10 = m.at({int(f), F, 10.0}),
+                   m100 = m.at({int(f), F, 100.0});
       CHECK(m2 < m10);
       CHECK(m10 < m100);
       const double want = e14_separation(f, 1, F, 10) / e14_separation(f, 1, F, 2);
@@ -196,7 +220,8 @@ TEST_CASE("depth precision: the separation grows with ze and with F / D as E14 s
     // With F / D: the factor (F - D) / F grows from 0.9 (F = 10) towards 1. The measured ratio
     // follows the predicted one, and where E14 says it grows by more than 5 % it grows.
     for (double ze : {2.0, 10.0}) {
-      const std::vector<double> Fs = ze == 2.0 ? std::vector<double>{10, 100, 1e3, 1e4, 1e5} : std::vector<double>{100, 1e3, 1e4, 1e5};
+      const std::vector<double> Fs = ze == 2.0 ? std::vector<double>{10, 100, 1e3, 1e4, 1e5}
+                                               : std::vector<double>{100, 1e3, 1e4, 1e5};
       for (size_t k = 0; k + 1 < Fs.size(); ++k) {
         CAPTURE(ze);
         CAPTURE(Fs[k]);
@@ -210,7 +235,8 @@ TEST_CASE("depth precision: the separation grows with ze and with F / D as E14 s
   }
 }
 
-// ---- The checkers can fail ------------------------------------------------------------------------
+// ---- The checkers can fail
+// ------------------------------------------------------------------------
 
 TEST_CASE("checker: a doubled span, a missing pixel and a stray pixel are each reported") {
   // The square [1, 5) x [1, 5) on an 8 x 8 image: centres i + 1/2 with 1 <= i + 1/2 < 5, so
@@ -253,8 +279,10 @@ TEST_CASE("checker: a doubled span, a missing pixel and a stray pixel are each r
   SUBCASE("a crack: two squares one pixel apart against the outline of their union") {
     // [0, 4) x [0, 4) and [5, 8) x [0, 4) leave the centres of column 4, rows 0..3, uncovered.
     Coverage c(8, 8);
-    c.add(raster(8, 8, {{P(0, 0), P(4, 0), P(4, 4), P(0, 4)}, {P(5, 0), P(8, 0), P(8, 4), P(5, 4)}}));
-    const CoverageCheck k = check_coverage(c, CentreTest(Outline{P(0, 0), P(8, 0), P(8, 4), P(0, 4)}, Arithmetic::Exact).fn());
+    c.add(
+        raster(8, 8, {{P(0, 0), P(4, 0), P(4, 4), P(0, 4)}, {P(5, 0), P(8, 0), P(8, 4), P(5, 4)}}));
+    const CoverageCheck k = check_coverage(
+        c, CentreTest(Outline{P(0, 0), P(8, 0), P(8, 4), P(0, 4)}, Arithmetic::Exact).fn());
     CHECK(k.inside == 32);
     CHECK(k.missing == 4);
     CHECK(k.doubled == 0);
@@ -266,7 +294,8 @@ TEST_CASE("reference: the centre test follows E17 by hand, snapped for exact, as
   // (k + 1/2, k + 1/2): the upper triangle has the diagonal as its left edge and keeps those
   // centres (i >= j, 6 pixels); the lower has it as its right edge (i < j, 3 pixels).
   for (Arithmetic a : {Arithmetic::Exact, Arithmetic::Float, Arithmetic::Double}) {
-    const CentreTest upper(Outline{P(0, 0), P(3, 0), P(3, 3)}, a), lower(Outline{P(0, 0), P(3, 3), P(0, 3)}, a);
+    const CentreTest upper(Outline{P(0, 0), P(3, 0), P(3, 3)}, a),
+        lower(Outline{P(0, 0), P(3, 3), P(0, 3)}, a);
     for (int j = 0; j < 3; ++j)
       for (int i = 0; i < 3; ++i) {
         CAPTURE(i);
@@ -281,7 +310,8 @@ TEST_CASE("reference: the centre test follows E17 by hand, snapped for exact, as
   CHECK(CentreTest(t, Arithmetic::Exact).inside(1, 3));
   CHECK_FALSE(CentreTest(t, Arithmetic::Double).inside(1, 3));
   // A ring: outer and inner outlines together make a hole.
-  const Outline outer = {P(0, 0), P(6, 0), P(6, 6), P(0, 6)}, inner = {P(2, 2), P(4, 2), P(4, 4), P(2, 4)};
+  const Outline outer = {P(0, 0), P(6, 0), P(6, 6), P(0, 6)},
+                inner = {P(2, 2), P(4, 2), P(4, 4), P(2, 4)};
   const CentreTest ring({outer, inner}, Arithmetic::Exact);
   CHECK(ring.inside(0, 0));
   CHECK_FALSE(ring.inside(2, 2));
@@ -289,7 +319,8 @@ TEST_CASE("reference: the centre test follows E17 by hand, snapped for exact, as
   CHECK(ring.inside(4, 4));
 }
 
-// ---- Float and double: report what breaks, and check that a break is real ----------------------------
+// ---- Float and double: report what breaks, and check that a break is real
+// ----------------------------
 
 namespace {
 
@@ -315,7 +346,8 @@ std::pair<long, double> incremental_vs_exact(double x0, double x1, double H) {
 
 }  // namespace
 
-TEST_CASE("float and double: long-edge-drift breaks exactly when the incremental x crosses a centre") {
+TEST_CASE(
+    "float and double: long-edge-drift breaks exactly when the incremental x crosses a centre") {
   // The case's parallelogram: left edge (0.3, 0) -> (0.3 + 409.6, 4096), right edge (3, 0) ->
   // (3 + 409.6, 4096), both of slope dx/dy = 0.1, which binary cannot hold.
   for (Arithmetic a : {Arithmetic::Float, Arithmetic::Double}) {
@@ -323,11 +355,13 @@ TEST_CASE("float and double: long-edge-drift breaks exactly when the incremental
     CAPTURE(arith);
     const auto left = a == Arithmetic::Float ? incremental_vs_exact<float>(0.3, 0.3 + 409.6, 4096)
                                              : incremental_vs_exact<double>(0.3, 0.3 + 409.6, 4096);
-    const auto right = a == Arithmetic::Float ? incremental_vs_exact<float>(3.0, 3.0 + 409.6, 4096)
-                                              : incremental_vs_exact<double>(3.0, 3.0 + 409.6, 4096);
+    const auto right = a == Arithmetic::Float
+                           ? incremental_vs_exact<float>(3.0, 3.0 + 409.6, 4096)
+                           : incremental_vs_exact<double>(3.0, 3.0 + 409.6, 4096);
     const HardCaseResult r = run_hard_case("long-edge-drift", a);
     MESSAGE(std::string(to_string(a)) << ": " << r.detail);
-    CHECK(r.numbers.at("drift") == doctest::Approx(std::max(left.second, right.second)).epsilon(1e-6));
+    CHECK(r.numbers.at("drift") ==
+          doctest::Approx(std::max(left.second, right.second)).epsilon(1e-6));
     CHECK(r.numbers.at("drift") > 0);  // 0.1 is not a binary fraction: the running x does drift
     CHECK(r.numbers.at("differ") == double(left.first + right.first));
     CHECK(r.holds == (left.first + right.first == 0));
@@ -352,7 +386,9 @@ TEST_CASE("float: the rotated grid breaks where float rounds a vertex onto a col
 }
 
 TEST_CASE("float and double: every verdict agrees with the numbers behind it") {
-  auto sum = [](const HardCaseResult& r) { return r.numbers.at("missing") + r.numbers.at("doubled") + r.numbers.at("stray"); };
+  auto sum = [](const HardCaseResult& r) {
+    return r.numbers.at("missing") + r.numbers.at("doubled") + r.numbers.at("stray");
+  };
   for (Arithmetic a : {Arithmetic::Float, Arithmetic::Double}) {
     std::string broken;
     for (const std::string& id : hard_case_ids()) {
@@ -360,11 +396,14 @@ TEST_CASE("float and double: every verdict agrees with the numbers behind it") {
       CAPTURE(id);
       CHECK_FALSE(r.detail.empty());
       if (!r.holds) broken += " " + id;
-      if (id == "watertight-fan" || id == "watertight-strip" || id == "watertight-rotated-grid" || id == "near-centre-vertices")
+      if (id == "watertight-fan" || id == "watertight-strip" || id == "watertight-rotated-grid" ||
+          id == "near-centre-vertices")
         CHECK(r.holds == (sum(r) == 0));
-      if (id == "watertight-split-quads") CHECK(r.holds == (sum(r) == 0 && r.numbers.at("differ") == 0));
+      if (id == "watertight-split-quads")
+        CHECK(r.holds == (sum(r) == 0 && r.numbers.at("differ") == 0));
       if (id == "vertex-order") CHECK(r.holds == (r.numbers.at("differ") == 0));
-      if (id == "integer-shift") CHECK(r.holds == (r.numbers.at("differ_x") + r.numbers.at("differ_y") == 0));
+      if (id == "integer-shift")
+        CHECK(r.holds == (r.numbers.at("differ_x") + r.numbers.at("differ_y") == 0));
     }
     // Not a requirement either way: float and double are kept so a learner can watch them fail.
     MESSAGE(std::string(to_string(a)) << " breaks:" << (broken.empty() ? " nothing" : broken));
@@ -379,7 +418,8 @@ TEST_CASE("scene errors: an OBJ vertex of 1e999 names its line") {
   std::ofstream(dir / "overflow.obj") << "v 0 0 5\nv 0 1 5\nv 1e999 0 5\nf 1 2 3\n";
   std::string msg;
   try {
-    parse_scene(R"({"pipetrace": 1, "objects": [{"mesh": "overflow.obj"}]})", "t.json", dir.string());
+    parse_scene(R"({"pipetrace": 1, "objects": [{"mesh": "overflow.obj"}]})", "t.json",
+                dir.string());
   } catch (const InputError& e) {
     msg = e.what();
   }
@@ -401,5 +441,6 @@ TEST_CASE("scene errors: finite transforms that overflow to NaN are refused") {
   } catch (const InputError& e) {
     msg = e.what();
   }
-  CHECK_MESSAGE(msg.find("objects[0].transform") != std::string::npos, "message: \"" << msg << "\"");
+  CHECK_MESSAGE(msg.find("objects[0].transform") != std::string::npos,
+                "message: \"" << msg << "\"");
 }

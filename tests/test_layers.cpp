@@ -31,7 +31,8 @@ std::map<std::string, int> read_layers(const fs::path& readme) {
   std::ifstream in(readme);
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   const size_t a = text.find(kBegin), b = text.find(kEnd);
-  REQUIRE_MESSAGE((a != std::string::npos && b != std::string::npos && a < b), readme.string() << " has no layers block");
+  REQUIRE_MESSAGE((a != std::string::npos && b != std::string::npos && a < b),
+                  readme.string() << " has no layers block");
   std::vector<std::vector<std::string>> rows;  // top first
   std::istringstream block(text.substr(a, b - a));
   for (std::string line; std::getline(block, line);) {
@@ -64,7 +65,8 @@ std::vector<Include> quoted_includes(const fs::path& src) {
     std::ifstream in(e.path());
     std::smatch m;
     for (std::string line; std::getline(in, line);)
-      if (std::regex_search(line, m, quoted)) out.push_back({fs::relative(e.path(), src).generic_string(), m[1]});
+      if (std::regex_search(line, m, quoted))
+        out.push_back({fs::relative(e.path(), src).generic_string(), m[1]});
   }
   return out;
 }
@@ -82,7 +84,8 @@ std::string folder_cycle(const std::map<std::string, std::set<std::string>>& edg
       for (const std::string& g : it->second) {
         if (!found.empty()) break;
         if (state[g] == 1) {
-          for (auto p = std::find(path.begin(), path.end(), g); p != path.end(); ++p) found += *p + " -> ";
+          for (auto p = std::find(path.begin(), path.end(), g); p != path.end(); ++p)
+            found += *p + " -> ";
           found += g;
         } else if (state[g] == 0) {
           visit(g);
@@ -96,18 +99,22 @@ std::string folder_cycle(const std::map<std::string, std::set<std::string>>& edg
 }
 
 // Everything wrong with src/'s includes against the layers, one line each.
-std::vector<std::string> layer_problems(const fs::path& src, const std::map<std::string, int>& level) {
+std::vector<std::string> layer_problems(const fs::path& src,
+                                        const std::map<std::string, int>& level) {
   std::vector<std::string> problems;
   std::set<std::string> folders;
   for (const auto& e : fs::directory_iterator(src))
     if (e.is_directory()) folders.insert(e.path().filename().string());
   for (const std::string& f : folders)
-    if (!level.count(f)) problems.push_back("src/" + f + " is in no layer: add it to the README's layers block");
+    if (!level.count(f))
+      problems.push_back("src/" + f + " is in no layer: add it to the README's layers block");
   for (const auto& [f, _] : level)
-    if (!folders.count(f)) problems.push_back("the layers block names " + f + ", which is not a folder of src/");
+    if (!folders.count(f))
+      problems.push_back("the layers block names " + f + ", which is not a folder of src/");
   std::map<std::string, std::set<std::string>> edges;
   for (const Include& inc : quoted_includes(src)) {
-    const std::string from = folder_of(inc.from), where = "src/" + inc.from + ": #include \"" + inc.path + "\"";
+    const std::string from = folder_of(inc.from),
+                      where = "src/" + inc.from + ": #include \"" + inc.path + "\"";
     const bool nested = inc.path.find('/') != std::string::npos;
     if (!fs::exists(nested ? src / inc.path : src / from / inc.path)) {
       problems.push_back(where + " names no file of src/ (write the folder: \"" + from + "/...\")");
@@ -117,10 +124,14 @@ std::vector<std::string> layer_problems(const fs::path& src, const std::map<std:
     if (to == from) continue;
     edges[from].insert(to);
     if (!level.count(from) || !level.count(to)) continue;  // reported above
-    if (level.at(to) > level.at(from)) problems.push_back(where + " points up, from " + from + " to " + to);
-    if (level.at(to) == level.at(from)) problems.push_back(where + " points sideways, between " + from + " and " + to + " (one layer)");
+    if (level.at(to) > level.at(from))
+      problems.push_back(where + " points up, from " + from + " to " + to);
+    if (level.at(to) == level.at(from))
+      problems.push_back(where + " points sideways, between " + from + " and " + to +
+                         " (one layer)");
   }
-  if (const std::string c = folder_cycle(edges); !c.empty()) problems.push_back("a cycle of folders: " + c);
+  if (const std::string c = folder_cycle(edges); !c.empty())
+    problems.push_back("a cycle of folders: " + c);
   return problems;
 }
 
@@ -137,9 +148,12 @@ void write(const fs::path& p, const std::string& text) {
 
 }  // namespace
 
-TEST_CASE("layers: the checker finds an upward include, a sideways one, a cycle, a missing file and a folder in no layer") {
+TEST_CASE(
+    "layers: the checker finds an upward include, a sideways one, a cycle, a missing file and a folder in no layer") {
   Scratch s("layers");
-  write(s.dir / "README.md", std::string(kBegin) + "\n```\ntop     | a\nleft  right | b\nbottom | c\n```\n" + kEnd + "\n");
+  write(
+      s.dir / "README.md",
+      std::string(kBegin) + "\n```\ntop     | a\nleft  right | b\nbottom | c\n```\n" + kEnd + "\n");
   const fs::path src = s.dir / "src";
   write(src / "top/t.h", "#include \"left/l.h\"\n#include \"bottom/b.h\"\n");  // down: allowed
   write(src / "left/l.h", "#include \"right/r.h\"\n#include \"bottom/b.h\"\n");
@@ -164,7 +178,8 @@ TEST_CASE("layers: the checker finds an upward include, a sideways one, a cycle,
   CHECK(has(bad, "a cycle of folders: bottom -> top -> bottom"));
 }
 
-TEST_CASE("layers: every include in src/ points down the README's layers, and no folders form a cycle") {
+TEST_CASE(
+    "layers: every include in src/ points down the README's layers, and no folders form a cycle") {
   const fs::path root = PIPETRACE_SOURCE_DIR;
   const auto level = read_layers(root / "README.md");
   CHECK(level.at("base") == 0);
@@ -180,7 +195,8 @@ namespace {
 // of the JSON library or of the recorder, or a use of ojson or StageLog. Issue 18: a stage
 // computes and fills its witness; records/ writes its records.
 std::vector<std::string> json_lines(const fs::path& dir) {
-  static const std::regex writes(R"re(#\s*include\s*[<"](nlohmann/|base/json\.h|trace/recorder\.h)|\bojson\b|\bStageLog\b)re");
+  static const std::regex writes(
+      R"re(#\s*include\s*[<"](nlohmann/|base/json\.h|trace/recorder\.h)|\bojson\b|\bStageLog\b)re");
   std::vector<std::string> out;
   for (const auto& e : fs::directory_iterator(dir)) {
     const std::string ext = e.path().extension().string();
@@ -188,19 +204,22 @@ std::vector<std::string> json_lines(const fs::path& dir) {
     std::ifstream in(e.path());
     int n = 0;
     for (std::string line; std::getline(in, line);)
-      if (++n, std::regex_search(line, writes)) out.push_back(e.path().filename().string() + ":" + std::to_string(n) + ": " + line);
+      if (++n, std::regex_search(line, writes))
+        out.push_back(e.path().filename().string() + ":" + std::to_string(n) + ": " + line);
   }
   return out;
 }
 
 }  // namespace
 
-TEST_CASE("layers: the JSON checker finds the JSON library, the recorder, ojson and StageLog, and nothing in plain code") {
+TEST_CASE(
+    "layers: the JSON checker finds the JSON library, the recorder, ojson and StageLog, and nothing in plain code") {
   Scratch s("layers-json");
   write(s.dir / "a.cpp", "#include <nlohmann/json.hpp>\nint x;\n");
   write(s.dir / "b.h", "#include \"trace/recorder.h\"\n");
   write(s.dir / "c.cpp", "void f(StageLog* log);\nojson j;\n");
-  write(s.dir / "d.cpp", "#include \"base/jsonish.h\"\n// a plain ojsonic word, and a StageLogger\n");
+  write(s.dir / "d.cpp",
+        "#include \"base/jsonish.h\"\n// a plain ojsonic word, and a StageLogger\n");
   const std::vector<std::string> found = json_lines(s.dir);
   CHECK_MESSAGE(found.size() == 4, found.size());
   CHECK(has(found, "a.cpp:1: #include <nlohmann/json.hpp>"));
@@ -209,7 +228,8 @@ TEST_CASE("layers: the JSON checker finds the JSON library, the recorder, ojson 
   CHECK(has(found, "c.cpp:2: ojson j;"));
 }
 
-TEST_CASE("layers: no stage in src/pipeline and no assignment starter writes JSON or a trace record") {
+TEST_CASE(
+    "layers: no stage in src/pipeline and no assignment starter writes JSON or a trace record") {
   const fs::path root = PIPETRACE_SOURCE_DIR;
   for (const std::string& p : json_lines(root / "src/pipeline")) FAIL_CHECK("src/pipeline/" << p);
   for (const char* stage : {"cull", "clip", "screen", "raster", "depth", "shade"})

@@ -26,11 +26,11 @@
 namespace {
 
 namespace lm = lesson_markers;
-using nlohmann::json;
 using glm::dmat3;
 using glm::dmat4;
 using glm::dvec3;
 using glm::dvec4;
+using nlohmann::json;
 
 const fs::path kSource = PIPETRACE_SOURCE_DIR;
 constexpr double kPi = 3.14159265358979323846;
@@ -48,12 +48,15 @@ struct Lesson {
   lm::Readme readme;
   fs::path out;
   json file(const std::string& rel) const { return read_json((out / rel).string()); }
-  json scene(const std::string& rel) const { return read_json((kSource / "lessons" / rel).string()); }
+  json scene(const std::string& rel) const {
+    return read_json((kSource / "lessons" / rel).string());
+  }
 };
 
 // The lesson's README: every command runs, every marker holds (a failure names the README, the
 // line and both values), and the README has the parts every lesson has.
-Lesson check_readme(const std::string& folder, bool gallery = false, std::vector<std::string> only = {}, int min_checked = 10) {
+Lesson check_readme(const std::string& folder, bool gallery = false,
+                    std::vector<std::string> only = {}, int min_checked = 10) {
   Lesson l;
   l.scratch = std::make_unique<Scratch>("lesson-" + folder);
   l.out = l.scratch->dir;
@@ -64,7 +67,8 @@ Lesson check_readme(const std::string& folder, bool gallery = false, std::vector
   std::vector<std::string> unmapped;
   for (const std::string& p : lm::run_commands(l.readme, o, unmapped)) FAIL_CHECK(p);
   if (!gallery)
-    for (const std::string& u : unmapped) FAIL_CHECK(name << ": a command writing " << u << " does not use build/pipetrace");
+    for (const std::string& u : unmapped)
+      FAIL_CHECK(name << ": a command writing " << u << " does not use build/pipetrace");
   int checked = 0;
   for (const std::string& p : lm::check_claims(l.readme, l.out, unmapped, &checked)) FAIL_CHECK(p);
   CHECK_MESSAGE(checked >= min_checked, name << ": only " << checked << " markers checked");
@@ -78,21 +82,27 @@ void check_questions(const Lesson& l) {
   const std::string text = read_text(kSource / l.readme.name);
   const size_t q = text.find("\n## Questions\n");
   REQUIRE_MESSAGE(q != std::string::npos, l.readme.name << ": no \"## Questions\" section");
-  for (const char* n : {"\n1. ", "\n2. ", "\n3. "}) CHECK_MESSAGE(text.find(n, q) != std::string::npos, l.readme.name << ": question " << n);
+  for (const char* n : {"\n1. ", "\n2. ", "\n3. "})
+    CHECK_MESSAGE(text.find(n, q) != std::string::npos, l.readme.name << ": question " << n);
   const size_t d = text.find("<details><summary>Answers</summary>", q);
-  REQUIRE_MESSAGE(d != std::string::npos, l.readme.name << ": the answers are not in a <details> block");
+  REQUIRE_MESSAGE(d != std::string::npos,
+                  l.readme.name << ": the answers are not in a <details> block");
   const int line = int(std::count(text.begin(), text.begin() + long(d), '\n')) + 1;
   std::set<int> answer_lines;
   for (const lm::Claim& c : l.readme.claims)
     if (c.line > line) answer_lines.insert(c.line);
-  CHECK_MESSAGE(answer_lines.size() >= 3, l.readme.name << ": the answers quote the trace on only " << answer_lines.size() << " lines");
+  CHECK_MESSAGE(answer_lines.size() >= 3, l.readme.name << ": the answers quote the trace on only "
+                                                        << answer_lines.size() << " lines");
 }
 
 // The exercise: an assignment for the stages a student implements, by hand for the others.
 void check_exercise(const Lesson& l, const std::string& assignment) {
   const std::string text = read_text(kSource / l.readme.name);
-  if (assignment.empty()) CHECK_MESSAGE(text.find("## Exercise (by hand)") != std::string::npos, l.readme.name);
-  else CHECK_MESSAGE(text.find("](../assignments/" + assignment + "/)") != std::string::npos, l.readme.name << ": no link to the assignment");
+  if (assignment.empty())
+    CHECK_MESSAGE(text.find("## Exercise (by hand)") != std::string::npos, l.readme.name);
+  else
+    CHECK_MESSAGE(text.find("](../assignments/" + assignment + "/)") != std::string::npos,
+                  l.readme.name << ": no link to the assignment");
 }
 
 // ---- the equations, written out again ------------------------------------------------------
@@ -104,9 +114,16 @@ dmat4 from_rows(const std::vector<std::vector<double>>& r) {
   return m;
 }
 
-dmat4 translation(dvec3 t) { return from_rows({{1, 0, 0, t.x}, {0, 1, 0, t.y}, {0, 0, 1, t.z}, {0, 0, 0, 1}}); }  // E2
-dmat4 scaling(dvec3 s) { return from_rows({{s.x, 0, 0, 0}, {0, s.y, 0, 0}, {0, 0, s.z, 0}, {0, 0, 0, 1}}); }        // E3
-dmat4 rotation(char axis, double degrees) {                                                                           // E4
+// E2
+dmat4 translation(dvec3 t) {
+  return from_rows({{1, 0, 0, t.x}, {0, 1, 0, t.y}, {0, 0, 1, t.z}, {0, 0, 0, 1}});
+}
+// E3
+dmat4 scaling(dvec3 s) {
+  return from_rows({{s.x, 0, 0, 0}, {0, s.y, 0, 0}, {0, 0, s.z, 0}, {0, 0, 0, 1}});
+}
+// E4
+dmat4 rotation(char axis, double degrees) {
   const double c = std::cos(degrees * kPi / 180), s = std::sin(degrees * kPi / 180);
   if (axis == 'x') return from_rows({{1, 0, 0, 0}, {0, c, -s, 0}, {0, s, c, 0}, {0, 0, 0, 1}});
   if (axis == 'y') return from_rows({{c, 0, s, 0}, {0, 1, 0, 0}, {-s, 0, c, 0}, {0, 0, 0, 1}});
@@ -124,10 +141,14 @@ dmat4 local_by_hand(const json& object) {
     const std::string kind = step.begin().key();
     const json v = step.begin().value();
     dmat4 s(1.0);
-    if (kind == "translate") s = translation(v3(v));
-    else if (kind == "scale") s = v.is_number() ? scaling(dvec3(v.get<double>())) : scaling(v3(v));
-    else if (kind.rfind("rotate_", 0) == 0) s = rotation(kind.back(), v.get<double>());
-    else FAIL("a lesson scene uses a step this test does not know: " << kind);
+    if (kind == "translate")
+      s = translation(v3(v));
+    else if (kind == "scale")
+      s = v.is_number() ? scaling(dvec3(v.get<double>())) : scaling(v3(v));
+    else if (kind.rfind("rotate_", 0) == 0)
+      s = rotation(kind.back(), v.get<double>());
+    else
+      FAIL("a lesson scene uses a step this test does not know: " << kind);
     m = s * m;
   }
   return m;
@@ -135,18 +156,27 @@ dmat4 local_by_hand(const json& object) {
 
 void check_matrix(const json& rows, const dmat4& m, double tol = 1e-12) {
   for (int i = 0; i < 4; ++i)
-    for (int j = 0; j < 4; ++j) CHECK_MESSAGE(std::abs(rows[i][j].get<double>() - m[j][i]) <= tol, "row " << i << " column " << j);
+    for (int j = 0; j < 4; ++j)
+      CHECK_MESSAGE(std::abs(rows[i][j].get<double>() - m[j][i]) <= tol,
+                    "row " << i << " column " << j);
 }
 
 void check_vec(const json& a, dvec3 b, double tol = 1e-12) {
-  for (int k = 0; k < 3; ++k) CHECK_MESSAGE(std::abs(a[k].get<double>() - b[k]) <= tol, "component " << k << ": " << a << " against (" << b.x << ", " << b.y << ", " << b.z << ")");
+  for (int k = 0; k < 3; ++k)
+    CHECK_MESSAGE(
+        std::abs(a[k].get<double>() - b[k]) <= tol,
+        "component " << k << ": " << a << " against (" << b.x << ", " << b.y << ", " << b.z << ")");
 }
 
 // E6: the camera's frame, rows U, V, N with -C.U, -C.V, -C.N.
 dmat4 view_by_hand(const json& camera) {
   const dvec3 C = v3(camera["eye"]), target = v3(camera["target"]), up = v3(camera["up"]);
-  const dvec3 N = glm::normalize(target - C), U = glm::normalize(glm::cross(up, N)), V = glm::cross(N, U);
-  return from_rows({{U.x, U.y, U.z, -glm::dot(C, U)}, {V.x, V.y, V.z, -glm::dot(C, V)}, {N.x, N.y, N.z, -glm::dot(C, N)}, {0, 0, 0, 1}});
+  const dvec3 N = glm::normalize(target - C), U = glm::normalize(glm::cross(up, N)),
+              V = glm::cross(N, U);
+  return from_rows({{U.x, U.y, U.z, -glm::dot(C, U)},
+                    {V.x, V.y, V.z, -glm::dot(C, V)},
+                    {N.x, N.y, N.z, -glm::dot(C, N)},
+                    {0, 0, 0, 1}});
 }
 
 // E9's Newell sum.
@@ -178,7 +208,8 @@ json span(const json& raster, int polygon, int scanline) {
 
 }  // namespace
 
-TEST_CASE("lessons: 01 transforms: M_world is T R S by E2-E5, order and hierarchy as the README says") {
+TEST_CASE(
+    "lessons: 01 transforms: M_world is T R S by E2-E5, order and hierarchy as the README says") {
   const Lesson l = check_readme("01-pipeline");
   check_questions(l);
   check_exercise(l, "");
@@ -189,7 +220,8 @@ TEST_CASE("lessons: 01 transforms: M_world is T R S by E2-E5, order and hierarch
   // The order matters: S R T is another matrix (the translation scaled and turned).
   const dmat4 wrong = scaling(dvec3(0.8)) * rotation('y', 30) * translation({0, -0.2, 2});
   CHECK(std::abs(wrong[3][2] - M[3][2]) > 0.1);
-  CHECK(world["objects"][1]["det"].get<double>() == doctest::Approx(0.8 * 0.8 * 0.8).epsilon(1e-12));
+  CHECK(world["objects"][1]["det"].get<double>() ==
+        doctest::Approx(0.8 * 0.8 * 0.8).epsilon(1e-12));
   check_vec(record(world, "vertex", 4)["world"], dvec3(M * dvec4(-1, -1, -1, 1)));
   check_vec(record(world, "vertex", 10)["world"], dvec3(M * dvec4(1, 1, 1, 1)));
   // Polygons 2, 3, 5, 6 of the cube face away (the README's "the other four faces are culled").
@@ -222,16 +254,20 @@ TEST_CASE("lessons: 02 camera: U, V, N and every vertex's eye position by E6") {
   // The README: the world's origin is straight ahead at |C| (= 4 sqrt 2), the corner (1, -1, -1)
   // nearest, and the raised camera's V is not the scene's up.
   const json eye = l.file("out/02/02-eye.json");
-  CHECK(eye["camera"]["M_view"][2][3].get<double>() == doctest::Approx(4 * std::sqrt(2.0)).epsilon(1e-12));
+  CHECK(eye["camera"]["M_view"][2][3].get<double>() ==
+        doctest::Approx(4 * std::sqrt(2.0)).epsilon(1e-12));
   double nearest = 1e300;
   int which = -1;
   for (const json& r : eye["records"])  // the cube's corners are vertices 0-7
-    if (r["vertex"] < 8 && r["eye"][2].get<double>() < nearest - 1e-9) nearest = r["eye"][2].get<double>(), which = r["vertex"].get<int>();
+    if (r["vertex"] < 8 && r["eye"][2].get<double>() < nearest - 1e-9)
+      nearest = r["eye"][2].get<double>(), which = r["vertex"].get<int>();
   CHECK(which == 1);
-  check_vec(l.file("out/02-raised/02-eye.json")["camera"]["V"], dvec3(0, std::sqrt(0.5), std::sqrt(0.5)));
+  check_vec(l.file("out/02-raised/02-eye.json")["camera"]["V"],
+            dvec3(0, std::sqrt(0.5), std::sqrt(0.5)));
 }
 
-TEST_CASE("lessons: 03 normals: (M3^-1)^T keeps the squashed roof's normals perpendicular, M3 does not") {
+TEST_CASE(
+    "lessons: 03 normals: (M3^-1)^T keeps the squashed roof's normals perpendicular, M3 does not") {
   const Lesson l = check_readme("03-normals");
   check_questions(l);
   check_exercise(l, "");
@@ -247,25 +283,31 @@ TEST_CASE("lessons: 03 normals: (M3^-1)^T keeps the squashed roof's normals perp
     return dvec3(0.0);
   };
   // The front slope (polygon 5, model normal along (0, 1, -1)) and the back one (6, (0, 1, 1)).
-  for (const auto& slope : {std::tuple{5, dvec3(0, 1, -1), 6, 10}, std::tuple{6, dvec3(0, 1, 1), 8, 11}}) {
+  for (const auto& slope :
+       {std::tuple{5, dvec3(0, 1, -1), 6, 10}, std::tuple{6, dvec3(0, 1, 1), 8, 11}}) {
     const int polygon = std::get<0>(slope), eaves = std::get<2>(slope), ridge = std::get<3>(slope);
     const dvec3 model = std::get<1>(slope);
     CAPTURE(polygon);
     const dvec3 right = glm::normalize(nm * model), wrong = glm::normalize(M3 * model);
     const dvec3 n = normal_of(polygon);
     for (int k = 0; k < 3; ++k) CHECK(n[k] == doctest::Approx(right[k]).epsilon(1e-12));
-    const dvec3 t = v3(record(world, "vertex", ridge)["world"]) - v3(record(world, "vertex", eaves)["world"]);
-    CHECK(std::abs(glm::dot(n, t)) < 1e-12);       // E7: still perpendicular
-    CHECK(std::abs(glm::dot(wrong, t)) > 0.3);     // M3 alone: not
+    const dvec3 t =
+        v3(record(world, "vertex", ridge)["world"]) - v3(record(world, "vertex", eaves)["world"]);
+    CHECK(std::abs(glm::dot(n, t)) < 1e-12);    // E7: still perpendicular
+    CHECK(std::abs(glm::dot(wrong, t)) > 0.3);  // M3 alone: not
   }
-  // Flat shading, light from straight above: I = C (ka I_amb + kd N.L), brighter for the flatter slope.
+  // Flat shading, light from straight above: I = C (ka I_amb + kd N.L), brighter for the flatter
+  // slope.
   const json scene = l.scene("03-normals/scene.json");
-  const double kd = scene["objects"][1]["material"]["kd"], amb = scene["lights"][0]["intensity"][0], red = scene["objects"][1]["material"]["color"][0];
+  const double kd = scene["objects"][1]["material"]["kd"], amb = scene["lights"][0]["intensity"][0],
+               red = scene["objects"][1]["material"]["color"][0];
   for (int p : {0, 5}) {
     const double nl = normal_of(p).y;  // L = (0, 1, 0)
-    CHECK(record(shade, "polygon", p)["I"][0].get<double>() == doctest::Approx(red * (amb + kd * nl)).epsilon(1e-12));
+    CHECK(record(shade, "polygon", p)["I"][0].get<double>() ==
+          doctest::Approx(red * (amb + kd * nl)).epsilon(1e-12));
   }
-  CHECK(record(shade, "polygon", 5)["I"][0].get<double>() > record(shade, "polygon", 0)["I"][0].get<double>());
+  CHECK(record(shade, "polygon", 5)["I"][0].get<double>() >
+        record(shade, "polygon", 0)["I"][0].get<double>());
 }
 
 TEST_CASE("lessons: 04 culling: the polygons E9 culls, found from the scene by hand") {
@@ -282,8 +324,11 @@ TEST_CASE("lessons: 04 culling: the polygons E9 culls, found from the scene by h
     const bool cull_on = !object.contains("cull") || object["cull"].get<bool>();
     for (const json& face : object["faces"]) {
       std::vector<dvec3> p;
-      for (const json& k : face) p.push_back(dvec3(M * dvec4(v3(object["vertices"][k.get<int>()]), 1)));
-      const std::string expected = !cull_on ? "kept" : glm::dot(newell(p), E - p[0]) > 0 ? "visible" : "culled";
+      for (const json& k : face)
+        p.push_back(dvec3(M * dvec4(v3(object["vertices"][k.get<int>()]), 1)));
+      const std::string expected = !cull_on                            ? "kept"
+                                   : glm::dot(newell(p), E - p[0]) > 0 ? "visible"
+                                                                       : "culled";
       CAPTURE(polygon);
       CHECK(record(cull, "polygon", polygon)["verdict"] == expected);
       culled += expected == "culled";
@@ -304,12 +349,18 @@ TEST_CASE("lessons: 05 clipping: boundaries by E10-E11, t by E13, new vertices o
   check_exercise(l, "clip");
   const json clip = l.file("out/05/04-clip.json");
   const double a = 64.0 / 48.0, h = 1, D = 1, F = 10;
-  auto E10 = [&](dvec3 e) { return dvec4(e.x / a, e.y, h * F * e.z / (D * (F - D)) - h * F / (F - D), h * e.z / D); };
-  auto boundaries = [](dvec4 p) { return std::vector<double>{p.w + p.x, p.w - p.x, p.w + p.y, p.w - p.y, p.z, p.w - p.z}; };  // E11
+  auto E10 = [&](dvec3 e) {
+    return dvec4(e.x / a, e.y, h * F * e.z / (D * (F - D)) - h * F / (F - D), h * e.z / D);
+  };
+  // E11
+  auto boundaries = [](dvec4 p) {
+    return std::vector<double>{p.w + p.x, p.w - p.x, p.w + p.y, p.w - p.y, p.z, p.w - p.z};
+  };
   // The floor's tip behind the eye: outside five planes, inside the far one.
   const std::vector<double> b = boundaries(E10({0, -0.5, -1}));
   const json& floor = record(clip, "polygon", 0);
-  for (int k = 0; k < 6; ++k) CHECK(floor["boundaries"][0][k].get<double>() == doctest::Approx(b[k]).epsilon(1e-12));
+  for (int k = 0; k < 6; ++k)
+    CHECK(floor["boundaries"][0][k].get<double>() == doctest::Approx(b[k]).epsilon(1e-12));
   CHECK(std::count_if(b.begin(), b.begin() + 5, [](double v) { return v < 0; }) == 5);
   CHECK(b[5] > 0);
   // The sign: w - x = 4 - 4 (3/4) = 1 at xe = 4 and 4 - 8 (3/4) = -2 at xe = 8, so t = 1/3.
@@ -333,7 +384,9 @@ TEST_CASE("lessons: 05 clipping: boundaries by E10-E11, t by E13, new vertices o
       }
     }
     for (const json& v : r["planes"].back()["after"])
-      for (double bv : boundaries({v[0].get<double>(), v[1].get<double>(), v[2].get<double>(), v[3].get<double>()})) CHECK(bv >= -1e-12);
+      for (double bv : boundaries(
+               {v[0].get<double>(), v[1].get<double>(), v[2].get<double>(), v[3].get<double>()}))
+        CHECK(bv >= -1e-12);
   }
   CHECK(near_vertices == 2);
   // The corner triangle: no plane has all three corners outside (E12 cannot reject it)...
@@ -363,25 +416,31 @@ TEST_CASE("lessons: 06 screen: E14 and E15 by hand for every post, and zs steps 
       const double xs = e.x / a / w, ys = e.y / w, z = F * (1 - D / e.z) / (F - D);  // E10, E14
       const json& v = rec["vertices"][c];
       CHECK(v["ndc"][2].get<double>() == doctest::Approx(z).epsilon(1e-12));
-      CHECK(v["pixel"][0].get<double>() == doctest::Approx((xs + 1) / 2 * W).epsilon(1e-12));  // E15
+      // E15
+      CHECK(v["pixel"][0].get<double>() == doctest::Approx((xs + 1) / 2 * W).epsilon(1e-12));
       CHECK(v["pixel"][1].get<double>() == doctest::Approx((1 - ys) / 2 * H).epsilon(1e-12));
     }
     zs.push_back(rec["vertices"][0]["ndc"][2].get<double>());
   }
-  CHECK((zs[1] - zs[0]) / (zs[4] - zs[3]) == doctest::Approx(10.0).epsilon(1e-9));  // "ten times closer together"
-  CHECK(zs[0] > 0.5);                                                                 // "more than half the depth range"
+  // "ten times closer together"
+  CHECK((zs[1] - zs[0]) / (zs[4] - zs[3]) == doctest::Approx(10.0).epsilon(1e-9));
+  // "more than half the depth range"
+  CHECK(zs[0] > 0.5);
 }
 
-TEST_CASE("lessons: 07 raster: every span of the shared-edge triangles by E16 and E17, and the split square once") {
+TEST_CASE(
+    "lessons: 07 raster: every span of the shared-edge triangles by E16 and E17, and the split square once") {
   const Lesson l = check_readme("07-raster");
   check_questions(l);
   check_exercise(l, "raster");
   const json raster = l.file("out/07/06-raster.json");
   // The corners as designed, in pixels: (2, 2.5), (10.5, 2.5), (10.5, 20.5) and
   // (10.5, 2.5), (19, 11.5), (10.5, 20.5). E16 for x, E17 for the pixels.
-  auto x_at = [](double x1, double y1, double x2, double y2, double y) { return x1 + (y - y1) * (x2 - x1) / (y2 - y1); };
-  auto first_of = [](double xstart) { return int(std::ceil(xstart - 0.5)); };   // xstart <= i + 1/2
-  auto last_of = [](double xend) { return int(std::ceil(xend - 0.5)) - 1; };    // i + 1/2 < xend
+  auto x_at = [](double x1, double y1, double x2, double y2, double y) {
+    return x1 + (y - y1) * (x2 - x1) / (y2 - y1);
+  };
+  auto first_of = [](double xstart) { return int(std::ceil(xstart - 0.5)); };  // xstart <= i + 1/2
+  auto last_of = [](double xend) { return int(std::ceil(xend - 0.5)) - 1; };   // i + 1/2 < xend
   std::set<std::pair<int, int>> expected, found;
   for (int j = 0; j < 24; ++j) {
     const double y = j + 0.5;
@@ -414,7 +473,8 @@ TEST_CASE("lessons: 07 raster: every span of the shared-edge triangles by E16 an
   CHECK(covered == square);
 }
 
-TEST_CASE("lessons: 08 z-buffer: the board meets the wall where the pixel rays say, and ties keep the first") {
+TEST_CASE(
+    "lessons: 08 z-buffer: the board meets the wall where the pixel rays say, and ties keep the first") {
   const Lesson l = check_readme("08-zbuffer");
   check_questions(l);
   check_exercise(l, "depth");
@@ -427,8 +487,9 @@ TEST_CASE("lessons: 08 z-buffer: the board meets the wall where the pixel rays s
     const json& f = fragment(record(depth, "polygon", 1)["window_fragments"], i, 23);
     CAPTURE(i);
     CHECK(f["z"].get<double>() == doctest::Approx(zs(ze)).epsilon(1e-6));
-    CHECK(f["Z_before"].get<double>() == doctest::Approx(zs(6)).epsilon(1e-7));  // the wall's, as a float
-    CHECK(f["kept"].get<bool>() == (ze < 6));                        // E19
+    // the wall's, as a float
+    CHECK(f["Z_before"].get<double>() == doctest::Approx(zs(6)).epsilon(1e-7));
+    CHECK(f["kept"].get<bool>() == (ze < 6));  // E19
   }
   // Counts from the designed pixel rectangles: the wall [16, 48) x [12, 36), square A
   // [8, 20) x [30, 42), square B [14, 26) x [36, 46), overlapping in [14, 20) x [36, 42).
@@ -444,19 +505,22 @@ TEST_CASE("lessons: 08 z-buffer: the board meets the wall where the pixel rays s
   }
 }
 
-TEST_CASE("lessons: 09 Gouraud: E24 at the corners, E20 down the edge, E21 along the span, by hand") {
+TEST_CASE(
+    "lessons: 09 Gouraud: E24 at the corners, E20 down the edge, E21 along the span, by hand") {
   const Lesson l = check_readme("09-gouraud");
   check_questions(l);
   check_exercise(l, "shade");
   const json scene = l.scene("09-gouraud/triangle.json"), world = l.file("out/09/01-world.json");
   const json& obj = scene["objects"][0];
-  const double ka = obj["material"]["ka"], kd = obj["material"]["kd"], amb = scene["lights"][0]["intensity"][0];
+  const double ka = obj["material"]["ka"], kd = obj["material"]["kd"],
+               amb = scene["lights"][0]["intensity"][0];
   const dvec3 L = -v3(scene["lights"][1]["direction"]);
   std::vector<double> I;
   for (int v = 0; v < 3; ++v) {
     const dvec3 N = glm::normalize(v3(obj["normals"][v]));
     I.push_back(ka * amb + kd * std::max(0.0, glm::dot(N, L)));  // E24, C = 1, no specular
-    CHECK(record(world, "vertex", v)["light"]["I"][0].get<double>() == doctest::Approx(I[v]).epsilon(1e-12));
+    CHECK(record(world, "vertex", v)["light"]["I"][0].get<double>() ==
+          doctest::Approx(I[v]).epsilon(1e-12));
   }
   // Scanline 21 (ys = 21.5): the left edge from corner 0 (8, 6) to corner 2 (24, 42) by E20.
   const json& s = span(l.file("out/09/06-raster.json"), 0, 21);
@@ -468,7 +532,8 @@ TEST_CASE("lessons: 09 Gouraud: E24 at the corners, E20 down the edge, E21 along
   // E21 at pixel (31, 21) between the span's ends.
   const double xa = s["xstart"], xb = s["xend"], xs = 31.5;
   const json& f = fragment(l.file("out/09/08-shade.json")["window_fragments"], 31, 21);
-  CHECK(f["values"]["I"][0].get<double>() == doctest::Approx((Ia * (xb - xs) + Ib * (xs - xa)) / (xb - xa)).epsilon(1e-12));
+  CHECK(f["values"]["I"][0].get<double>() ==
+        doctest::Approx((Ia * (xb - xs) + Ib * (xs - xa)) / (xb - xa)).epsilon(1e-12));
   // The sphere: vertex 198 averages its polygons' unit normals (E23).
   const json spheres = l.file("out/09-spheres/01-world.json");
   const json& v = record(spheres, "vertex", 198);
@@ -479,7 +544,8 @@ TEST_CASE("lessons: 09 Gouraud: E24 at the corners, E20 down the edge, E21 along
   check_vec(v["normal"], glm::normalize(sum), 1e-12);
 }
 
-TEST_CASE("lessons: 10 Phong: E24 at the highlight by hand, and Gouraud's corners have none to give") {
+TEST_CASE(
+    "lessons: 10 Phong: E24 at the highlight by hand, and Gouraud's corners have none to give") {
   const Lesson l = check_readme("10-phong");
   check_questions(l);
   check_exercise(l, "shade");
@@ -488,44 +554,63 @@ TEST_CASE("lessons: 10 Phong: E24 at the highlight by hand, and Gouraud's corner
   const dvec3 eye = v3(scene["camera"]["eye"]), light = v3(scene["lights"][1]["position"]);
   const json& f = fragment(l.file("out/10/08-shade.json")["window_fragments"], 79, 92);
   const dvec3 P = v3(f["values"]["P"]), N = glm::normalize(v3(f["values"]["N"]));
-  const dvec3 L = glm::normalize(light - P), V = glm::normalize(eye - P), R = 2 * glm::dot(N, L) * N - L;  // E24
-  const double spec = m["ks"].get<double>() * std::pow(std::max(0.0, glm::dot(R, V)), m["n"].get<double>());
-  const double A = m["ka"].get<double>() * scene["lights"][0]["intensity"][0].get<double>() + m["kd"].get<double>() * glm::dot(N, L);
-  CHECK(f["reflection"]["lights"][0]["specular"][0].get<double>() == doctest::Approx(spec).epsilon(1e-12));
-  for (int c = 0; c < 3; ++c) CHECK(f["colour"][c].get<double>() == doctest::Approx(m["color"][c].get<double>() * A + spec).epsilon(1e-12));
+  // E24
+  const dvec3 L = glm::normalize(light - P), V = glm::normalize(eye - P),
+              R = 2 * glm::dot(N, L) * N - L;
+  const double spec =
+      m["ks"].get<double>() * std::pow(std::max(0.0, glm::dot(R, V)), m["n"].get<double>());
+  const double A = m["ka"].get<double>() * scene["lights"][0]["intensity"][0].get<double>() +
+                   m["kd"].get<double>() * glm::dot(N, L);
+  CHECK(f["reflection"]["lights"][0]["specular"][0].get<double>() ==
+        doctest::Approx(spec).epsilon(1e-12));
+  for (int c = 0; c < 3; ++c)
+    CHECK(f["colour"][c].get<double>() ==
+          doctest::Approx(m["color"][c].get<double>() * A + spec).epsilon(1e-12));
   // Gouraud: every corner has the same intensity and no highlight, so every pixel has it too.
   const json gw = l.file("out/10-gouraud/01-world.json");
   for (const json& v : gw["records"]) CHECK(v["light"]["S"][0].get<double>() < 1e-15);
   const json& g = fragment(l.file("out/10-gouraud/08-shade.json")["window_fragments"], 79, 92);
-  for (int c = 0; c < 3; ++c) CHECK(g["colour"][c].get<double>() == doctest::Approx(gw["records"][0]["light"]["I"][c].get<double>()).epsilon(1e-12));
+  for (int c = 0; c < 3; ++c)
+    CHECK(g["colour"][c].get<double>() ==
+          doctest::Approx(gw["records"][0]["light"]["I"][c].get<double>()).epsilon(1e-12));
   // The sphere: an interpolated normal is shorter than 1 between vertices, and E22 normalises it.
   const json& sf = fragment(l.file("out/10-sphere/08-shade.json")["window_fragments"], 28, 18);
   const dvec3 Ni = v3(sf["reflection"]["N_interpolated"]);
-  CHECK(sf["reflection"]["N_length"].get<double>() == doctest::Approx(glm::length(Ni)).epsilon(1e-12));
+  CHECK(sf["reflection"]["N_length"].get<double>() ==
+        doctest::Approx(glm::length(Ni)).epsilon(1e-12));
   CHECK(glm::length(Ni) < 0.95);
   check_vec(sf["reflection"]["N"], glm::normalize(Ni), 1e-12);
 }
 
-TEST_CASE("lessons: 11 perspective: E26 and the affine form at one pixel by hand, and depth the same in both") {
+TEST_CASE(
+    "lessons: 11 perspective: E26 and the affine form at one pixel by hand, and depth the same in both") {
   const Lesson l = check_readme("11-perspective");
   check_questions(l);
   check_exercise(l, "");
   const json& pa = span(l.file("out/11p/06-raster.json"), 1, 60);
   const json& aa = span(l.file("out/11/06-raster.json"), 1, 60);
-  const double xs = 80.5, lam = (xs - pa["xstart"].get<double>()) / (pa["xend"].get<double>() - pa["xstart"].get<double>());
+  const double xs = 80.5, lam = (xs - pa["xstart"].get<double>()) /
+                                (pa["xend"].get<double>() - pa["xstart"].get<double>());
   auto lerp = [&](double a, double b) { return a + lam * (b - a); };
   const json& fp = fragment(l.file("out/11p/08-shade.json")["window_fragments"], 80, 60);
   const json& fa = fragment(l.file("out/11/08-shade.json")["window_fragments"], 80, 60);
   const double inv_w = lerp(pa["at_xstart"]["1/w"], pa["at_xend"]["1/w"]);
   for (int k = 0; k < 2; ++k) {
     const double uv_w = lerp(pa["at_xstart"]["uv/w"][k], pa["at_xend"]["uv/w"][k]);
-    CHECK(fp["uv"][k].get<double>() == doctest::Approx(uv_w / inv_w).epsilon(1e-12));                                 // E26
-    CHECK(fa["uv"][k].get<double>() == doctest::Approx(lerp(aa["at_xstart"]["uv"][k], aa["at_xend"]["uv"][k])).epsilon(1e-12));  // E21
+    // E26
+    CHECK(fp["uv"][k].get<double>() == doctest::Approx(uv_w / inv_w).epsilon(1e-12));
+    // E21
+    CHECK(fa["uv"][k].get<double>() ==
+          doctest::Approx(lerp(aa["at_xstart"]["uv"][k], aa["at_xend"]["uv"][k])).epsilon(1e-12));
     // At the span's left end, on the diagonal, the true value is under half the affine one.
-    CHECK(pa["at_xstart"]["uv/w"][k].get<double>() / pa["at_xstart"]["1/w"].get<double>() < 0.5 * aa["at_xstart"]["uv"][k].get<double>());
+    CHECK(pa["at_xstart"]["uv/w"][k].get<double>() / pa["at_xstart"]["1/w"].get<double>() <
+          0.5 * aa["at_xstart"]["uv"][k].get<double>());
   }
   // The two land in different squares of the 8 x 8 board, of different colours.
-  auto square = [](const json& uv) { return (int(std::floor(8 * uv[0].get<double>())) + int(std::floor(8 * uv[1].get<double>()))) % 2; };
+  auto square = [](const json& uv) {
+    return (int(std::floor(8 * uv[0].get<double>())) + int(std::floor(8 * uv[1].get<double>()))) %
+           2;
+  };
   CHECK(square(fp["uv"]) != square(fa["uv"]));
   // E18: depth is interpolated linearly either way, so it is the same number in both traces.
   const json da = record(l.file("out/11/07-depth.json"), "polygon", 1)["window_fragments"];
@@ -553,13 +638,18 @@ TEST_CASE("lessons: gallery, texture swim: the reference build's numbers") {
   check_readme("gallery", true, kGalleryParts[2], 7);
 }
 
-TEST_CASE("lessons: the gallery shows its pictures, its parts cover every reference trace, the index links every lesson") {
-  const lm::Readme r = lm::parse_readme((kSource / "lessons/gallery/README.md").string(), "lessons/gallery/README.md");
+TEST_CASE(
+    "lessons: the gallery shows its pictures, its parts cover every reference trace, the index links every lesson") {
+  const lm::Readme r = lm::parse_readme((kSource / "lessons/gallery/README.md").string(),
+                                        "lessons/gallery/README.md");
   for (const lm::Command& c : r.commands) {
     if (c.binary != "build/pipetrace") continue;
     bool covered = false;
-    for (const auto& part : kGalleryParts) covered = covered || std::find(part.begin(), part.end(), lm::output_of(c)) != part.end();
-    CHECK_MESSAGE(covered, "lessons/gallery/README.md:" << c.line << ": no gallery test case runs the command writing " << lm::output_of(c));
+    for (const auto& part : kGalleryParts)
+      covered = covered || std::find(part.begin(), part.end(), lm::output_of(c)) != part.end();
+    CHECK_MESSAGE(covered, "lessons/gallery/README.md:"
+                               << c.line << ": no gallery test case runs the command writing "
+                               << lm::output_of(c));
   }
   const std::string text = read_text(kSource / "lessons/gallery/README.md");
   int pictures = 0;
@@ -567,12 +657,15 @@ TEST_CASE("lessons: the gallery shows its pictures, its parts cover every refere
     const std::string target = text.substr(at + 2, text.find(')', at) - at - 2);
     if (target.size() > 4 && target.substr(target.size() - 4) == ".png") {
       ++pictures;
-      CHECK_MESSAGE(fs::is_regular_file(kSource / "lessons/gallery" / target), "lessons/gallery/README.md shows " << target << ", which is missing");
+      CHECK_MESSAGE(fs::is_regular_file(kSource / "lessons/gallery" / target),
+                    "lessons/gallery/README.md shows " << target << ", which is missing");
     }
   }
   CHECK(pictures == 14);  // seven mistakes, wrong and right
   const std::string index = read_text(kSource / "lessons/README.md");
-  for (const char* lesson : {"01-pipeline", "02-camera", "03-normals", "04-culling", "05-clipping", "06-screen", "07-raster",
-                             "08-zbuffer", "09-gouraud", "10-phong", "11-perspective", "12-animation", "13-accuracy", "gallery"})
-    CHECK_MESSAGE(index.find("(" + std::string(lesson) + "/") != std::string::npos, "lessons/README.md does not link " << std::string(lesson));
+  for (const char* lesson : {"01-pipeline", "02-camera", "03-normals", "04-culling", "05-clipping",
+                             "06-screen", "07-raster", "08-zbuffer", "09-gouraud", "10-phong",
+                             "11-perspective", "12-animation", "13-accuracy", "gallery"})
+    CHECK_MESSAGE(index.find("(" + std::string(lesson) + "/") != std::string::npos,
+                  "lessons/README.md does not link " << std::string(lesson));
 }

@@ -23,7 +23,8 @@ const bool kNotBuilt = kLlvmpipe.empty();
 double inner_radius(const pt::TriMesh& m) {
   double r = 1;
   for (size_t t = 0; t < m.triangles(); ++t) {
-    const glm::dvec3 a = m.vertices[m.corners[3 * t]], b = m.vertices[m.corners[3 * t + 1]], c = m.vertices[m.corners[3 * t + 2]];
+    const glm::dvec3 a = m.vertices[m.corners[3 * t]], b = m.vertices[m.corners[3 * t + 1]],
+                     c = m.vertices[m.corners[3 * t + 2]];
     r = std::min(r, std::abs(glm::dot(glm::normalize(glm::cross(b - a, c - a)), a)));
   }
   return r;
@@ -36,7 +37,8 @@ double disc_pixels(double rho, int size) { return std::tan(std::asin(rho / 3)) /
 
 }  // namespace
 
-TEST_CASE("bench llvmpipe: the comparator covers the sphere's disc, as pipetrace does" * doctest::skip(kNotBuilt)) {
+TEST_CASE("bench llvmpipe: the comparator covers the sphere's disc, as pipetrace does" *
+          doctest::skip(kNotBuilt)) {
   Scratch s("bench-llvmpipe");
   const Run r = run_binary(kLlvmpipe, "--frequency 7 --cull on --size 256 --runs 1", s);
   REQUIRE_MESSAGE(r.code == 0, r.err);
@@ -51,7 +53,8 @@ TEST_CASE("bench llvmpipe: the comparator covers the sphere's disc, as pipetrace
   // outline lies between that disc and the one of its inner sphere (the nearest face plane,
   // from the mesh). A disc of radius R holds between pi (R - sqrt(2)/2)^2 and pi (R + sqrt(2)/2)^2
   // pixel centres (each pixel's square lies within sqrt(2)/2 of its centre).
-  const double outer = disc_pixels(1, 256), inner = disc_pixels(inner_radius(pt::icosphere(1, 7)), 256);
+  const double outer = disc_pixels(1, 256),
+               inner = disc_pixels(inner_radius(pt::icosphere(1, 7)), 256);
   CHECK(outer == doctest::Approx(90.51).epsilon(1e-4));
   CAPTURE(inner);
   CHECK(llvm >= M_PI * std::pow(inner - M_SQRT1_2, 2));
@@ -67,16 +70,20 @@ TEST_CASE("bench llvmpipe: the comparator covers the sphere's disc, as pipetrace
   CHECK(pt::coverage_agrees(ours, llvm));
 }
 
-TEST_CASE("bench llvmpipe: a bad command line is refused with exit code 2 and the usage" * doctest::skip(kNotBuilt)) {
+TEST_CASE("bench llvmpipe: a bad command line is refused with exit code 2 and the usage" *
+          doctest::skip(kNotBuilt)) {
   Scratch s("bench-llvmpipe-bad");
-  for (const char* args : {"--frequency 0 --cull on --size 256 --runs 1", "--frequency 7 --cull maybe --size 256 --runs 1",
-                           "--frequency 7 --cull on --size 256", "--frequency 7 --cull on --size 256 --runs 1 --size 64",
-                           "--frequency 7 --cull on --size 8 --runs 1 "}) {
+  for (const char* args :
+       {"--frequency 0 --cull on --size 256 --runs 1",
+        "--frequency 7 --cull maybe --size 256 --runs 1", "--frequency 7 --cull on --size 256",
+        "--frequency 7 --cull on --size 256 --runs 1 --size 64",
+        "--frequency 7 --cull on --size 8 --runs 1 "}) {
     CAPTURE(args);
     const Run r = run_binary(kLlvmpipe, args, s);
     CHECK(r.code == 2);
     CHECK(r.out.empty());
-    CHECK(r.err.find("usage: pipetrace-llvmpipe --frequency F --cull on|off --size N --runs R") != std::string::npos);
+    CHECK(r.err.find("usage: pipetrace-llvmpipe --frequency F --cull on|off --size N --runs R") !=
+          std::string::npos);
   }
   const Run r = run_binary(kLlvmpipe, "--frequency 7 --cull maybe --size 256 --runs 1", s);
   CHECK(r.err.find("--cull: \"maybe\" is not on or off") != std::string::npos);

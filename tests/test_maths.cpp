@@ -8,9 +8,9 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "pipeline/stages.h"
-#include "scene/transforms.h"
 #include "plan/plan.h"
 #include "scene/load.h"
+#include "scene/transforms.h"
 
 using namespace pt;
 
@@ -19,7 +19,8 @@ namespace {
 constexpr double kEps = 1e-12;
 
 // A 3x3 matrix written row by row, as the lecture writes it (GLM stores columns).
-dmat3 rows3(double a, double b, double c, double d, double e, double f, double g, double h, double i) {
+dmat3 rows3(double a, double b, double c, double d, double e, double f, double g, double h,
+            double i) {
   dmat3 m;
   m[0][0] = a, m[1][0] = b, m[2][0] = c;
   m[0][1] = d, m[1][1] = e, m[2][1] = f;
@@ -79,7 +80,8 @@ TEST_CASE("E10 E14: ze = D gives zs = 0 and the lecture's xs ys w") {
 
 TEST_CASE("E10 E14: ze = F gives zs = 1 and the lecture's xs ys w") {
   const dmat4 P = perspective(camera(2, 10, 0.5), 2.0);
-  // (3, -1, 10): x = 3/2 = 1.5, y = -1, z = 5/16*10 - 5/8 = 50/16 - 10/16 = 2.5, w = 0.5*10/2 = 2.5.
+  // (3, -1, 10): x = 3/2 = 1.5, y = -1, z = 5/16*10 - 5/8 = 50/16 - 10/16 = 2.5, w = 0.5*10/2
+  // = 2.5.
   const dvec4 c = P * dvec4(3, -1, 10, 1);
   CHECK(c.x == doctest::Approx(1.5));
   CHECK(c.y == doctest::Approx(-1.0));
@@ -104,20 +106,27 @@ TEST_CASE("E14: zs between the planes is F(1 - D/ze)/(F - D)") {
 }
 
 TEST_CASE("E10: every entry of the matrix is the lecture's, row by row") {
-  // D = 1, F = 5, h = 2, a = 0.5: rows [2,0,0,0], [0,1,0,0], [0,0,hF/(D(F-D)) = 2.5, -hF/(F-D) = -2.5],
-  // [0,0,h/D = 2,0].
+  // D = 1, F = 5, h = 2, a = 0.5: rows [2,0,0,0], [0,1,0,0], [0,0,hF/(D(F-D)) = 2.5, -hF/(F-D) =
+  // -2.5], [0,0,h/D = 2,0].
   const dmat4 P = perspective(camera(1, 5, 2), 0.5);
   dmat4 want(0.0);
   want[0][0] = 2, want[1][1] = 1, want[2][2] = 2.5, want[3][2] = -2.5, want[2][3] = 2;
   check_mat4(P, want);
 }
 
-TEST_CASE("E10 equals (h/D) times GLM's perspectiveLH_ZO with tan(fovy/2) = h/D, in all 16 entries") {
-  // GLM: [0][0] = 1/(a tan) = D/(a h), [1][1] = D/h, [2][2] = F/(F-D), [3][2] = -FD/(F-D), [2][3] = 1.
-  // Times h/D: 1/a, 1, hF/(D(F-D)), -hF/(F-D), h/D: exactly E10. So P_E10 = (h/D) P_GLM.
-  struct Case { double D, F, h, a; };
-  for (Case k : {Case{1, 100, 1, 1}, Case{2, 10, 0.5, 4.0 / 3.0}, Case{0.5, 20, 0.75, 1.6}, Case{3, 7, 4, 0.7}}) {
-    CAPTURE(k.D); CAPTURE(k.F); CAPTURE(k.h); CAPTURE(k.a);
+TEST_CASE(
+    "E10 equals (h/D) times GLM's perspectiveLH_ZO with tan(fovy/2) = h/D, in all 16 entries") {
+  // GLM: [0][0] = 1/(a tan) = D/(a h), [1][1] = D/h, [2][2] = F/(F-D), [3][2] = -FD/(F-D), [2][3]
+  // = 1. Times h/D: 1/a, 1, hF/(D(F-D)), -hF/(F-D), h/D: exactly E10. So P_E10 = (h/D) P_GLM.
+  struct Case {
+    double D, F, h, a;
+  };
+  for (Case k : {Case{1, 100, 1, 1}, Case{2, 10, 0.5, 4.0 / 3.0}, Case{0.5, 20, 0.75, 1.6},
+                 Case{3, 7, 4, 0.7}}) {
+    CAPTURE(k.D);
+    CAPTURE(k.F);
+    CAPTURE(k.h);
+    CAPTURE(k.a);
     const double fovy = 2 * std::atan(k.h / k.D);
     const dmat4 G = glm::perspectiveLH_ZO(fovy, k.a, k.D, k.F);
     const dmat4 P = perspective(camera(k.D, k.F, k.h), k.a);
@@ -130,12 +139,16 @@ TEST_CASE("E10 and GLM's perspectiveLH_ZO give the same xs ys zs after the divid
   const dmat4 G = glm::perspectiveLH_ZO(2 * std::atan(h / D), a, D, F);
   const dmat4 P = perspective(camera(D, F, h), a);
   for (dvec3 p : {dvec3(1, 0.5, 2), dvec3(-3, 2, 10), dvec3(0.3, -0.7, 3.3), dvec3(5, 5, 7.5)}) {
-    CAPTURE(p.x); CAPTURE(p.y); CAPTURE(p.z);
+    CAPTURE(p.x);
+    CAPTURE(p.y);
+    CAPTURE(p.z);
     const dvec4 c = P * dvec4(p, 1), g = G * dvec4(p, 1);
     CHECK(c.w == doctest::Approx(h / D * g.w));  // w differs by the factor h/D
     check_vec(dvec3(c) / c.w, dvec3(g) / g.w, 1e-12);
     // and E14 by hand: xs = D xe/(a h ze), ys = D ye/(h ze), zs = F(1 - D/ze)/(F - D)
-    check_vec(dvec3(c) / c.w, dvec3(D * p.x / (a * h * p.z), D * p.y / (h * p.z), F * (1 - D / p.z) / (F - D)), 1e-12);
+    check_vec(dvec3(c) / c.w,
+              dvec3(D * p.x / (a * h * p.z), D * p.y / (h * p.z), F * (1 - D / p.z) / (F - D)),
+              1e-12);
   }
 }
 
@@ -169,8 +182,8 @@ TEST_CASE("E14 E15: screen_stage divides by w and maps to pixel coordinates, row
 
 TEST_CASE("E8: inverse_by_cross_products equals glm::inverse, including a mirror") {
   std::vector<dmat3> ms = {
-      rows3(2, 1, 0, 0, 3, 1, 1, 0, 4),                  // det = 2*12 - 1*(-1) = 25
-      rows3(-2, 1, 0, 1, 1, 0, 0, 0.5, 3),               // det = -2*3 - 1*3 = -9: a mirror
+      rows3(2, 1, 0, 0, 3, 1, 1, 0, 4),     // det = 2*12 - 1*(-1) = 25
+      rows3(-2, 1, 0, 1, 1, 0, 0, 0.5, 3),  // det = -2*3 - 1*3 = -9: a mirror
       dmat3(scaling({-1, 1, 1}) * rotation('y', 30) * scaling({1, 2, 3})),  // det = -6
       dmat3(rotation('x', 17) * rotation('z', -71) * scaling({0.5, 4, 1.5})),
   };
@@ -205,7 +218,7 @@ TEST_CASE("E7: normal_matrix equals transpose(inverse(M3)) and ignores translati
 
 TEST_CASE("E7: a transformed normal stays perpendicular to a transformed tangent") {
   dmat4 m = rotation('z', 30) * scaling({1, 4, 1});
-  m[2][0] = 0.5;  // and a shear
+  m[2][0] = 0.5;                          // and a shear
   const dvec3 n(1, -1, 0.5), t(1, 1, 0);  // n.t = 1 - 1 + 0 = 0
   REQUIRE(glm::dot(n, t) == 0.0);
   const dvec3 n2 = normal_matrix(m) * n, t2 = dmat3(m) * t;
@@ -245,8 +258,8 @@ TEST_CASE("E4: a quarter turn about x maps y to z") {
 }
 
 TEST_CASE("E4: rotation matrices at 30 degrees have the lecture's rows") {
-  const double c = std::sqrt(3.0) / 2, s = 0.5;  // cos 30, sin 30
-  dmat4 rx(1.0), ry(1.0), rz(1.0);              // [col][row]
+  const double c = std::sqrt(3.0) / 2, s = 0.5;             // cos 30, sin 30
+  dmat4 rx(1.0), ry(1.0), rz(1.0);                          // [col][row]
   rx[1][1] = c, rx[2][1] = -s, rx[1][2] = s, rx[2][2] = c;  // rows [0,c,-s], [0,s,c]
   ry[0][0] = c, ry[2][0] = s, ry[0][2] = -s, ry[2][2] = c;  // rows [c,0,s], [-s,0,c]
   rz[0][0] = c, rz[1][0] = -s, rz[0][1] = s, rz[1][1] = c;  // rows [c,-s,0], [s,c,0]
@@ -260,8 +273,10 @@ TEST_CASE("E4: rotation matrices equal GLM's rotate") {
   const dvec3 dirs[] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
   for (int a = 0; a < 3; ++a)
     for (double deg : {30.0, -45.0, 123.0, 200.0}) {
-      CAPTURE(axes[a]); CAPTURE(deg);
-      check_mat4(rotation(axes[a], deg), glm::rotate(dmat4(1.0), glm::radians(deg), dirs[a]), 1e-14);
+      CAPTURE(axes[a]);
+      CAPTURE(deg);
+      check_mat4(rotation(axes[a], deg), glm::rotate(dmat4(1.0), glm::radians(deg), dirs[a]),
+                 1e-14);
     }
 }
 
@@ -307,7 +322,8 @@ TEST_CASE("E5: a child's world matrix is parent_world * local") {
   check_vec(out.positions[3], {10, 1, 0});  // child's vertex 0
   check_vec(out.positions[4], {9, 0, 0});   // child's (0,1,0): Rz -> (-1,0,0), T -> (9,0,0)
   check_vec(out.positions[6], {10, 2, 0});  // grandchild's vertex 0
-  check_vec(out.positions[8], {10, 0, 2});  // grandchild's (0,0,1): S -> (0,0,2), Rz keeps, T -> (10,0,2)
+  // grandchild's (0,0,1): S -> (0,0,2), Rz keeps, T -> (10,0,2)
+  check_vec(out.positions[8], {10, 0, 2});
 }
 
 TEST_CASE("E5: a mirrored object gets orientation -1 in world_stage") {
@@ -339,7 +355,8 @@ TEST_CASE("E6: the target lands on the +z axis at its distance, up maps to +y") 
   check_vec(apply(f.matrix, cam.eye + f.U), {1, 0, 0});
 }
 
-TEST_CASE("E6: an up vector not perpendicular to the view still maps into the +y half of the image") {
+TEST_CASE(
+    "E6: an up vector not perpendicular to the view still maps into the +y half of the image") {
   // C = 0, target (0,3,4): N = (0,0.6,0.8). up = (0,1,0): U = up x N = (0.8,0,0) -> (1,0,0).
   // V = N x U = (0.6*0 - 0.8*0, 0.8*1 - 0*0, 0*0 - 0.6*1) = (0, 0.8, -0.6).
   // up in eye space = (U.up, V.up, N.up) = (0, 0.8, 0.6).
@@ -364,7 +381,8 @@ TEST_CASE("E6: the matrix rows are U, V, N and -C.U, -C.V, -C.N") {
   const dvec3 V = glm::cross(N, U);
   dmat4 want(1.0);
   for (int k = 0; k < 3; ++k) want[k][0] = U[k], want[k][1] = V[k], want[k][2] = N[k];
-  want[3][0] = -glm::dot(cam.eye, U), want[3][1] = -glm::dot(cam.eye, V), want[3][2] = -glm::dot(cam.eye, N);
+  want[3][0] = -glm::dot(cam.eye, U), want[3][1] = -glm::dot(cam.eye, V),
+  want[3][2] = -glm::dot(cam.eye, N);
   check_mat4(f.matrix, want, 1e-12);
   CHECK(glm::dot(f.U, f.V) == doctest::Approx(0.0));
   CHECK(glm::length(f.V) == doctest::Approx(1.0));

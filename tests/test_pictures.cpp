@@ -14,13 +14,13 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_helpers.h"
-#include "images.h"
 #include "grade/gen.h"
-#include "run/pipeline.h"
-#include "report/trace_folder.h"
+#include "images.h"
 #include "plan/plan.h"
-#include "scene/load.h"
 #include "report/pictures.h"
+#include "report/trace_folder.h"
+#include "run/pipeline.h"
+#include "scene/load.h"
 
 using nlohmann::json;
 using pt::dvec2;
@@ -39,7 +39,8 @@ struct Traced {
   pt::RunResult run;
 };
 
-Traced trace_with_pictures(const std::string& scene_file, const std::string& dir, pt::TraceFilter filter = {}) {
+Traced trace_with_pictures(const std::string& scene_file, const std::string& dir,
+                           pt::TraceFilter filter = {}) {
   Traced t{pt::load_scene(scene_file), {}, filter, {}};
   t.plan = pt::make_plan(t.scene);
   fs::create_directories(dir);
@@ -77,7 +78,9 @@ Picture read_picture(const std::string& path) {
   return p;
 }
 
-std::string show(Rgb c) { return std::to_string(c.r) + "," + std::to_string(c.g) + "," + std::to_string(c.b); }
+std::string show(Rgb c) {
+  return std::to_string(c.r) + "," + std::to_string(c.g) + "," + std::to_string(c.b);
+}
 
 // E10, E14, E15 by hand: x_c = x / a, y_c = y, w = (h / D) z; pixel x = (x_c / w + 1) W / 2,
 // y = (1 - y_c / w) H / 2.
@@ -122,7 +125,8 @@ TEST_CASE("pictures: the frustum's edges, the view plane and the far plane are d
   }
 }
 
-TEST_CASE("pictures: a culled polygon's outline carries the culled colour, a kept one the kept colour") {
+TEST_CASE(
+    "pictures: a culled polygon's outline carries the culled colour, a kept one the kept colour") {
   Scratch s("pictures-cull");
   const Traced t = trace_with_pictures(kLesson1, s / "out");
   const Picture p = read_picture(s / "out/03-cull/cull.png");
@@ -130,7 +134,8 @@ TEST_CASE("pictures: a culled polygon's outline carries the culled colour, a kep
   // The verdicts from 03-cull.json, the corners from 02-eye.json, the topology from the scene.
   const json cull = read_json(s / "out/03-cull.json"), eye = read_json(s / "out/02-eye.json");
   const pt::Topology& topo = t.run.stages.world.topology;
-  for (size_t v = 0; v < eye["records"].size(); ++v) REQUIRE(eye["records"][v]["vertex"] == v);  // one record per vertex, in order
+  // one record per vertex, in order
+  for (size_t v = 0; v < eye["records"].size(); ++v) REQUIRE(eye["records"][v]["vertex"] == v);
   int culled = 0;
   for (const auto& rec : cull["records"]) {
     const uint32_t id = rec["polygon"];
@@ -143,11 +148,15 @@ TEST_CASE("pictures: a culled polygon's outline carries the culled colour, a kep
     for (size_t k = 0; k < n; ++k) {
       const json& e0 = eye["records"][corners[k]]["eye"];
       const json& e1 = eye["records"][corners[(k + 1) % n]]["eye"];
-      if (e0[2].get<double>() <= 0.5 || e1[2].get<double>() <= 0.5) continue;  // near or behind the eye: cut there
-      const dvec2 a = pixel_of(t.scene, e0[0], e0[1], e0[2]), b = pixel_of(t.scene, e1[0], e1[1], e1[2]);
+      // near or behind the eye: cut there
+      if (e0[2].get<double>() <= 0.5 || e1[2].get<double>() <= 0.5) continue;
+      const dvec2 a = pixel_of(t.scene, e0[0], e0[1], e0[2]),
+                  b = pixel_of(t.scene, e1[0], e1[1], e1[2]);
       for (double u = 0.05; u < 1; u += 0.05) {
         const dvec2 q = a + u * (b - a);
-        if (q.x < -t.scene.width / 4.0 || q.x > 1.25 * t.scene.width || q.y < -t.scene.height / 4.0 || q.y > 1.25 * t.scene.height) continue;
+        if (q.x < -t.scene.width / 4.0 || q.x > 1.25 * t.scene.width ||
+            q.y < -t.scene.height / 4.0 || q.y > 1.25 * t.scene.height)
+          continue;
         ++samples;
         hits += p.near(map(q.x, q.y), want, 2);
       }
@@ -185,7 +194,9 @@ TEST_CASE("pictures: each span bar starts and ends at the pixel columns of its x
     CHECK_FALSE(p.at(ca - 1, row - 2) == colour);
     CHECK_FALSE(p.at(cb + 2, row - 2) == colour);
     // Along the bar, just right of the first covered pixel's centre dot.
-    if (span["last"] > span["first"]) CHECK(p.at(int(std::floor(map.ox + m * (span["first"].get<double>() + 0.5))) + 2, row) == colour);
+    if (span["last"] > span["first"])
+      CHECK(p.at(int(std::floor(map.ox + m * (span["first"].get<double>() + 0.5))) + 2, row) ==
+            colour);
   }
 }
 
@@ -211,7 +222,8 @@ TEST_CASE("pictures: the raster picture's filled cells are the covered pixels") 
   const int W = t.scene.width, H = t.scene.height;
   std::vector<int> last(size_t(W) * H, -1);
   for (const auto& span : raster["records"])
-    for (int i = span["first"]; i <= span["last"].get<int>(); ++i) last[size_t(span["scanline"].get<int>()) * W + i] = int(place.at(span["polygon"]));
+    for (int i = span["first"]; i <= span["last"].get<int>(); ++i)
+      last[size_t(span["scanline"].get<int>()) * W + i] = int(place.at(span["polygon"]));
   int wrong = 0, covered = 0;
   for (int j = 0; j < H; ++j)
     for (int i = 0; i < W; ++i) {
@@ -221,14 +233,16 @@ TEST_CASE("pictures: the raster picture's filled cells are the covered pixels") 
       const Rgb got = cell_colour(p, map, i, j, want);
       if (!(got == want)) {
         ++wrong;
-        if (wrong <= 5) MESSAGE("pixel " << i << "," << j << ": " << show(got) << ", expected " << show(want));
+        if (wrong <= 5)
+          MESSAGE("pixel " << i << "," << j << ": " << show(got) << ", expected " << show(want));
       }
     }
   CHECK(covered > 500);
   CHECK(wrong == 0);
 }
 
-TEST_CASE("pictures: the depth picture colours each pixel by its owner and marks the fragments that lost") {
+TEST_CASE(
+    "pictures: the depth picture colours each pixel by its owner and marks the fragments that lost") {
   Scratch s("pictures-depth");
   const Traced t = trace_with_pictures(kLesson1, s / "out");
   const Picture p = read_picture(s / "out/07-depth/depth-test.png");
@@ -246,16 +260,20 @@ TEST_CASE("pictures: the depth picture colours each pixel by its owner and marks
   int wrong = 0, marked = 0;
   for (size_t q = 0; q < d.owner.size(); ++q) {
     const int i = int(q % W), j = int(q / W);
-    const Rgb want = d.owner[q] < 0 ? pt::kWhite : pt::tint(pt::polygon_colour(r.spans[size_t(d.owner[q])].polygon), 75);
+    const Rgb want = d.owner[q] < 0
+                         ? pt::kWhite
+                         : pt::tint(pt::polygon_colour(r.spans[size_t(d.owner[q])].polygon), 75);
     // Spots at the middles of the cell's sides: the marks run corner to corner.
     const double m = map.sx;
     bool ok = false;
-    for (dvec2 o : {dvec2(m / 2, 2), dvec2(2, m / 2), dvec2(m - 3, m / 2), dvec2(m / 2, m - 3)}) ok |= p.at(map(i, j) + o) == want;
+    for (dvec2 o : {dvec2(m / 2, 2), dvec2(2, m / 2), dvec2(m - 3, m / 2), dvec2(m / 2, m - 3)})
+      ok |= p.at(map(i, j) + o) == want;
     wrong += !ok;
     if (rejected[q]) {
       ++marked;
       // "\" from corner to corner: two spots on it, one of which a polygon's id label may cover.
-      CHECK_MESSAGE((p.near(map(i + 0.2, j + 0.2), pt::okabe_ito::black) || p.near(map(i + 0.8, j + 0.8), pt::okabe_ito::black)),
+      CHECK_MESSAGE((p.near(map(i + 0.2, j + 0.2), pt::okabe_ito::black) ||
+                     p.near(map(i + 0.8, j + 0.8), pt::okabe_ito::black)),
                     "pixel " << i << "," << j);
     }
   }
@@ -266,8 +284,10 @@ TEST_CASE("pictures: the depth picture colours each pixel by its owner and marks
 TEST_CASE("pictures: the clip pictures mark every vertex the clipper made") {
   Scratch s("pictures-clip");
   const Traced t = trace_with_pictures(kLesson1, s / "out");
-  const Picture screen = read_picture(s / "out/04-clip/clip.png"), top = read_picture(s / "out/04-clip/top.png");
-  const pt::Mapping smap = pt::screen_mapping(t.scene), tmap = pt::eye_mapping(t.scene, t.run.stages, t.filter, pt::EyeAxis::Top);
+  const Picture screen = read_picture(s / "out/04-clip/clip.png"),
+                top = read_picture(s / "out/04-clip/top.png");
+  const pt::Mapping smap = pt::screen_mapping(t.scene),
+                    tmap = pt::eye_mapping(t.scene, t.run.stages, t.filter, pt::EyeAxis::Top);
   const json clip = read_json(s / "out/04-clip.json");
   int made = 0;
   for (const auto& rec : clip["records"]) {
@@ -280,7 +300,8 @@ TEST_CASE("pictures: the clip pictures mark every vertex the clipper made") {
       CAPTURE(v.dump());
       // E14, E15 by hand, and the hollow square around the vertex (half side 4 pixels).
       const double w = v[3];
-      const dvec2 px = {(v[0].get<double>() / w + 1) / 2 * t.scene.width, (1 - v[1].get<double>() / w) / 2 * t.scene.height};
+      const dvec2 px = {(v[0].get<double>() / w + 1) / 2 * t.scene.width,
+                        (1 - v[1].get<double>() / w) / 2 * t.scene.height};
       const dvec2 c = smap(px.x, px.y);
       CHECK(screen.near(c + dvec2(-4, 0), pt::okabe_ito::black, 0));
       CHECK(screen.near(c + dvec2(4, 0), pt::okabe_ito::black, 0));
@@ -293,28 +314,33 @@ TEST_CASE("pictures: the clip pictures mark every vertex the clipper made") {
   CHECK(made == 4);  // the floor, cut by the near, left and right planes into a quadrilateral
 }
 
-TEST_CASE("pictures: the shade picture's Gouraud terms add up to the frame, and ambient is ka I_amb") {
+TEST_CASE(
+    "pictures: the shade picture's Gouraud terms add up to the frame, and ambient is ka I_amb") {
   Scratch s("pictures-shade");
   const Traced t = trace_with_pictures(kLessons + "09-gouraud/scene.json", s / "out");
   const Picture p = read_picture(s / "out/08-shade/terms.png");
   pt::Mapping panel[4];
-  for (int k = 0; k < 4; ++k) panel[k] = pt::shade_mapping(t.scene, t.plan, t.run.stages, t.filter, k);
+  for (int k = 0; k < 4; ++k)
+    panel[k] = pt::shade_mapping(t.scene, t.plan, t.run.stages, t.filter, k);
   const pt::DepthOut& d = t.run.stages.depth;
   const int W = t.scene.width;
   int checked = 0, wrong = 0;
   for (size_t q = 0; q < d.owner.size(); q += 7) {
     if (d.owner[q] < 0) continue;
-    const uint32_t id = t.run.stages.screen.ids[t.run.stages.raster.spans[size_t(d.owner[q])].polygon];
+    const uint32_t id =
+        t.run.stages.screen.ids[t.run.stages.raster.spans[size_t(d.owner[q])].polygon];
     const pt::Object& obj = t.scene.objects[t.run.stages.world.topology.object[id]];
     const int i = int(q % W), j = int(q / W);
     auto value = [&](int k, int ch) {
       const Rgb c = p.at(panel[k](i + 0.5, j + 0.5));
       return (ch == 0 ? c.r : ch == 1 ? c.g : c.b) / 255.0;
     };
-    CHECK(std::abs(value(0, 0) - obj.material.ka * 0.15) < 1.0 / 255);  // the scene's ambient light is 0.15
+    // the scene's ambient light is 0.15
+    CHECK(std::abs(value(0, 0) - obj.material.ka * 0.15) < 1.0 / 255);
     if (obj.shading != pt::Shading::Gouraud) continue;
     for (int ch = 0; ch < 3; ++ch) {
-      const double sum = obj.material.colour[ch] * (value(0, ch) + value(1, ch)) + value(2, ch);  // E24: I = C A + S
+      // E24: I = C A + S
+      const double sum = obj.material.colour[ch] * (value(0, ch) + value(1, ch)) + value(2, ch);
       if (sum >= 0.99 || value(1, ch) >= 0.99) continue;  // clamped
       ++checked;
       wrong += std::abs(sum - value(3, ch)) > 3.0 / 255;
@@ -339,7 +365,8 @@ TEST_CASE("pictures: --window draws the close-up, with its bars at the window's 
     const int y = span["scanline"];
     if (y < 30 || y >= 34) continue;
     ++bars;
-    const double x = std::max(20.0, span["xstart"].get<double>()) + 0.25;  // a bar point inside the window
+    // a bar point inside the window
+    const double x = std::max(20.0, span["xstart"].get<double>()) + 0.25;
     CHECK(p.near(map(x, span["y"].get<double>()), pt::polygon_colour(0), 1));
   }
   CHECK(bars > 0);
@@ -349,7 +376,8 @@ TEST_CASE("pictures: every picture a stage names exists, and the stage folders h
   Scratch s("pictures-named");
   trace_with_pictures(kLesson1, s / "out");
   std::set<std::string> named;
-  for (const char* stage : {"02-eye", "03-cull", "04-clip", "05-screen", "06-raster", "07-depth", "08-shade"}) {
+  for (const char* stage :
+       {"02-eye", "03-cull", "04-clip", "05-screen", "06-raster", "07-depth", "08-shade"}) {
     const json j = read_json(s / ("out/" + std::string(stage) + ".json"));
     REQUIRE_MESSAGE(j.contains("pictures"), stage);
     for (const auto& pic : j["pictures"]) {
@@ -360,20 +388,25 @@ TEST_CASE("pictures: every picture a stage names exists, and the stage folders h
       named.insert(f);
     }
     if (std::string(stage) == "07-depth") {
-      named.insert(j["final"]["png"].get<std::string>()), named.insert(j["final"]["exr"].get<std::string>());
+      named.insert(j["final"]["png"].get<std::string>()),
+          named.insert(j["final"]["exr"].get<std::string>());
       for (const auto& r : j["records"])
-        if (r.contains("snapshot")) named.insert(r["snapshot"]["png"].get<std::string>()), named.insert(r["snapshot"]["exr"].get<std::string>());
+        if (r.contains("snapshot"))
+          named.insert(r["snapshot"]["png"].get<std::string>()),
+              named.insert(r["snapshot"]["exr"].get<std::string>());
     }
   }
   CHECK_FALSE(read_json(s / "out/01-world.json").contains("pictures"));
   for (const auto& e : fs::recursive_directory_iterator(s.dir / "out"))
-    if (e.is_regular_file() && e.path().parent_path() != s.dir / "out") CHECK_MESSAGE(named.count(fs::relative(e.path(), s.dir / "out").generic_string()), e.path());
+    if (e.is_regular_file() && e.path().parent_path() != s.dir / "out")
+      CHECK_MESSAGE(named.count(fs::relative(e.path(), s.dir / "out").generic_string()), e.path());
   CHECK(named.size() >= 11);
 }
 
 // gen's medium scene of seed 2 puts a polygon's id label beside the title, wholly outside the
 // drawing area: OIIO's render_box aborted the whole process on the label's background box.
-TEST_CASE("pictures: a label whose box falls outside the drawing area is left out, and the picture is still drawn") {
+TEST_CASE(
+    "pictures: a label whose box falls outside the drawing area is left out, and the picture is still drawn") {
   Scratch s("pictures-label-outside");
   const std::string scene = s / "scene.json";
   std::ofstream(scene) << pt::grade::scene_text(2, pt::grade::Difficulty::Medium);
@@ -387,9 +420,13 @@ TEST_CASE("pictures: two traces of the same scene draw the same bytes") {
   Scratch s("pictures-bytes");
   const std::string args = " --window 20,30,30,34";
   REQUIRE(pipetrace("trace " + quote(kLesson1) + " -o " + quote(s / "one") + args, s).code == 0);
-  REQUIRE(pipetrace("trace " + quote(kLessons + "09-gouraud/scene.json") + " -o " + quote(s / "g1"), s).code == 0);
+  REQUIRE(
+      pipetrace("trace " + quote(kLessons + "09-gouraud/scene.json") + " -o " + quote(s / "g1"), s)
+          .code == 0);
   REQUIRE(pipetrace("trace " + quote(kLesson1) + " -o " + quote(s / "two") + args, s).code == 0);
-  REQUIRE(pipetrace("trace " + quote(kLessons + "09-gouraud/scene.json") + " -o " + quote(s / "g2"), s).code == 0);
+  REQUIRE(
+      pipetrace("trace " + quote(kLessons + "09-gouraud/scene.json") + " -o " + quote(s / "g2"), s)
+          .code == 0);
   for (auto [a, b] : {std::pair<std::string, std::string>{"one", "two"}, {"g1", "g2"}}) {
     int pictures = 0;
     for (const auto& e : fs::recursive_directory_iterator(s.dir / a)) {
@@ -409,7 +446,8 @@ TEST_CASE("pictures: --stages cull draws the cull picture and no eye pictures") 
   INFO("stderr: " << r.err);
   REQUIRE(r.code == 0);
   CHECK(fs::is_regular_file(s / "out/03-cull/cull.png"));
-  for (const char* gone : {"02-eye", "04-clip", "05-screen", "06-raster", "07-depth", "08-shade"}) CHECK_FALSE_MESSAGE(fs::exists(s / ("out/" + std::string(gone))), gone);
+  for (const char* gone : {"02-eye", "04-clip", "05-screen", "06-raster", "07-depth", "08-shade"})
+    CHECK_FALSE_MESSAGE(fs::exists(s / ("out/" + std::string(gone))), gone);
   const json cull = read_json(s / "out/03-cull.json");
   REQUIRE(cull["pictures"].size() == 1);
   CHECK(cull["pictures"][0]["file"] == "03-cull/cull.png");
@@ -417,20 +455,27 @@ TEST_CASE("pictures: --stages cull draws the cull picture and no eye pictures") 
 
 TEST_CASE("pictures: --no-pictures draws none, and --polygons narrows what is drawn") {
   Scratch s("pictures-off");
-  REQUIRE(pipetrace("trace " + quote(kLesson1) + " -o " + quote(s / "off") + " --no-pictures", s).code == 0);
+  REQUIRE(pipetrace("trace " + quote(kLesson1) + " -o " + quote(s / "off") + " --no-pictures", s)
+              .code == 0);
   for (const auto& e : fs::recursive_directory_iterator(s.dir / "off"))
-    if (e.path().extension() == ".png") CHECK_MESSAGE((e.path().parent_path() == s.dir / "off" || e.path().parent_path().filename() == "07-depth"), e.path());
+    if (e.path().extension() == ".png")
+      CHECK_MESSAGE((e.path().parent_path() == s.dir / "off" ||
+                     e.path().parent_path().filename() == "07-depth"),
+                    e.path());
   CHECK_FALSE(fs::exists(s / "off/02-eye"));
   CHECK_FALSE(read_json(s / "off/03-cull.json").contains("pictures"));
   CHECK_FALSE(fs::exists(s / "off/07-depth/depth-test.png"));
 
   // Only polygon 1 (a cube face, kept): the cull picture has no culled colour at all.
-  REQUIRE(pipetrace("trace " + quote(kLesson1) + " -o " + quote(s / "one") + " --polygons 1", s).code == 0);
+  REQUIRE(
+      pipetrace("trace " + quote(kLesson1) + " -o " + quote(s / "one") + " --polygons 1", s).code ==
+      0);
   const Picture p = read_picture(s / "one/03-cull/cull.png");
   int culled = 0, kept = 0;
   const int legend = p.h - 140;  // the legend, below the drawing, shows both colours
   for (int y = 0; y < legend; ++y)
-    for (int x = 0; x < p.w; ++x) culled += p.at(x, y) == pt::kCulled, kept += p.at(x, y) == pt::kFront;
+    for (int x = 0; x < p.w; ++x)
+      culled += p.at(x, y) == pt::kCulled, kept += p.at(x, y) == pt::kFront;
   CHECK(culled == 0);
   CHECK(kept > 100);
 }

@@ -14,8 +14,8 @@
 #include <tuple>
 #include <vector>
 
-#include "run/pipeline.h"
 #include "plan/plan.h"
+#include "run/pipeline.h"
 #include "scene/load.h"
 
 using pt::ojson;
@@ -39,7 +39,9 @@ pt::Frame render(const pt::Scene& s, const pt::Plan& p) {
   return pt::run_pipeline(s, p, off).frame;
 }
 
-bool has(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+bool has(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
 
 // The lesson scene with only its cube (objects[1]), optionally with another transform.
 ojson lone_cube(const ojson* transform = nullptr) {
@@ -51,8 +53,12 @@ ojson lone_cube(const ojson* transform = nullptr) {
   return j;
 }
 
-ojson cube_transform(double rx, double ry, double rz, double tx = 0, double ty = -0.2, double tz = 2) {
-  return ojson::array({{{"scale", 0.8}}, {{"rotate_x", rx}}, {{"rotate_y", ry}}, {{"rotate_z", rz}},
+ojson cube_transform(double rx, double ry, double rz, double tx = 0, double ty = -0.2,
+                     double tz = 2) {
+  return ojson::array({{{"scale", 0.8}},
+                       {{"rotate_x", rx}},
+                       {{"rotate_y", ry}},
+                       {{"rotate_z", rz}},
                        {{"translate", {tx, ty, tz}}}});
 }
 
@@ -68,7 +74,8 @@ ojson l_prism() {
     for (auto& p : xy) v.push_back({p[0], p[1], double(z)});
   ojson f = ojson::array();
   // Bottom caps (outward -z: clockwise seen from +z), top caps (outward +z: counter-clockwise).
-  for (const char* s : {"[0,7,4,1]", "[1,4,3,2]", "[7,6,5,4]", "[8,9,12,15]", "[9,10,11,12]", "[15,12,13,14]"})
+  for (const char* s :
+       {"[0,7,4,1]", "[1,4,3,2]", "[7,6,5,4]", "[8,9,12,15]", "[9,10,11,12]", "[15,12,13,14]"})
     f.push_back(ojson::parse(s));
   for (int k = 0; k < 8; ++k) {
     int p = k, q = (k + 1) % 8;
@@ -82,7 +89,9 @@ ojson two_cubes() {
   ojson j = lesson_json()["objects"][1];
   ojson v = ojson::array(), f = ojson::array();
   for (double dx : {-1.5, 1.5})
-    for (const auto& p : j["vertices"]) v.push_back({p[0].get<double>() * 0.5 + dx, p[1].get<double>() * 0.5, p[2].get<double>() * 0.5 + 3});
+    for (const auto& p : j["vertices"])
+      v.push_back(
+          {p[0].get<double>() * 0.5 + dx, p[1].get<double>() * 0.5, p[2].get<double>() * 0.5 + 3});
   for (int c = 0; c < 2; ++c)
     for (const auto& face : j["faces"]) {
       ojson g = ojson::array();
@@ -121,7 +130,8 @@ ojson simple_scene() {
   })");
 }
 
-// A square of half-size s at depth z, centred on x = dx, clockwise as seen from the eye (front-facing).
+// A square of half-size s at depth z, centred on x = dx, clockwise as seen from the eye
+// (front-facing).
 ojson square(const std::string& name, double z, double s, double dx = 0) {
   return {{"name", name},
           {"vertices", {{dx - s, -s, z}, {dx - s, s, z}, {dx + s, s, z}, {dx + s, -s, z}}},
@@ -146,7 +156,8 @@ TEST_CASE("plan: a lone closed convex cube with culling needs no depth test") {
   pt::Plan full = pt::make_plan(s, pt::PlanOptions{true});
   CHECK(full.depth_test);
   CHECK_FALSE(full.reduced(Stage::Depth));
-  // The trace says the stage ran reduced, and what it left out; the other stages did all their work.
+  // The trace says the stage ran reduced, and what it left out; the other stages did all their
+  // work.
   CHECK(p.left_out[int(Stage::Depth)] == "the depth test (E19)");
   const pt::ojson stages = p.to_json()["stages"];
   CHECK(stages[int(Stage::Depth)]["work"] == "reduced");
@@ -193,7 +204,8 @@ TEST_CASE("plan: the depth test comes back when culling cannot solve visibility 
     CHECK(has(p.why[int(Stage::Depth)], "not closed"));
   }
   SUBCASE("the cube with a face twice is not closed") {
-    // Face 0 (0-3-2-1) again: its edges appear twice, so their twins (0->1 first) have two opposites.
+    // Face 0 (0-3-2-1) again: its edges appear twice, so their twins (0->1 first) have two
+    // opposites.
     ojson j = lone_cube();
     j["objects"][0]["faces"].push_back(j["objects"][0]["faces"][0]);
     std::string why;
@@ -234,9 +246,11 @@ TEST_CASE("plan: the depth test comes back when culling cannot solve visibility 
 
 // ---------------------------------------------------------------------------------- (b)
 
-TEST_CASE("plan: the reduced plan draws the lone cube exactly as the full plan, at many rotations") {
-  const double rotations[][3] = {{0, 0, 0},   {0, 30, 0},    {0, 45, 0},  {0, 90, 0},  {20, 30, 0},
-                                 {-35, 60, 10}, {45, 45, 45}, {80, 137, -20}, {10, 200, 75}, {-60, 300, 33}};
+TEST_CASE(
+    "plan: the reduced plan draws the lone cube exactly as the full plan, at many rotations") {
+  const double rotations[][3] = {{0, 0, 0},     {0, 30, 0},    {0, 45, 0},   {0, 90, 0},
+                                 {20, 30, 0},   {-35, 60, 10}, {45, 45, 45}, {80, 137, -20},
+                                 {10, 200, 75}, {-60, 300, 33}};
   size_t most_colours = 0;
   for (const auto& r : rotations) {
     CAPTURE(r[0]);
@@ -279,7 +293,8 @@ TEST_CASE("plan: the reduced plan draws the default lesson scene as the full pla
   CHECK(a.depth == b.depth);
 }
 
-TEST_CASE("plan: the reduced plan keeps E19 for a lone cube whose front face lies on the far plane") {
+TEST_CASE(
+    "plan: the reduced plan keeps E19 for a lone cube whose front face lies on the far plane") {
   // D = 1, F = 2, h = 1: E10 gives z = 2 ze - 2, w = ze, so the face ze = 2 has zs = 1 exactly.
   // E19: "a polygon lying exactly on the far plane is never drawn": the full plan shows only
   // the background, and the reduced plan (no z-buffer: culling solves visibility) must too.
@@ -304,12 +319,14 @@ TEST_CASE("plan: the reduced plan keeps E19 for a lone cube whose front face lie
   CHECK(a.rgb == full.rgb);
 }
 
-TEST_CASE("plan: the equality check can fail: without a depth test two overlapping quads draw wrongly") {
+TEST_CASE(
+    "plan: the equality check can fail: without a depth test two overlapping quads draw wrongly") {
   // One object, two front-facing quads: A (near, z = 3) drawn first, B (far, z = 5) second,
   // overlapping around the image centre. A point light at the eye (intensity 1) and an ambient
   // 0.2 light them differently (E24, kd = 0.8, ks = 0, colour 0.5):
   //   A: centroid (0, 0, 3), N = (0, 0, -1), L = (0, 0, -1), N.L = 1 -> 0.5 (0.2 + 0.8) = 0.5
-  //   B: centroid (1, 0, 5), L = (-1, 0, -5)/sqrt(26), N.L = 5/sqrt(26) -> 0.5 (0.2 + 0.8 * 5/sqrt(26))
+  //   B: centroid (1, 0, 5), L = (-1, 0, -5)/sqrt(26), N.L = 5/sqrt(26) -> 0.5 (0.2 + 0.8 *
+  //   5/sqrt(26))
   ojson j = simple_scene();
   j["lights"] = ojson::parse(R"([{"type": "ambient", "intensity": [0.2, 0.2, 0.2]},
                                   {"type": "point", "position": [0, 0, 0], "intensity": [1, 1, 1]}])");
@@ -372,16 +389,19 @@ TEST_CASE("plan: trivial accept and reject per object (E12)") {
   j["objects"].push_back(square("inside", 5, 1));
   // behind the eye: ze = -5, |x|, |y| <= 0.5: w +- x = -5 +- x < 0 (left, right), likewise
   // bottom, top; near z = (10/9)(-6) < 0; far w - z = (10 + 5)/9 > 0 (not outside far).
-  j["objects"].push_back(ojson::parse(R"({"name": "behind", "vertices": [[-0.5, -0.5, 0], [0, 0.5, 0], [0.5, -0.5, 0]],
+  j["objects"].push_back(
+      ojson::parse(R"({"name": "behind", "vertices": [[-0.5, -0.5, 0], [0, 0.5, 0], [0.5, -0.5, 0]],
                                           "faces": [[0, 1, 2]], "transform": [{"translate": [0, 0, -5]}]})"));
   // beyond F: ze = 20: far w - z = (10 - 20)/9 < 0; every other boundary is positive.
   j["objects"].push_back(square("beyond", 20, 1));
   // straddling near: a tilted rectangle from ze = 0.5 to 3, |x|, |y| <= 0.2: at ze = 0.5 near
   // z = (10/9)(-0.5) < 0 but w +- x = 0.5 -+ 0.2 > 0; at ze = 3 every boundary is positive.
-  j["objects"].push_back(ojson::parse(R"({"name": "near", "vertices": [[-0.2, -0.2, 0.5], [-0.2, 0.2, 0.5], [0.2, 0.2, 3], [0.2, -0.2, 3]],
+  j["objects"].push_back(ojson::parse(
+      R"({"name": "near", "vertices": [[-0.2, -0.2, 0.5], [-0.2, 0.2, 0.5], [0.2, 0.2, 3], [0.2, -0.2, 3]],
                                           "faces": [[0, 1, 2, 3]]})"));
   // straddling left: ze = 5, x from -10 to -2: w + x from -5 to 3.
-  j["objects"].push_back(ojson::parse(R"({"name": "left", "vertices": [[-10, -1, 5], [-10, 1, 5], [-2, 1, 5], [-2, -1, 5]],
+  j["objects"].push_back(ojson::parse(
+      R"({"name": "left", "vertices": [[-10, -1, 5], [-10, 1, 5], [-2, 1, 5], [-2, -1, 5]],
                                           "faces": [[0, 1, 2, 3]]})"));
   pt::Scene s = parse(j);
   pt::Plan p = pt::make_plan(s);
@@ -393,23 +413,27 @@ TEST_CASE("plan: trivial accept and reject per object (E12)") {
 
   CHECK(p.object_clip[1] == pt::ObjectClip::Reject);
   INFO("behind: " << p.object_why[1]);
-  for (const char* plane : {"left", "right", "bottom", "top", "near"}) CHECK(has(p.object_why[1], plane));
+  for (const char* plane : {"left", "right", "bottom", "top", "near"})
+    CHECK(has(p.object_why[1], plane));
   CHECK_FALSE(has(p.object_why[1], "far"));
 
   CHECK(p.object_clip[2] == pt::ObjectClip::Reject);
   INFO("beyond: " << p.object_why[2]);
   CHECK(has(p.object_why[2], "far"));
-  for (const char* plane : {"left", "right", "bottom", "top", "near"}) CHECK_FALSE(has(p.object_why[2], plane));
+  for (const char* plane : {"left", "right", "bottom", "top", "near"})
+    CHECK_FALSE(has(p.object_why[2], plane));
 
   CHECK(p.object_clip[3] == pt::ObjectClip::Clip);
   INFO("near: " << p.object_why[3]);
   CHECK(has(p.object_why[3], "near"));
-  for (const char* plane : {"left", "right", "bottom", "top", "far"}) CHECK_FALSE(has(p.object_why[3], plane));
+  for (const char* plane : {"left", "right", "bottom", "top", "far"})
+    CHECK_FALSE(has(p.object_why[3], plane));
 
   CHECK(p.object_clip[4] == pt::ObjectClip::Clip);
   INFO("left: " << p.object_why[4]);
   CHECK(has(p.object_why[4], "left"));
-  for (const char* plane : {"right", "bottom", "top", "near", "far"}) CHECK_FALSE(has(p.object_why[4], plane));
+  for (const char* plane : {"right", "bottom", "top", "near", "far"})
+    CHECK_FALSE(has(p.object_why[4], plane));
 
   CHECK_FALSE(p.reduced(Stage::Clip));
   // The full plan sends everything through the clipper, and the images agree.
@@ -420,7 +444,8 @@ TEST_CASE("plan: trivial accept and reject per object (E12)") {
   CHECK(a.rgb == render(s, full).rgb);
 }
 
-TEST_CASE("plan: when every object is trivially accepted the clip stage only projects (reduced: no E13), same image") {
+TEST_CASE(
+    "plan: when every object is trivially accepted the clip stage only projects (reduced: no E13), same image") {
   ojson j = simple_scene();
   j["objects"].push_back(square("near square", 5, 1));
   // ze = 7, x from 1 to 2: w - x = 5 > 0; it overlaps the first square on screen
@@ -474,10 +499,12 @@ void check_square_image(const pt::Frame& f, pt::dvec3 inside, pt::dvec3 bg) {
       const pt::dvec3 want = in ? inside : bg;
       const pt::dvec3 got = pixel(f, ii, jj);
       const bool same = got.r == float(want.r) && got.g == float(want.g) && got.b == float(want.b);
-      if (!same && ++wrong <= 5) first_wrong += "(" + std::to_string(ii) + ", " + std::to_string(jj) + ") ";
+      if (!same && ++wrong <= 5)
+        first_wrong += "(" + std::to_string(ii) + ", " + std::to_string(jj) + ") ";
       const float z = f.depth[size_t(jj) * 64 + ii];
       const bool depth_ok = in ? std::abs(z - 8.0 / 9.0) < 1e-6 : z == 1.0f;
-      if (!depth_ok && ++wrong_depth <= 5) first_wrong += "z(" + std::to_string(ii) + ", " + std::to_string(jj) + ") ";
+      if (!depth_ok && ++wrong_depth <= 5)
+        first_wrong += "z(" + std::to_string(ii) + ", " + std::to_string(jj) + ") ";
     }
   INFO("first wrong pixels: " << first_wrong);
   CHECK(wrong == 0);
@@ -535,17 +562,22 @@ TEST_CASE("plan: the same square lit (flat, E24/E25) has the colour worked out b
   CHECK(bg.b == float(0.3));
 }
 
-TEST_CASE("plan: a quad lying exactly on the near plane is drawn the same by the reduced and the full plan") {
+TEST_CASE(
+    "plan: a quad lying exactly on the near plane is drawn the same by the reduced and the full plan") {
   // Found in review: the planner's bounding-box test (one matrix product) and the clipper's
   // per-polygon test (three) round differently, so a tie on the plane must be left to the
   // clipper. The quad sits at ze = D = 1 for cameras moved along the view axis: world z = C + 1.
   for (double c : {-3.0, -1.7, -0.3, 0.1, 2.9, 7.3}) {
     CAPTURE(c);
-    ojson j = {{"pipetrace", 1}, {"image", {{"width", 16}, {"height", 16}}},
-               {"camera", {{"eye", {0.0, 0.0, c}}, {"target", {0.0, 0.0, c + 5}}, {"D", 1}, {"F", 10}, {"h", 1}}},
-               {"shading", "none"},
-               {"objects", {{{"vertices", {{-3, 3, c + 1}, {3, 3, c + 1}, {3, -3, c + 1}, {-3, -3, c + 1}}},
-                             {"faces", {{0, 1, 2, 3}}}}}}};
+    ojson j = {
+        {"pipetrace", 1},
+        {"image", {{"width", 16}, {"height", 16}}},
+        {"camera",
+         {{"eye", {0.0, 0.0, c}}, {"target", {0.0, 0.0, c + 5}}, {"D", 1}, {"F", 10}, {"h", 1}}},
+        {"shading", "none"},
+        {"objects",
+         {{{"vertices", {{-3, 3, c + 1}, {3, 3, c + 1}, {3, -3, c + 1}, {-3, -3, c + 1}}},
+           {"faces", {{0, 1, 2, 3}}}}}}};
     pt::Scene s = parse(j);
     pt::Plan reduced = pt::make_plan(s), full = pt::make_plan(s, pt::PlanOptions{true});
     CHECK(reduced.object_clip[0] != pt::ObjectClip::Reject);
@@ -558,11 +590,15 @@ TEST_CASE("shade: a light exactly at the centroid gives a finite colour (E24)") 
   // A point light exactly at the centroid has no direction L: the model takes L = N, so
   // N.L = 1 and R = N; V = N as well (the eye is straight in front): diffuse 0.5, specular
   // 1 * 1^0 = 1, I = 1.5 (the PNG clamps it, the Frame keeps it).
-  ojson j = {{"pipetrace", 1}, {"image", {{"width", 8}, {"height", 8}}},
-             {"camera", {{"D", 1}, {"F", 10}, {"h", 1}}},
-             {"lights", {{{"type", "point"}, {"position", {0, 0, 2}}}}},
-             {"objects", {{{"vertices", {{-1, 1, 2}, {1, 1, 2}, {1, -1, 2}, {-1, -1, 2}}}, {"faces", {{0, 1, 2, 3}}},
-                           {"material", {{"color", {1, 1, 1}}, {"ka", 0}, {"kd", 0.5}, {"ks", 1}, {"n", 0}}}}}}};
+  ojson j = {
+      {"pipetrace", 1},
+      {"image", {{"width", 8}, {"height", 8}}},
+      {"camera", {{"D", 1}, {"F", 10}, {"h", 1}}},
+      {"lights", {{{"type", "point"}, {"position", {0, 0, 2}}}}},
+      {"objects",
+       {{{"vertices", {{-1, 1, 2}, {1, 1, 2}, {1, -1, 2}, {-1, -1, 2}}},
+         {"faces", {{0, 1, 2, 3}}},
+         {"material", {{"color", {1, 1, 1}}, {"ka", 0}, {"kd", 0.5}, {"ks", 1}, {"n", 0}}}}}}};
   pt::Scene s = parse(j);
   pt::Frame f = render(s, pt::make_plan(s));
   for (float v : f.rgb) CHECK(std::isfinite(v));

@@ -41,7 +41,8 @@ ScreenOut screen_of(const std::vector<std::vector<Pt>>& polys) {
 
 // Runs raster_stage and returns every polygon's pixels; `twice` counts pixels a polygon's own
 // spans cover more than once (one span per row per polygon, so it should stay 0).
-std::vector<PixelSet> raster(int w, int h, const std::vector<std::vector<Pt>>& polys, int* twice = nullptr) {
+std::vector<PixelSet> raster(int w, int h, const std::vector<std::vector<Pt>>& polys,
+                             int* twice = nullptr) {
   const ScreenOut screen = screen_of(polys);
   const RasterOut r = raster_stage(image(w, h), screen, nullptr);
   std::vector<PixelSet> sets(polys.size());
@@ -85,7 +86,8 @@ long g_ties = 0;  // how often a pixel centre fell exactly on an edge's line (E 
 
 bool covers(std::vector<IPt> v, int i, int j) {
   int64_t area2 = 0;
-  for (size_t k = 0; k < v.size(); ++k) area2 += v[k].x * v[(k + 1) % v.size()].y - v[(k + 1) % v.size()].x * v[k].y;
+  for (size_t k = 0; k < v.size(); ++k)
+    area2 += v[k].x * v[(k + 1) % v.size()].y - v[(k + 1) % v.size()].x * v[k].y;
   if (area2 == 0) return false;
   if (area2 < 0) std::reverse(v.begin(), v.end());
   const int64_t px = 256 * int64_t(i) + 128, py = 256 * int64_t(j) + 128;
@@ -139,7 +141,8 @@ TEST_CASE("E17: pixel centres on a left edge are drawn, on a right edge are not"
   const PixelSet got = raster1(8, 8, {{1.5, 0.5}, {5.5, 4.5}, {1.5, 4.5}});
   INFO(show(got));
   CHECK(got == want);
-  CHECK(brute(8, 8, to_sub({{1.5, 0.5}, {5.5, 4.5}, {1.5, 4.5}})) == want);  // the oracle agrees with the hand work
+  // the oracle agrees with the hand work
+  CHECK(brute(8, 8, to_sub({{1.5, 0.5}, {5.5, 4.5}, {1.5, 4.5}})) == want);
 }
 
 TEST_CASE("E17: the pixel set does not depend on the winding on screen") {
@@ -190,14 +193,16 @@ TEST_CASE("E17: a 3x3 square split on its diagonal gives 6 + 3 pixels, none twic
   // Lower triangle L = (0,0),(3,3),(0,3): span [0, j + 1/2): the diagonal is its RIGHT edge,
   // i = j is not drawn: L = {i < j} = 3 pixels.
   int twice = 0;
-  const std::vector<PixelSet> got = raster(3, 3, {{{0, 0}, {3, 0}, {3, 3}}, {{0, 0}, {3, 3}, {0, 3}}}, &twice);
+  const std::vector<PixelSet> got =
+      raster(3, 3, {{{0, 0}, {3, 0}, {3, 3}}, {{0, 0}, {3, 3}, {0, 3}}}, &twice);
   CHECK(twice == 0);
   PixelSet upper, lower;
   for (int j = 0; j < 3; ++j)
     for (int i = 0; i < 3; ++i) (i >= j ? upper : lower).insert({i, j});
   CHECK(got[0] == upper);
   CHECK(got[1] == lower);
-  CHECK(brute(3, 3, to_sub({{0, 0}, {3, 0}, {3, 3}})) == upper);  // the oracle agrees with the hand work
+  // the oracle agrees with the hand work
+  CHECK(brute(3, 3, to_sub({{0, 0}, {3, 0}, {3, 3}})) == upper);
   CHECK(brute(3, 3, to_sub({{0, 0}, {3, 3}, {0, 3}})) == lower);
   CHECK(got[0].size() == 6);
   CHECK(got[1].size() == 3);
@@ -212,7 +217,8 @@ TEST_CASE("E17: the same square split on the other diagonal also covers each pix
   // Diagonal (3,0)-(0,3): x = 3 - y; at y = j + 1/2 the line is at x = 2.5 - j, the centre of
   // i = 2 - j. Upper-left (0,0),(3,0),(0,3): span [0, 2.5 - j): i < 2 - j, 3 pixels.
   // Lower-right (3,0),(3,3),(0,3): span [2.5 - j, 3): i >= 2 - j, 6 pixels.
-  const std::vector<PixelSet> got = raster(3, 3, {{{0, 0}, {3, 0}, {0, 3}}, {{3, 0}, {3, 3}, {0, 3}}});
+  const std::vector<PixelSet> got =
+      raster(3, 3, {{{0, 0}, {3, 0}, {0, 3}}, {{3, 0}, {3, 3}, {0, 3}}});
   PixelSet ul, lr;
   for (int j = 0; j < 3; ++j)
     for (int i = 0; i < 3; ++i) (i < 2 - j ? ul : lr).insert({i, j});
@@ -263,7 +269,9 @@ TEST_CASE("E17: random triangles on the 1/256 grid match the integer edge-functi
   for (int n = 0; n < 600; ++n) {
     // Half on the fine 1/256 grid, half on the half-pixel grid, where centres land on edges.
     const bool coarse = n % 2;
-    auto coord = [&](int side) { return coarse ? int64_t(128 * (rng() % (2 * side + 1))) : int64_t(rng() % (256 * side + 1)); };
+    auto coord = [&](int side) {
+      return coarse ? int64_t(128 * (rng() % (2 * side + 1))) : int64_t(rng() % (256 * side + 1));
+    };
     std::vector<IPt> v;
     for (int k = 0; k < 3; ++k) {
       const int64_t x = coord(W), y = coord(H);
@@ -273,8 +281,8 @@ TEST_CASE("E17: random triangles on the 1/256 grid match the integer edge-functi
     ++checked, tie_heavy += coarse;
     const PixelSet want = brute(W, H, v);
     const PixelSet got = raster1(W, H, to_pixels(v));
-    INFO("triangle (" << v[0].x << "," << v[0].y << ") (" << v[1].x << "," << v[1].y << ") (" << v[2].x << ","
-                      << v[2].y << ") in 1/256 px");
+    INFO("triangle (" << v[0].x << "," << v[0].y << ") (" << v[1].x << "," << v[1].y << ") ("
+                      << v[2].x << "," << v[2].y << ") in 1/256 px");
     INFO("got  " << show(got));
     INFO("want " << show(want));
     CHECK(got == want);
@@ -290,7 +298,8 @@ TEST_CASE("E17: random convex quads match the integer edge-function test") {
   int checked = 0;
   for (int n = 0; n < 400 && checked < 200; ++n) {
     std::vector<IPt> v;
-    for (int k = 0; k < 4; ++k) v.push_back({int64_t(128 * (rng() % (2 * W + 1))), int64_t(128 * (rng() % (2 * H + 1)))});
+    for (int k = 0; k < 4; ++k)
+      v.push_back({int64_t(128 * (rng() % (2 * W + 1))), int64_t(128 * (rng() % (2 * H + 1)))});
     bool pos = true, neg = true;  // strictly convex, either winding
     for (int k = 0; k < 4; ++k) {
       const int64_t c = cross(v[k], v[(k + 1) % 4], v[(k + 2) % 4]);
@@ -298,8 +307,8 @@ TEST_CASE("E17: random convex quads match the integer edge-function test") {
     }
     if (!pos && !neg) continue;
     ++checked;
-    INFO("quad (" << v[0].x << "," << v[0].y << ") (" << v[1].x << "," << v[1].y << ") (" << v[2].x << "," << v[2].y
-                  << ") (" << v[3].x << "," << v[3].y << ")");
+    INFO("quad (" << v[0].x << "," << v[0].y << ") (" << v[1].x << "," << v[1].y << ") (" << v[2].x
+                  << "," << v[2].y << ") (" << v[3].x << "," << v[3].y << ")");
     CHECK(raster1(W, H, to_pixels(v)) == brute(W, H, v));
   }
   CHECK(checked >= 50);
@@ -310,13 +319,14 @@ namespace {
 // Splits the convex quad a,b,c,d on its diagonal a-c (or b-d) and checks that the two triangles
 // never share a pixel and together cover exactly the quad's pixels by the brute-force test.
 void check_split(int W, int H, const std::vector<IPt>& q, bool other_diagonal, bool flip_second) {
-  const IPt a = other_diagonal ? q[1] : q[0], b = other_diagonal ? q[2] : q[1], c = other_diagonal ? q[3] : q[2],
-            d = other_diagonal ? q[0] : q[3];
+  const IPt a = other_diagonal ? q[1] : q[0], b = other_diagonal ? q[2] : q[1],
+            c = other_diagonal ? q[3] : q[2], d = other_diagonal ? q[0] : q[3];
   std::vector<IPt> t1 = {a, b, c}, t2 = {a, c, d};
   if (flip_second) t2 = {d, c, a};
   const std::vector<PixelSet> got = raster(W, H, {to_pixels(t1), to_pixels(t2)});
-  INFO("quad (" << q[0].x << "," << q[0].y << ") (" << q[1].x << "," << q[1].y << ") (" << q[2].x << "," << q[2].y
-                << ") (" << q[3].x << "," << q[3].y << ") diagonal " << (other_diagonal ? "b-d" : "a-c"));
+  INFO("quad (" << q[0].x << "," << q[0].y << ") (" << q[1].x << "," << q[1].y << ") (" << q[2].x
+                << "," << q[2].y << ") (" << q[3].x << "," << q[3].y << ") diagonal "
+                << (other_diagonal ? "b-d" : "a-c"));
   PixelSet both, uni = got[0];
   for (const Pixel& p : got[1])
     if (!uni.insert(p).second) both.insert(p);
@@ -335,14 +345,16 @@ IPt px(double x, double y) { return {int64_t(x * 256), int64_t(y * 256)}; }
 TEST_CASE("E17: two triangles sharing an edge cover each pixel once, in several orientations") {
   const int W = 12, H = 12;
   const std::vector<std::vector<IPt>> quads = {
-      {px(0, 0), px(6, 0), px(6, 6), px(0, 6)},                  // axis square on pixel corners
-      {px(0.5, 0.5), px(6.5, 0.5), px(6.5, 6.5), px(0.5, 6.5)},  // on centres: every edge through centres
-      {px(5.5, 0.5), px(10.5, 5.5), px(5.5, 10.5), px(0.5, 5.5)},  // diamond: vertical / horizontal split on centres
+      {px(0, 0), px(6, 0), px(6, 6), px(0, 6)},  // axis square on pixel corners
+      // on centres: every edge through centres
+      {px(0.5, 0.5), px(6.5, 0.5), px(6.5, 6.5), px(0.5, 6.5)},
+      // diamond: vertical / horizontal split on centres
+      {px(5.5, 0.5), px(10.5, 5.5), px(5.5, 10.5), px(0.5, 5.5)},
       {px(1.5, 1.5), px(9.5, 3.5), px(10.5, 10.5), px(2.5, 7.5)},  // skewed, centres on edges
       {px(2, 0.5), px(10, 2.5), px(8, 10.5), px(0.5, 8.5)},
       {px(0.5, 3.5), px(11.5, 3.5), px(11.5, 5.5), px(0.5, 5.5)},  // long thin, shallow diagonal
       {px(3.5, 0.5), px(5.5, 0.5), px(5.5, 11.5), px(3.5, 11.5)},  // tall thin, steep diagonal
-      {{301, 77}, {2900, 400}, {2500, 2999}, {100, 1800}},           // on the 1/256 grid
+      {{301, 77}, {2900, 400}, {2500, 2999}, {100, 1800}},         // on the 1/256 grid
   };
   for (const auto& q : quads)
     for (bool other : {false, true})
@@ -355,7 +367,9 @@ TEST_CASE("E17: random convex quads split on a diagonal cover each pixel once") 
   int checked = 0;
   for (int n = 0; n < 600 && checked < 150; ++n) {
     const bool coarse = n % 2;
-    auto cx = [&](int side) { return coarse ? int64_t(128 * (rng() % (2 * side + 1))) : int64_t(rng() % (256 * side + 1)); };
+    auto cx = [&](int side) {
+      return coarse ? int64_t(128 * (rng() % (2 * side + 1))) : int64_t(rng() % (256 * side + 1));
+    };
     std::vector<IPt> v;
     for (int k = 0; k < 4; ++k) {
       const int64_t x = cx(W), y = cx(H);
@@ -373,12 +387,15 @@ TEST_CASE("E17: random convex quads split on a diagonal cover each pixel once") 
   CHECK(checked >= 50);
 }
 
-TEST_CASE("E17: a fan of triangles around a shared vertex on a pixel centre covers it exactly once") {
+TEST_CASE(
+    "E17: a fan of triangles around a shared vertex on a pixel centre covers it exactly once") {
   // Six triangles around (4.5, 4.5), the centre of pixel (4,4), tiling a hexagon.
   const IPt c = px(4.5, 4.5);
-  const std::vector<IPt> ring = {px(4.5, 0.5), px(8.5, 2.5), px(8.5, 6.5), px(4.5, 8.5), px(0.5, 6.5), px(0.5, 2.5)};
+  const std::vector<IPt> ring = {px(4.5, 0.5), px(8.5, 2.5), px(8.5, 6.5),
+                                 px(4.5, 8.5), px(0.5, 6.5), px(0.5, 2.5)};
   std::vector<std::vector<Pt>> tris;
-  for (size_t k = 0; k < ring.size(); ++k) tris.push_back(to_pixels({c, ring[k], ring[(k + 1) % ring.size()]}));
+  for (size_t k = 0; k < ring.size(); ++k)
+    tris.push_back(to_pixels({c, ring[k], ring[(k + 1) % ring.size()]}));
   const std::vector<PixelSet> got = raster(10, 10, tris);
   std::map<Pixel, int> count;
   for (const PixelSet& s : got)
@@ -388,7 +405,8 @@ TEST_CASE("E17: a fan of triangles around a shared vertex on a pixel centre cove
   for (const auto& entry : count) {
     const Pixel& p = entry.first;
     const int n = entry.second;
-    CAPTURE(p.first); CAPTURE(p.second);
+    CAPTURE(p.first);
+    CAPTURE(p.second);
     CHECK(n == 1);
     uni.insert(p);
   }

@@ -11,17 +11,18 @@
 
 #include "accuracy/metrics.h"
 #include "accuracy/reference.h"
-#include "run/pipeline.h"
-#include "scene/transforms.h"
 #include "plan/plan.h"
+#include "run/pipeline.h"
 #include "scene/surfaces.h"
 #include "scene/teapot.h"
+#include "scene/transforms.h"
 
 using namespace pt;
 
 namespace {
 
-// The eye at the origin looking down +z, y up: eye space is world space (E6 with U, V, N = x, y, z).
+// The eye at the origin looking down +z, y up: eye space is world space (E6 with U, V, N = x, y,
+// z).
 Scene looking_down_z(int W, int H, double h) {
   Scene s;
   s.width = W, s.height = H;
@@ -53,7 +54,8 @@ Object polygons(const std::vector<std::vector<dvec3>>& faces, dvec3 colour) {
   o.name = "polygons";
   o.face_offsets.push_back(0);
   for (const auto& f : faces) {
-    for (const dvec3& c : f) o.corners.push_back(uint32_t(o.vertices.size())), o.vertices.push_back(c);
+    for (const dvec3& c : f)
+      o.corners.push_back(uint32_t(o.vertices.size())), o.vertices.push_back(c);
     o.face_offsets.push_back(uint32_t(o.corners.size()));
   }
   o.material.colour = colour;
@@ -67,7 +69,8 @@ bool near(const dvec3& a, const dvec3& b, double tol) { return glm::length(a - b
 
 TEST_CASE("accuracy reference: the pixel ray is the one E6, E10, E14, E15 send back to the pixel") {
   // By hand: 8 x 4 image (a = 2), h = 1, D = 1, looking down +z. Pixel (6, 0)'s centre (6.5, 0.5):
-  // xs = 2 * 6.5 / 8 - 1 = 0.625, ys = 1 - 2 * 0.5 / 4 = 0.75, view-plane point (0.625 * 2, 0.75, 1).
+  // xs = 2 * 6.5 / 8 - 1 = 0.625, ys = 1 - 2 * 0.5 / 4 = 0.75, view-plane point (0.625 * 2, 0.75,
+  // 1).
   {
     Scene s = looking_down_z(8, 4, 1);
     const RayCaster rc(s);
@@ -78,7 +81,8 @@ TEST_CASE("accuracy reference: the pixel ray is the one E6, E10, E14, E15 send b
     CHECK(r.tmax == 100);
   }
   // A second method on a tilted camera: the point at t = 2 on the ray, through the pipeline's
-  // own E6 and E10 matrices, divided (E14) and put on the viewport (E15), lands on (x, y), at ze = 2 D.
+  // own E6 and E10 matrices, divided (E14) and put on the viewport (E15), lands on (x, y), at ze =
+  // 2 D.
   Scene s = looking_down_z(8, 4, 0.7);
   s.camera.eye = {1, 2, -3}, s.camera.target = {0, 0.5, 2}, s.camera.D = 1.5, s.camera.F = 50;
   const RayCaster rc(s);
@@ -94,7 +98,8 @@ TEST_CASE("accuracy reference: the pixel ray is the one E6, E10, E14, E15 send b
   }
 }
 
-TEST_CASE("accuracy reference: a sphere's hit point, normal, t and depth against the quadratic solved by hand") {
+TEST_CASE(
+    "accuracy reference: a sphere's hit point, normal, t and depth against the quadratic solved by hand") {
   // 5 x 5, h = 0.5, D = 1, F = 100; the sphere of radius 1 at (0, 0, 3).
   Scene s = looking_down_z(5, 5, 0.5);
   s.objects.push_back(sphere(1, {0, 0, 3}));
@@ -125,7 +130,8 @@ TEST_CASE("accuracy reference: a sphere's hit point, normal, t and depth against
   CHECK(img.coverage[0] == 0);
 }
 
-TEST_CASE("accuracy reference: a sphere scaled by a child's transform under its parent's is the ellipsoid, mirrored or not") {
+TEST_CASE(
+    "accuracy reference: a sphere scaled by a child's transform under its parent's is the ellipsoid, mirrored or not") {
   // Parent: translate (0, 0, 5); child: scale (2, 1, 1) (or (-2, 1, 1), a mirror) of the unit
   // sphere: the ellipsoid x^2/4 + y^2 + (z - 5)^2 = 1, its outside the front either way (E9).
   for (double sx : {2.0, -2.0}) {
@@ -139,7 +145,8 @@ TEST_CASE("accuracy reference: a sphere scaled by a child's transform under its 
     s.objects.push_back(child);
     const RayCaster rc(s);
     // Pixel (4, 2): xs = 2 * 4.5/5 - 1 = 0.8, xe = 0.8 * 0.5 = 0.4: the ray t (0.4, 0, 1);
-    // 0.04 t^2 + (t - 5)^2 = 1: 1.04 t^2 - 10 t + 24 = 0, t = (10 - sqrt(100 - 99.84)) / 2.08 = 4.6154.
+    // 0.04 t^2 + (t - 5)^2 = 1: 1.04 t^2 - 10 t + 24 = 0, t = (10 - sqrt(100 - 99.84)) / 2.08
+    // = 4.6154.
     const Hit h = rc.nearest(rc.pixel_ray(4.5, 2.5));
     REQUIRE(h.hit());
     CHECK(h.object == 1);
@@ -152,7 +159,8 @@ TEST_CASE("accuracy reference: a sphere scaled by a child's transform under its 
   }
 }
 
-TEST_CASE("accuracy reference: E24 at the sphere's true normal, by hand, and each ray clamped to [0, 1]") {
+TEST_CASE(
+    "accuracy reference: E24 at the sphere's true normal, by hand, and each ray clamped to [0, 1]") {
   Scene s = looking_down_z(5, 5, 0.5);
   Object ball = sphere(1, {0, 0, 3});
   ball.material.colour = {0.5, 0.4, 0.2};
@@ -184,7 +192,8 @@ TEST_CASE("accuracy reference: E24 at the sphere's true normal, by hand, and eac
   CHECK(img.rgb[3 * c + 2] == doctest::Approx(0.2 * A4 + 0.4).epsilon(1e-6));
 }
 
-TEST_CASE("accuracy reference: coverage at the silhouette is the fraction of sample points inside the projected disc") {
+TEST_CASE(
+    "accuracy reference: coverage at the silhouette is the fraction of sample points inside the projected disc") {
   // Sphere r = 1 at distance 3: the line through the view-plane point (x, y, 1) misses it iff its
   // distance to the centre, sqrt(9 - 9 / (x^2 + y^2 + 1)), is over 1, i.e. iff x^2 + y^2 >= 1/8.
   // 32 x 32, h = 1: view-plane x = (px - 16) / 16, y = (16 - py) / 16. No sample lies on the
@@ -209,7 +218,8 @@ TEST_CASE("accuracy reference: coverage at the silhouette is the fraction of sam
     }
   CHECK(mismatches == 0);
   CHECK(partial > 20);  // the disc's radius is 5.66 pixels: about 36 pixels straddle its edge
-  // Pixel (21, 15) straddles it: at its centre row y = 15.5 the edge is at x = 16 + sqrt(32 - 0.25) = 21.63.
+  // Pixel (21, 15) straddles it: at its centre row y = 15.5 the edge is at x = 16 + sqrt(32 - 0.25)
+  // = 21.63.
   CHECK(img.coverage[15 * 32 + 21] > 0);
   CHECK(img.coverage[15 * 32 + 21] < 1);
 }
@@ -226,15 +236,17 @@ TEST_CASE("accuracy reference: rows shared among threads give the same image as 
   CHECK(one.t == two.t);
 }
 
-TEST_CASE("accuracy reference: a flat Bezier patch on z = 4 is hit where the plane is, and its back is culled") {
+TEST_CASE(
+    "accuracy reference: a flat Bezier patch on z = 4 is hit where the plane is, and its back is culled") {
   // Control points evenly spaced give the linear patch S(u, v) = (-1 + 2v, -1 + 2u, 4) (the
-  // Bernstein polynomials reproduce linear functions); du x dv = (0, 2, 0) x (2, 0, 0) = (0, 0, -4),
-  // towards the eye: the front.
+  // Bernstein polynomials reproduce linear functions); du x dv = (0, 2, 0) x (2, 0, 0) = (0, 0,
+  // -4), towards the eye: the front.
   Patch front, back;
   for (int i = 0; i < 4; ++i)
     for (int j = 0; j < 4; ++j) {
       front[4 * i + j] = {-1 + 2.0 * j / 3, -1 + 2.0 * i / 3, 4};
-      back[4 * i + j] = {-1 + 2.0 * i / 3, -1 + 2.0 * j / 3, 4};  // u and v swapped: du x dv = (0, 0, 4)
+      // u and v swapped: du x dv = (0, 0, 4)
+      back[4 * i + j] = {-1 + 2.0 * i / 3, -1 + 2.0 * j / 3, 4};
     }
   Scene s = looking_down_z(16, 16, 0.3);
   s.objects.push_back(patch_object(front));
@@ -276,13 +288,15 @@ TEST_CASE("accuracy reference: a flat Bezier patch on z = 4 is hit where the pla
   CHECK(near(h.normal, {0, 0, 1}, 1e-12));
 }
 
-TEST_CASE("accuracy reference: a curved patch z = 4 + u^2 + v^2 is hit where its closed form says") {
+TEST_CASE(
+    "accuracy reference: a curved patch z = 4 + u^2 + v^2 is hit where its closed form says") {
   // u^2 in cubic Bernstein form has coefficients i (i - 1) / 6 = (0, 0, 1/3, 1); so the control
   // points (-1 + 2j/3, -1 + 2i/3, 4 + a_i + a_j) give S(u, v) = (-1 + 2v, -1 + 2u, 4 + u^2 + v^2).
   const double a[4] = {0, 0, 1.0 / 3, 1};
   Patch P;
   for (int i = 0; i < 4; ++i)
-    for (int j = 0; j < 4; ++j) P[4 * i + j] = {-1 + 2.0 * j / 3, -1 + 2.0 * i / 3, 4 + a[i] + a[j]};
+    for (int j = 0; j < 4; ++j)
+      P[4 * i + j] = {-1 + 2.0 * j / 3, -1 + 2.0 * i / 3, 4 + a[i] + a[j]};
   Scene s = looking_down_z(16, 16, 0.3);
   s.objects.push_back(patch_object(P));
   const RayCaster rc(s);
@@ -291,8 +305,9 @@ TEST_CASE("accuracy reference: a curved patch z = 4 + u^2 + v^2 is hit where its
     for (int i = 0; i < 16; ++i) {
       const Ray r = rc.pixel_ray(i + 0.5, j + 0.5);
       const double dx = r.direction.x, dy = r.direction.y;  // r.direction.z = D = 1
-      // On the ray, (x, y, z) = t (dx, dy, 1): v = (t dx + 1)/2, u = (t dy + 1)/2, t = 4 + u^2 + v^2:
-      // (dx^2 + dy^2)/4 t^2 + ((dx + dy)/2 - 1) t + 9/2 = 0; the nearer root, in its stable form.
+      // On the ray, (x, y, z) = t (dx, dy, 1): v = (t dx + 1)/2, u = (t dy + 1)/2, t = 4 + u^2 +
+      // v^2: (dx^2 + dy^2)/4 t^2 + ((dx + dy)/2 - 1) t + 9/2 = 0; the nearer root, in its stable
+      // form.
       const double A = (dx * dx + dy * dy) / 4, B = (dx + dy) / 2 - 1, C = 4.5;
       const double t = 2 * C / (-B + std::sqrt(B * B - 4 * A * C));
       const double u = (t * dy + 1) / 2, v = (t * dx + 1) / 2;
@@ -312,7 +327,8 @@ TEST_CASE("accuracy reference: a curved patch z = 4 + u^2 + v^2 is hit where its
   CHECK(hits > 50);
 }
 
-TEST_CASE("accuracy reference: a textured quad's uv at a pixel, affine over the fan from corner 0") {
+TEST_CASE(
+    "accuracy reference: a textured quad's uv at a pixel, affine over the fan from corner 0") {
   // The square z = 4, corners (-1,-1), (-1,1), (1,1), (1,-1) (clockwise as the eye sees it: Newell
   // (0,2,0) x (2,2,0) = (0,0,-4) points at the eye), uv (0,0), (0,1), (1,1), (0.5,0).
   Scene s = looking_down_z(8, 8, 0.25);
@@ -350,7 +366,8 @@ TEST_CASE("accuracy reference: a textured quad's uv at a pixel, affine over the 
   CHECK(img.part[2 * 8 + 2] == 0);
 }
 
-TEST_CASE("accuracy compare: RMSE, maximum error, coverage and highlight of hand-made 2 x 2 images") {
+TEST_CASE(
+    "accuracy compare: RMSE, maximum error, coverage and highlight of hand-made 2 x 2 images") {
   ReferenceImage ref;
   ref.width = ref.height = 2, ref.k = 1;
   ref.rgb.assign(12, 0.5f);
@@ -409,8 +426,11 @@ namespace {
 // (only 4.5), the same in y. The diagonal y = x passes through the pixel centres (i, 8 - i).
 Scene two_squares(int samples = 1) {
   Scene s = looking_down_z(9, 9, 1);
-  s.objects.push_back(polygons({{{-0.9, -0.9, 2}, {-0.9, 0.9, 2}, {0.9, 0.9, 2}}, {{-0.9, -0.9, 2}, {0.9, 0.9, 2}, {0.9, -0.9, 2}}}, {1, 0.5, 0}));
-  s.objects.push_back(polygons({{{-0.5, -0.5, 4}, {-0.5, 0.5, 4}, {0.5, 0.5, 4}, {0.5, -0.5, 4}}}, {0, 0.5, 1}));
+  s.objects.push_back(polygons({{{-0.9, -0.9, 2}, {-0.9, 0.9, 2}, {0.9, 0.9, 2}},
+                                {{-0.9, -0.9, 2}, {0.9, 0.9, 2}, {0.9, -0.9, 2}}},
+                               {1, 0.5, 0}));
+  s.objects.push_back(
+      polygons({{{-0.5, -0.5, 4}, {-0.5, 0.5, 4}, {0.5, 0.5, 4}, {0.5, -0.5, 4}}}, {0, 0.5, 1}));
   s.background = {0.1, 0.1, 0.1};
   if (samples > 1) s.set_samples(samples);
   return s;
@@ -422,7 +442,8 @@ Rendered as_rendered(const ReferenceImage& r) {
 
 }  // namespace
 
-TEST_CASE("accuracy compare: depth order wrong where the far square is shown, not at the near square's seam") {
+TEST_CASE(
+    "accuracy compare: depth order wrong where the far square is shown, not at the near square's seam") {
   const Scene s = two_squares();
   const ReferenceImage ref = ray_cast(s, 1);
   const size_t centre = 4 * 9 + 4, right = 4 * 9 + 6, seam = 6 * 9 + 2, corner = 0;
@@ -439,7 +460,8 @@ TEST_CASE("accuracy compare: depth order wrong where the far square is shown, no
   // (2, 6): its centre is on the diagonal y = x where the near square's triangles meet; the other
   // triangle shown is hit at the same t: a seam, not a depth-order mistake.
   ren.part[seam] = 1 - ref.part[seam];
-  // (0, 0): the reference hits nothing there; something shown is a coverage error, not an order one.
+  // (0, 0): the reference hits nothing there; something shown is a coverage error, not an order
+  // one.
   ren.object[corner] = 0, ren.part[corner] = 0;
   const AccuracyError e = compare(ref, ren, s);
   CHECK(e.depth_order_wrong == 1);
@@ -457,17 +479,21 @@ TEST_CASE("accuracy compare: depth order wrong where the far square is shown, no
   CHECK(compare(ref, ren, s).depth_order_wrong == 1);
 }
 
-TEST_CASE("accuracy compare: a 16-bit z-buffer that cannot tell two close squares apart shows the far one") {
+TEST_CASE(
+    "accuracy compare: a 16-bit z-buffer that cannot tell two close squares apart shows the far one") {
   // Far square z = 50.01 drawn first, near square z = 50 second, both |x|, |y| < 10. Screen depth
-  // zs = F (1 - D/ze) / (F - D) changes by F D / ((F - D) ze^2) dze = 100 / (99 * 2500) * 0.01 = 4e-6
-  // between them, under a 16-bit step 1/65535 = 1.5e-5: most pixels round both to the same value,
-  // and E19's z < Z keeps the first drawn, the far square. In float32 (steps of 6e-8 near 1)
+  // zs = F (1 - D/ze) / (F - D) changes by F D / ((F - D) ze^2) dze = 100 / (99 * 2500) * 0.01 =
+  // 4e-6 between them, under a 16-bit step 1/65535 = 1.5e-5: most pixels round both to the same
+  // value, and E19's z < Z keeps the first drawn, the far square. In float32 (steps of 6e-8 near 1)
   // the near square wins everywhere. The reference tells the near one by t, 50 against 50.01.
   Scene s = looking_down_z(16, 16, 0.1);
-  s.objects.push_back(polygons({{{-10, -10, 50.01}, {-10, 10, 50.01}, {10, 10, 50.01}, {10, -10, 50.01}}}, {0, 0, 1}));
-  s.objects.push_back(polygons({{{-10, -10, 50}, {-10, 10, 50}, {10, 10, 50}, {10, -10, 50}}}, {1, 0, 0}));
+  s.objects.push_back(polygons(
+      {{{-10, -10, 50.01}, {-10, 10, 50.01}, {10, 10, 50.01}, {10, -10, 50.01}}}, {0, 0, 1}));
+  s.objects.push_back(
+      polygons({{{-10, -10, 50}, {-10, 10, 50}, {10, 10, 50}, {10, -10, 50}}}, {1, 0, 0}));
   const ReferenceImage ref = ray_cast(s, 1);
-  for (int32_t o : ref.object) REQUIRE(o == 1);  // half-width 0.1 at 50 is 5: the squares fill the view
+  // half-width 0.1 at 50 is 5: the squares fill the view
+  for (int32_t o : ref.object) REQUIRE(o == 1);
   Recorder off;
   {
     const RunResult run = run_pipeline(s, make_plan(s), off);
@@ -480,11 +506,13 @@ TEST_CASE("accuracy compare: a 16-bit z-buffer that cannot tell two close square
   for (int32_t o : ren.object) far_shown += o == 0;
   const AccuracyError e = compare(ref, ren, s);
   CHECK(far_shown > 128);
-  CHECK(e.depth_order_wrong == far_shown);  // every such pixel, since the near square was drawn there and lost
-  CHECK(e.rmse[0] > 0.5);                   // red expected, blue shown
+  // every such pixel, since the near square was drawn there and lost
+  CHECK(e.depth_order_wrong == far_shown);
+  CHECK(e.rmse[0] > 0.5);  // red expected, blue shown
 }
 
-TEST_CASE("accuracy rendered_from: a pipeline render of polygons agrees with the reference, 1 and 4 samples per pixel") {
+TEST_CASE(
+    "accuracy rendered_from: a pipeline render of polygons agrees with the reference, 1 and 4 samples per pixel") {
   // Flat, unlit polygons: the pipeline's colours are exact, so the only differences could be
   // coverage. No square's edge passes through a sample point (edges at pixel x 2.475, 6.525, 3.94,
   // 5.06 and the same in y; 4.95, 13.05, 7.875, 10.125 on the 18 x 18 grid), so there are none;
@@ -506,7 +534,8 @@ TEST_CASE("accuracy rendered_from: a pipeline render of polygons agrees with the
     const double at = (side / 2 + 0.5) / side;
     int same = 0;
     for (int j = 0; j < 9; ++j)
-      for (int i = 0; i < 9; ++i) same += ren.object[size_t(j) * 9 + i] == rc.nearest(rc.pixel_ray(i + at, j + at)).object;
+      for (int i = 0; i < 9; ++i)
+        same += ren.object[size_t(j) * 9 + i] == rc.nearest(rc.pixel_ray(i + at, j + at)).object;
     CHECK(same == 81);
     // The fragments at the centre pixel's sample, in draw order: the near square's (object 0),
     // then the far square's (object 1, face 0). For s = 2 the sample (4.75, 4.75) is at view-plane
@@ -533,7 +562,8 @@ TEST_CASE("accuracy rendered_from: a pipeline render of polygons agrees with the
   CHECK_THROWS_AS(rendered_from(s, run, 4), std::invalid_argument);  // 18 is not 4 samples a side
 }
 
-TEST_CASE("accuracy reference: the teapot's reference agrees with a fine tessellation drawn by the pipeline") {
+TEST_CASE(
+    "accuracy reference: the teapot's reference agrees with a fine tessellation drawn by the pipeline") {
   // A second method for the Bezier hits on real data: the pipeline's z-buffer of the teapot cut
   // into 24 x 24 quads per patch against the reference's depth at the same pixel centres, away
   // from silhouettes and seams. The facets' chords of about 0.1 on curvature radii of 1 or more
@@ -543,7 +573,8 @@ TEST_CASE("accuracy reference: the teapot's reference agrees with a fine tessell
   Object pot;
   pot.name = "teapot";
   pot.surface = Surface{};
-  pot.surface->kind = Surface::Bezier, pot.surface->name = "teapot", pot.surface->patches = teapot_patches();
+  pot.surface->kind = Surface::Bezier, pot.surface->name = "teapot",
+  pot.surface->patches = teapot_patches();
   pot.surface->tessellation = 24;
   tessellate(pot);
   s.objects.push_back(pot);
@@ -558,11 +589,13 @@ TEST_CASE("accuracy reference: the teapot's reference agrees with a fine tessell
     for (int i = 1; i + 1 < 48; ++i) {
       const size_t p = size_t(j) * 48 + i;
       hits += ref.object[p] >= 0;
-      bool interior = true, silhouette = false;  // all 8 neighbours on the same patch in both; some neighbour missed
+      // all 8 neighbours on the same patch in both; some neighbour missed
+      bool interior = true, silhouette = false;
       for (int b = -1; b <= 1; ++b)
         for (int a = -1; a <= 1; ++a) {
           const size_t q = size_t(j + b) * 48 + i + a;
-          interior = interior && ref.object[q] >= 0 && ren.part[q] == ref.part[p] && ref.part[q] == ref.part[p];
+          interior = interior && ref.object[q] >= 0 && ren.part[q] == ref.part[p] &&
+                     ref.part[q] == ref.part[p];
           silhouette = silhouette || ref.object[q] != ref.object[p];
         }
       coverage_off_silhouette += ren.object[p] != ref.object[p] && !silhouette;
@@ -573,7 +606,8 @@ TEST_CASE("accuracy reference: the teapot's reference agrees with a fine tessell
   CHECK(hits > 300);  // the teapot covers about a quarter of the view
   CHECK(compared > 100);
   CHECK(worst < 0.01);
-  CHECK(coverage_off_silhouette == 0);  // inside and outside differ only next to the true silhouette
+  // inside and outside differ only next to the true silhouette
+  CHECK(coverage_off_silhouette == 0);
   const AccuracyError e = compare(ref, ren, s);
   CHECK(e.depth_order_wrong == 0);  // float depths, surfaces far apart: the z-buffer never errs
 }

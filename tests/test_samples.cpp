@@ -13,7 +13,8 @@ namespace {
 // x = (xe / ze + 1) / 2 * 8, so its left edge xe = 0.15 falls at pixel x = 4.3.
 Scene square(int samples) {
   const std::string json = R"({"pipetrace": 1, "image": {"width": 8, "height": 8},
-    "camera": {"D": 1, "F": 10, "h": 1}, "shading": "none", "raster": {"samples": )" + std::to_string(samples) + R"(},
+    "camera": {"D": 1, "F": 10, "h": 1}, "shading": "none", "raster": {"samples": )" +
+                           std::to_string(samples) + R"(},
     "objects": [{"vertices": [[0.15, -3, 2], [0.15, 3, 2], [3, 3, 2], [3, -3, 2]], "faces": [[0, 1, 2, 3]], "cull": false,
                  "material": {"color": [1, 1, 1]}}]})";
   return parse_scene(json, "samples.json", ".");
@@ -58,6 +59,8 @@ TEST_CASE("samples: anything but 1, 4 or 16 is refused, naming the key") {
     CHECK(what.find("samples.json: raster.samples") == 0);
   }
   // 16 samples of a 16384-wide image would be a 65536-wide grid.
-  const std::string big = R"({"pipetrace": 1, "image": {"width": 16384, "height": 4}, "raster": {"samples": 16}, "objects": []})";
-  CHECK_THROWS_WITH_AS(parse_scene(big, "big.json", "."), doctest::Contains("sample grid"), InputError);
+  const std::string big =
+      R"({"pipetrace": 1, "image": {"width": 16384, "height": 4}, "raster": {"samples": 16}, "objects": []})";
+  CHECK_THROWS_WITH_AS(parse_scene(big, "big.json", "."), doctest::Contains("sample grid"),
+                       InputError);
 }

@@ -57,15 +57,19 @@ std::string error_of(const std::string& text, const std::string& dir = kScenes) 
   return "<no error>";
 }
 
-bool has(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+bool has(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
 
 // The text must be refused, and the message must contain every part.
-void expect_error(const std::string& text, const std::vector<std::string>& parts, const std::string& dir = kScenes) {
+void expect_error(const std::string& text, const std::vector<std::string>& parts,
+                  const std::string& dir = kScenes) {
   const std::string msg = error_of(text, dir);
   INFO("message: " << msg);
   CHECK_FALSE(has(msg, "<no error>"));
   CHECK_FALSE(has(msg, "<not an InputError"));
-  for (const std::string& p : parts) CHECK_MESSAGE(has(msg, p), "the message lacks \"" << p << "\"");
+  for (const std::string& p : parts)
+    CHECK_MESSAGE(has(msg, p), "the message lacks \"" << p << "\"");
 }
 
 ojson cube_vertices() {
@@ -74,7 +78,8 @@ ojson cube_vertices() {
 
 // A scratch folder of our own for files made at test time.
 fs::path scratch(const std::string& name) {
-  fs::path p = fs::temp_directory_path() / ("pipetrace-scene-errors-" + std::to_string(::getpid()) + "-" + name);
+  fs::path p = fs::temp_directory_path() /
+               ("pipetrace-scene-errors-" + std::to_string(::getpid()) + "-" + name);
   fs::remove_all(p);
   fs::create_directories(p);
   return p;
@@ -107,23 +112,30 @@ TEST_CASE("scene errors: trailing garbage after the document is refused") {
 
 TEST_CASE("scene errors: wrong types name the path and the expected type") {
   SUBCASE("a string where a number goes") {
-    expect_error(with([](ojson& j) { j["camera"]["D"] = "1"; }), {"bad.json", "camera.D", "expected a number", "string"});
+    expect_error(with([](ojson& j) { j["camera"]["D"] = "1"; }),
+                 {"bad.json", "camera.D", "expected a number", "string"});
   }
   SUBCASE("a string as a rotation angle") {
-    expect_error(with([](ojson& j) { j["objects"][0]["transform"] = ojson::parse(R"([{"rotate_x": "ten"}])"); }),
+    expect_error(with([](ojson& j) {
+                   j["objects"][0]["transform"] = ojson::parse(R"([{"rotate_x": "ten"}])");
+                 }),
                  {"bad.json", "objects[0].transform[0].rotate_x", "expected a number", "string"});
   }
   SUBCASE("a number where an array goes") {
-    expect_error(with([](ojson& j) { j["camera"]["eye"] = 5; }), {"bad.json", "camera.eye", "3 numbers", "found 5"});
+    expect_error(with([](ojson& j) { j["camera"]["eye"] = 5; }),
+                 {"bad.json", "camera.eye", "3 numbers", "found 5"});
   }
   SUBCASE("an object where the object list goes") {
-    expect_error(with([](ojson& j) { j["objects"] = ojson::object(); }), {"bad.json", "objects", "expected an array"});
+    expect_error(with([](ojson& j) { j["objects"] = ojson::object(); }),
+                 {"bad.json", "objects", "expected an array"});
   }
   SUBCASE("a number where the face list goes") {
-    expect_error(with([](ojson& j) { j["objects"][0]["faces"] = 3; }), {"bad.json", "objects[0].faces", "expected an array"});
+    expect_error(with([](ojson& j) { j["objects"][0]["faces"] = 3; }),
+                 {"bad.json", "objects[0].faces", "expected an array"});
   }
   SUBCASE("a number where true/false goes") {
-    expect_error(with([](ojson& j) { j["objects"][0]["cull"] = 1; }), {"bad.json", "objects[0].cull", "true or false"});
+    expect_error(with([](ojson& j) { j["objects"][0]["cull"] = 1; }),
+                 {"bad.json", "objects[0].cull", "true or false"});
   }
 }
 
@@ -136,11 +148,13 @@ TEST_CASE("scene errors: a vec3 of 2 numbers") {
 
 TEST_CASE("scene errors: an unknown key is named, with a suggestion for a typo") {
   SUBCASE("rotat_y in a transform step") {
-    expect_error(with([](ojson& j) { j["objects"][0]["transform"] = ojson::parse(R"([{"rotat_y": 30}])"); }),
-                 {"bad.json", "objects[0].transform[0]", "\"rotat_y\"", "did you mean \"rotate_y\"?"});
+    expect_error(
+        with([](ojson& j) { j["objects"][0]["transform"] = ojson::parse(R"([{"rotat_y": 30}])"); }),
+        {"bad.json", "objects[0].transform[0]", "\"rotat_y\"", "did you mean \"rotate_y\"?"});
   }
   SUBCASE("colr in a material") {
-    std::string msg = error_of(with([](ojson& j) { j["objects"][0]["material"] = ojson::parse(R"({"colr": [1, 0, 0]})"); }));
+    std::string msg = error_of(with(
+        [](ojson& j) { j["objects"][0]["material"] = ojson::parse(R"({"colr": [1, 0, 0]})"); }));
     INFO("message: " << msg);
     CHECK(has(msg, "bad.json"));
     CHECK(has(msg, "objects[0].material"));
@@ -149,7 +163,8 @@ TEST_CASE("scene errors: an unknown key is named, with a suggestion for a typo")
     CHECK((has(msg, "did you mean \"color\"?") || has(msg, "did you mean \"colour\"?")));
   }
   SUBCASE("camra at the top level") {
-    expect_error(with([](ojson& j) { j["camra"] = j["camera"]; }), {"bad.json", "\"camra\"", "did you mean \"camera\"?"});
+    expect_error(with([](ojson& j) { j["camra"] = j["camera"]; }),
+                 {"bad.json", "\"camra\"", "did you mean \"camera\"?"});
   }
   SUBCASE("a key nothing like any accepted one lists the accepted keys") {
     expect_error(with([](ojson& j) { j["camera"]["field_of_view"] = 60; }),
@@ -159,7 +174,8 @@ TEST_CASE("scene errors: an unknown key is named, with a suggestion for a typo")
 
 TEST_CASE("scene errors: the format version") {
   SUBCASE("missing \"pipetrace\"") {
-    expect_error(with([](ojson& j) { j.erase("pipetrace"); }), {"bad.json", "missing \"pipetrace\""});
+    expect_error(with([](ojson& j) { j.erase("pipetrace"); }),
+                 {"bad.json", "missing \"pipetrace\""});
   }
   SUBCASE("pipetrace: 2") {
     expect_error(with([](ojson& j) { j["pipetrace"] = 2; }), {"bad.json", "pipetrace", "format 1"});
@@ -168,8 +184,9 @@ TEST_CASE("scene errors: the format version") {
 
 TEST_CASE("scene errors: face indices") {
   SUBCASE("not a whole number") {
-    expect_error(with([](ojson& j) { j["objects"][0]["faces"] = ojson::parse("[[0, 1, 2.5, 3]]"); }),
-                 {"bad.json", "objects[0].faces[0][2]", "whole number", "2.5"});
+    expect_error(
+        with([](ojson& j) { j["objects"][0]["faces"] = ojson::parse("[[0, 1, 2.5, 3]]"); }),
+        {"bad.json", "objects[0].faces[0][2]", "whole number", "2.5"});
   }
   SUBCASE("negative") {
     expect_error(with([](ojson& j) { j["objects"][0]["faces"] = ojson::parse("[[0, -1, 2, 3]]"); }),
@@ -191,13 +208,15 @@ TEST_CASE("scene errors: face indices") {
 TEST_CASE("scene errors: polygons that are not convex and planar") {
   SUBCASE("a non-convex quad (a dart: corner 1 lies inside the triangle of the others)") {
     expect_error(with([](ojson& j) {
-                   j["objects"][0]["vertices"] = ojson::parse("[[0, 0, 5], [2, 1, 5], [4, 0, 5], [2, 3, 5]]");
+                   j["objects"][0]["vertices"] =
+                       ojson::parse("[[0, 0, 5], [2, 1, 5], [4, 0, 5], [2, 3, 5]]");
                  }),
                  {"bad.json", "objects[0].faces[0]", "not convex"});
   }
   SUBCASE("a non-planar quad (one corner lifted off the plane z = 5)") {
     expect_error(with([](ojson& j) {
-                   j["objects"][0]["vertices"] = ojson::parse("[[-1, -1, 5], [-1, 1, 5], [1, 1, 6], [1, -1, 5]]");
+                   j["objects"][0]["vertices"] =
+                       ojson::parse("[[-1, -1, 5], [-1, 1, 5], [1, 1, 6], [1, -1, 5]]");
                  }),
                  {"bad.json", "objects[0].faces[0]", "not planar"});
   }
@@ -205,7 +224,8 @@ TEST_CASE("scene errors: polygons that are not convex and planar") {
     // Its two lobes have opposite windings and equal areas, so its signed area is 0; it is not
     // a degenerate polygon but a self-intersecting one, and under perspective the lobes differ.
     expect_error(with([](ojson& j) {
-                   j["objects"][0]["vertices"] = ojson::parse("[[0, 0, 5], [1, 1, 5], [1, 0, 5], [0, 1, 5]]");
+                   j["objects"][0]["vertices"] =
+                       ojson::parse("[[0, 0, 5], [1, 1, 5], [1, 0, 5], [0, 1, 5]]");
                  }),
                  {"bad.json", "objects[0].faces[0]", "not convex"});
   }
@@ -232,16 +252,19 @@ TEST_CASE("scene errors: the camera") {
     expect_error(with([](ojson& j) { j["camera"]["D"] = -1; }), {"bad.json", "camera", "D", "> 0"});
   }
   SUBCASE("F = D") {
-    expect_error(with([](ojson& j) { j["camera"]["F"] = 1; }), {"bad.json", "camera", "F", "greater than D"});
+    expect_error(with([](ojson& j) { j["camera"]["F"] = 1; }),
+                 {"bad.json", "camera", "F", "greater than D"});
   }
   SUBCASE("F < D") {
-    expect_error(with([](ojson& j) { j["camera"]["F"] = 0.5; }), {"bad.json", "camera", "F", "greater than D"});
+    expect_error(with([](ojson& j) { j["camera"]["F"] = 0.5; }),
+                 {"bad.json", "camera", "F", "greater than D"});
   }
   SUBCASE("h = 0") {
     expect_error(with([](ojson& j) { j["camera"]["h"] = 0; }), {"bad.json", "camera", "h", "> 0"});
   }
   SUBCASE("h < 0") {
-    expect_error(with([](ojson& j) { j["camera"]["h"] = -0.5; }), {"bad.json", "camera", "h", "> 0"});
+    expect_error(with([](ojson& j) { j["camera"]["h"] = -0.5; }),
+                 {"bad.json", "camera", "h", "> 0"});
   }
   SUBCASE("eye == target") {
     expect_error(with([](ojson& j) {
@@ -251,25 +274,31 @@ TEST_CASE("scene errors: the camera") {
                  {"bad.json", "camera", "same point"});
   }
   SUBCASE("up parallel to the view direction") {
-    expect_error(with([](ojson& j) { j["camera"]["up"] = ojson::parse("[0, 0, 3]"); }), {"bad.json", "camera", "up", "parallel"});
+    expect_error(with([](ojson& j) { j["camera"]["up"] = ojson::parse("[0, 0, 3]"); }),
+                 {"bad.json", "camera", "up", "parallel"});
   }
   SUBCASE("up anti-parallel to the view direction") {
-    expect_error(with([](ojson& j) { j["camera"]["up"] = ojson::parse("[0, 0, -1]"); }), {"bad.json", "camera", "up", "parallel"});
+    expect_error(with([](ojson& j) { j["camera"]["up"] = ojson::parse("[0, 0, -1]"); }),
+                 {"bad.json", "camera", "up", "parallel"});
   }
 }
 
 TEST_CASE("scene errors: the image size") {
   SUBCASE("width 0") {
-    expect_error(with([](ojson& j) { j["image"]["width"] = 0; }), {"bad.json", "image.width", "out of range", "1 to 16384"});
+    expect_error(with([](ojson& j) { j["image"]["width"] = 0; }),
+                 {"bad.json", "image.width", "out of range", "1 to 16384"});
   }
   SUBCASE("width 1.5") {
-    expect_error(with([](ojson& j) { j["image"]["width"] = 1.5; }), {"bad.json", "image.width", "whole number", "1.5"});
+    expect_error(with([](ojson& j) { j["image"]["width"] = 1.5; }),
+                 {"bad.json", "image.width", "whole number", "1.5"});
   }
   SUBCASE("width 1e9") {
-    expect_error(with([](ojson& j) { j["image"]["width"] = 1e9; }), {"bad.json", "image.width", "out of range", "16384"});
+    expect_error(with([](ojson& j) { j["image"]["width"] = 1e9; }),
+                 {"bad.json", "image.width", "out of range", "16384"});
   }
   SUBCASE("height -3") {
-    expect_error(with([](ojson& j) { j["image"]["height"] = -3; }), {"bad.json", "image.height", "out of range"});
+    expect_error(with([](ojson& j) { j["image"]["height"] = -3; }),
+                 {"bad.json", "image.height", "out of range"});
   }
   SUBCASE("100000 x 100000") {
     expect_error(with([](ojson& j) {
@@ -318,7 +347,8 @@ TEST_CASE("scene errors: a number too large for a double (1e999) names the file 
 
 TEST_CASE("scene errors: a deeply nested document is refused without crashing") {
   SUBCASE("arrays 1000 deep") {
-    std::string text = "{\"pipetrace\": 1, \"objects\": " + std::string(1000, '[') + std::string(1000, ']') + "}";
+    std::string text =
+        "{\"pipetrace\": 1, \"objects\": " + std::string(1000, '[') + std::string(1000, ']') + "}";
     expect_error(text, {"bad.json", "deep"});
   }
   SUBCASE("objects 1000 deep") {
@@ -351,16 +381,21 @@ TEST_CASE("scene errors: mesh files") {
     expect_error(mesh_scene("bad/empty.obj"), {"empty.obj", "objects[0].mesh", "no vertices"});
   }
   SUBCASE("an OBJ face naming vertex 4 of 3") {
-    expect_error(mesh_scene("bad/face_past_end.obj"), {"face_past_end.obj", "objects[0].mesh", "vertex 4", "3 vertices"});
+    expect_error(mesh_scene("bad/face_past_end.obj"),
+                 {"face_past_end.obj", "objects[0].mesh", "vertex 4", "3 vertices"});
   }
   SUBCASE("an OBJ vertex \"v nan 0 0\" (on line 3 of the file)") {
-    expect_error(mesh_scene("bad/nan_vertex.obj"), {"nan_vertex.obj", "objects[0].mesh", "line 3", "not a finite number"});
+    expect_error(mesh_scene("bad/nan_vertex.obj"),
+                 {"nan_vertex.obj", "objects[0].mesh", "line 3", "not a finite number"});
   }
-  SUBCASE("an OBJ face \"f 1 2\" of two corners (on line 6 of the file), which tinyobjloader drops without a word") {
-    expect_error(mesh_scene("bad/two_corner_face.obj"), {"two_corner_face.obj", "objects[0].mesh", "line 6", "2 corners", "at least 3"});
+  SUBCASE(
+      "an OBJ face \"f 1 2\" of two corners (on line 6 of the file), which tinyobjloader drops without a word") {
+    expect_error(mesh_scene("bad/two_corner_face.obj"),
+                 {"two_corner_face.obj", "objects[0].mesh", "line 6", "2 corners", "at least 3"});
   }
   SUBCASE("both an inline mesh and a mesh file") {
-    expect_error(with([](ojson& j) { j["objects"][0]["mesh"] = "cube.obj"; }), {"bad.json", "objects[0]", "not both"});
+    expect_error(with([](ojson& j) { j["objects"][0]["mesh"] = "cube.obj"; }),
+                 {"bad.json", "objects[0]", "not both"});
   }
 }
 
@@ -406,23 +441,29 @@ TEST_CASE("scene errors: lights") {
   }
   SUBCASE("a point light without a position") {
     expect_error(with([](ojson& j) {
-                   j["lights"] = ojson::parse(R"([{"type": "ambient"}, {"type": "point", "intensity": [1, 1, 1]}])");
+                   j["lights"] = ojson::parse(
+                       R"([{"type": "ambient"}, {"type": "point", "intensity": [1, 1, 1]}])");
                  }),
                  {"bad.json", "lights[1]", "position"});
   }
   SUBCASE("a light without a type") {
-    expect_error(with([](ojson& j) { j["lights"] = ojson::parse(R"([{"intensity": [1, 1, 1]}])"); }),
-                 {"bad.json", "lights[0]", "type"});
+    expect_error(
+        with([](ojson& j) { j["lights"] = ojson::parse(R"([{"intensity": [1, 1, 1]}])"); }),
+        {"bad.json", "lights[0]", "type"});
   }
 }
 
 TEST_CASE("scene errors: transforms") {
-  auto step = [](const char* json) { return with([&](ojson& j) { j["objects"][0]["transform"] = ojson::parse(json); }); };
+  auto step = [](const char* json) {
+    return with([&](ojson& j) { j["objects"][0]["transform"] = ojson::parse(json); });
+  };
   SUBCASE("scale 0") {
-    expect_error(step(R"([{"scale": 0}])"), {"bad.json", "objects[0].transform[0].scale", "non-zero"});
+    expect_error(step(R"([{"scale": 0}])"),
+                 {"bad.json", "objects[0].transform[0].scale", "non-zero"});
   }
   SUBCASE("scale [1, 0, 1] in the second step") {
-    expect_error(step(R"([{"rotate_y": 10}, {"scale": [1, 0, 1]}])"), {"bad.json", "objects[0].transform[1].scale", "non-zero"});
+    expect_error(step(R"([{"rotate_y": 10}, {"scale": [1, 0, 1]}])"),
+                 {"bad.json", "objects[0].transform[1].scale", "non-zero"});
   }
   SUBCASE("a singular matrix (row 2 is twice row 1)") {
     expect_error(step(R"([{"matrix": [[1, 2, 3, 0], [2, 4, 6, 0], [0, 0, 1, 0], [0, 0, 0, 1]]}])"),
@@ -441,13 +482,16 @@ TEST_CASE("scene errors: transforms") {
                  {"bad.json", "objects[0].transform[0].matrix", "4 rows"});
   }
   SUBCASE("two keys in one step") {
-    expect_error(step(R"([{"rotate_y": 10, "translate": [1, 2, 3]}])"), {"bad.json", "objects[0].transform[0]", "one key"});
+    expect_error(step(R"([{"rotate_y": 10, "translate": [1, 2, 3]}])"),
+                 {"bad.json", "objects[0].transform[0]", "one key"});
   }
 }
 
 TEST_CASE("scene errors: points past 1e150, where the stages' products overflow") {
   SUBCASE("a vertex at 1e307, finite but its cross products not") {
-    expect_error(with([](ojson& j) { j["objects"][0]["vertices"][2] = {1, 1e307, 5}; }),
+    expect_error(with([](ojson& j) {
+                   j["objects"][0]["vertices"][2] = {1, 1e307, 5};
+                 }),
                  {"bad.json", "objects[0].vertices[2]", "1e+307 from the origin", "1e150"});
   }
   SUBCASE("a scale that carries a vertex past 1e308") {
@@ -455,29 +499,40 @@ TEST_CASE("scene errors: points past 1e150, where the stages' products overflow"
                    j["objects"][0]["transform"] = ojson::parse(R"([{"scale": [1, 1e300, 1]}])");
                    j["objects"][0]["vertices"][0] = {-1, -1e10, 5};
                  }),
-                 {"bad.json", "objects[0].vertices[0]", "more than 1e308", "smaller coordinates or factors"});
+                 {"bad.json", "objects[0].vertices[0]", "more than 1e308",
+                  "smaller coordinates or factors"});
   }
   SUBCASE("the eye at 1e200") {
-    expect_error(with([](ojson& j) { j["camera"]["eye"] = {0, 0, -1e200}; }), {"bad.json", "camera.eye", "1e+200", "1e150"});
+    expect_error(with([](ojson& j) {
+                   j["camera"]["eye"] = {0, 0, -1e200};
+                 }),
+                 {"bad.json", "camera.eye", "1e+200", "1e150"});
   }
   SUBCASE("a point light at 1e151") {
-    expect_error(with([](ojson& j) { j["lights"] = ojson::parse(R"([{"type": "point", "position": [0, 1e151, 0]}])"); }),
+    expect_error(with([](ojson& j) {
+                   j["lights"] = ojson::parse(R"([{"type": "point", "position": [0, 1e151, 0]}])");
+                 }),
                  {"bad.json", "lights[0].position", "1e+151", "1e150"});
   }
   SUBCASE("1e150 itself is taken") {
-    CHECK(error_of(with([](ojson& j) { j["objects"][0]["vertices"][2] = {1, 1e150, 5}; })) == "<no error>");
+    CHECK(error_of(with([](ojson& j) {
+            j["objects"][0]["vertices"][2] = {1, 1e150, 5};
+          })) == "<no error>");
   }
 }
 
 TEST_CASE("scene errors: shading") {
   SUBCASE("an unknown shading names the accepted ones") {
-    expect_error(with([](ojson& j) { j["shading"] = "toon"; }), {"bad.json", "shading", "\"toon\"", "flat", "none", "gouraud", "phong"});
+    expect_error(with([](ojson& j) { j["shading"] = "toon"; }),
+                 {"bad.json", "shading", "\"toon\"", "flat", "none", "gouraud", "phong"});
   }
   SUBCASE("an unknown shading on an object names the object") {
-    expect_error(with([](ojson& j) { j["objects"][0]["shading"] = "gooraud"; }), {"bad.json", "objects[0].shading", "\"gooraud\"", "gouraud"});
+    expect_error(with([](ojson& j) { j["objects"][0]["shading"] = "gooraud"; }),
+                 {"bad.json", "objects[0].shading", "\"gooraud\"", "gouraud"});
   }
   SUBCASE("an unknown interpolation names the accepted ones") {
-    expect_error(with([](ojson& j) { j["interpolation"] = "linear"; }), {"bad.json", "interpolation", "\"linear\"", "affine", "perspective"});
+    expect_error(with([](ojson& j) { j["interpolation"] = "linear"; }),
+                 {"bad.json", "interpolation", "\"linear\"", "affine", "perspective"});
   }
 }
 
@@ -529,8 +584,10 @@ TEST_CASE("scene: OBJ meshes load relative to the scene's folder, quads kept as 
   CHECK(cube.vertices[0] == pt::dvec3(-1, -1, -1));
   CHECK(cube.vertices[6] == pt::dvec3(1, 1, 1));
   // "f 1//1 4//1 3//1 2//1" and "f 1 5 8 4", minus one.
-  CHECK(std::vector<uint32_t>(cube.corners.begin(), cube.corners.begin() + 4) == std::vector<uint32_t>{0, 3, 2, 1});
-  CHECK(std::vector<uint32_t>(cube.corners.begin() + 8, cube.corners.begin() + 12) == std::vector<uint32_t>{0, 4, 7, 3});
+  CHECK(std::vector<uint32_t>(cube.corners.begin(), cube.corners.begin() + 4) ==
+        std::vector<uint32_t>{0, 3, 2, 1});
+  CHECK(std::vector<uint32_t>(cube.corners.begin() + 8, cube.corners.begin() + 12) ==
+        std::vector<uint32_t>{0, 4, 7, 3});
   CHECK(cube.front_ccw);  // from the scene's "front_face": "ccw"
 
   // meshes/pyramid.obj, in a sub-folder: 5 vertices, a quad base then 4 triangles, in two groups.
@@ -541,8 +598,10 @@ TEST_CASE("scene: OBJ meshes load relative to the scene's folder, quads kept as 
   std::vector<uint32_t> sizes;
   for (size_t f = 0; f < 5; ++f) sizes.push_back(pyr.face_offsets[f + 1] - pyr.face_offsets[f]);
   CHECK(sizes == std::vector<uint32_t>{4, 3, 3, 3, 3});
-  CHECK(std::vector<uint32_t>(pyr.corners.begin(), pyr.corners.begin() + 4) == std::vector<uint32_t>{0, 1, 2, 3});
-  CHECK(std::vector<uint32_t>(pyr.corners.end() - 3, pyr.corners.end()) == std::vector<uint32_t>{3, 4, 0});
+  CHECK(std::vector<uint32_t>(pyr.corners.begin(), pyr.corners.begin() + 4) ==
+        std::vector<uint32_t>{0, 1, 2, 3});
+  CHECK(std::vector<uint32_t>(pyr.corners.end() - 3, pyr.corners.end()) ==
+        std::vector<uint32_t>{3, 4, 0});
   CHECK(pyr.vertices[4] == pt::dvec3(0, 2, 0));
   CHECK(s.polygon_count() == 11);
 }

@@ -21,12 +21,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-
-#include "scratch.h"
 #include "images.h"
 #include "pipeline/reflection.h"
 #include "scene/load.h"
 #include "scene/scene.h"
+#include "scratch.h"
 
 namespace doctest {
 template <>
@@ -81,7 +80,8 @@ std::string with(const std::function<void(ojson&)>& edit) {
 }
 
 // The base scene's object made to use an OBJ file instead of its inline mesh.
-std::string with_mesh(const std::string& mesh, const std::function<void(ojson&)>& edit = [](ojson&) {}) {
+std::string with_mesh(
+    const std::string& mesh, const std::function<void(ojson&)>& edit = [](ojson&) {}) {
   return with([&](ojson& j) {
     j["objects"][0].erase("vertices");
     j["objects"][0].erase("faces");
@@ -91,7 +91,9 @@ std::string with_mesh(const std::string& mesh, const std::function<void(ojson&)>
   });
 }
 
-pt::Scene parse(const std::string& text, const std::string& dir = kInput) { return pt::parse_scene(text, "shading.json", dir); }
+pt::Scene parse(const std::string& text, const std::string& dir = kInput) {
+  return pt::parse_scene(text, "shading.json", dir);
+}
 
 // The message of the InputError the text raises, or a marker that makes every check fail.
 std::string error_of(const std::string& text, const std::string& dir = kInput) {
@@ -105,17 +107,20 @@ std::string error_of(const std::string& text, const std::string& dir = kInput) {
   return "<no error>";
 }
 
-bool has(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+bool has(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
 
 // The text must be refused, and the message must contain every part.
-void expect_error(const std::string& text, const std::vector<std::string>& parts, const std::string& dir = kInput) {
+void expect_error(const std::string& text, const std::vector<std::string>& parts,
+                  const std::string& dir = kInput) {
   const std::string msg = error_of(text, dir);
   INFO("message: " << msg);
   CHECK_FALSE(has(msg, "<no error>"));
   CHECK_FALSE(has(msg, "<not an InputError"));
-  for (const std::string& p : parts) CHECK_MESSAGE(has(msg, p), "the message lacks \"" << p << "\"");
+  for (const std::string& p : parts)
+    CHECK_MESSAGE(has(msg, p), "the message lacks \"" << p << "\"");
 }
-
 
 // Writes an 8-bit (or 16-bit) image with OpenImageIO; row 0 of `px` is the top row.
 template <class T>
@@ -132,7 +137,9 @@ std::string slurp(const std::string& path) {
   return ss.str();
 }
 
-void spit(const std::string& path, const std::string& bytes) { std::ofstream(path, std::ios::binary) << bytes; }
+void spit(const std::string& path, const std::string& bytes) {
+  std::ofstream(path, std::ios::binary) << bytes;
+}
 
 // A scene whose one object is textured with the file at `path`.
 std::string textured_by(const std::string& path, const std::string& sampling = "") {
@@ -152,7 +159,9 @@ const pt::Texture& texture_of(const pt::Scene& s, size_t object = 0) {
 }
 
 // Texel (col, row) channel c, row 0 at the top.
-float texel(const pt::Texture& t, int col, int row, int c) { return t.rgb[(size_t(row) * t.width + col) * 3 + c]; }
+float texel(const pt::Texture& t, int col, int row, int c) {
+  return t.rgb[(size_t(row) * t.width + col) * 3 + c];
+}
 
 void check_texel(const pt::Texture& t, int col, int row, std::array<double, 3> want) {
   for (int c = 0; c < 3; ++c) {
@@ -188,7 +197,8 @@ void put_chunk(std::string& png, const char* type, const std::string& data) {
 // to premultiply or un-premultiply alpha): 8 bits per sample, colour type 0 grey, 2 RGB,
 // 4 grey + alpha, 6 RGBA; each row is filter byte 0 and its samples; the zlib stream is one
 // "stored" (uncompressed) deflate block, then the Adler-32 of the raw data.
-void write_png_by_hand(const std::string& path, int w, int h, int colour_type, const std::vector<unsigned char>& bytes) {
+void write_png_by_hand(const std::string& path, int w, int h, int colour_type,
+                       const std::vector<unsigned char>& bytes) {
   const int nch = colour_type == 0 ? 1 : colour_type == 2 ? 3 : colour_type == 4 ? 2 : 4;
   REQUIRE(bytes.size() == size_t(w) * h * nch);
   std::string raw;
@@ -228,7 +238,8 @@ void write_lying_png(const std::string& path, uint32_t w, uint32_t h, bool fix_c
   REQUIRE(png.substr(12, 4) == "IHDR");
   put_be32(png, 16, w);
   put_be32(png, 20, h);
-  if (fix_crc) put_be32(png, 29, crc32(reinterpret_cast<const unsigned char*>(png.data()) + 12, 17));
+  if (fix_crc)
+    put_be32(png, 29, crc32(reinterpret_cast<const unsigned char*>(png.data()) + 12, 17));
   spit(path, png);
 }
 
@@ -277,7 +288,8 @@ Run pipetrace(const std::string& args, const Scratch& logs) {
   const std::string cmd = quote(kBinary) + " " + args + " > " + quote(out) + " 2> " + quote(err);
   const int status = std::system(cmd.c_str());
   Run r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+  r.code =
+      WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
   r.out = slurp(out);
   r.err = slurp(err);
   fs::remove(out);
@@ -310,7 +322,8 @@ ojson read_json(const std::string& path) {
 // ---------------------------------------------------------------------------------------------
 // "shading" and "interpolation"
 
-TEST_CASE("scene shading: without \"shading\" and \"interpolation\" the scene is flat and affine, and says so") {
+TEST_CASE(
+    "scene shading: without \"shading\" and \"interpolation\" the scene is flat and affine, and says so") {
   pt::Scene s = parse(base_scene().dump());
   CHECK(s.shading == pt::Shading::Flat);
   CHECK(s.interpolation == pt::Interpolation::Affine);
@@ -320,9 +333,12 @@ TEST_CASE("scene shading: without \"shading\" and \"interpolation\" the scene is
   CHECK(s.defaults_applied.value("interpolation", std::string()) == "affine");
 }
 
-TEST_CASE("scene shading: every shading and interpolation name is read, and a given value is no default") {
-  const std::pair<const char*, pt::Shading> shadings[] = {
-      {"none", pt::Shading::None}, {"flat", pt::Shading::Flat}, {"gouraud", pt::Shading::Gouraud}, {"phong", pt::Shading::Phong}};
+TEST_CASE(
+    "scene shading: every shading and interpolation name is read, and a given value is no default") {
+  const std::pair<const char*, pt::Shading> shadings[] = {{"none", pt::Shading::None},
+                                                          {"flat", pt::Shading::Flat},
+                                                          {"gouraud", pt::Shading::Gouraud},
+                                                          {"phong", pt::Shading::Phong}};
   for (const auto& shading : shadings) {
     const char* name = shading.first;
     const pt::Shading want = shading.second;
@@ -342,7 +358,8 @@ TEST_CASE("scene shading: every shading and interpolation name is read, and a gi
   CHECK_FALSE(a.defaults_applied.contains("interpolation"));
 }
 
-TEST_CASE("scene shading: an object's \"shading\" overrides the scene's and is inherited by its children") {
+TEST_CASE(
+    "scene shading: an object's \"shading\" overrides the scene's and is inherited by its children") {
   // objects[0] (phong) has children [0] (nothing: phong from its parent) and [1] (none), and [1]
   // has a child (nothing: none from its parent); objects[1] says nothing: the scene's gouraud.
   // Flattened, parents before children in file order: 0, 0.0, 0.1, 0.1.0, 1.
@@ -362,11 +379,12 @@ TEST_CASE("scene shading: an object's \"shading\" overrides the scene's and is i
   });
   pt::Scene s = parse(text);
   REQUIRE(s.objects.size() == 5);
-  const std::array<std::pair<const char*, pt::Shading>, 5> want = {{{"objects[0]", pt::Shading::Phong},
-                                                                    {"objects[0].children[0]", pt::Shading::Phong},
-                                                                    {"objects[0].children[1]", pt::Shading::None},
-                                                                    {"objects[0].children[1].children[0]", pt::Shading::None},
-                                                                    {"objects[1]", pt::Shading::Gouraud}}};
+  const std::array<std::pair<const char*, pt::Shading>, 5> want = {
+      {{"objects[0]", pt::Shading::Phong},
+       {"objects[0].children[0]", pt::Shading::Phong},
+       {"objects[0].children[1]", pt::Shading::None},
+       {"objects[0].children[1].children[0]", pt::Shading::None},
+       {"objects[1]", pt::Shading::Gouraud}}};
   for (size_t k = 0; k < want.size(); ++k) {
     INFO("object " << k << " (" << s.objects[k].name << ")");
     CHECK(s.objects[k].path == want[k].first);
@@ -378,9 +396,11 @@ TEST_CASE("scene shading: an object's \"shading\" overrides the scene's and is i
 // ---------------------------------------------------------------------------------------------
 // Inline "normals" and "uv"
 
-TEST_CASE("scene shading: inline \"normals\" and \"uv\" are kept, one per vertex, in vertex order") {
+TEST_CASE(
+    "scene shading: inline \"normals\" and \"uv\" are kept, one per vertex, in vertex order") {
   pt::Scene s = parse(with([](ojson& j) {
-    j["objects"][0]["normals"] = ojson::parse("[[0, 0, -1], [0, 0.6, -0.8], [0.6, 0, -0.8], [-1, 0, 0]]");
+    j["objects"][0]["normals"] =
+        ojson::parse("[[0, 0, -1], [0, 0.6, -0.8], [0.6, 0, -0.8], [-1, 0, 0]]");
     j["objects"][0]["uv"] = ojson::parse("[[0, 0], [0, 1], [1, 1], [0.25, -2.5]]");
   }));
   const pt::Object& o = s.objects[0];
@@ -401,35 +421,45 @@ TEST_CASE("scene shading: inline \"normals\" and \"uv\" are kept, one per vertex
 }
 
 TEST_CASE("scene shading: bad \"normals\" and \"uv\" are refused, naming the path") {
-  auto obj = [](const char* key, const char* json) { return with([&](ojson& j) { j["objects"][0][key] = ojson::parse(json); }); };
+  auto obj = [](const char* key, const char* json) {
+    return with([&](ojson& j) { j["objects"][0][key] = ojson::parse(json); });
+  };
   SUBCASE("three normals for four vertices") {
-    expect_error(obj("normals", "[[0, 0, -1], [0, 0, -1], [0, 0, -1]]"), {"bad.json", "objects[0].normals", "4", "3"});
+    expect_error(obj("normals", "[[0, 0, -1], [0, 0, -1], [0, 0, -1]]"),
+                 {"bad.json", "objects[0].normals", "4", "3"});
   }
   SUBCASE("five uv for four vertices") {
-    expect_error(obj("uv", "[[0, 0], [0, 1], [1, 1], [1, 0], [0, 0]]"), {"bad.json", "objects[0].uv", "4", "5"});
+    expect_error(obj("uv", "[[0, 0], [0, 1], [1, 1], [1, 0], [0, 0]]"),
+                 {"bad.json", "objects[0].uv", "4", "5"});
   }
   SUBCASE("a zero normal (the third)") {
-    expect_error(obj("normals", "[[0, 0, -1], [0, 0, -1], [0, 0, 0], [0, 0, -1]]"), {"bad.json", "objects[0].normals[2]", "zero"});
+    expect_error(obj("normals", "[[0, 0, -1], [0, 0, -1], [0, 0, 0], [0, 0, -1]]"),
+                 {"bad.json", "objects[0].normals[2]", "zero"});
   }
   SUBCASE("a normal of two numbers") {
-    expect_error(obj("normals", "[[0, 0, -1], [0, -1], [0, 0, -1], [0, 0, -1]]"), {"bad.json", "objects[0].normals[1]", "3 numbers"});
+    expect_error(obj("normals", "[[0, 0, -1], [0, -1], [0, 0, -1], [0, 0, -1]]"),
+                 {"bad.json", "objects[0].normals[1]", "3 numbers"});
   }
   SUBCASE("a normal with a string in it") {
     expect_error(obj("normals", R"([[0, 0, -1], [0, 0, -1], [0, 0, -1], [0, "up", -1]])"),
                  {"bad.json", "objects[0].normals[3][1]", "number"});
   }
   SUBCASE("a uv of three numbers") {
-    expect_error(obj("uv", "[[0, 0], [0, 1, 0], [1, 1], [1, 0]]"), {"bad.json", "objects[0].uv[1]", "[u, v]"});
+    expect_error(obj("uv", "[[0, 0], [0, 1, 0], [1, 1], [1, 0]]"),
+                 {"bad.json", "objects[0].uv[1]", "[u, v]"});
   }
   SUBCASE("normals as an object") {
     expect_error(obj("normals", R"({"x": 1})"), {"bad.json", "objects[0].normals", "array"});
   }
   SUBCASE("\"normals\" beside a mesh file") {
-    expect_error(with_mesh("quad_vt_vn.obj", [](ojson& j) { j["objects"][0]["normals"] = ojson::parse("[[0, 0, -1]]"); }),
-                 {"bad.json", "objects[0].normals", "vn"});
+    expect_error(
+        with_mesh("quad_vt_vn.obj",
+                  [](ojson& j) { j["objects"][0]["normals"] = ojson::parse("[[0, 0, -1]]"); }),
+        {"bad.json", "objects[0].normals", "vn"});
   }
   SUBCASE("\"uv\" beside a mesh file") {
-    expect_error(with_mesh("quad_vt_vn.obj", [](ojson& j) { j["objects"][0]["uv"] = ojson::parse("[[0, 0]]"); }),
+    expect_error(with_mesh("quad_vt_vn.obj",
+                           [](ojson& j) { j["objects"][0]["uv"] = ojson::parse("[[0, 0]]"); }),
                  {"bad.json", "objects[0].uv", "vt"});
   }
 }
@@ -437,7 +467,8 @@ TEST_CASE("scene shading: bad \"normals\" and \"uv\" are refused, naming the pat
 // ---------------------------------------------------------------------------------------------
 // Checker textures
 
-TEST_CASE("scene shading: a checker's square at u = v = 0 (the image's last row, first column) has the first colour") {
+TEST_CASE(
+    "scene shading: a checker's square at u = v = 0 (the image's last row, first column) has the first colour") {
   // 4 squares of 2 texels on a side: 8 x 8 texels. Square (i, j) counts i from the left and j
   // from the bottom; (0, 0) has colour A and neighbours alternate, so A where i + j is even.
   // Row 0 is the top (j = 3): squares i = 0..3 give B A B A.
@@ -447,7 +478,8 @@ TEST_CASE("scene shading: a checker's square at u = v = 0 (the image's last row,
   for (const char* key : {"colours", "colors"}) {
     INFO("spelt \"" << key << "\"");
     pt::Scene s = parse(with([&](ojson& j) {
-      j["objects"][0]["material"]["texture"] = {{"checker", {{"squares", 4}, {"size", 8}, {key, {{1, 0.5, 0}, {0, 0.25, 1}}}}}};
+      j["objects"][0]["material"]["texture"] = {
+          {"checker", {{"squares", 4}, {"size", 8}, {key, {{1, 0.5, 0}, {0, 0.25, 1}}}}}};
       j["objects"][0]["uv"] = ojson::parse("[[0, 0], [0, 1], [1, 1], [1, 0]]");
     }));
     const pt::Texture& t = texture_of(s);
@@ -460,11 +492,14 @@ TEST_CASE("scene shading: a checker's square at u = v = 0 (the image's last row,
   }
 }
 
-TEST_CASE("scene shading: a checker of 3 squares of 2 texels, and the default sampling is bilinear") {
-  // 6 x 6 texels; the bottom row of squares (rows 4-5) reads A B A, the middle B A B, the top A B A.
+TEST_CASE(
+    "scene shading: a checker of 3 squares of 2 texels, and the default sampling is bilinear") {
+  // 6 x 6 texels; the bottom row of squares (rows 4-5) reads A B A, the middle B A B, the top A B
+  // A.
   const char* picture[6] = {"AABBAA", "AABBAA", "BBAABB", "BBAABB", "AABBAA", "AABBAA"};
   pt::Scene s = parse(with([](ojson& j) {
-    j["objects"][0]["material"]["texture"] = ojson::parse(R"({"checker": {"squares": 3, "size": 6, "colours": [[0, 0, 0], [2, 3, 4]]}})");
+    j["objects"][0]["material"]["texture"] = ojson::parse(
+        R"({"checker": {"squares": 3, "size": 6, "colours": [[0, 0, 0], [2, 3, 4]]}})");
     j["objects"][0]["uv"] = ojson::parse("[[0, 0], [0, 1], [1, 1], [1, 0]]");
   }));
   const pt::Texture& t = texture_of(s);
@@ -472,12 +507,16 @@ TEST_CASE("scene shading: a checker of 3 squares of 2 texels, and the default sa
   REQUIRE(t.height == 6);
   for (int row = 0; row < 6; ++row)
     for (int col = 0; col < 6; ++col)
-      check_texel(t, col, row, picture[row][col] == 'A' ? std::array<double, 3>{0, 0, 0} : std::array<double, 3>{2, 3, 4});
+      check_texel(t, col, row,
+                  picture[row][col] == 'A' ? std::array<double, 3>{0, 0, 0}
+                                           : std::array<double, 3>{2, 3, 4});
   CHECK(t.sampling == pt::Sampling::Bilinear);
-  CHECK(s.defaults_applied.value("objects[0].material.texture.sampling", std::string()) == "bilinear");
+  CHECK(s.defaults_applied.value("objects[0].material.texture.sampling", std::string()) ==
+        "bilinear");
   // Given, "nearest" is used and is no default.
   pt::Scene n = parse(with([](ojson& j) {
-    j["objects"][0]["material"]["texture"] = ojson::parse(R"({"checker": {"squares": 1, "size": 1}, "sampling": "nearest"})");
+    j["objects"][0]["material"]["texture"] =
+        ojson::parse(R"({"checker": {"squares": 1, "size": 1}, "sampling": "nearest"})");
     j["objects"][0]["uv"] = ojson::parse("[[0, 0], [0, 1], [1, 1], [1, 0]]");
   }));
   CHECK(texture_of(n).sampling == pt::Sampling::Nearest);
@@ -492,61 +531,78 @@ TEST_CASE("scene shading: bad checkers and texture objects are refused, naming t
     });
   };
   SUBCASE("size 10 is not a multiple of 4 squares") {
-    expect_error(tex(R"({"checker": {"squares": 4, "size": 10}})"), {"bad.json", "objects[0].material.texture.checker", "10", "multiple", "4"});
+    expect_error(tex(R"({"checker": {"squares": 4, "size": 10}})"),
+                 {"bad.json", "objects[0].material.texture.checker", "10", "multiple", "4"});
   }
   SUBCASE("more squares than texels") {
-    expect_error(tex(R"({"checker": {"squares": 8, "size": 4}})"), {"bad.json", "objects[0].material.texture.checker", "multiple"});
+    expect_error(tex(R"({"checker": {"squares": 8, "size": 4}})"),
+                 {"bad.json", "objects[0].material.texture.checker", "multiple"});
   }
   SUBCASE("0 squares") {
-    expect_error(tex(R"({"checker": {"squares": 0, "size": 4}})"), {"bad.json", "objects[0].material.texture.checker.squares", "out of range"});
+    expect_error(tex(R"({"checker": {"squares": 0, "size": 4}})"),
+                 {"bad.json", "objects[0].material.texture.checker.squares", "out of range"});
   }
   SUBCASE("a fractional size") {
-    expect_error(tex(R"({"checker": {"squares": 2, "size": 4.5}})"), {"bad.json", "objects[0].material.texture.checker.size", "whole number"});
+    expect_error(tex(R"({"checker": {"squares": 2, "size": 4.5}})"),
+                 {"bad.json", "objects[0].material.texture.checker.size", "whole number"});
   }
   SUBCASE("three colours") {
-    expect_error(tex(R"({"checker": {"squares": 2, "size": 4, "colours": [[1, 1, 1], [0, 0, 0], [1, 0, 0]]}})"),
-                 {"bad.json", "objects[0].material.texture.checker.colours", "two colours"});
+    expect_error(
+        tex(R"({"checker": {"squares": 2, "size": 4, "colours": [[1, 1, 1], [0, 0, 0], [1, 0, 0]]}})"),
+        {"bad.json", "objects[0].material.texture.checker.colours", "two colours"});
   }
   SUBCASE("a negative colour") {
-    expect_error(tex(R"({"checker": {"squares": 2, "size": 4, "colors": [[1, 1, 1], [0, -0.5, 0]]}})"),
-                 {"bad.json", "objects[0].material.texture.checker.colors[1]", ">= 0"});
+    expect_error(
+        tex(R"({"checker": {"squares": 2, "size": 4, "colors": [[1, 1, 1], [0, -0.5, 0]]}})"),
+        {"bad.json", "objects[0].material.texture.checker.colors[1]", ">= 0"});
   }
   SUBCASE("a typo in the checker") {
     expect_error(tex(R"({"checker": {"sqares": 2, "size": 4}})"),
-                 {"bad.json", "objects[0].material.texture.checker", "\"sqares\"", "did you mean \"squares\"?"});
+                 {"bad.json", "objects[0].material.texture.checker", "\"sqares\"",
+                  "did you mean \"squares\"?"});
   }
   SUBCASE("both a file and a checker") {
-    expect_error(tex(R"({"file": "a.png", "checker": {"squares": 2, "size": 4}})"), {"bad.json", "objects[0].material.texture", "either"});
+    expect_error(tex(R"({"file": "a.png", "checker": {"squares": 2, "size": 4}})"),
+                 {"bad.json", "objects[0].material.texture", "either"});
   }
   SUBCASE("neither a file nor a checker") {
-    expect_error(tex(R"({"sampling": "nearest"})"), {"bad.json", "objects[0].material.texture", "either"});
+    expect_error(tex(R"({"sampling": "nearest"})"),
+                 {"bad.json", "objects[0].material.texture", "either"});
   }
   SUBCASE("an unknown sampling names the accepted ones") {
     expect_error(tex(R"({"checker": {"squares": 2, "size": 4}, "sampling": "trilinear"})"),
-                 {"bad.json", "objects[0].material.texture.sampling", "\"trilinear\"", "nearest", "bilinear"});
+                 {"bad.json", "objects[0].material.texture.sampling", "\"trilinear\"", "nearest",
+                  "bilinear"});
   }
 }
 
-TEST_CASE("scene shading: a checker given both \"colours\" and \"colors\" is refused, as a material's colour is") {
+TEST_CASE(
+    "scene shading: a checker given both \"colours\" and \"colors\" is refused, as a material's colour is") {
   // A material with both "color" and "colour" is refused ("give one, not both"); a checker with
   // both spellings silently uses "colours" and ignores "colors": the user's value is dropped.
-  expect_error(with([](ojson& j) {
-                 j["objects"][0]["material"]["texture"] =
-                     ojson::parse(R"({"checker": {"squares": 2, "size": 4, "colours": [[1, 1, 1], [0, 0, 0]], "colors": [[1, 0, 0], [0, 0, 1]]}})");
-                 j["objects"][0]["uv"] = ojson::parse("[[0, 0], [0, 1], [1, 1], [1, 0]]");
-               }),
-               {"bad.json", "objects[0].material.texture.checker", "not both"});
+  expect_error(
+      with([](ojson& j) {
+        j["objects"][0]["material"]["texture"] = ojson::parse(
+            R"({"checker": {"squares": 2, "size": 4, "colours": [[1, 1, 1], [0, 0, 0]], "colors": [[1, 0, 0], [0, 0, 1]]}})");
+        j["objects"][0]["uv"] = ojson::parse("[[0, 0], [0, 1], [1, 1], [1, 0]]");
+      }),
+      {"bad.json", "objects[0].material.texture.checker", "not both"});
 }
 
-TEST_CASE("scene shading: a textured object without \"uv\" is refused, and a child inherits the texture and needs uv too") {
+TEST_CASE(
+    "scene shading: a textured object without \"uv\" is refused, and a child inherits the texture and needs uv too") {
   SUBCASE("the object itself") {
-    expect_error(with([](ojson& j) { j["objects"][0]["material"]["texture"] = ojson::parse(R"({"checker": {"squares": 2, "size": 4}})"); }),
+    expect_error(with([](ojson& j) {
+                   j["objects"][0]["material"]["texture"] =
+                       ojson::parse(R"({"checker": {"squares": 2, "size": 4}})");
+                 }),
                  {"bad.json", "objects[0]", "texture", "\"uv\""});
   }
   SUBCASE("a child with polygons but no uv, under a textured parent that has uv") {
     expect_error(with([](ojson& j) {
                    ojson& root = j["objects"][0];
-                   root["material"]["texture"] = ojson::parse(R"({"checker": {"squares": 2, "size": 4}})");
+                   root["material"]["texture"] =
+                       ojson::parse(R"({"checker": {"squares": 2, "size": 4}})");
                    root["uv"] = ojson::parse("[[0, 0], [0, 1], [1, 1], [1, 0]]");
                    ojson child = {{"vertices", root["vertices"]}, {"faces", root["faces"]}};
                    root["children"] = ojson::array({child});
@@ -557,12 +613,14 @@ TEST_CASE("scene shading: a textured object without \"uv\" is refused, and a chi
     pt::Scene s = parse(with([](ojson& j) {
       ojson quad = j["objects"][0];
       quad["uv"] = ojson::parse("[[0, 0], [0, 1], [1, 1], [1, 0]]");
-      ojson group = ojson::parse(R"({"name": "group", "material": {"texture": {"checker": {"squares": 2, "size": 4}}}})");
+      ojson group = ojson::parse(
+          R"({"name": "group", "material": {"texture": {"checker": {"squares": 2, "size": 4}}}})");
       group["children"] = ojson::array({quad});
       j["objects"][0] = group;
     }));
     REQUIRE(s.objects.size() == 2);
-    CHECK(s.objects[1].material.texture == s.objects[0].material.texture);  // inherited, the same texture
+    // inherited, the same texture
+    CHECK(s.objects[1].material.texture == s.objects[0].material.texture);
   }
 }
 
@@ -572,7 +630,8 @@ TEST_CASE("scene shading: a textured object without \"uv\" is refused, and a chi
 TEST_CASE("scene shading: an RGB PNG texture is read as stored, row 0 at the top") {
   Scratch dir("rgb");
   // 3 x 2 texels, given top row first.
-  const std::vector<unsigned char> px = {10, 20, 30, 40, 50, 60, 70, 80, 90, 100, 110, 120, 130, 140, 150, 255, 0, 5};
+  const std::vector<unsigned char> px = {10,  20,  30,  40,  50,  60,  70,  80, 90,
+                                         100, 110, 120, 130, 140, 150, 255, 0,  5};
   write_image(dir / "rgb.png", 3, 2, 3, px);
   pt::Scene s = parse(textured_by(dir / "rgb.png"), dir.str());
   const pt::Texture& t = texture_of(s);
@@ -593,12 +652,15 @@ TEST_CASE("scene shading: texture coordinates (0, 0) are the image's bottom-left
   // (column 0, row 0); (5/6, 1/4) the middle of the bottom-right one (column 2, row 1).
   // Bilinear at u = 1/3, v = 3/4: halfway between the centres of texels (0, 0) and (1, 0).
   Scratch dir("uv");
-  write_image<unsigned char>(dir / "rgb.png", 3, 2, 3, {10, 20, 30, 40, 50, 60, 70, 80, 90, 100, 110, 120, 130, 140, 150, 255, 0, 5});
+  write_image<unsigned char>(
+      dir / "rgb.png", 3, 2, 3,
+      {10, 20, 30, 40, 50, 60, 70, 80, 90, 100, 110, 120, 130, 140, 150, 255, 0, 5});
   pt::Scene near = parse(textured_by(dir / "rgb.png", "nearest"), dir.str());
   const pt::Texture& tn = texture_of(near);
   CHECK(tn.sampling == pt::Sampling::Nearest);
   auto close = [](dvec3 got, dvec3 want) {
-    INFO("got " << got.x << ", " << got.y << ", " << got.z << "; want " << want.x << ", " << want.y << ", " << want.z);
+    INFO("got " << got.x << ", " << got.y << ", " << got.z << "; want " << want.x << ", " << want.y
+                << ", " << want.z);
     CHECK(glm::length(got - want) < 1e-6);
   };
   close(pt::sample(tn, {1.0 / 6, 0.75}), dvec3(10, 20, 30) / 255.0);
@@ -637,13 +699,14 @@ TEST_CASE("scene shading: a grey PNG gives three equal channels") {
   }
 }
 
-TEST_CASE("scene shading: an RGBA PNG's alpha is ignored and its colours are as stored, not multiplied by alpha") {
+TEST_CASE(
+    "scene shading: an RGBA PNG's alpha is ignored and its colours are as stored, not multiplied by alpha") {
   // Premultiplying would make (200, 100, 50) at alpha 128 about (100, 50, 25), and anything at
   // alpha 0 black.
   Scratch dir("rgba");
   write_png_by_hand(dir / "rgba.png", 2, 1, 6, {200, 100, 50, 128, 255, 255, 255, 0});
   pt::Scene s = parse(textured_by(dir / "rgba.png"), dir.str());
-    const pt::Texture& t = texture_of(s);
+  const pt::Texture& t = texture_of(s);
   REQUIRE(t.width == 2);
   REQUIRE(t.height == 1);
   REQUIRE(t.rgb.size() == 6);
@@ -651,7 +714,8 @@ TEST_CASE("scene shading: an RGBA PNG's alpha is ignored and its colours are as 
   check_texel(t, 1, 0, {1, 1, 1});
 }
 
-TEST_CASE("scene shading: 16-bit and float textures keep their values, and a NaN texel is refused naming its row") {
+TEST_CASE(
+    "scene shading: 16-bit and float textures keep their values, and a NaN texel is refused naming its row") {
   Scratch dir("deep");
   SUBCASE("16-bit PNG") {
     write_image<uint16_t>(dir / "deep.png", 1, 2, 3, {1000, 0, 65535, 32768, 1, 2});
@@ -670,7 +734,9 @@ TEST_CASE("scene shading: 16-bit and float textures keep their values, and a NaN
   SUBCASE("float EXR with a NaN in row 2 (the third from the top)") {
     const float nan = std::nanf("");
     write_image<float>(dir / "nan.exr", 1, 3, 3, {0, 0, 0, 0, 0, 0, 0, nan, 0});
-    expect_error(textured_by(dir / "nan.exr"), {"bad.json", "objects[0].material.texture.file", "nan.exr", "finite", "row 2"}, dir.str());
+    expect_error(textured_by(dir / "nan.exr"),
+                 {"bad.json", "objects[0].material.texture.file", "nan.exr", "finite", "row 2"},
+                 dir.str());
   }
 }
 
@@ -692,7 +758,8 @@ TEST_CASE("scene shading: a texture file is found relative to the scene file's f
   CHECK(texture_of(again).width == 1);
 }
 
-TEST_CASE("scene shading: a missing, unreadable or non-image texture file is refused naming the scene, the path and the problem") {
+TEST_CASE(
+    "scene shading: a missing, unreadable or non-image texture file is refused naming the scene, the path and the problem") {
   Scratch dir("badfile");
   SUBCASE("missing, from load_scene: the scene file and the resolved image path are named") {
     spit(dir / "scene.json", textured_by("textures/missing.png"));
@@ -710,24 +777,30 @@ TEST_CASE("scene shading: a missing, unreadable or non-image texture file is ref
   }
   SUBCASE("a text file called .png") {
     spit(dir / "notes.png", "these are my notes, not a picture\n");
-    expect_error(textured_by("notes.png"), {"bad.json", "objects[0].material.texture.file", "notes.png", "not an image"}, dir.str());
+    expect_error(textured_by("notes.png"),
+                 {"bad.json", "objects[0].material.texture.file", "notes.png", "not an image"},
+                 dir.str());
   }
   SUBCASE("an empty file") {
     spit(dir / "empty.png", "");
-    expect_error(textured_by("empty.png"), {"bad.json", "objects[0].material.texture.file", "empty.png"}, dir.str());
+    expect_error(textured_by("empty.png"),
+                 {"bad.json", "objects[0].material.texture.file", "empty.png"}, dir.str());
   }
   SUBCASE("a folder") {
     fs::create_directories(dir.dir / "folder.png");
-    expect_error(textured_by("folder.png"), {"bad.json", "objects[0].material.texture.file", "folder.png"}, dir.str());
+    expect_error(textured_by("folder.png"),
+                 {"bad.json", "objects[0].material.texture.file", "folder.png"}, dir.str());
   }
   SUBCASE("a PNG cut short after its header") {
     std::vector<unsigned char> px(64 * 64 * 3);
-    for (size_t i = 0; i < px.size(); ++i) px[i] = (unsigned char)((i * 7919) % 251);  // not compressible to nothing
+    // not compressible to nothing
+    for (size_t i = 0; i < px.size(); ++i) px[i] = (unsigned char)((i * 7919) % 251);
     write_image(dir / "cut.png", 64, 64, 3, px);
     const std::string whole = slurp(dir / "cut.png");
     REQUIRE(whole.size() > 200);
     spit(dir / "cut.png", whole.substr(0, whole.size() / 2));
-    expect_error(textured_by("cut.png"), {"bad.json", "objects[0].material.texture.file", "cut.png"}, dir.str());
+    expect_error(textured_by("cut.png"),
+                 {"bad.json", "objects[0].material.texture.file", "cut.png"}, dir.str());
   }
   SUBCASE("an invalid texture object names the texture, not the material") {
     expect_error(with([](ojson& j) {
@@ -738,21 +811,27 @@ TEST_CASE("scene shading: a missing, unreadable or non-image texture file is ref
   }
 }
 
-TEST_CASE("scene shading: a PNG whose header claims a huge size is refused, before its pixels are read") {
+TEST_CASE(
+    "scene shading: a PNG whose header claims a huge size is refused, before its pixels are read") {
   Scratch dir("huge");
   SUBCASE("8192 x 4096 = 33554432 texels, with a valid CRC: over the 2^24 = 16777216 limit") {
     write_lying_png(dir / "huge.png", 8192, 4096, true);
-    expect_error(textured_by("huge.png"),
-                 {"bad.json", "objects[0].material.texture.file", "huge.png", "8192 x 4096", "16777216"}, dir.str());
+    expect_error(
+        textured_by("huge.png"),
+        {"bad.json", "objects[0].material.texture.file", "huge.png", "8192 x 4096", "16777216"},
+        dir.str());
   }
   SUBCASE("4097 x 4096, one column over the limit") {
     write_lying_png(dir / "over.png", 4097, 4096, true);
-    expect_error(textured_by("over.png"), {"bad.json", "objects[0].material.texture.file", "over.png", "4097 x 4096", "16777216"},
-                 dir.str());
+    expect_error(
+        textured_by("over.png"),
+        {"bad.json", "objects[0].material.texture.file", "over.png", "4097 x 4096", "16777216"},
+        dir.str());
   }
   SUBCASE("100000 x 100000 with the CRC left wrong: some clear refusal naming the file, no crash") {
     write_lying_png(dir / "liar.png", 100000, 100000, false);
-    expect_error(textured_by("liar.png"), {"bad.json", "objects[0].material.texture.file", "liar.png"}, dir.str());
+    expect_error(textured_by("liar.png"),
+                 {"bad.json", "objects[0].material.texture.file", "liar.png"}, dir.str());
   }
   SUBCASE("the 1 x 1 PNG the lies are made from is fine") {
     write_lying_png(dir / "true.png", 1, 1, true);
@@ -775,14 +854,21 @@ TEST_CASE("scene shading: an OBJ square with vt and vn on every corner") {
   CHECK(o.uv.size() == 4);
   REQUIRE(o.face_count() == 1);
   const dvec3 n(0, 0, -1);
-  check_corners(o, {{{0, 0, 0}, {0, 0}, n}, {{0, 1, 0}, {0, 1}, n}, {{1, 1, 0}, {1, 1}, n}, {{1, 0, 0}, {1, 0}, n}}, true, true);
+  check_corners(o,
+                {{{0, 0, 0}, {0, 0}, n},
+                 {{0, 1, 0}, {0, 1}, n},
+                 {{1, 1, 0}, {1, 1}, n},
+                 {{1, 0, 0}, {1, 0}, n}},
+                true, true);
   // A texture is then fine on it: the file gave the texture coordinates.
   CHECK_NOTHROW(parse(with_mesh("quad_vt_vn.obj", [](ojson& j) {
-    j["objects"][0]["material"]["texture"] = ojson::parse(R"({"checker": {"squares": 2, "size": 4}})");
+    j["objects"][0]["material"]["texture"] =
+        ojson::parse(R"({"checker": {"squares": 2, "size": 4}})");
   })));
 }
 
-TEST_CASE("scene shading: OBJ corners sharing v, vt and vn share a vertex, and a seam in vt splits it") {
+TEST_CASE(
+    "scene shading: OBJ corners sharing v, vt and vn share a vertex, and a seam in vt splits it") {
   // strip_seam.obj: squares A, B, C. B reuses A's (2/2/1) and (3/3/1); C names positions 5 and 6
   // with new texture coordinates. Distinct (v, vt, vn): A 4 + B 2 + C 4 = 10, of 8 positions.
   pt::Scene s = parse(with_mesh("strip_seam.obj"));
@@ -793,9 +879,18 @@ TEST_CASE("scene shading: OBJ corners sharing v, vt and vn share a vertex, and a
   REQUIRE(o.face_count() == 3);
   const dvec3 n(0, 0, -1);
   check_corners(o,
-                {{{0, 0, 0}, {0, 0}, n}, {{0, 1, 0}, {0, 1}, n}, {{1, 1, 0}, {0.5, 1}, n}, {{1, 0, 0}, {0.5, 0}, n},
-                 {{1, 0, 0}, {0.5, 0}, n}, {{1, 1, 0}, {0.5, 1}, n}, {{2, 1, 0}, {1, 1}, n}, {{2, 0, 0}, {1, 0}, n},
-                 {{2, 0, 0}, {0, 0.25}, n}, {{2, 1, 0}, {0, 0.75}, n}, {{3, 1, 0}, {1, 0.75}, n}, {{3, 0, 0}, {1, 0.25}, n}},
+                {{{0, 0, 0}, {0, 0}, n},
+                 {{0, 1, 0}, {0, 1}, n},
+                 {{1, 1, 0}, {0.5, 1}, n},
+                 {{1, 0, 0}, {0.5, 0}, n},
+                 {{1, 0, 0}, {0.5, 0}, n},
+                 {{1, 1, 0}, {0.5, 1}, n},
+                 {{2, 1, 0}, {1, 1}, n},
+                 {{2, 0, 0}, {1, 0}, n},
+                 {{2, 0, 0}, {0, 0.25}, n},
+                 {{2, 1, 0}, {0, 0.75}, n},
+                 {{3, 1, 0}, {1, 0.75}, n},
+                 {{3, 0, 0}, {1, 0.25}, n}},
                 true, true);
   REQUIRE(o.corners.size() == 12);
   CHECK(o.corners[4] == o.corners[3]);  // B's 2/2/1 is A's
@@ -812,8 +907,10 @@ TEST_CASE("scene shading: an OBJ cube with one normal per face has 24 vertices")
   CHECK(o.normals.size() == 24);
   CHECK(o.uv.empty());  // no vt lines
   REQUIRE(o.face_count() == 6);
-  const int face_v[6][4] = {{1, 4, 3, 2}, {5, 6, 7, 8}, {1, 5, 8, 4}, {2, 3, 7, 6}, {4, 8, 7, 3}, {1, 2, 6, 5}};
-  const dvec3 pos[9] = {{}, {-1, -1, -1}, {1, -1, -1}, {1, 1, -1}, {-1, 1, -1}, {-1, -1, 1}, {1, -1, 1}, {1, 1, 1}, {-1, 1, 1}};
+  const int face_v[6][4] = {{1, 4, 3, 2}, {5, 6, 7, 8}, {1, 5, 8, 4},
+                            {2, 3, 7, 6}, {4, 8, 7, 3}, {1, 2, 6, 5}};
+  const dvec3 pos[9] = {{},          {-1, -1, -1}, {1, -1, -1}, {1, 1, -1}, {-1, 1, -1},
+                        {-1, -1, 1}, {1, -1, 1},   {1, 1, 1},   {-1, 1, 1}};
   const dvec3 normal[6] = {{0, 0, -1}, {0, 0, 1}, {-1, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, -1, 0}};
   std::vector<Corner> want;
   for (int f = 0; f < 6; ++f)
@@ -824,7 +921,8 @@ TEST_CASE("scene shading: an OBJ cube with one normal per face has 24 vertices")
   std::sort(sorted.begin(), sorted.end());
   CHECK(std::adjacent_find(sorted.begin(), sorted.end()) == sorted.end());
   for (size_t f = 0; f < 6; ++f)
-    for (uint32_t k = o.face_offsets[f]; k < o.face_offsets[f + 1]; ++k) CHECK(glm::dot(o.vertices[o.corners[k]], o.normals[o.corners[k]]) == 1.0);
+    for (uint32_t k = o.face_offsets[f]; k < o.face_offsets[f + 1]; ++k)
+      CHECK(glm::dot(o.vertices[o.corners[k]], o.normals[o.corners[k]]) == 1.0);
 }
 
 TEST_CASE("scene shading: an OBJ giving normals for some faces only is read as if it gave none") {
@@ -840,7 +938,8 @@ TEST_CASE("scene shading: an OBJ giving normals for some faces only is read as i
   CHECK(o.corners == std::vector<uint32_t>{0, 3, 2, 1, 1, 2, 5, 4});
 }
 
-TEST_CASE("scene shading: an OBJ with normals everywhere but vt on one face keeps the normals and drops the vt") {
+TEST_CASE(
+    "scene shading: an OBJ with normals everywhere but vt on one face keeps the normals and drops the vt") {
   // Distinct (v, vn): face 1 with vn 1, four; face 2 with vn 2, four more (positions 2 and 3
   // again, but with the other normal): eight.
   pt::Scene s = parse(with_mesh("partial_uv.obj"));
@@ -850,53 +949,70 @@ TEST_CASE("scene shading: an OBJ with normals everywhere but vt on one face keep
   CHECK(o.normals.size() == 8);
   const dvec3 a(0, 0, -1), b(0, 0, 1);
   check_corners(o,
-                {{{0, 0, 0}, {}, a}, {{0, 1, 0}, {}, a}, {{1, 1, 0}, {}, a}, {{1, 0, 0}, {}, a},
-                 {{1, 0, 0}, {}, b}, {{1, 1, 0}, {}, b}, {{2, 1, 0}, {}, b}, {{2, 0, 0}, {}, b}},
+                {{{0, 0, 0}, {}, a},
+                 {{0, 1, 0}, {}, a},
+                 {{1, 1, 0}, {}, a},
+                 {{1, 0, 0}, {}, a},
+                 {{1, 0, 0}, {}, b},
+                 {{1, 1, 0}, {}, b},
+                 {{2, 1, 0}, {}, b},
+                 {{2, 0, 0}, {}, b}},
                 false, true);
 }
 
-TEST_CASE("scene shading: OBJ normal and texture-coordinate indices past the end are refused naming the face") {
+TEST_CASE(
+    "scene shading: OBJ normal and texture-coordinate indices past the end are refused naming the face") {
   SUBCASE("normal 2 of 1, in the second face (face 1, counting from 0 as polygons do)") {
-    expect_error(with_mesh("normal_past_end.obj"), {"normal_past_end.obj", "objects[0].mesh", "face 1", "normal 2", "1 normal"});
+    expect_error(with_mesh("normal_past_end.obj"),
+                 {"normal_past_end.obj", "objects[0].mesh", "face 1", "normal 2", "1 normal"});
   }
   SUBCASE("texture coordinate 5 of 4, in the second face") {
-    expect_error(with_mesh("uv_past_end.obj"),
-                 {"uv_past_end.obj", "objects[0].mesh", "face 1", "texture coordinate 5", "4 texture coordinates"});
+    expect_error(with_mesh("uv_past_end.obj"), {"uv_past_end.obj", "objects[0].mesh", "face 1",
+                                                "texture coordinate 5", "4 texture coordinates"});
   }
 }
 
-TEST_CASE("scene shading: OBJ faces naming normals or texture coordinates a file does not have are refused") {
+TEST_CASE(
+    "scene shading: OBJ faces naming normals or texture coordinates a file does not have are refused") {
   // Every corner names vn 1 (or vt 1..4), but there is no vn (vt) line at all: as out of range as
   // normal 2 of 1 above. obj.cpp only uses (and so only checks) the indices when the file has
   // at least one vn (vt) line, so these files load as if the faces were plain "f 1 4 3 2".
   SUBCASE("f 1//1 ... with no vn line") {
-    expect_error(with_mesh("names_missing_normal.obj"), {"names_missing_normal.obj", "objects[0].mesh", "face 0", "normal 1"});
+    expect_error(with_mesh("names_missing_normal.obj"),
+                 {"names_missing_normal.obj", "objects[0].mesh", "face 0", "normal 1"});
   }
   SUBCASE("f 1/1 ... with no vt line") {
-    expect_error(with_mesh("names_missing_uv.obj"), {"names_missing_uv.obj", "objects[0].mesh", "face 0", "texture coordinate 1"});
+    expect_error(with_mesh("names_missing_uv.obj"),
+                 {"names_missing_uv.obj", "objects[0].mesh", "face 0", "texture coordinate 1"});
   }
 }
 
 TEST_CASE("scene shading: an OBJ \"vn nan 0 0\" is refused naming the line") {
-  expect_error(with_mesh("vn_nan.obj"), {"vn_nan.obj", "objects[0].mesh", "line 7", "nan", "not a finite number"});
+  expect_error(with_mesh("vn_nan.obj"),
+               {"vn_nan.obj", "objects[0].mesh", "line 7", "nan", "not a finite number"});
 }
 
-TEST_CASE("scene shading: a NaN in a vn or vt line laid out with a tab or indented is refused too") {
+TEST_CASE(
+    "scene shading: a NaN in a vn or vt line laid out with a tab or indented is refused too") {
   // OBJ separates with spaces or tabs, and tinyobjloader skips leading blanks; it reads "nan"
   // as 0. The NaN check in obj.cpp only looks at lines starting "v ", "vn " or "vt ".
   SUBCASE("vn<TAB>nan 0 0 on line 7") {
-    expect_error(with_mesh("vn_tab_nan.obj"), {"vn_tab_nan.obj", "objects[0].mesh", "line 7", "not a finite number"});
+    expect_error(with_mesh("vn_tab_nan.obj"),
+                 {"vn_tab_nan.obj", "objects[0].mesh", "line 7", "not a finite number"});
   }
   SUBCASE("  vt nan 1 on line 7") {
-    expect_error(with_mesh("vt_indented_nan.obj"), {"vt_indented_nan.obj", "objects[0].mesh", "line 7", "not a finite number"});
+    expect_error(with_mesh("vt_indented_nan.obj"),
+                 {"vt_indented_nan.obj", "objects[0].mesh", "line 7", "not a finite number"});
   }
 }
 
-TEST_CASE("scene shading: a textured mesh whose OBJ has no vt is refused with a fix that can be made") {
+TEST_CASE(
+    "scene shading: a textured mesh whose OBJ has no vt is refused with a fix that can be made") {
   // "uv" beside "mesh" is refused ("give them there": vt lines), so the message for a textured
   // mesh without texture coordinates must point at the OBJ's vt lines, not at "uv".
   const std::string text = with_mesh("no_vt.obj", [](ojson& j) {
-    j["objects"][0]["material"]["texture"] = ojson::parse(R"({"checker": {"squares": 2, "size": 4}})");
+    j["objects"][0]["material"]["texture"] =
+        ojson::parse(R"({"checker": {"squares": 2, "size": 4}})");
   });
   const std::string msg = error_of(text);
   INFO("message: " << msg);
@@ -905,7 +1021,8 @@ TEST_CASE("scene shading: a textured mesh whose OBJ has no vt is refused with a 
   CHECK(has(msg, "vt"));
   // The same for an OBJ whose vt cover only some faces: read as none, so the same refusal.
   const std::string msg2 = error_of(with_mesh("partial_uv.obj", [](ojson& j) {
-    j["objects"][0]["material"]["texture"] = ojson::parse(R"({"checker": {"squares": 2, "size": 4}})");
+    j["objects"][0]["material"]["texture"] =
+        ojson::parse(R"({"checker": {"squares": 2, "size": 4}})");
   }));
   INFO("message 2: " << msg2);
   CHECK(has(msg2, "objects[0]"));
@@ -915,7 +1032,8 @@ TEST_CASE("scene shading: a textured mesh whose OBJ has no vt is refused with a 
 // ---------------------------------------------------------------------------------------------
 // The command line: --shading and --interpolation
 
-TEST_CASE("scene shading: --shading and --interpolation are recorded in the trace as overrides, replacing the defaults") {
+TEST_CASE(
+    "scene shading: --shading and --interpolation are recorded in the trace as overrides, replacing the defaults") {
   Scratch dir("cli-record");
   spit(dir / "scene.json", base_scene().dump());  // says neither: both defaulted
   SUBCASE("without the options: defaults, no overrides") {
@@ -928,11 +1046,14 @@ TEST_CASE("scene shading: --shading and --interpolation are recorded in the trac
     CHECK(m["overrides"] == ojson::object());
   }
   SUBCASE("with both") {
-    Run r = pipetrace("trace " + quote(dir / "scene.json") + " --shading phong --interpolation perspective -o " + quote(dir / "both"), dir);
+    Run r = pipetrace("trace " + quote(dir / "scene.json") +
+                          " --shading phong --interpolation perspective -o " + quote(dir / "both"),
+                      dir);
     INFO("stderr: " << r.err);
     REQUIRE(r.code == 0);
     ojson m = read_json(dir / "both/trace.json");
-    CHECK(m["overrides"] == ojson::parse(R"j({"shading": "phong (every object)", "interpolation": "perspective"})j"));
+    CHECK(m["overrides"] ==
+          ojson::parse(R"j({"shading": "phong (every object)", "interpolation": "perspective"})j"));
     CHECK_FALSE(m["defaults_applied"].contains("shading"));
     CHECK_FALSE(m["defaults_applied"].contains("interpolation"));
   }
@@ -952,7 +1073,8 @@ TEST_CASE("scene shading: --shading reaches every object, even one that chose it
   Run own = pipetrace("render " + quote(dir / "scene.json") + " -o " + quote(dir / "own"), dir);
   INFO("stderr: " << own.err);
   REQUIRE(own.code == 0);
-  Run flat = pipetrace("render " + quote(dir / "scene.json") + " --shading flat -o " + quote(dir / "flat"), dir);
+  Run flat = pipetrace(
+      "render " + quote(dir / "scene.json") + " --shading flat -o " + quote(dir / "flat"), dir);
   INFO("stderr: " << flat.err);
   REQUIRE(flat.code == 0);
   Picture a = read_png(dir / "own/colour.png"), b = read_png(dir / "flat/colour.png");
@@ -1000,7 +1122,8 @@ TEST_CASE("scene shading: lessons/10-phong with --shading gouraud has no highlig
   CHECK(max_red(pp) >= 200);
 }
 
-TEST_CASE("scene shading: lessons/11-perspective with --interpolation perspective maps the checker as a ray cast does") {
+TEST_CASE(
+    "scene shading: lessons/11-perspective with --interpolation perspective maps the checker as a ray cast does") {
   // Ray-cast by hand: pixel centre (i + 1/2, j + 1/2) -> xs, ys (E15 inverted) -> the eye ray
   // N + xs (W/H) (h/D) U + ys (h/D) V -> where it meets the floor y = 0 -> (u, v) =
   // ((x + 4) / 8, (z + 1) / 21), linear over the floor's rectangle as its four uv corners say.
@@ -1009,24 +1132,28 @@ TEST_CASE("scene shading: lessons/11-perspective with --interpolation perspectiv
   // edge, or near the floor's edge, are not judged.
   Scratch dir("cli-persp");
   const std::string scene = quote(kSource + "/lessons/11-perspective/scene.json");
-  Run p = pipetrace("trace " + scene + " --interpolation perspective -o " + quote(dir / "persp"), dir);
+  Run p =
+      pipetrace("trace " + scene + " --interpolation perspective -o " + quote(dir / "persp"), dir);
   INFO("stderr: " << p.err);
   REQUIRE(p.code == 0);
   Run a = pipetrace("render " + scene + " -o " + quote(dir / "affine"), dir);
   INFO("stderr: " << a.err);
   REQUIRE(a.code == 0);
-  CHECK(read_json(dir / "persp/trace.json")["overrides"] == ojson::parse(R"({"interpolation": "perspective"})"));
+  CHECK(read_json(dir / "persp/trace.json")["overrides"] ==
+        ojson::parse(R"({"interpolation": "perspective"})"));
 
   const double W = 160, H = 120, h = 0.5, D = 1;
   const dvec3 eye(0, 1, -3), target(0, 0.4, 2), up(0, 1, 0);
-  const dvec3 N = glm::normalize(target - eye), U = glm::normalize(glm::cross(up, N)), V = glm::cross(N, U);
+  const dvec3 N = glm::normalize(target - eye), U = glm::normalize(glm::cross(up, N)),
+              V = glm::cross(N, U);
   Picture pp = read_png(dir / "persp/colour.png"), ap = read_png(dir / "affine/colour.png");
   REQUIRE(pp.w == 160);
   REQUIRE(pp.h == 120);
   REQUIRE(ap.w == 160);
   auto shade_of = [](const Picture& pic, int i, int j) {  // 1 light, 0 dark, -1 neither
     int lo = 255, hi = 0;
-    for (int c = 0; c < 3; ++c) lo = std::min(lo, pic.at(i, j, c)), hi = std::max(hi, pic.at(i, j, c));
+    for (int c = 0; c < 3; ++c)
+      lo = std::min(lo, pic.at(i, j, c)), hi = std::max(hi, pic.at(i, j, c));
     return lo >= 200 ? 1 : hi <= 50 ? 0 : -1;
   };
   auto clear_of_edge = [](double s) { return std::abs(s - std::round(s)) >= 0.1; };
@@ -1047,7 +1174,8 @@ TEST_CASE("scene shading: lessons/11-perspective with --interpolation perspectiv
       if (shade_of(pp, i, j) != want) ++persp_wrong;
       if (shade_of(ap, i, j) != want) ++affine_wrong;
     }
-  INFO("judged " << judged << " pixels; perspective wrong at " << persp_wrong << ", affine at " << affine_wrong);
+  INFO("judged " << judged << " pixels; perspective wrong at " << persp_wrong << ", affine at "
+                 << affine_wrong);
   CHECK(judged > 3000);
   CHECK(persp_wrong == 0);
   // Affine interpolation over a floor running from depth 2 to 23 bends the squares far away
@@ -1055,10 +1183,12 @@ TEST_CASE("scene shading: lessons/11-perspective with --interpolation perspectiv
   CHECK(affine_wrong * 20 > judged);
 }
 
-TEST_CASE("scene shading: bench takes --shading and --interpolation, and bad values are refused on every command") {
+TEST_CASE(
+    "scene shading: bench takes --shading and --interpolation, and bad values are refused on every command") {
   Scratch dir("cli-bench");
   const std::string scene = quote(kSource + "/lessons/10-phong/scene.json");
-  Run b = pipetrace("bench " + scene + " --shading gouraud --interpolation perspective --runs 1", dir);
+  Run b =
+      pipetrace("bench " + scene + " --shading gouraud --interpolation perspective --runs 1", dir);
   INFO("stderr: " << b.err);
   CHECK(b.code == 0);
   CHECK(has(b.out, "pipetrace bench"));

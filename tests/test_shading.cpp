@@ -19,15 +19,14 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-
-#include "run/pipeline.h"
 #include "images.h"
 #include "pipeline/reflection.h"
 #include "pipeline/stages.h"
-#include "records/records.h"
-#include "scene/transforms.h"
 #include "plan/plan.h"
+#include "records/records.h"
+#include "run/pipeline.h"
 #include "scene/load.h"
+#include "scene/transforms.h"
 #include "scratch.h"
 
 using namespace pt;
@@ -78,7 +77,8 @@ std::string str(const dvec3& v) {
 // E24 as the lecture writes it, summed term by term (a second method: reflect() splits it into
 // A and S instead): I = ka C I_amb + Σ Ii [kd C max(0, N.L) + ks max(0, R.V)^n], the specular
 // term 0 where N.L <= 0.
-dvec3 e24(const Scene& s, const Material& m, const dvec3& C, const dvec3& P, const dvec3& N, const dvec3& E) {
+dvec3 e24(const Scene& s, const Material& m, const dvec3& C, const dvec3& P, const dvec3& N,
+          const dvec3& E) {
   dvec3 I_amb(0.0);
   for (const Light& l : s.lights)
     if (l.type == Light::Ambient) I_amb += l.intensity;
@@ -86,7 +86,8 @@ dvec3 e24(const Scene& s, const Material& m, const dvec3& C, const dvec3& P, con
   const dvec3 V = glm::normalize(E - P);
   for (const Light& l : s.lights) {
     if (l.type == Light::Ambient) continue;
-    const dvec3 L = l.type == Light::Point ? glm::normalize(l.position - P) : -glm::normalize(l.direction);
+    const dvec3 L =
+        l.type == Light::Point ? glm::normalize(l.position - P) : -glm::normalize(l.direction);
     const double NL = glm::dot(N, L);
     if (NL <= 0) continue;  // no diffuse, and no specular, from a light behind the surface
     const dvec3 R = 2.0 * NL * N - L;
@@ -96,7 +97,6 @@ dvec3 e24(const Scene& s, const Material& m, const dvec3& C, const dvec3& P, con
   return I;
 }
 
-
 // A floor grid at y = -0.5, x from -6 to 6 (4 columns), z from -2 to 12 (4 rows), each quad
 // clockwise seen from above ((x0,z0) (x0,z1) (x1,z1) (x1,z0)), so its Newell normal is +y.
 ojson floor_grid() {
@@ -105,9 +105,13 @@ ojson floor_grid() {
     for (int c = 0; c <= 4; ++c) v.push_back({-6.0 + 3.0 * c, -0.5, -2.0 + 3.5 * r});
   auto idx = [](int c, int r) { return r * 5 + c; };
   for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c) f.push_back({idx(c, r), idx(c, r + 1), idx(c + 1, r + 1), idx(c + 1, r)});
-  return {{"name", "floor"}, {"vertices", v}, {"faces", f},
-          {"material", {{"color", {0.7, 0.6, 0.5}}, {"ka", 1}, {"kd", 0.6}, {"ks", 0.3}, {"n", 8}}}};
+    for (int c = 0; c < 4; ++c)
+      f.push_back({idx(c, r), idx(c, r + 1), idx(c + 1, r + 1), idx(c + 1, r)});
+  return {
+      {"name", "floor"},
+      {"vertices", v},
+      {"faces", f},
+      {"material", {{"color", {0.7, 0.6, 0.5}}, {"ka", 1}, {"kd", 0.6}, {"ks", 0.3}, {"n", 8}}}};
 }
 
 // The lesson cube: every face clockwise seen from outside, so every Newell normal points out.
@@ -130,7 +134,8 @@ Texture two_by_two(Sampling sampling) {
   t.source = "by hand";
   t.width = t.height = 2;
   t.sampling = sampling;
-  for (const dvec3& c : {kTL, kTR, kBL, kBR}) t.rgb.insert(t.rgb.end(), {float(c.r), float(c.g), float(c.b)});
+  for (const dvec3& c : {kTL, kTR, kBL, kBR})
+    t.rgb.insert(t.rgb.end(), {float(c.r), float(c.g), float(c.b)});
   return t;
 }
 
@@ -148,11 +153,13 @@ struct ClipResult {
   ClipOut out;
   ojson record;
 };
-ClipResult clip_triangle(const std::vector<dvec3>& eye_pts, const std::vector<std::vector<double>>& attributes) {
+ClipResult clip_triangle(const std::vector<dvec3>& eye_pts,
+                         const std::vector<std::vector<double>>& attributes) {
   const Scene s = clip_scene();
   WorldOut w;
   Topology& t = w.topology;
-  t.offsets = {0, 3}, t.corner_vertex = {0, 1, 2}, t.object = {0}, t.face = {0}, t.first_vertex = {0}, t.vertices = 3;
+  t.offsets = {0, 3}, t.corner_vertex = {0, 1, 2}, t.object = {0}, t.face = {0},
+  t.first_vertex = {0}, t.vertices = 3;
   for (const auto& a : attributes) w.attributes.insert(w.attributes.end(), a.begin(), a.end());
   Plan plan;
   plan.object_clip = {ObjectClip::Clip};
@@ -179,7 +186,8 @@ void check_vertex(const ClipOut& c, uint32_t i, const dvec4& p, const std::vecto
   const uint32_t v = c.corners(0)[i];
   for (int k = 0; k < 4; ++k) CHECK(c.vertices[v].p[k] == doctest::Approx(p[k]).epsilon(1e-12));
   REQUIRE(c.layout.count == int(a.size()));
-  for (size_t k = 0; k < a.size(); ++k) CHECK(c.attributes[v * a.size() + k] == doctest::Approx(a[k]).epsilon(1e-12));
+  for (size_t k = 0; k < a.size(); ++k)
+    CHECK(c.attributes[v * a.size() + k] == doctest::Approx(a[k]).epsilon(1e-12));
 }
 
 }  // namespace
@@ -187,7 +195,8 @@ void check_vertex(const ClipOut& c, uint32_t i, const dvec4& p, const std::vecto
 // ---------------------------------------------------------------------------------------------
 // 1. E24 at one vertex, by hand.
 
-TEST_CASE("shading: E24 at one vertex by hand, through reflect() and the world stage of a Gouraud object") {
+TEST_CASE(
+    "shading: E24 at one vertex by hand, through reflect() and the world stage of a Gouraud object") {
   // The triangle (0,0,0) (0,0,1) (1,0,0) moved by translate (1,0,0): its vertex 0 is at world
   // P = (1,0,0), with the given normal N = (0,1,0) (E7 by the identity normal matrix).
   //   point light at (1,4,3), Ii = (1, 0.5, 0.5):  L = (0,4,3)/5 = (0, 0.8, 0.6),  N.L = 0.8
@@ -221,9 +230,11 @@ TEST_CASE("shading: E24 at one vertex by hand, through reflect() and the world s
     CHECK(max_diff(r.A, want_A) < 1e-12);
     CHECK(max_diff(r.S, want_S) < 1e-12);
     CHECK(max_diff(r.I(m.colour), want_I) < 1e-12);
-    CHECK(max_diff(surface_colour(m, {0.3, 0.7}), m.colour) == 0);  // untextured: C is the material's
+    // untextured: C is the material's
+    CHECK(max_diff(surface_colour(m, {0.3, 0.7}), m.colour) == 0);
   }
-  SUBCASE("reflect(): a light travelling the same way, given as directional, gives the same terms") {
+  SUBCASE(
+      "reflect(): a light travelling the same way, given as directional, gives the same terms") {
     Scene d = s;
     d.lights[1].type = Light::Directional;
     d.lights[1].direction = glm::normalize(dvec3(0, -4, -3));  // L = -direction = (0, 0.8, 0.6)
@@ -327,7 +338,8 @@ TEST_CASE("shading: Gouraud pixels equal the vertex intensities interpolated in 
   CHECK(inside > 40);  // area 68 pixels: most centres are strictly inside
 }
 
-TEST_CASE("shading: Gouraud colours stay within their polygon's vertex intensities, also where clipped") {
+TEST_CASE(
+    "shading: Gouraud colours stay within their polygon's vertex intensities, also where clipped") {
   // The floor y = -0.5 seen from the origin (looking down +z, D = 1, F = 50, h = 1, 48 x 32, so
   // aspect 1.5 and x = xe/1.5, w = ze). Its first row of quads (z from -2 to 1.5) crosses the
   // near plane ze = D = 1; the second (z 1.5 to 5) reaches x = +-6, beyond the sides |xe| = 1.5 ze
@@ -354,8 +366,8 @@ TEST_CASE("shading: Gouraud colours stay within their polygon's vertex intensiti
     // The vertex intensities, against E24 summed here (all E23 normals are +y: every quad is flat).
     for (size_t v = 0; v < r.world.positions.size(); ++v) {
       const double* at = &r.world.attributes[v * a.count + a.I];
-      const dvec3 want = e24(s, s.objects[0].material, s.objects[0].material.colour, r.world.positions[v], dvec3(0, 1, 0),
-                             s.camera.eye);
+      const dvec3 want = e24(s, s.objects[0].material, s.objects[0].material.colour,
+                             r.world.positions[v], dvec3(0, 1, 0), s.camera.eye);
       CHECK(max_diff(dvec3(at[0], at[1], at[2]), want) < 1e-12);
     }
     // Which clipped polygons have a vertex the clipper made on the near plane (z = 0, exactly:
@@ -377,27 +389,29 @@ TEST_CASE("shading: Gouraud colours stay within their polygon's vertex intensiti
         const Topology& t = r.world.topology;
         for (uint32_t v : t.corners(id)) {
           const double* at = &r.world.attributes[size_t(v) * a.count + a.I];
-          lo = glm::min(lo, dvec3(at[0], at[1], at[2])), hi = glm::max(hi, dvec3(at[0], at[1], at[2]));
+          lo = glm::min(lo, dvec3(at[0], at[1], at[2])),
+          hi = glm::max(hi, dvec3(at[0], at[1], at[2]));
         }
         const dvec3 got = pixel(r.frame, i, jj);
-        INFO("pixel (" << i << ", " << jj << ") polygon " << id << " colour " << str(got) << " bounds " << str(lo) << " .. "
-                       << str(hi));
+        INFO("pixel (" << i << ", " << jj << ") polygon " << id << " colour " << str(got)
+                       << " bounds " << str(lo) << " .. " << str(hi));
         for (int c = 0; c < 3; ++c) {
           CHECK(got[c] >= lo[c] - 1e-6);
           CHECK(got[c] <= hi[c] + 1e-6);
         }
         ++pixels, near_pixels += near_cut[k], side_pixels += side_cut[k];
       }
-    CHECK(pixels > 200);       // the floor: about a fifth of the image
-    CHECK(near_pixels > 20);   // pixels drawn by polygons the near plane cut
-    CHECK(side_pixels > 20);   // and by polygons a side plane cut
+    CHECK(pixels > 200);      // the floor: about a fifth of the image
+    CHECK(near_pixels > 20);  // pixels drawn by polygons the near plane cut
+    CHECK(side_pixels > 20);  // and by polygons a side plane cut
   }
 }
 
 // ---------------------------------------------------------------------------------------------
 // 3. Phong shading shows the highlight Gouraud misses.
 
-TEST_CASE("shading: Phong shows the highlight in the middle of a large quad where Gouraud shows none") {
+TEST_CASE(
+    "shading: Phong shows the highlight in the middle of a large quad where Gouraud shows none") {
   // The quad (+-3, 0, +-3), normal +y, seen from the eye (0.5, 4, 0) looking straight down
   // (target (0.5, 0, 0), up +z). E6: U = up x N = (0,0,1) x (0,-1,0) = (1,0,0), V = N x U =
   // (0,0,1), so xe = x - 0.5, ye = z, ze = 4 - y = 4 on the quad. D = 1, h = 1, 96 x 96:
@@ -418,7 +432,9 @@ TEST_CASE("shading: Phong shows the highlight in the middle of a large quad wher
     "objects": [ { "material": { "color": [0.2, 0.4, 0.8], "ka": 1, "kd": 0.5, "ks": 0.4, "n": 50 },
                    "vertices": [[-3, 0, -3], [-3, 0, 3], [3, 0, 3], [3, 0, -3]],
                    "faces": [[0, 1, 2, 3]] } ] })");
-  auto world_of = [](double px, double py) { return dvec3((px - 48) / 12 + 0.5, 0, (48 - py) / 12); };
+  auto world_of = [](double px, double py) {
+    return dvec3((px - 48) / 12 + 0.5, 0, (48 - py) / 12);
+  };
   auto sum = [](const dvec3& c) { return c.r + c.g + c.b; };
   struct Peak {
     double value = -1;
@@ -452,7 +468,8 @@ TEST_CASE("shading: Phong shows the highlight in the middle of a large quad wher
   const Frame fp = render(sp, make_plan(sp));
   const Peak p = brightest(fp);
   REQUIRE(p.i >= 0);
-  INFO("Phong peak at pixel (" << p.i << ", " << p.j << ") = " << p.value << "; Gouraud peak " << g.value);
+  INFO("Phong peak at pixel (" << p.i << ", " << p.j << ") = " << p.value << "; Gouraud peak "
+                               << g.value);
   // The peak's pixel centre is within a pixel of the reflection point (44, 48).
   CHECK(std::abs(p.i + 0.5 - 44) <= 1.0);
   CHECK(std::abs(p.j + 0.5 - 48) <= 1.0);
@@ -464,7 +481,8 @@ TEST_CASE("shading: Phong shows the highlight in the middle of a large quad wher
   for (int jj = 0; jj < fp.height; ++jj)
     for (int i = 0; i < fp.width; ++i) {
       if (!covered(fp, i, jj)) continue;
-      const dvec3 want = e24(sp, m, m.colour, world_of(i + 0.5, jj + 0.5), dvec3(0, 1, 0), sp.camera.eye);
+      const dvec3 want =
+          e24(sp, m, m.colour, world_of(i + 0.5, jj + 0.5), dvec3(0, 1, 0), sp.camera.eye);
       INFO("pixel (" << i << ", " << jj << ")");
       CHECK(max_diff(pixel(fp, i, jj), want) < 1e-5);
       ++n;
@@ -472,7 +490,8 @@ TEST_CASE("shading: Phong shows the highlight in the middle of a large quad wher
   CHECK(n == 72 * 72);  // x in [6, 78), y in [12, 84)
 }
 
-TEST_CASE("shading: Phong interpolates the normal and position, normalises the normal, and applies E24 per pixel") {
+TEST_CASE(
+    "shading: Phong interpolates the normal and position, normalises the normal, and applies E24 per pixel") {
   // The triangle of the Gouraud test (pixels (2, 2), (14, 4), (6, 14) at ze = 2), now Phong, with
   // its own unit normals (0,0,-1), (0.6,0,-0.8), (0,0.6,-0.8). At one depth the screen weights λ
   // are the world weights, so at a pixel centre N = Σ λi Ni and P = Σ λi Pi; between the vertices
@@ -506,10 +525,12 @@ TEST_CASE("shading: Phong interpolates the normal and position, normalises the n
         const int a = (k + 1) % 3, b = (k + 2) % 3;
         l[k] = ((sx[b] - sx[a]) * (y - sy[a]) - (x - sx[a]) * (sy[b] - sy[a])) / area;
       }
-      const dvec3 n = l[0] * N[0] + l[1] * N[1] + l[2] * N[2], p = l[0] * P[0] + l[1] * P[1] + l[2] * P[2];
+      const dvec3 n = l[0] * N[0] + l[1] * N[1] + l[2] * N[2],
+                  p = l[0] * P[0] + l[1] * P[1] + l[2] * P[2];
       shortest = std::min(shortest, glm::length(n));
       const dvec3 want = e24(s, m, m.colour, p, glm::normalize(n), s.camera.eye);
-      INFO("pixel (" << i << ", " << jj << ") want " << str(want) << " got " << str(pixel(f, i, jj)));
+      INFO("pixel (" << i << ", " << jj << ") want " << str(want) << " got "
+                     << str(pixel(f, i, jj)));
       CHECK(max_diff(pixel(f, i, jj), want) < 1e-6);
       ++checked;
     }
@@ -542,7 +563,8 @@ TEST_CASE("shading: perspective-correct interpolation (E26) against affine, by h
     Interpolation mode;
     double at1, at2;
   };
-  for (const Want& w : {Want{Interpolation::Perspective, 1.8, 19.0 / 7.0}, Want{Interpolation::Affine, 1.5, 2.5}}) {
+  for (const Want& w :
+       {Want{Interpolation::Perspective, 1.8, 19.0 / 7.0}, Want{Interpolation::Affine, 1.5, 2.5}}) {
     CAPTURE(to_string(w.mode));
     s.interpolation = w.mode;
     const RasterOut r = raster_stage(s, screen, nullptr);
@@ -568,7 +590,8 @@ TEST_CASE("shading: perspective-correct interpolation (E26) against affine, by h
 // ---------------------------------------------------------------------------------------------
 // 5. Normals: E7 under a non-uniform scale, E23 at a cube corner.
 
-TEST_CASE("shading: normals by (M3^-1)^T stay perpendicular to a squashed sphere, by M3 they do not") {
+TEST_CASE(
+    "shading: normals by (M3^-1)^T stay perpendicular to a squashed sphere, by M3 they do not") {
   // A UV sphere of radius 1 (poles and 5 rings of 8), its own normals = its positions, scaled
   // by (1, 1, 0.1). A tangent moves with M3 = diag(1, 1, 0.1); the normal with
   // (M3^-1)^T = diag(1, 1, 10). Two tangents per vertex: T1 = n x a (a = z, or x near the z
@@ -630,7 +653,8 @@ TEST_CASE("shading: normals by (M3^-1)^T stay perpendicular to a squashed sphere
   CHECK(worst_plain > 0.1);
 }
 
-TEST_CASE("shading: E23 vertex normals are the normalised sum of the unit face normals around the vertex") {
+TEST_CASE(
+    "shading: E23 vertex normals are the normalised sum of the unit face normals around the vertex") {
   // The lesson cube scaled by (2, 1, 1), then turned 90 degrees about z (Rz: (x, y) -> (-y, x)).
   // Vertex 6 (model (1,1,1)) is shared by faces 1 (z = +1), 3 (x = +1) and 4 (y = +1): their unit
   // world normals are +z -> (0,0,1), +x -> (0,1,0), +y -> (-1,0,0); the sum is (-1, 1, 1), so
@@ -664,7 +688,8 @@ TEST_CASE("shading: E23 vertex normals are the normalised sum of the unit face n
 // ---------------------------------------------------------------------------------------------
 // 6. Texture lookup.
 
-TEST_CASE("shading: nearest and bilinear sampling on a 2 x 2 texture, uv (0,0) at the bottom left") {
+TEST_CASE(
+    "shading: nearest and bilinear sampling on a 2 x 2 texture, uv (0,0) at the bottom left") {
   // x = 2u, y = 2(1 - v) in texels, column from the left, row from the top. Texel (c, r) has its
   // centre at (c + 1/2, r + 1/2): BL at uv (0.25, 0.25), BR (0.75, 0.25), TL (0.25, 0.75),
   // TR (0.75, 0.75).
@@ -720,7 +745,8 @@ TEST_CASE("shading: nearest and bilinear sampling on a 2 x 2 texture, uv (0,0) a
   }
 }
 
-TEST_CASE("shading: a checker texture from the scene has square (0, 0) at the bottom left in the first colour") {
+TEST_CASE(
+    "shading: a checker texture from the scene has square (0, 0) at the bottom left in the first colour") {
   // squares 2, size 4: 2 x 2 texels per square; square (column, row-from-bottom) (0, 0) is the
   // first colour, (1, 0) and (0, 1) the second, (1, 1) the first.
   const ojson j = ojson::parse(R"({
@@ -742,7 +768,8 @@ TEST_CASE("shading: a checker texture from the scene has square (0, 0) at the bo
   CHECK(sample(t, {0.1, 0.9}) == second);
   CHECK(sample(t, {0.9, 0.9}) == first);
   // Texel row 3 (the image's bottom row), column 0 is in square (0, 0): the first colour.
-  CHECK(dvec3(t.rgb[(3 * 4 + 0) * 3], t.rgb[(3 * 4 + 0) * 3 + 1], t.rgb[(3 * 4 + 0) * 3 + 2]) == first);
+  CHECK(dvec3(t.rgb[(3 * 4 + 0) * 3], t.rgb[(3 * 4 + 0) * 3 + 1], t.rgb[(3 * 4 + 0) * 3 + 2]) ==
+        first);
 }
 
 TEST_CASE("shading: a PNG texture is read with row 0 at the top, values k/255") {
@@ -752,7 +779,8 @@ TEST_CASE("shading: a PNG texture is read with row 0 at the top, values k/255") 
   // read back as k / 255 (51/255 = 0.2, 102/255 = 0.4, 153/255 = 0.6, 204/255 = 0.8).
   Scratch scratch("png");
   const std::string path = (scratch.dir / "tiny.png").string();
-  const unsigned char px[2][3][3] = {{{255, 0, 0}, {0, 255, 0}, {0, 0, 255}}, {{51, 102, 153}, {204, 0, 255}, {255, 255, 255}}};
+  const unsigned char px[2][3][3] = {{{255, 0, 0}, {0, 255, 0}, {0, 0, 255}},
+                                     {{51, 102, 153}, {204, 0, 255}, {255, 255, 255}}};
   test::write_image(path, 3, 2, 3, &px[0][0][0]);
   ojson j = ojson::parse(R"({
     "pipetrace": 1,
@@ -771,7 +799,8 @@ TEST_CASE("shading: a PNG texture is read with row 0 at the top, values k/255") 
       CAPTURE(r);
       CAPTURE(c);
       const dvec3 want(px[r][c][0] / 255.0, px[r][c][1] / 255.0, px[r][c][2] / 255.0);
-      for (int k = 0; k < 3; ++k) CHECK(t.rgb[(r * 3 + c) * 3 + k] == doctest::Approx(want[k]).epsilon(1e-6));
+      for (int k = 0; k < 3; ++k)
+        CHECK(t.rgb[(r * 3 + c) * 3 + k] == doctest::Approx(want[k]).epsilon(1e-6));
       // Nearest at the texel's centre, uv = ((c + 1/2)/3, 1 - (r + 1/2)/2): v = 0.75 is row 0.
       CHECK(max_diff(sample(t, {(c + 0.5) / 3, 1 - (r + 0.5) / 2}), want) < 1e-6);
     }
@@ -779,7 +808,8 @@ TEST_CASE("shading: a PNG texture is read with row 0 at the top, values k/255") 
   CHECK(max_diff(sample(t, {0.01, 0.01}), dvec3(0.2, 0.4, 0.6)) < 1e-6);
 }
 
-TEST_CASE("shading: nearest sampling at v = 0 exactly gives the bottom row, as it does the left column at u = 0") {
+TEST_CASE(
+    "shading: nearest sampling at v = 0 exactly gives the bottom row, as it does the left column at u = 0") {
   // The texture's own convention: uv (0, 0) is the bottom-left corner. A texel's square is
   // half-open toward larger coordinates, as u shows: u = 0 is column 0 and u = 0.5 column 1. The
   // same for v, measured from the bottom: v = 0 is the bottom row (v in [0, 0.5)), v = 0.5 the top
@@ -799,16 +829,20 @@ TEST_CASE("shading: nearest sampling at v = 0 exactly gives the bottom row, as i
 TEST_CASE("shading: E13 gives a new vertex the attributes at the same t as its position") {
   // Attributes (I r, g, b, u, v) at A, B, C:
   //   A (0.1, 0.2, 0.3, 0, 0)   B (0.9, 0.5, 0.7, 1, 0.5)   C (0.3, 0.8, 0.05, 0.25, 1)
-  const std::vector<std::vector<double>> attr = {{0.1, 0.2, 0.3, 0, 0}, {0.9, 0.5, 0.7, 1, 0.5}, {0.3, 0.8, 0.05, 0.25, 1}};
-  auto check_crossing = [](const ojson& x, uint32_t from, uint32_t to, double t, const std::vector<double>& a) {
+  const std::vector<std::vector<double>> attr = {
+      {0.1, 0.2, 0.3, 0, 0}, {0.9, 0.5, 0.7, 1, 0.5}, {0.3, 0.8, 0.05, 0.25, 1}};
+  auto check_crossing = [](const ojson& x, uint32_t from, uint32_t to, double t,
+                           const std::vector<double>& a) {
     CHECK(x["edge"][0] == from);
     CHECK(x["edge"][1] == to);
     CHECK(x["t"].get<double>() == doctest::Approx(t).epsilon(1e-15));
     // Named as the plan's slots: I (r, g, b) then uv (u, v).
     REQUIRE(x["attributes"]["I"].size() == 3);
     REQUIRE(x["attributes"]["uv"].size() == 2);
-    for (size_t k = 0; k < 3; ++k) CHECK(x["attributes"]["I"][k].get<double>() == doctest::Approx(a[k]).epsilon(1e-12));
-    for (size_t k = 0; k < 2; ++k) CHECK(x["attributes"]["uv"][k].get<double>() == doctest::Approx(a[3 + k]).epsilon(1e-12));
+    for (size_t k = 0; k < 3; ++k)
+      CHECK(x["attributes"]["I"][k].get<double>() == doctest::Approx(a[k]).epsilon(1e-12));
+    for (size_t k = 0; k < 2; ++k)
+      CHECK(x["attributes"]["uv"][k].get<double>() == doctest::Approx(a[3 + k]).epsilon(1e-12));
   };
 
   SUBCASE("the near plane") {
@@ -820,7 +854,8 @@ TEST_CASE("shading: E13 gives a new vertex the attributes at the same t as its p
     //   A->B: t = 1 / (1 - -1) = 0.5:   p = (0.1, 0, 0, 1)
     //         a = A + 0.5 (B - A) = (0.5, 0.35, 0.5, 0.5, 0.25)
     //   C->B: t = 0.5 / (0.5 - -1) = 1/3:   p = (-0.5 + 0.7/3, 0.5 - 0.5/3, 0, 1.25 - 0.75/3)
-    //         a = C + (B - C)/3 = (0.3 + 0.6/3, 0.8 - 0.3/3, 0.05 + 0.65/3, 0.25 + 0.75/3, 1 - 0.5/3)
+    //         a = C + (B - C)/3 = (0.3 + 0.6/3, 0.8 - 0.3/3, 0.05 + 0.65/3, 0.25 + 0.75/3, 1 -
+    //         0.5/3)
     //           = (0.5, 0.7, 0.2666..., 0.5, 0.8333...)
     const ClipResult r = clip_triangle({{0, 0, 1.5}, {0.2, 0, 0.5}, {-0.5, 0.5, 1.25}}, attr);
     REQUIRE(r.out.size() == 1);
@@ -844,7 +879,8 @@ TEST_CASE("shading: E13 gives a new vertex the attributes at the same t as its p
     // are positive (near z = 1, far w - z = 0.5, left w + x 1.5 / 3.5 / 1, w -+ y >= 1).
     //   A->B: t = 1.5 / (1.5 + 0.5) = 0.75:  p = (1.5, 0, 1, 1.5)
     //         a = A + 0.75 (B - A) = (0.1 + 0.6, 0.2 + 0.225, 0.3 + 0.3, 0.75, 0.375)
-    //   C->B: t = 2 / (2 + 0.5) = 0.8:       p = (-0.5 + 0.8*2.5, 0.5 - 0.8*0.5, 1, 1.5) = (1.5, 0.1, 1, 1.5)
+    //   C->B: t = 2 / (2 + 0.5) = 0.8:       p = (-0.5 + 0.8*2.5, 0.5 - 0.8*0.5, 1, 1.5) = (1.5,
+    //   0.1, 1, 1.5)
     //         a = C + 0.8 (B - C) = (0.3 + 0.48, 0.8 - 0.24, 0.05 + 0.52, 0.25 + 0.6, 1 - 0.4)
     const ClipResult r = clip_triangle({{0, 0, 1.5}, {2, 0, 1.5}, {-0.5, 0.5, 1.5}}, attr);
     REQUIRE(r.out.size() == 1);
@@ -873,9 +909,12 @@ TEST_CASE("shading: the reduced plan draws the shading lessons exactly as the fu
     Interpolation interpolation;
   };
   Frame affine11, perspective11;
-  for (const Lesson& l : {Lesson{"09-gouraud", Interpolation::Affine}, Lesson{"10-phong", Interpolation::Affine},
-                          Lesson{"11-perspective", Interpolation::Affine}, Lesson{"11-perspective", Interpolation::Perspective},
-                          Lesson{"09-gouraud", Interpolation::Perspective}, Lesson{"10-phong", Interpolation::Perspective}}) {
+  for (const Lesson& l :
+       {Lesson{"09-gouraud", Interpolation::Affine}, Lesson{"10-phong", Interpolation::Affine},
+        Lesson{"11-perspective", Interpolation::Affine},
+        Lesson{"11-perspective", Interpolation::Perspective},
+        Lesson{"09-gouraud", Interpolation::Perspective},
+        Lesson{"10-phong", Interpolation::Perspective}}) {
     CAPTURE(l.dir);
     CAPTURE(to_string(l.interpolation));
     Scene s = load_scene(kLessons + "/" + l.dir + "/scene.json");
@@ -894,7 +933,8 @@ TEST_CASE("shading: the reduced plan draws the shading lessons exactly as the fu
     int drawn = 0;
     for (float z : a.depth) drawn += z < 1.0f;
     CHECK(drawn > int(a.depth.size()) / 10);  // not a blank frame
-    if (dir == "11-perspective") (l.interpolation == Interpolation::Affine ? affine11 : perspective11) = a;
+    if (dir == "11-perspective")
+      (l.interpolation == Interpolation::Affine ? affine11 : perspective11) = a;
   }
   // The interpolation knob changes lesson 11's picture, so the two comparisons are not one.
   CHECK(affine11.rgb != perspective11.rgb);
@@ -932,7 +972,8 @@ TEST_CASE("shading: an object the plan rejects does not disturb a drawn object's
   CHECK(render(s, reduced).rgb == render(s, make_plan(s, PlanOptions{true})).rgb);
 }
 
-TEST_CASE("shading: a rejected Gouraud object beside a drawn textured one does not crash the world stage") {
+TEST_CASE(
+    "shading: a rejected Gouraud object beside a drawn textured one does not crash the world stage") {
   // Object 0 is drawn flat with a texture (the plan carries uv only, and computes no vertex
   // normals: plan.vertex_normals is false); object 1, Gouraud and lit, lies behind the camera and
   // is rejected. The world stage must still run. It is run in a child process, so that an
@@ -970,8 +1011,10 @@ TEST_CASE("shading: a rejected Gouraud object beside a drawn textured one does n
   }
   int status = 0;
   REQUIRE(::waitpid(child, &status, 0) == child);
-  INFO("child: " << (WIFEXITED(status) ? "exit " + std::to_string(WEXITSTATUS(status))
-                                        : "signal " + std::to_string(WIFSIGNALED(status) ? WTERMSIG(status) : -1)));
+  INFO(
+      "child: " << (WIFEXITED(status)
+                        ? "exit " + std::to_string(WEXITSTATUS(status))
+                        : "signal " + std::to_string(WIFSIGNALED(status) ? WTERMSIG(status) : -1)));
   CHECK(WIFEXITED(status));
   CHECK((WIFEXITED(status) && WEXITSTATUS(status) == 0));
 }

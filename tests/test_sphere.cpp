@@ -7,7 +7,8 @@
 
 using namespace pt;
 
-TEST_CASE("icosphere: 20 f^2 triangles, 10 f^2 + 2 vertices, closed, wound outward, on the sphere") {
+TEST_CASE(
+    "icosphere: 20 f^2 triangles, 10 f^2 + 2 vertices, closed, wound outward, on the sphere") {
   for (int f : {1, 2, 3, 7}) {
     TriMesh m = icosphere(2.5, f);
     CHECK(m.triangles() == size_t(20 * f * f));
@@ -24,10 +25,11 @@ TEST_CASE("icosphere: 20 f^2 triangles, 10 f^2 + 2 vertices, closed, wound outwa
       CHECK(glm::length(m.normals[i] * 2.5 - m.vertices[i]) < 1e-12);
     }
     for (size_t t = 0; t < m.triangles(); ++t) {
-      glm::dvec3 a = m.vertices[m.corners[3 * t]], b = m.vertices[m.corners[3 * t + 1]], c = m.vertices[m.corners[3 * t + 2]];
+      glm::dvec3 a = m.vertices[m.corners[3 * t]], b = m.vertices[m.corners[3 * t + 1]],
+                 c = m.vertices[m.corners[3 * t + 2]];
       CHECK(glm::dot(glm::cross(b - a, c - a), a + b + c) > 0);
     }
   }
-  CHECK(icosphere_frequency_for(1000) == 7);     // 980 triangles
-  CHECK(icosphere_frequency_for(1e6) == 224);    // 1 003 520
+  CHECK(icosphere_frequency_for(1000) == 7);   // 980 triangles
+  CHECK(icosphere_frequency_for(1e6) == 224);  // 1 003 520
 }

@@ -15,11 +15,11 @@
 #include <vector>
 
 #include "base/parallel.h"
-#include "run/pipeline.h"
-#include "report/trace_folder.h"
-#include "scene/transforms.h"
 #include "plan/plan.h"
+#include "report/trace_folder.h"
+#include "run/pipeline.h"
 #include "scene/sphere.h"
+#include "scene/transforms.h"
 #include "scratch.h"
 
 using namespace pt;
@@ -64,7 +64,8 @@ void add_textured_square(Scene& s) {
 
 template <class T>
 bool same_bytes(const std::vector<T>& a, const std::vector<T>& b) {
-  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+  return a.size() == b.size() &&
+         (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
 }
 
 bool same_spans(const std::vector<Span>& a, const std::vector<Span>& b) {
@@ -130,7 +131,8 @@ std::string bytes(const fs::path& p) {
 
 }  // namespace
 
-TEST_CASE("threads: splits and reused buffers give every stage's output of one thread, byte for byte") {
+TEST_CASE(
+    "threads: splits and reused buffers give every stage's output of one thread, byte for byte") {
   // 33620 triangles and 16812 vertices, split at 64 a part (render); culling off, so that
   // every polygon goes on; the sphere crosses the left plane (x = -h z), so that clipped
   // polygons land in every range the rasterizer splits; 192 rows, 12 bands.
@@ -139,8 +141,10 @@ TEST_CASE("threads: splits and reused buffers give every stage's output of one t
   const Plan plan = make_plan(s);
   REQUIRE(plan.object_clip[0] == ObjectClip::Clip);
   const RunResult one = render(s, plan, 1);
-  REQUIRE(one.stages.clip.size() > 3 * 64);  // enough on the screen for the rasterizer to split them 3 ways
-  REQUIRE(one.stages.clip.corner_vertex.size() > 3 * one.stages.clip.size());  // some polygons were clipped into more corners
+  // enough on the screen for the rasterizer to split them 3 ways
+  REQUIRE(one.stages.clip.size() > 3 * 64);
+  // some polygons were clipped into more corners
+  REQUIRE(one.stages.clip.corner_vertex.size() > 3 * one.stages.clip.size());
   for (int threads : {2, 3}) {
     CAPTURE(threads);
     const RunResult many = render(s, plan, threads);
@@ -164,7 +168,8 @@ TEST_CASE("threads: a run into the buffers of another scene's run leaves nothing
   const RunResult want = render(small, small_plan, 1);
   REQUIRE(!want.stages.world.face_normals.empty());
   const uint32_t square = uint32_t(small.objects[0].face_count());  // the square's polygon id
-  REQUIRE(std::find(want.stages.screen.ids.begin(), want.stages.screen.ids.end(), square) != want.stages.screen.ids.end());
+  REQUIRE(std::find(want.stages.screen.ids.begin(), want.stages.screen.ids.end(), square) !=
+          want.stages.screen.ids.end());
   for (int threads : {1, 2}) {
     CAPTURE(threads);
     set_pipeline_threads(threads);
@@ -187,7 +192,8 @@ TEST_CASE("threads: a run into the buffers of another scene's run leaves nothing
   }
 }
 
-TEST_CASE("threads: a trace, pictures and z-buffer snapshots included, is the same file for file on one thread or more") {
+TEST_CASE(
+    "threads: a trace, pictures and z-buffer snapshots included, is the same file for file on one thread or more") {
   // Traced stages run on one thread, but the pictures are drawn and the snapshots written on
   // several: every file of the folder must be the same.
   Scene s = sphere_scene(4, {0.3, 0, 3}, 96, 64);
@@ -218,5 +224,5 @@ TEST_CASE("threads: a trace, pictures and z-buffer snapshots included, is the sa
   for (const auto& e : fs::recursive_directory_iterator(b)) files_b += e.is_regular_file();
   CHECK(files == files_b);
   CHECK(fs::exists(a / "07-depth" / "after-polygon-0039.png"));  // snapshots were written
-  CHECK(fs::exists(a / "03-cull" / "cull.png"));                // and pictures drawn
+  CHECK(fs::exists(a / "03-cull" / "cull.png"));                 // and pictures drawn
 }

@@ -4,14 +4,15 @@
 // not timed tests.
 #include <doctest/doctest.h>
 
+#include "base/parallel.h"
 #include "bench/timing.h"
 #include "cli_helpers.h"
-#include "base/parallel.h"
 #include "plan/plan.h"
 #include "scene/knobs.h"
 #include "scene/load.h"
 
-TEST_CASE("timing: a spread is the median and the range of the runs, from 5 runs on without the fastest and slowest") {
+TEST_CASE(
+    "timing: a spread is the median and the range of the runs, from 5 runs on without the fastest and slowest") {
   const pt::Spread three = pt::spread_of({5, 1, 9});  // under 5 runs: all of them
   CHECK(three.median == 5);
   CHECK(three.low == 1);
@@ -46,13 +47,15 @@ TEST_CASE("timing: the Pareto front counts a time faster only where the spreads 
   //     other (better in neither): on the front.
   //   fine: 5.0 (4.8-5.2), error 0.010: slower beyond doubt, but the least error: on the front.
   //   slow: 5.1 (4.9-5.4), error 0.020: as fast as fine (they meet) and wronger: off.
-  const std::vector<pt::Spread> t{{3.0, 2.85, 3.3}, {2.9, 2.7, 3.2}, {2.0, 1.9, 2.1}, {3.5, 3.3, 3.6}, {5.0, 4.8, 5.2}, {5.1, 4.9, 5.4}};
+  const std::vector<pt::Spread> t{{3.0, 2.85, 3.3}, {2.9, 2.7, 3.2}, {2.0, 1.9, 2.1},
+                                  {3.5, 3.3, 3.6},  {5.0, 4.8, 5.2}, {5.1, 4.9, 5.4}};
   const std::vector<double> e{0.030, 0.045, 0.050, 0.030, 0.010, 0.020};
   CHECK(pt::pareto_front(t, e) == std::vector<bool>{true, false, true, true, true, false});
 }
 
 TEST_CASE("timing: interleaved contenders are each timed and keep their own last run") {
-  const pt::Scene scene = pt::load_scene(std::string(PIPETRACE_SOURCE_DIR) + "/lessons/01-pipeline/scene.json");
+  const pt::Scene scene =
+      pt::load_scene(std::string(PIPETRACE_SOURCE_DIR) + "/lessons/01-pipeline/scene.json");
   pt::Scene flat = scene;
   pt::set_knob(flat, "shading", "none");
   const pt::Plan plan = pt::make_plan(scene), flat_plan = pt::make_plan(flat);
@@ -60,7 +63,9 @@ TEST_CASE("timing: interleaved contenders are each timed and keep their own last
   c[0].scene = &scene, c[0].plan = &plan;
   c[1].scene = &flat, c[1].plan = &flat_plan;
   std::string order;  // u: an untimed run (warm-ups too), T: a timed one; then the contender
-  pt::time_interleaved(c, pt::TimingMethod{3, 1}, [&](size_t k, bool timed) { order += (timed ? "T" : "u") + std::to_string(k) + " "; });
+  pt::time_interleaved(c, pt::TimingMethod{3, 1}, [&](size_t k, bool timed) {
+    order += (timed ? "T" : "u") + std::to_string(k) + " ";
+  });
   // Each warmed up once, then three rounds: in each, every contender's untimed run and then its
   // timed one, A before B.
   CHECK(order == "u0 u1 u0 T0 u1 T1 u0 T0 u1 T1 u0 T0 u1 T1 ");
@@ -78,12 +83,17 @@ TEST_CASE("timing: interleaved contenders are each timed and keep their own last
   CHECK(c[0].result.frame.rgb != c[1].result.frame.rgb);
 }
 
-TEST_CASE("timing: every bench states its method, its threads (1 unless --threads says) and its runs") {
+TEST_CASE(
+    "timing: every bench states its method, its threads (1 unless --threads says) and its runs") {
   Scratch s("timing-method");
-  const std::string scene = quote(std::string(PIPETRACE_SOURCE_DIR) + "/lessons/01-pipeline/scene.json");
+  const std::string scene =
+      quote(std::string(PIPETRACE_SOURCE_DIR) + "/lessons/01-pipeline/scene.json");
   Run plain = pipetrace("bench " + scene + " --runs 2", s);
   REQUIRE_MESSAGE(plain.code == 0, plain.err);
-  CHECK(plain.out.find("timing: median and spread (range of the runs, from 5 on without the fastest and slowest) of 2 timed runs after 1 warm-up;") != std::string::npos);
+  CHECK(
+      plain.out.find(
+          "timing: median and spread (range of the runs, from 5 on without the fastest and slowest) of 2 timed runs after 1 warm-up;") !=
+      std::string::npos);
   CHECK(plain.out.find("; 1 thread;") != std::string::npos);
   CHECK(plain.out.find("buffers kept from run to run") != std::string::npos);
   Run two = pipetrace("bench " + scene + " --runs 1 --threads 2", s);

@@ -11,10 +11,10 @@
 #include "accuracy/metrics.h"
 #include "accuracy/plot.h"
 #include "accuracy/reference.h"
+#include "base/parallel.h"
+#include "bench/timing.h"
 #include "frame/image_io.h"
 #include "run/pipeline.h"
-#include "bench/timing.h"
-#include "base/parallel.h"
 #include "scene/knobs.h"
 
 namespace pt {
@@ -22,7 +22,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 struct Setting {
   std::string id, knob, value;
@@ -70,7 +72,8 @@ Timing time_settings(std::vector<Setting>& all, const TimingMethod& method) {
     c[i].scene = &s.scene, c[i].plan = &s.plan;
   }
   time_interleaved(c, method);
-  for (size_t i = 0; i < all.size(); ++i) all[i].timing = c[i].timing, all[i].run = std::move(c[i].result);
+  for (size_t i = 0; i < all.size(); ++i)
+    all[i].timing = c[i].timing, all[i].run = std::move(c[i].result);
   return c.back().timing;
 }
 
@@ -116,20 +119,37 @@ ojson setting_json(const Setting& s) {
                {"max_mean", e.max_abs_mean},
                {"coverage_wrong", e.coverage_wrong},
                {"depth_order_wrong", e.depth_order_wrong},
-               {"highlight", {{"reference", h.reference.value}, {"rendered", h.rendered.value}, {"difference", h.difference},
-                              {"reference_at", {h.reference.x, h.reference.y}}, {"rendered_at", {h.rendered.x, h.rendered.y}}}}};
-  return {{"id", s.id}, {"knob", s.knob}, {"value", s.value}, {"baseline", s.baseline}, {"polygons", s.scene.polygon_count()},
+               {"highlight",
+                {{"reference", h.reference.value},
+                 {"rendered", h.rendered.value},
+                 {"difference", h.difference},
+                 {"reference_at", {h.reference.x, h.reference.y}},
+                 {"rendered_at", {h.rendered.x, h.rendered.y}}}}};
+  return {{"id", s.id},
+          {"knob", s.knob},
+          {"value", s.value},
+          {"baseline", s.baseline},
+          {"polygons", s.scene.polygon_count()},
           {"time_ms", times["time_ms"]},
-          {"time_range_ms", times["time_range_ms"]}, {"error", err}, {"pareto", s.pareto}, {"image", s.id + ".png"}, {"error_image", "error-" + s.id + ".png"}};
+          {"time_range_ms", times["time_range_ms"]},
+          {"error", err},
+          {"pareto", s.pareto},
+          {"image", s.id + ".png"},
+          {"error_image", "error-" + s.id + ".png"}};
 }
 
 ojson metrics_json(int k) {
-  return {{"rmse", "root mean square error per channel (r, g, b) over all pixels, colours clamped to [0, 1], against the reference"},
-          {"max", "the largest absolute error per channel over all pixels"},
-          {"coverage_wrong", "pixels whose covered fraction differs from the reference's (" + std::to_string(k * k) +
-                                 " rays) by more than 1/2: on the wrong side of a silhouette"},
-          {"depth_order_wrong", "pixels showing a surface that the reference's centre ray meets behind a nearer one (E19 got the order wrong)"},
-          {"highlight", "the brightest pixel (mean of r, g, b) of the reference and of the rendering, and rendered - reference"}};
+  return {
+      {"rmse",
+       "root mean square error per channel (r, g, b) over all pixels, colours clamped to [0, 1], against the reference"},
+      {"max", "the largest absolute error per channel over all pixels"},
+      {"coverage_wrong", "pixels whose covered fraction differs from the reference's (" +
+                             std::to_string(k * k) +
+                             " rays) by more than 1/2: on the wrong side of a silhouette"},
+      {"depth_order_wrong",
+       "pixels showing a surface that the reference's centre ray meets behind a nearer one (E19 got the order wrong)"},
+      {"highlight",
+       "the brightest pixel (mean of r, g, b) of the reference and of the rendering, and rendered - reference"}};
 }
 
 ojson baseline_json(const Scene& scene) {
@@ -141,41 +161,50 @@ ojson baseline_json(const Scene& scene) {
 // "shading gouraud, interpolation perspective, ...": what the baseline row is.
 std::string baseline_words(const Scene& scene) {
   std::string out;
-  for (const std::string& knob : knob_names()) out += (out.empty() ? "" : ", ") + knob + " " + knob_value(scene, knob);
+  for (const std::string& knob : knob_names())
+    out += (out.empty() ? "" : ", ") + knob + " " + knob_value(scene, knob);
   return out;
 }
 
-void print_row(const char* knob, const char* value, size_t polygons, const Timing& t, const AccuracyError* e, bool pareto) {
-  std::printf("%-14s %-12s %9zu %9.3f %17s", knob, value, polygons, t.total.median * 1e3, range_text(t.total, 1e3).c_str());
+void print_row(const char* knob, const char* value, size_t polygons, const Timing& t,
+               const AccuracyError* e, bool pareto) {
+  std::printf("%-14s %-12s %9zu %9.3f %17s", knob, value, polygons, t.total.median * 1e3,
+              range_text(t.total, 1e3).c_str());
   if (e)
-    std::printf(" %8.5f %8.4f %7lld %6lld %+9.4f %s", e->rmse_mean, e->max_abs_mean, (long long)e->coverage_wrong,
-                (long long)e->depth_order_wrong, e->highlight.difference, pareto ? "*" : "");
+    std::printf(" %8.5f %8.4f %7lld %6lld %+9.4f %s", e->rmse_mean, e->max_abs_mean,
+                (long long)e->coverage_wrong, (long long)e->depth_order_wrong,
+                e->highlight.difference, pareto ? "*" : "");
   std::printf("\n");
 }
 
 void print_table(const std::vector<Setting>& all, const Timing& baseline_end) {
-  std::printf("baseline: %s; every other row changes one knob from it\n", baseline_words(all[0].scene).c_str());
-  std::printf("%-14s %-12s %9s %9s %17s %8s %8s %7s %6s %9s %s\n", "knob", "value", "polygons", "ms", "(spread)", "rmse", "max",
-              "cover", "order", "highlight", "pareto");
+  std::printf("baseline: %s; every other row changes one knob from it\n",
+              baseline_words(all[0].scene).c_str());
+  std::printf("%-14s %-12s %9s %9s %17s %8s %8s %7s %6s %9s %s\n", "knob", "value", "polygons",
+              "ms", "(spread)", "rmse", "max", "cover", "order", "highlight", "pareto");
   for (const Setting& s : all)
-    print_row(s.knob.c_str(), s.baseline ? "timed first" : s.value.c_str(), s.scene.polygon_count(), s.timing, &s.error, s.pareto);
+    print_row(s.knob.c_str(), s.baseline ? "timed first" : s.value.c_str(), s.scene.polygon_count(),
+              s.timing, &s.error, s.pareto);
   print_row("baseline", "timed last", all[0].scene.polygon_count(), baseline_end, nullptr, false);
-  std::printf("The baseline timed first and last shows the noise floor. pareto *: no other setting is as fast and as\n"
-              "right and better in one; a time counts as faster only when its whole spread lies below the other's.\n");
+  std::printf(
+      "The baseline timed first and last shows the noise floor. pareto *: no other setting is as fast and as\n"
+      "right and better in one; a time counts as faster only when its whole spread lies below the other's.\n");
 }
 
 }  // namespace
 
 int run_accuracy_bench(const Scene& base, const std::string& dir, const AccuracyBenchOptions& o) {
   const TimingMethod method{o.runs, 1};
-  std::printf("pipetrace bench --accuracy: %s, %d x %d\ntiming: %s\n", base.file.c_str(), base.image_width(), base.image_height(),
+  std::printf("pipetrace bench --accuracy: %s, %d x %d\ntiming: %s\n", base.file.c_str(),
+              base.image_width(), base.image_height(),
               describe(method, pipeline_threads()).c_str());
   auto t0 = Clock::now();
   const ReferenceImage ref = ray_cast(base, o.reference_rays);
   const double ref_seconds = seconds_since(t0);
   write_rgb_png(dir + "/reference.png", ref.width, ref.height, ref.rgb);
-  std::printf("reference: the smooth surfaces ray-cast, %d rays per pixel, E24 at the true normal: %.2f s\n",
-              o.reference_rays * o.reference_rays, ref_seconds);
+  std::printf(
+      "reference: the smooth surfaces ray-cast, %d rays per pixel, E24 at the true normal: %.2f s\n",
+      o.reference_rays * o.reference_rays, ref_seconds);
 
   std::vector<std::string> skipped;
   std::vector<Setting> all = settings_for(base, skipped);
@@ -193,25 +222,34 @@ int run_accuracy_bench(const Scene& base, const std::string& dir, const Accuracy
 
   ojson list = ojson::array();
   for (const Setting& s : all) list.push_back(setting_json(s));
-  ojson j = {{"pipetrace_accuracy", 2},
-             {"scene_file", std::filesystem::path(base.file).filename().string()},
-             {"image", {{"width", base.image_width()}, {"height", base.image_height()}}},
-             {"runs", o.runs},
-             {"timing", {{"method", describe(method, pipeline_threads())}, {"runs", method.runs}, {"warmups", method.warmups},
-                         {"threads", pipeline_threads()}, {"buffers", "reused from run to run"},
-                         {"order", "interleaved round by round: the baseline first, then every setting, then the baseline again"}}},
-             {"baseline_timed_last", time_json(baseline_end)},
-             {"reference", {{"method", "ray cast of the smooth surfaces (spheres exactly, Bezier patches by Newton's method, polygons as planes), E24 at the true normal"},
-                            {"rays_per_pixel", o.reference_rays * o.reference_rays},
-                            {"seconds", ref_seconds},
-                            {"image", "reference.png"}}},
-             {"baseline", baseline_json(base)},
-             {"left_out", skipped},
-             {"metrics", metrics_json(o.reference_rays)},
-             {"settings", list}};
+  ojson j = {
+      {"pipetrace_accuracy", 2},
+      {"scene_file", std::filesystem::path(base.file).filename().string()},
+      {"image", {{"width", base.image_width()}, {"height", base.image_height()}}},
+      {"runs", o.runs},
+      {"timing",
+       {{"method", describe(method, pipeline_threads())},
+        {"runs", method.runs},
+        {"warmups", method.warmups},
+        {"threads", pipeline_threads()},
+        {"buffers", "reused from run to run"},
+        {"order",
+         "interleaved round by round: the baseline first, then every setting, then the baseline again"}}},
+      {"baseline_timed_last", time_json(baseline_end)},
+      {"reference",
+       {{"method",
+         "ray cast of the smooth surfaces (spheres exactly, Bezier patches by Newton's method, polygons as planes), E24 at the true normal"},
+        {"rays_per_pixel", o.reference_rays * o.reference_rays},
+        {"seconds", ref_seconds},
+        {"image", "reference.png"}}},
+      {"baseline", baseline_json(base)},
+      {"left_out", skipped},
+      {"metrics", metrics_json(o.reference_rays)},
+      {"settings", list}};
   write_json(dir + "/accuracy.json", j, true);
   write_accuracy_svg(dir + "/accuracy.svg", j);
-  std::printf("table: %s/accuracy.json, plot: %s/accuracy.svg (pipetrace view %s shows both)\n", dir.c_str(), dir.c_str(), dir.c_str());
+  std::printf("table: %s/accuracy.json, plot: %s/accuracy.svg (pipetrace view %s shows both)\n",
+              dir.c_str(), dir.c_str(), dir.c_str());
   return 0;
 }
 

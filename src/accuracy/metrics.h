@@ -62,6 +62,7 @@ struct AccuracyError {
 };
 
 // std::invalid_argument when the two images differ in size (or an array does not fit its size).
-AccuracyError compare(const ReferenceImage& reference, const Rendered& rendered, const Scene& scene);
+AccuracyError compare(const ReferenceImage& reference, const Rendered& rendered,
+                      const Scene& scene);
 
 }  // namespace pt

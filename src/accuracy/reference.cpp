@@ -7,20 +7,22 @@
 #include <stdexcept>
 #include <thread>
 
-#include "pipeline/reflection.h"
 #include "base/newell.h"
-#include "scene/transforms.h"
+#include "pipeline/reflection.h"
 #include "scene/bezier.h"
+#include "scene/transforms.h"
 
 namespace pt {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr int kSubdivide = 8;        // each Bezier patch is cut into 8 x 8 sub-patches for the box hierarchy
-constexpr int kRefine = 4;           // and a sub-patch into quarters, 4 times over, where Newton does not settle it
-constexpr double kWiden = 0.01;      // a Newton hit may lie this fraction of a sub-patch outside it
-constexpr double kDomain = 1e-9;     // and this far outside the patch's [0, 1] x [0, 1]
-constexpr double kEdge = 1e-12;      // a polygon's edges belong to it, to this barycentric slack
+// each Bezier patch is cut into 8 x 8 sub-patches for the box hierarchy
+constexpr int kSubdivide = 8;
+// and a sub-patch into quarters, 4 times over, where Newton does not settle it
+constexpr int kRefine = 4;
+constexpr double kWiden = 0.01;   // a Newton hit may lie this fraction of a sub-patch outside it
+constexpr double kDomain = 1e-9;  // and this far outside the patch's [0, 1] x [0, 1]
+constexpr double kEdge = 1e-12;   // a polygon's edges belong to it, to this barycentric slack
 
 // A ray in an object's model space: the same t as in the world, since M_world is affine.
 struct ModelRay {
@@ -54,7 +56,8 @@ struct Box {
 struct Bvh {
   struct Node {
     Box box;
-    uint32_t first = 0, count = 0;  // leaf: order[first .. first+count); inner (count 0): children index+1 and first
+    // leaf: order[first .. first+count); inner (count 0): children index+1 and first
+    uint32_t first = 0, count = 0;
   };
   std::vector<Node> nodes;
   std::vector<uint32_t> order;
@@ -81,7 +84,8 @@ struct Bvh {
         continue;
       }
       const uint32_t a = uint32_t(&n - nodes.data()) + 1, b = n.first;
-      const bool a_first = nodes[a].box.enter(r, r.tmin, bound) <= nodes[b].box.enter(r, r.tmin, bound);
+      const bool a_first =
+          nodes[a].box.enter(r, r.tmin, bound) <= nodes[b].box.enter(r, r.tmin, bound);
       stack[top++] = a_first ? b : a;
       stack[top++] = a_first ? a : b;
     }
@@ -92,18 +96,22 @@ struct Bvh {
     const uint32_t index = uint32_t(nodes.size());
     nodes.push_back({});
     Box box, centres;
-    for (uint32_t k = begin; k < end; ++k) box.add(boxes[order[k]]), centres.add(boxes[order[k]].centre());
+    for (uint32_t k = begin; k < end; ++k)
+      box.add(boxes[order[k]]), centres.add(boxes[order[k]].centre());
     nodes[index].box = box;
     const dvec3 extent = centres.hi - centres.lo;
-    const int axis = extent.x >= extent.y && extent.x >= extent.z ? 0 : extent.y >= extent.z ? 1 : 2;
+    const int axis = extent.x >= extent.y && extent.x >= extent.z ? 0
+                     : extent.y >= extent.z                       ? 1
+                                                                  : 2;
     // Depth stays below the traversal stack's 64: halving 2^32 primitives takes 32 levels.
     if (end - begin <= 4 || !(extent[axis] > 0)) {
       nodes[index].first = begin, nodes[index].count = end - begin;
       return index;
     }
     const uint32_t mid = (begin + end) / 2;
-    std::nth_element(order.begin() + begin, order.begin() + mid, order.begin() + end,
-                     [&](uint32_t p, uint32_t q) { return boxes[p].centre()[axis] < boxes[q].centre()[axis]; });
+    std::nth_element(
+        order.begin() + begin, order.begin() + mid, order.begin() + end,
+        [&](uint32_t p, uint32_t q) { return boxes[p].centre()[axis] < boxes[q].centre()[axis]; });
     node(boxes, begin, mid);
     const uint32_t right = node(boxes, mid, end);
     nodes[index].first = right;
@@ -115,21 +123,25 @@ struct Bvh {
 bool solve3(const dvec3& a, const dvec3& b, const dvec3& c, const dvec3& r, dvec3& x) {
   const double det = glm::dot(a, glm::cross(b, c));
   if (!(std::abs(det) > 0) || !std::isfinite(det)) return false;
-  x = dvec3(glm::dot(r, glm::cross(b, c)), glm::dot(a, glm::cross(r, c)), glm::dot(a, glm::cross(b, r))) / det;
+  x = dvec3(glm::dot(r, glm::cross(b, c)), glm::dot(a, glm::cross(r, c)),
+            glm::dot(a, glm::cross(b, r))) /
+      det;
   return true;
 }
 
 // The part of a cubic Bezier curve (control points c[0..3]) over [a, b], by de Casteljau.
 std::array<dvec3, 4> sub_curve(const std::array<dvec3, 4>& c, double a, double b) {
-  auto split = [](const std::array<dvec3, 4>& p, double t, std::array<dvec3, 4>& left, std::array<dvec3, 4>& right) {
-    const dvec3 p01 = glm::mix(p[0], p[1], t), p12 = glm::mix(p[1], p[2], t), p23 = glm::mix(p[2], p[3], t);
+  auto split = [](const std::array<dvec3, 4>& p, double t, std::array<dvec3, 4>& left,
+                  std::array<dvec3, 4>& right) {
+    const dvec3 p01 = glm::mix(p[0], p[1], t), p12 = glm::mix(p[1], p[2], t),
+                p23 = glm::mix(p[2], p[3], t);
     const dvec3 q0 = glm::mix(p01, p12, t), q1 = glm::mix(p12, p23, t), r = glm::mix(q0, q1, t);
     left = {p[0], p01, q0, r}, right = {r, q1, p23, p[3]};
   };
   std::array<dvec3, 4> left, right, unused;
-  split(c, b, left, unused);                      // [0, b]
+  split(c, b, left, unused);  // [0, b]
   if (a <= 0) return left;
-  split(left, a / b, unused, right);              // [a, b] of it
+  split(left, a / b, unused, right);  // [a, b] of it
   return right;
 }
 
@@ -157,9 +169,11 @@ struct SubPatch {
 
 // Splits a sub-patch into its four quarters, by de Casteljau at 1/2 along u, then along v.
 std::array<SubPatch, 4> quarters(const SubPatch& s) {
-  // The cubic c[0], c[step], c[2 step], c[3 step] split at 1/2 into h0 and h1, each written every `out`.
+  // The cubic c[0], c[step], c[2 step], c[3 step] split at 1/2 into h0 and h1, each written every
+  // `out`.
   auto halves = [](const dvec3* c, int step, dvec3* h0, dvec3* h1, int out) {
-    const dvec3 p01 = (c[0] + c[step]) * 0.5, p12 = (c[step] + c[2 * step]) * 0.5, p23 = (c[2 * step] + c[3 * step]) * 0.5;
+    const dvec3 p01 = (c[0] + c[step]) * 0.5, p12 = (c[step] + c[2 * step]) * 0.5,
+                p23 = (c[2 * step] + c[3 * step]) * 0.5;
     const dvec3 q0 = (p01 + p12) * 0.5, q1 = (p12 + p23) * 0.5, m = (q0 + q1) * 0.5;
     h0[0] = c[0], h0[out] = p01, h0[2 * out] = q0, h0[3 * out] = m;
     h1[0] = m, h1[out] = q1, h1[2 * out] = p23, h1[3 * out] = c[3 * step];
@@ -194,7 +208,8 @@ struct Face {
 };
 Face face_of(const Object& obj, uint32_t f) {
   Face face;
-  for (uint32_t k = obj.face_offsets[f]; k < obj.face_offsets[f + 1]; ++k) face.corners.push_back(obj.vertices[obj.corners[k]]);
+  for (uint32_t k = obj.face_offsets[f]; k < obj.face_offsets[f + 1]; ++k)
+    face.corners.push_back(obj.vertices[obj.corners[k]]);
   for (const dvec3& c : face.corners) face.centroid += c / double(face.corners.size());
   // E9: clockwise front faces have Newell's normal pointing out of the front; ccw turns it round.
   face.front = unit_or_zero(front_normal(face.corners, obj.front_ccw));
@@ -238,7 +253,8 @@ std::vector<double> patch_sides(const Object& obj) {
       double nearest = kInf;
       dvec3 n(0.0);
       for (const auto& [q, qn] : grid[p])
-        if (glm::length(qn) > 0 && glm::distance(q, face.centroid) < nearest) nearest = glm::distance(q, face.centroid), n = qn;
+        if (glm::length(qn) > 0 && glm::distance(q, face.centroid) < nearest)
+          nearest = glm::distance(q, face.centroid), n = qn;
       vote[p] += glm::dot(face.front, n);
     }
   }
@@ -263,7 +279,8 @@ struct Shape {
   void prepare(const Object& o, const dmat4& world) {
     obj = &o, to_world = world;
     const double det = glm::determinant(dmat3(world));
-    if (!(std::abs(det) > 0) || !std::isfinite(det)) return;  // flattened to nothing: no surface to hit
+    // flattened to nothing: no surface to hit
+    if (!(std::abs(det) > 0) || !std::isfinite(det)) return;
     to_model = glm::inverse(world), normals = normal_matrix(world);
     std::vector<Box> boxes;
     if (o.surface && o.surface->kind == Surface::Sphere) {
@@ -339,7 +356,8 @@ struct Shape {
     const double a = glm::dot(r.d, r.d), b = glm::dot(r.o, r.d), c = glm::dot(r.o, r.o) - R * R;
     const double disc = b * b - a * c;
     if (!(disc >= 0) || a == 0) return;
-    const double q = -(b + std::copysign(std::sqrt(disc), b));  // |o + t d|^2 = R^2, the stable pair of roots
+    // |o + t d|^2 = R^2, the stable pair of roots
+    const double q = -(b + std::copysign(std::sqrt(disc), b));
     double t1 = q / a, t2 = c / q;
     if (t1 > t2) std::swap(t1, t2);
     for (double t : {t1, t2}) {
@@ -372,7 +390,8 @@ struct Shape {
       dvec2 uv(0.0);
       if (!obj->uv.empty()) {
         const uint32_t o = obj->face_offsets[f];
-        const dvec2 &a = obj->uv[obj->corners[o]], &b = obj->uv[obj->corners[o + k]], &d = obj->uv[obj->corners[o + k + 1]];
+        const dvec2 &a = obj->uv[obj->corners[o]], &b = obj->uv[obj->corners[o + k]],
+                    &d = obj->uv[obj->corners[o + k + 1]];
         uv = a + beta * (b - a) + gamma * (d - a);
       }
       best = {t, int32_t(f), p, face.front, uv};
@@ -384,15 +403,20 @@ struct Shape {
   // Newton's method on S(u, v) = o + t d for (u, v, t), from (u, v, t), kept within a width of
   // sub-patch s (a ray that wanders off meets the surface elsewhere, or not at all). True when
   // it converged.
-  bool newton(const Patch& P, const SubPatch& s, const ModelRay& r, double& u, double& v, double& t) const {
+  bool newton(const Patch& P, const SubPatch& s, const ModelRay& r, double& u, double& v,
+              double& t) const {
     const double du = s.u1 - s.u0, dv = s.v1 - s.v0;
     for (int it = 0; it < 16; ++it) {
       const PatchPoint pp = eval_patch(P, u, v);
       dvec3 step;
       if (!solve3(pp.du, pp.dv, -r.d, r.o + t * r.d - pp.p, step)) return false;
       u += step.x, v += step.y, t += step.z;
-      if (!std::isfinite(u + v + t) || u < s.u0 - du || u > s.u1 + du || v < s.v0 - dv || v > s.v1 + dv) return false;
-      if (std::abs(step.x) + std::abs(step.y) < 1e-13 && std::abs(step.z) <= 1e-13 * std::max(1.0, std::abs(t))) break;
+      if (!std::isfinite(u + v + t) || u < s.u0 - du || u > s.u1 + du || v < s.v0 - dv ||
+          v > s.v1 + dv)
+        return false;
+      if (std::abs(step.x) + std::abs(step.y) < 1e-13 &&
+          std::abs(step.z) <= 1e-13 * std::max(1.0, std::abs(t)))
+        break;
     }
     const PatchPoint pp = eval_patch(P, u, v);
     return glm::length(pp.p - (r.o + t * r.d)) <= 1e-9 * scale;
@@ -420,7 +444,8 @@ struct Shape {
 
   // Sub-patch s, and where Newton cannot settle it (a ray grazing a fold meets it twice, or
   // the first guess is poor), its quarters, down to 1/16 of a box-hierarchy leaf each way.
-  void patch(const ModelRay& r, const SubPatch& s, double& bound, LocalHit& best, int depth = 0) const {
+  void patch(const ModelRay& r, const SubPatch& s, double& bound, LocalHit& best,
+             int depth = 0) const {
     if (!may_hit(r, s, bound)) return;
     const Patch& P = obj->surface->patches[s.patch];
     // First guess: where the ray meets the parallelogram through the sub-patch's corners (a
@@ -429,11 +454,13 @@ struct Shape {
     const dvec3 m = (c00 + c10 + c01 + c11) * 0.25;
     const dvec3 eu = ((c10 - c00) + (c11 - c01)) * 0.5, ev = ((c01 - c00) + (c11 - c10)) * 0.5;
     dvec3 g(0.0, 0.0, glm::dot(m - r.o, r.d) / glm::dot(r.d, r.d));
-    if (solve3(eu, ev, -r.d, r.o - m, g)) g.x = std::clamp(g.x, -0.5, 0.5), g.y = std::clamp(g.y, -0.5, 0.5);
+    if (solve3(eu, ev, -r.d, r.o - m, g))
+      g.x = std::clamp(g.x, -0.5, 0.5), g.y = std::clamp(g.y, -0.5, 0.5);
     const double du = s.u1 - s.u0, dv = s.v1 - s.v0;
     double u = (s.u0 + s.u1) / 2 + g.x * du, v = (s.v0 + s.v1) / 2 + g.y * dv, t = g.z;
     if (newton(P, s, r, u, v, t) && t >= r.tmin) {
-      const bool inside = u >= s.u0 - kWiden * du && u <= s.u1 + kWiden * du && v >= s.v0 - kWiden * dv && v <= s.v1 + kWiden * dv;
+      const bool inside = u >= s.u0 - kWiden * du && u <= s.u1 + kWiden * du &&
+                          v >= s.v0 - kWiden * dv && v <= s.v1 + kWiden * dv;
       const bool on_patch = u >= -kDomain && u <= 1 + kDomain && v >= -kDomain && v <= 1 + kDomain;
       const dvec3 n = patch_normal(P, u, v) * patch_side[s.patch];
       const bool front = glm::dot(n, r.d) < 0;
@@ -452,7 +479,8 @@ struct Shape {
   // top), its direction just inside the patch, the limit the tessellation's normals approach.
   dvec3 patch_normal(const Patch& P, double u, double v) const {
     for (double towards = 0; towards < 1; towards = towards == 0 ? 1e-7 : towards * 10) {
-      const double uu = std::clamp(u + (0.5 - u) * towards, 0.0, 1.0), vv = std::clamp(v + (0.5 - v) * towards, 0.0, 1.0);
+      const double uu = std::clamp(u + (0.5 - u) * towards, 0.0, 1.0),
+                   vv = std::clamp(v + (0.5 - v) * towards, 0.0, 1.0);
       const PatchPoint pp = eval_patch(P, uu, vv);
       const dvec3 n = unit_or_zero(glm::cross(pp.du, pp.dv));
       if (glm::length(n) > 0) return n;
@@ -482,13 +510,16 @@ struct RayCaster::Impl {
       if (object >= 0 && int32_t(o) != object) continue;
       const Shape& s = shapes[o];
       if (s.kind == Shape::Empty) continue;
-      ModelRay r{dvec3(s.to_model * dvec4(ray.origin, 1.0)), dmat3(s.to_model) * ray.direction, ray.tmin};
+      ModelRay r{dvec3(s.to_model * dvec4(ray.origin, 1.0)), dmat3(s.to_model) * ray.direction,
+                 ray.tmin};
       const dvec3 d = unit_or_zero(r.d), a = std::abs(d.x) < 0.6 ? dvec3(1, 0, 0) : dvec3(0, 1, 0);
       r.n1 = unit_or_zero(glm::cross(d, a)), r.n2 = glm::cross(d, r.n1);
-      // An object drawn later wins a tie of equal t only if nothing was hit yet (E19 keeps the first).
+      // An object drawn later wins a tie of equal t only if nothing was hit yet (E19 keeps the
+      // first).
       LocalHit mine = winner < 0 ? best : LocalHit{};
       double b = bound;
-      if (s.intersect(r, part, b, mine) && (winner < 0 || b < bound)) best = mine, bound = b, winner = int32_t(o);
+      if (s.intersect(r, part, b, mine) && (winner < 0 || b < bound))
+        best = mine, bound = b, winner = int32_t(o);
     }
     Hit h;
     if (winner < 0) return h;
@@ -525,7 +556,8 @@ dvec3 RayCaster::colour(const Hit& hit) const {
   if (!hit.hit()) return s.background;
   const Object& o = s.objects[hit.object];
   const dvec3 C = surface_colour(o.material, hit.uv);
-  if (s.shading_of(o) == Shading::None) return C;  // as the shade stage: unlit objects show their colour as it is
+  // as the shade stage: unlit objects show their colour as it is
+  if (s.shading_of(o) == Shading::None) return C;
   return reflect(s, o.material, hit.point, hit.normal, s.camera.eye).I(C);  // E24
 }
 
@@ -540,18 +572,26 @@ ojson ReferenceImage::to_json() const {
   size_t hit = 0;
   double covered = 0;
   for (size_t p = 0; p < object.size(); ++p) hit += object[p] >= 0, covered += coverage[p];
-  return {{"width", width}, {"height", height}, {"rays_per_pixel", k * k}, {"grid", {k, k}},
-          {"centre_hits", hit}, {"mean_coverage", object.empty() ? 0.0 : covered / double(object.size())}};
+  return {{"width", width},
+          {"height", height},
+          {"rays_per_pixel", k * k},
+          {"grid", {k, k}},
+          {"centre_hits", hit},
+          {"mean_coverage", object.empty() ? 0.0 : covered / double(object.size())}};
 }
 
 ReferenceImage ray_cast(const Scene& scene, int k, int threads) {
-  if (k < 1 || k > 64) throw std::invalid_argument("ray_cast: k must be 1 to 64 rays per pixel side, not " + std::to_string(k));
+  if (k < 1 || k > 64)
+    throw std::invalid_argument("ray_cast: k must be 1 to 64 rays per pixel side, not " +
+                                std::to_string(k));
   const RayCaster caster(scene);
   ReferenceImage img;
   img.width = scene.image_width(), img.height = scene.image_height(), img.k = k;
   const size_t n = size_t(img.width) * img.height;
-  img.rgb.assign(3 * n, 0.f), img.coverage.assign(n, 0.f), img.object.assign(n, -1), img.part.assign(n, -1);
-  img.depth.assign(n, 1.f), img.t.assign(n, kInf), img.point.assign(n, dvec3(0.0)), img.normal.assign(n, dvec3(0.0));
+  img.rgb.assign(3 * n, 0.f), img.coverage.assign(n, 0.f), img.object.assign(n, -1),
+      img.part.assign(n, -1);
+  img.depth.assign(n, 1.f), img.t.assign(n, kInf), img.point.assign(n, dvec3(0.0)),
+      img.normal.assign(n, dvec3(0.0));
   auto row = [&](int j) {
     for (int i = 0; i < img.width; ++i) {
       const size_t p = size_t(j) * img.width + i;
@@ -564,7 +604,8 @@ ReferenceImage ray_cast(const Scene& scene, int k, int threads) {
           hits += h.hit();
         }
       sum /= double(k * k);
-      img.rgb[3 * p] = float(sum.r), img.rgb[3 * p + 1] = float(sum.g), img.rgb[3 * p + 2] = float(sum.b);
+      img.rgb[3 * p] = float(sum.r), img.rgb[3 * p + 1] = float(sum.g),
+                  img.rgb[3 * p + 2] = float(sum.b);
       img.coverage[p] = float(hits / double(k * k));
       const Hit c = caster.nearest(caster.pixel_ray(i + 0.5, j + 0.5));
       if (!c.hit()) continue;

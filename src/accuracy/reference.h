@@ -20,7 +20,8 @@ namespace pt {
 
 struct Ray {
   dvec3 origin, direction;  // world space: the points origin + t direction
-  double tmin = 0, tmax = std::numeric_limits<double>::infinity();  // hits are taken in [tmin, tmax]
+  // hits are taken in [tmin, tmax]
+  double tmin = 0, tmax = std::numeric_limits<double>::infinity();
 };
 
 // Where a ray meets the scene. The normal is the true surface's, unit, world space, on the side
@@ -31,7 +32,8 @@ struct Hit {
   int32_t part = -1;    // Bezier: the patch; polygons: the face; sphere: 0
   double t = std::numeric_limits<double>::infinity();
   dvec3 point{0.0}, normal{0.0};
-  dvec2 uv{0.0};  // texture coordinates at the hit (polygons: over the fan from corner 0; patches: (u, v))
+  // texture coordinates at the hit (polygons: over the fan from corner 0; patches: (u, v))
+  dvec2 uv{0.0};
   bool hit() const { return object >= 0; }
 };
 
@@ -66,14 +68,15 @@ class RayCaster {
 // The reference image, image_width() x image_height(), row 0 at the top.
 struct ReferenceImage {
   int width = 0, height = 0, k = 0;
-  std::vector<float> rgb;       // 3 per pixel: the mean of the k x k rays' colours, each clamped to [0, 1]
+  // 3 per pixel: the mean of the k x k rays' colours, each clamped to [0, 1]
+  std::vector<float> rgb;
   std::vector<float> coverage;  // the fraction of the k x k rays that hit something
   // From the ray through the pixel's centre:
   std::vector<int32_t> object, part;  // -1 for none
   std::vector<float> depth;           // zs (E14), 1 for none
   std::vector<double> t;              // the hit's t (ze / D), infinity for none
   std::vector<dvec3> point, normal;   // world space; 0 for none
-  ojson to_json() const;  // a summary: size, rays, pixels hit, mean coverage
+  ojson to_json() const;              // a summary: size, rays, pixels hit, mean coverage
 };
 
 // Each pixel (i, j): k x k rays through (i + (a + 1/2)/k, j + (b + 1/2)/k), a, b = 0 .. k-1, and

@@ -18,8 +18,8 @@ inline Boundaries boundaries(const dvec4& p) {
 // Written out plane by plane (the same sums as boundaries()): a loop over b[k] here drew a
 // false out-of-bounds report from GCC 12's -fsanitize=undefined once unrolled.
 inline uint8_t outside_bits(const dvec4& p) {
-  return uint8_t((p.w + p.x < 0) | (p.w - p.x < 0) << 1 | (p.w + p.y < 0) << 2 | (p.w - p.y < 0) << 3 | (p.z < 0) << 4 |
-                 (p.w - p.z < 0) << 5);
+  return uint8_t((p.w + p.x < 0) | (p.w - p.x < 0) << 1 | (p.w + p.y < 0) << 2 |
+                 (p.w - p.y < 0) << 3 | (p.z < 0) << 4 | (p.w - p.z < 0) << 5);
 }
 extern const char* const kPlaneNames[6];
 // Each plane's boundary value as boundaries() computes it: w+x, w-x, w+y, w-y, z, w-z (E11).

@@ -22,11 +22,13 @@ dmat4 rotation(char axis, double degrees) {
   double c = std::cos(r), s = std::sin(r);
   // Exact values at the quarter turns, so a rotate_y of 90 gives 0, not 6e-17.
   if (std::fmod(degrees, 90.0) == 0.0) c = std::round(c), s = std::round(s);
-  dmat4 m(1.0);  // m[col][row]
+  dmat4 m(1.0);                                          // m[col][row]
   int i = axis == 'x' ? 1 : 0, j = axis == 'z' ? 1 : 2;  // the two axes that turn
   m[i][i] = c, m[j][j] = c;
-  if (axis == 'y') m[j][i] = s, m[i][j] = -s;  // Ry: row 0 = [c,0,s,0], row 2 = [-s,0,c,0]
-  else m[j][i] = -s, m[i][j] = s;              // Rx, Rz: [c,-s; s,c]
+  if (axis == 'y')
+    m[j][i] = s, m[i][j] = -s;  // Ry: row 0 = [c,0,s,0], row 2 = [-s,0,c,0]
+  else
+    m[j][i] = -s, m[i][j] = s;  // Rx, Rz: [c,-s; s,c]
   return m;
 }
 

@@ -5,9 +5,9 @@
 
 namespace pt {
 
-dmat4 translation(dvec3 t);                // E2
-dmat4 scaling(dvec3 s);                    // E3
-dmat4 rotation(char axis, double degrees); // E4, axis 'x', 'y' or 'z'
+dmat4 translation(dvec3 t);                 // E2
+dmat4 scaling(dvec3 s);                     // E3
+dmat4 rotation(char axis, double degrees);  // E4, axis 'x', 'y' or 'z'
 
 // E8: the inverse of a 3x3 matrix from cross products of its columns, and E7's normal matrix.
 dmat3 inverse_by_cross_products(const dmat3& m);

@@ -17,11 +17,15 @@ inline dvec3 newell_normal(const dvec3* p, size_t n) {
   for (size_t i = 1; i + 1 < n; ++i) sum += glm::cross(p[i] - c, p[i + 1] - c);
   return sum;
 }
-inline dvec3 newell_normal(const std::vector<dvec3>& p) { return newell_normal(p.data(), p.size()); }
+inline dvec3 newell_normal(const std::vector<dvec3>& p) {
+  return newell_normal(p.data(), p.size());
+}
 
 // The normal on a face's front side, the one way every stage and check takes it: Newell's
 // normal, turned round where the object's front faces run counter-clockwise (E9). Not of unit
 // length: its length is twice the face's area.
-inline dvec3 front_normal(const std::vector<dvec3>& p, bool front_ccw) { return newell_normal(p) * (front_ccw ? -1.0 : 1.0); }
+inline dvec3 front_normal(const std::vector<dvec3>& p, bool front_ccw) {
+  return newell_normal(p) * (front_ccw ? -1.0 : 1.0);
+}
 
 }  // namespace pt

@@ -11,7 +11,7 @@
 namespace pt {
 namespace {
 
-std::atomic<int> g_threads{0};  // 0: the default
+std::atomic<int> g_threads{0};   // 0: the default
 std::atomic<size_t> g_grain{0};  // 0: each split's own
 
 int default_threads() {

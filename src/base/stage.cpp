@@ -2,7 +2,8 @@
 
 namespace pt {
 namespace {
-constexpr const char* kNames[kStageCount] = {"world", "eye", "cull", "clip", "screen", "raster", "depth", "shade"};
+constexpr const char* kNames[kStageCount] = {"world",  "eye",    "cull",  "clip",
+                                             "screen", "raster", "depth", "shade"};
 }  // namespace
 
 const char* stage_name(Stage s) { return kNames[int(s)]; }

@@ -16,7 +16,8 @@ Spread scaled(const Spread& s, double k) { return {s.median * k, s.low * k, s.hi
 
 std::string range_text(const Spread& s, double scale, int decimals) {
   char text[64];
-  std::snprintf(text, sizeof text, "(%.*f-%.*f)", decimals, s.low * scale, decimals, s.high * scale);
+  std::snprintf(text, sizeof text, "(%.*f-%.*f)", decimals, s.low * scale, decimals,
+                s.high * scale);
   return text;
 }
 
@@ -25,7 +26,8 @@ std::vector<bool> pareto_front(const std::vector<Spread>& time, const std::vecto
   for (size_t a = 0; a < time.size(); ++a) {
     bool beaten = false;
     for (size_t b = 0; b < time.size() && !beaten; ++b) {
-      const bool faster = time[b].faster_than(time[a]), as_fast = faster || time[b].overlaps(time[a]);
+      const bool faster = time[b].faster_than(time[a]),
+                 as_fast = faster || time[b].overlaps(time[a]);
       beaten = b != a && as_fast && error[b] <= error[a] && (faster || error[b] < error[a]);
     }
     front[a] = !beaten;

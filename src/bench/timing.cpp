@@ -40,19 +40,25 @@ void run_once(Contender& c, Samples* into) {
 
 namespace {
 // "3 runs", "1 run".
-std::string count(int n, const char* what) { return std::to_string(n) + " " + what + (n == 1 ? "" : "s"); }
+std::string count(int n, const char* what) {
+  return std::to_string(n) + " " + what + (n == 1 ? "" : "s");
+}
 }  // namespace
 
 // Short enough for a file's one-line field (the viewer takes at most 400 characters of text).
 std::string describe(const TimingMethod& m, int threads) {
   const std::string on = threads > 0 ? count(threads, "thread") : "threads as each row says";
-  return "median and spread (range of the runs, from 5 on without the fastest and slowest) of " + count(m.runs, "timed run") +
-         " after " + count(m.warmups, "warm-up") + "; things timed together take turns round by round, each timed run after an "
-         "untimed one of its own; " + on + "; buffers kept from run to run; the clock covers the stages (and any resolve), not "
+  return "median and spread (range of the runs, from 5 on without the fastest and slowest) of " +
+         count(m.runs, "timed run") + " after " + count(m.warmups, "warm-up") +
+         "; things timed together take turns round by round, each timed run after an "
+         "untimed one of its own; " +
+         on +
+         "; buffers kept from run to run; the clock covers the stages (and any resolve), not "
          "loading, planning or writing";
 }
 
-void time_interleaved(std::vector<Contender>& contenders, const TimingMethod& m, const RunObserver& on_run) {
+void time_interleaved(std::vector<Contender>& contenders, const TimingMethod& m,
+                      const RunObserver& on_run) {
   for (size_t i = 0; i < contenders.size(); ++i)
     for (int r = 0; r < m.warmups; ++r) {
       run_once(contenders[i], nullptr);

@@ -52,6 +52,7 @@ struct Contender {
 
 // Times every contender by the method above; fills each one's `timing` and leaves its last run's
 // outputs in `result`.
-void time_interleaved(std::vector<Contender>& contenders, const TimingMethod& method, const RunObserver& on_run = {});
+void time_interleaved(std::vector<Contender>& contenders, const TimingMethod& method,
+                      const RunObserver& on_run = {});
 
 }  // namespace pt

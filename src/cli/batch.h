@@ -16,6 +16,8 @@ std::vector<std::pair<std::string, std::string>> read_batch(const std::string& l
 // Traces every line's scene into its folder with `trace_one`, in order. A scene it refuses (an
 // InputError) is reported on standard error, naming LIST's line, and the rest go on; the exit
 // code is 0 when every scene was traced, else 1.
-int run_batch(const std::string& list, const std::function<void(const std::string& scene, const std::string& out)>& trace_one);
+int run_batch(
+    const std::string& list,
+    const std::function<void(const std::string& scene, const std::string& out)>& trace_one);
 
 }  // namespace pt

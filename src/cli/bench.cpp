@@ -52,34 +52,42 @@ RowTiming time_untraced(const Scene& scene, const Plan& plan, int runs) {
   one[0].scene = &scene, one[0].plan = &plan;
   time_interleaved(one, TimingMethod{runs, 1});
   const double peak = peak_rss_mib();
-  return {one[0].timing, span_pixels(one[0].result.stages.raster), coverage(one[0].result.frame), peak};
+  return {one[0].timing, span_pixels(one[0].result.stages.raster), coverage(one[0].result.frame),
+          peak};
 }
 
-std::string mib(double m) { return m < 0 ? std::string("-") : std::to_string(long(std::lround(m))); }
+std::string mib(double m) {
+  return m < 0 ? std::string("-") : std::to_string(long(std::lround(m)));
+}
 
 void print_header(const ScalingOptions& o, const std::optional<std::string>& llvmpipe) {
-  std::printf("pipetrace bench --scaling: an icosphere of radius 1, its centre 3 units in front of the eye (D = 1, F = 10,\n"
-              "h = 0.5), Gouraud-lit by one point light and ambient (ks > 0), depth-tested; untraced, draw calls only (each\n"
-              "scene and plan is built before timing); %u hardware threads. peak MB: this process's peak resident memory\n"
-              "during the row (/proc/self/status VmHWM, reset before it), the scene included.\n"
-              "timing, per row: %s (%d %s for more than %zu triangles)\n",
-              std::thread::hardware_concurrency(), describe(TimingMethod{o.runs, 1}, 0).c_str(), std::min(o.runs, kRunsForMany),
-              std::min(o.runs, kRunsForMany) == 1 ? "run" : "runs", kManyTriangles);
+  std::printf(
+      "pipetrace bench --scaling: an icosphere of radius 1, its centre 3 units in front of the eye (D = 1, F = 10,\n"
+      "h = 0.5), Gouraud-lit by one point light and ambient (ks > 0), depth-tested; untraced, draw calls only (each\n"
+      "scene and plan is built before timing); %u hardware threads. peak MB: this process's peak resident memory\n"
+      "during the row (/proc/self/status VmHWM, reset before it), the scene included.\n"
+      "timing, per row: %s (%d %s for more than %zu triangles)\n",
+      std::thread::hardware_concurrency(), describe(TimingMethod{o.runs, 1}, 0).c_str(),
+      std::min(o.runs, kRunsForMany), std::min(o.runs, kRunsForMany) == 1 ? "run" : "runs",
+      kManyTriangles);
   if (llvmpipe)
-    std::printf("llvmpipe: Mesa's llvmpipe (OSMesa) drawing the same scene right after pipetrace, LP_NUM_THREADS = thr,\n"
-                "the same runs (glClear + glDrawElements + glFinish); LP_NUM_THREADS = 1 is one rasterizer thread beside\n"
-                "the one that draws; ratio = pipetrace total / llvmpipe (medians); covered: pixels covered by pipetrace and\n"
-                "by llvmpipe, agreeing within rim/16 + 2 (src/frame/covered.cpp); llvm MB: its process's peak resident\n"
-                "memory (its own VmHWM: the scene, its mesh, the GL context). Comparator:\n"
-                "%s\n\n",
-                llvmpipe->c_str());
+    std::printf(
+        "llvmpipe: Mesa's llvmpipe (OSMesa) drawing the same scene right after pipetrace, LP_NUM_THREADS = thr,\n"
+        "the same runs (glClear + glDrawElements + glFinish); LP_NUM_THREADS = 1 is one rasterizer thread beside\n"
+        "the one that draws; ratio = pipetrace total / llvmpipe (medians); covered: pixels covered by pipetrace and\n"
+        "by llvmpipe, agreeing within rim/16 + 2 (src/frame/covered.cpp); llvm MB: its process's peak resident\n"
+        "memory (its own VmHWM: the scene, its mesh, the GL context). Comparator:\n"
+        "%s\n\n",
+        llvmpipe->c_str());
   else
-    std::printf("llvmpipe: not measured (%s)\n\n", o.llvmpipe ? "pipetrace-llvmpipe was not built: install libosmesa6-dev and rebuild"
-                                                              : "--no-llvmpipe");
+    std::printf("llvmpipe: not measured (%s)\n\n",
+                o.llvmpipe ? "pipetrace-llvmpipe was not built: install libosmesa6-dev and rebuild"
+                           : "--no-llvmpipe");
   std::printf("%5s %9s %4s %3s", "size", "triangles", "cull", "thr");
   for (int s = 0; s < kStageCount; ++s) std::printf(" %7s", stage_name(Stage(s)));
-  std::printf(" %8s %15s %7s %8s %7s %9s %7s %8s %15s %6s %8s %8s %5s %7s\n", "total ms", "(spread)", "cpu ms", "Mtri/s", "Mfrag/s",
-              "fragments", "peak MB", "llvmpipe", "(spread)", "ratio", "covered", "llvm cov", "agree", "llvm MB");
+  std::printf(" %8s %15s %7s %8s %7s %9s %7s %8s %15s %6s %8s %8s %5s %7s\n", "total ms",
+              "(spread)", "cpu ms", "Mtri/s", "Mfrag/s", "fragments", "peak MB", "llvmpipe",
+              "(spread)", "ratio", "covered", "llvm cov", "agree", "llvm MB");
 }
 
 // llvmpipe's columns: its median, the ratio, both covered-pixel counts and whether they agree.
@@ -90,17 +98,20 @@ void print_llvmpipe(double total, const Coverage& ours, const std::optional<Llvm
   }
   const bool agree = coverage_agrees(ours, llvm->covered_pixels);
   const Spread ms{llvm->median_ms, llvm->low_ms, llvm->high_ms};
-  std::printf(" %8.2f %15s %6.2f %8ld %8ld %5s %7s\n", ms.median, range_text(ms, 1, 2).c_str(), total * 1e3 / ms.median, ours.covered,
-              llvm->covered_pixels, agree ? "yes" : "NO", mib(llvm->peak_rss_mib).c_str());
+  std::printf(" %8.2f %15s %6.2f %8ld %8ld %5s %7s\n", ms.median, range_text(ms, 1, 2).c_str(),
+              total * 1e3 / ms.median, ours.covered, llvm->covered_pixels, agree ? "yes" : "NO",
+              mib(llvm->peak_rss_mib).c_str());
 }
 
-void print_row(int size, size_t triangles, bool cull, int threads, const RowTiming& row, const std::optional<LlvmpipeRun>& llvm) {
+void print_row(int size, size_t triangles, bool cull, int threads, const RowTiming& row,
+               const std::optional<LlvmpipeRun>& llvm) {
   const Timing& t = row.timing;
   const double total = t.total.median;
   std::printf("%5d %9zu %4s %3d", size, triangles, cull ? "on" : "off", threads);
   for (const Spread& s : t.stage) std::printf(" %7.2f", s.median * 1e3);
-  std::printf(" %8.2f %15s %7.2f %7.2f %8.1f %9zu %7s", total * 1e3, range_text(t.total, 1e3, 2).c_str(), t.cpu.median * 1e3,
-              triangles / total / 1e6, row.fragments / total / 1e6, row.fragments, mib(row.peak_mib).c_str());
+  std::printf(" %8.2f %15s %7.2f %7.2f %8.1f %9zu %7s", total * 1e3,
+              range_text(t.total, 1e3, 2).c_str(), t.cpu.median * 1e3, triangles / total / 1e6,
+              row.fragments / total / 1e6, row.fragments, mib(row.peak_mib).c_str());
   print_llvmpipe(total, row.covered, llvm);
   std::fflush(stdout);
 }
@@ -109,18 +120,23 @@ void print_row(int size, size_t triangles, bool cull, int threads, const RowTimi
 
 int run_bench(const Scene& scene, const Plan& plan, int runs) {
   const TimingMethod method{runs, 1};
-  std::printf("pipetrace bench: %s, %d x %d, %zu polygons\ntiming: %s\n", scene.file.c_str(), scene.width, scene.height,
-              scene.polygon_count(), describe(method, pipeline_threads()).c_str());
+  std::printf("pipetrace bench: %s, %d x %d, %zu polygons\ntiming: %s\n", scene.file.c_str(),
+              scene.width, scene.height, scene.polygon_count(),
+              describe(method, pipeline_threads()).c_str());
   // Traced runs record everything (records, and the final z-buffer) into a scratch folder.
-  auto tmp = std::filesystem::temp_directory_path() / ("pipetrace-bench-" + std::to_string(getpid()));
+  auto tmp =
+      std::filesystem::temp_directory_path() / ("pipetrace-bench-" + std::to_string(getpid()));
   std::filesystem::create_directories(tmp);
   std::vector<Contender> c(2);
   c[0].scene = c[1].scene = &scene, c[0].plan = c[1].plan = &plan;
   c[1].trace_dir = tmp.string();
   time_interleaved(c, method);
   std::filesystem::remove_all(tmp);
-  std::printf("%-8s %12s %17s %12s %17s\n", "stage", "untraced ms", "(spread)", "traced ms", "(spread)");
-  auto cell = [](const Spread& s) { std::printf(" %12.3f %17s", s.median * 1e3, range_text(s, 1e3).c_str()); };
+  std::printf("%-8s %12s %17s %12s %17s\n", "stage", "untraced ms", "(spread)", "traced ms",
+              "(spread)");
+  auto cell = [](const Spread& s) {
+    std::printf(" %12.3f %17s", s.median * 1e3, range_text(s, 1e3).c_str());
+  };
   for (int s = 0; s <= kStageCount; ++s) {
     std::printf("%-8s", s < kStageCount ? stage_name(Stage(s)) : "total");
     for (const Contender& k : c) cell(s < kStageCount ? k.timing.stage[s] : k.timing.total);
@@ -146,7 +162,9 @@ ScalingOptions scaling_options(int runs, const std::string& sizes) {
       used = 0;
     }
     if (s.empty() || used != s.size() || v < 16 || v > 8192)
-      throw InputError("--sizes: \"" + s + "\" is not an image size from 16 to 8192 pixels; write e.g. --sizes 256,512,1024");
+      throw InputError(
+          "--sizes: \"" + s +
+          "\" is not an image size from 16 to 8192 pixels; write e.g. --sizes 256,512,1024");
     o.sizes.push_back(v);
     at = comma + 1;
   }
@@ -170,13 +188,16 @@ int run_scaling_bench(const ScalingOptions& options) {
         // convexity cheaply (here the 1k sphere): keep it, so every row does the same work.
         plan.depth_test = true;
         const size_t triangles = scene.polygon_count();
-        const int runs = triangles > kManyTriangles ? std::min(options.runs, kRunsForMany) : options.runs;
+        const int runs =
+            triangles > kManyTriangles ? std::min(options.runs, kRunsForMany) : options.runs;
         for (int threads : thread_counts) {
           set_pipeline_threads(threads);
           const RowTiming t = time_untraced(scene, plan, runs);
           std::optional<LlvmpipeRun> llvm;
           if (llvmpipe) llvm = run_llvmpipe(*llvmpipe, frequency, cull, size, runs, threads);
-          if (llvm && !llvm->error.empty()) std::fprintf(stderr, "pipetrace bench: llvmpipe not measured: %s\n", llvm->error.c_str());
+          if (llvm && !llvm->error.empty())
+            std::fprintf(stderr, "pipetrace bench: llvmpipe not measured: %s\n",
+                         llvm->error.c_str());
           if (llvm && llvm->error.empty()) renderer = llvm->renderer;
           print_row(size, triangles, cull, threads, t, llvm);
         }

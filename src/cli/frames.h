@@ -17,8 +17,9 @@ FrameRange parse_frames(const std::string& text, const Scene& scene, int most);
 // render: DIR/frame-NNNN.png for each frame, DIR/animation.gif, DIR/frames.json.
 // trace: a full trace per frame in DIR/frame-NNNN/, listed by DIR/animation.json. The planner
 // decides afresh for every frame.
-void render_frames(const Scene& scene, const PlanOptions& options, FrameRange range, const std::string& dir);
-void trace_frames(const Scene& scene, const PlanOptions& options, FrameRange range, const std::string& dir, const TraceFilter& filter,
-                  bool pictures);
+void render_frames(const Scene& scene, const PlanOptions& options, FrameRange range,
+                   const std::string& dir);
+void trace_frames(const Scene& scene, const PlanOptions& options, FrameRange range,
+                  const std::string& dir, const TraceFilter& filter, bool pictures);
 
 }  // namespace pt

@@ -34,14 +34,17 @@ bool ours(const fs::path& entry, bool in_stage_folder) {
       if (!ours(e.path(), !frame)) return false;
     return true;
   }
-  if (in_stage_folder) return std::regex_match(name, std::regex("[A-Za-z0-9_-]+\\.(png|exr)"));  // snapshots, pictures
-  static const char* kFiles[] = {"trace.json",    "colour.png",   "depth.exr",    "depth.png",     "resolved.png", "animation.json",
-                                 "animation.gif", "frames.json", "accuracy.json", "accuracy.svg", "reference.png"};
+  // snapshots, pictures
+  if (in_stage_folder) return std::regex_match(name, std::regex("[A-Za-z0-9_-]+\\.(png|exr)"));
+  static const char* kFiles[] = {"trace.json",    "colour.png",     "depth.exr",     "depth.png",
+                                 "resolved.png",  "animation.json", "animation.gif", "frames.json",
+                                 "accuracy.json", "accuracy.svg",   "reference.png"};
   for (const char* f : kFiles)
     if (name == f) return true;
-  static const std::regex accuracy_image("(error-)?(baseline|(shading|interpolation|arithmetic|samples|tessellation|depth)-[a-z0-9]+)\\.png");
-  return std::regex_match(name, std::regex("frame-[0-9]+\\.png")) || stage_name_with_number(name, ".json") ||
-         std::regex_match(name, accuracy_image);
+  static const std::regex accuracy_image(
+      "(error-)?(baseline|(shading|interpolation|arithmetic|samples|tessellation|depth)-[a-z0-9]+)\\.png");
+  return std::regex_match(name, std::regex("frame-[0-9]+\\.png")) ||
+         stage_name_with_number(name, ".json") || std::regex_match(name, accuracy_image);
 }
 
 }  // namespace
@@ -49,11 +52,13 @@ bool ours(const fs::path& entry, bool in_stage_folder) {
 void prepare_output(const std::string& dir) {
   std::error_code ec;
   if (fs::exists(dir, ec)) {
-    if (!fs::is_directory(dir, ec)) throw InputError(dir + ": exists and is not a folder; choose another -o");
+    if (!fs::is_directory(dir, ec))
+      throw InputError(dir + ": exists and is not a folder; choose another -o");
     for (const auto& entry : fs::directory_iterator(dir))
       if (!ours(entry.path(), false))
-        throw InputError(dir + ": holds " + entry.path().filename().string() +
-                         ", which pipetrace did not write (or which holds something it did not write); choose an empty or new folder");
+        throw InputError(
+            dir + ": holds " + entry.path().filename().string() +
+            ", which pipetrace did not write (or which holds something it did not write); choose an empty or new folder");
     for (const auto& entry : fs::directory_iterator(dir)) fs::remove_all(entry.path());
   }
   fs::create_directories(dir, ec);

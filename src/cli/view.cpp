@@ -20,11 +20,17 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::map<std::string, std::string> kTypes = {
-    {".html", "text/html; charset=utf-8"}, {".js", "text/javascript; charset=utf-8"}, {".mjs", "text/javascript; charset=utf-8"},
-    {".css", "text/css; charset=utf-8"},   {".json", "application/json"},             {".png", "image/png"},
-    {".exr", "image/x-exr"},               {".woff2", "font/woff2"},                  {".woff", "font/woff"},
-    {".ttf", "font/ttf"},                  {".svg", "image/svg+xml"}};
+const std::map<std::string, std::string> kTypes = {{".html", "text/html; charset=utf-8"},
+                                                   {".js", "text/javascript; charset=utf-8"},
+                                                   {".mjs", "text/javascript; charset=utf-8"},
+                                                   {".css", "text/css; charset=utf-8"},
+                                                   {".json", "application/json"},
+                                                   {".png", "image/png"},
+                                                   {".exr", "image/x-exr"},
+                                                   {".woff2", "font/woff2"},
+                                                   {".woff", "font/woff"},
+                                                   {".ttf", "font/ttf"},
+                                                   {".svg", "image/svg+xml"}};
 
 // The file `rel` inside `root`, or "" if it is not one we serve (outside root, a folder, a
 // link out of it, an extension not on the list).
@@ -65,33 +71,44 @@ std::string web_dir() {
   if (const char* env = std::getenv("PIPETRACE_WEB")) return env;
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec && fs::is_directory(exe.parent_path().parent_path() / "web" / "app", ec)) return (exe.parent_path().parent_path() / "web").string();
+  if (!ec && fs::is_directory(exe.parent_path().parent_path() / "web" / "app", ec))
+    return (exe.parent_path().parent_path() / "web").string();
   return PIPETRACE_WEB_DIR;
 }
 
-int serve_viewer(const std::string& trace_dir, int port, const std::function<void(const std::string&)>& ready) {
-  const fs::path trace = canonical_dir(trace_dir, "no such trace folder; give the folder written by pipetrace trace -o");
+int serve_viewer(const std::string& trace_dir, int port,
+                 const std::function<void(const std::string&)>& ready) {
+  const fs::path trace = canonical_dir(
+      trace_dir, "no such trace folder; give the folder written by pipetrace trace -o");
   std::error_code ec;
   // A trace folder (trace.json), an animation's (animation.json, one trace per frame-NNNN/) or
   // an accuracy study's (accuracy.json, written by pipetrace bench --accuracy).
-  if (!fs::is_regular_file(trace / "trace.json", ec) && !fs::is_regular_file(trace / "animation.json", ec) &&
+  if (!fs::is_regular_file(trace / "trace.json", ec) &&
+      !fs::is_regular_file(trace / "animation.json", ec) &&
       !fs::is_regular_file(trace / "accuracy.json", ec))
-    throw InputError(trace_dir + ": has neither trace.json nor animation.json nor accuracy.json, so it is not a finished trace; " +
-                     "run pipetrace trace SCENE -o " + trace_dir + " (add --frames all for an animated scene), or pipetrace bench --accuracy SCENE -o " +
-                     trace_dir);
-  const fs::path app = canonical_dir(web_dir() + "/app", "the viewer's files are missing (web/app); set PIPETRACE_WEB to pipetrace's web folder");
+    throw InputError(
+        trace_dir +
+        ": has neither trace.json nor animation.json nor accuracy.json, so it is not a finished trace; " +
+        "run pipetrace trace SCENE -o " + trace_dir +
+        " (add --frames all for an animated scene), or pipetrace bench --accuracy SCENE -o " +
+        trace_dir);
+  const fs::path app = canonical_dir(
+      web_dir() + "/app",
+      "the viewer's files are missing (web/app); set PIPETRACE_WEB to pipetrace's web folder");
   const fs::path katex_dir = web_dir() + "/node_modules/katex/dist";
   if (!fs::is_directory(katex_dir, ec))
-    throw InputError(katex_dir.string() + ": KaTeX is not installed; run tools/setup (it runs npm ci in web/)");
+    throw InputError(katex_dir.string() +
+                     ": KaTeX is not installed; run tools/setup (it runs npm ci in web/)");
   const fs::path katex = fs::canonical(katex_dir);
 
   httplib::Server server;
-  server.set_default_headers({{"X-Content-Type-Options", "nosniff"},
-                              {"Cache-Control", "no-store"},
-                              // No inline or foreign scripts: a trace string can never run.
-                              {"Content-Security-Policy",
-                               "default-src 'self'; script-src 'self'; style-src 'self' 'unsafe-inline'; img-src 'self' blob: data:; "
-                               "font-src 'self'; connect-src 'self'; object-src 'none'; base-uri 'none'; frame-ancestors 'none'"}});
+  server.set_default_headers(
+      {{"X-Content-Type-Options", "nosniff"},
+       {"Cache-Control", "no-store"},
+       // No inline or foreign scripts: a trace string can never run.
+       {"Content-Security-Policy",
+        "default-src 'self'; script-src 'self'; style-src 'self' 'unsafe-inline'; img-src 'self' blob: data:; "
+        "font-src 'self'; connect-src 'self'; object-src 'none'; base-uri 'none'; frame-ancestors 'none'"}});
   // Debian's cpp-httplib is built with Brotli and compresses every text response at its
   // highest level, which takes a second per file here. On 127.0.0.1 compression buys nothing:
   // drop the request's Accept-Encoding before routing. (The Request is the server's own,
@@ -103,17 +120,26 @@ int serve_viewer(const std::string& trace_dir, int port, const std::function<voi
   server.Get(R"(/(.*))", [&](const httplib::Request& req, httplib::Response& res) {
     const std::string path = req.matches[1];
     std::string file;
-    if (path.empty()) file = inside(app, "index.html");
-    else if (path.rfind("trace/", 0) == 0) file = inside(trace, path.substr(6));
-    else if (path.rfind("vendor/katex/", 0) == 0) file = inside(katex, path.substr(13));
-    else file = inside(app, path);
+    if (path.empty())
+      file = inside(app, "index.html");
+    else if (path.rfind("trace/", 0) == 0)
+      file = inside(trace, path.substr(6));
+    else if (path.rfind("vendor/katex/", 0) == 0)
+      file = inside(katex, path.substr(13));
+    else
+      file = inside(app, path);
     if (file.empty() || !send_file(file, res)) {
       res.status = 404;
-      res.set_content("not found: pipetrace view serves the viewer and the trace folder only\n", "text/plain");
+      res.set_content("not found: pipetrace view serves the viewer and the trace folder only\n",
+                      "text/plain");
     }
   });
-  const int bound = port ? (server.bind_to_port("127.0.0.1", port) ? port : -1) : server.bind_to_any_port("127.0.0.1");
-  if (bound <= 0) throw InputError("--port " + std::to_string(port) + ": cannot listen on 127.0.0.1 there (in use?); leave --port out to pick a free one");
+  const int bound = port ? (server.bind_to_port("127.0.0.1", port) ? port : -1)
+                         : server.bind_to_any_port("127.0.0.1");
+  if (bound <= 0)
+    throw InputError(
+        "--port " + std::to_string(port) +
+        ": cannot listen on 127.0.0.1 there (in use?); leave --port out to pick a free one");
   ready("http://127.0.0.1:" + std::to_string(bound) + "/");
   return server.listen_after_bind() ? 0 : 3;
 }

@@ -9,6 +9,7 @@ namespace pt {
 std::string web_dir();
 
 // Serves until stopped; calls `ready` with the address once it listens. port 0: a free one.
-int serve_viewer(const std::string& trace_dir, int port, const std::function<void(const std::string&)>& ready);
+int serve_viewer(const std::string& trace_dir, int port,
+                 const std::function<void(const std::string&)>& ready);
 
 }  // namespace pt

@@ -19,7 +19,10 @@ namespace pt {
 
 Coverage coverage(const Frame& f) {
   // E19 clears to the far plane (1) and a fragment is kept only when strictly nearer.
-  auto in = [&](int x, int y) { return x >= 0 && y >= 0 && x < f.width && y < f.height && f.depth[size_t(y) * f.width + x] < 1.0f; };
+  auto in = [&](int x, int y) {
+    return x >= 0 && y >= 0 && x < f.width && y < f.height &&
+           f.depth[size_t(y) * f.width + x] < 1.0f;
+  };
   Coverage c;
   for (int y = 0; y < f.height; ++y)
     for (int x = 0; x < f.width; ++x) {
@@ -32,6 +35,8 @@ Coverage coverage(const Frame& f) {
 
 long coverage_tolerance(const Coverage& c) { return c.rim / 16 + 2; }
 
-bool coverage_agrees(const Coverage& ours, long theirs) { return std::labs(ours.covered - theirs) <= coverage_tolerance(ours); }
+bool coverage_agrees(const Coverage& ours, long theirs) {
+  return std::labs(ours.covered - theirs) <= coverage_tolerance(ours);
+}
 
 }  // namespace pt

@@ -20,7 +20,7 @@ struct ImageFormat {
   int width = 0, height = 0, depth = 1, channels = 0;
   PixelType type = PixelType::UInt8;
   std::vector<std::string> channel_names;  // empty when written: the format's own
-  int alpha_channel = -1;                   // when written: -1 for the format's own
+  int alpha_channel = -1;                  // when written: -1 for the format's own
   // Written with the file: OpenImageIO attributes ("compression", "png:filter", ...).
   std::vector<std::pair<std::string, std::string>> text;
   std::vector<std::pair<std::string, int>> numbers;

@@ -18,8 +18,9 @@ struct Outcome {
   double seconds = 0;
   std::string output;  // stdout and stderr together, at most max_output bytes
   bool truncated = false;
-  int leftovers = 0;   // processes it left behind, ended by the grader
-  std::string describe(double timeout) const;  // "crashed with signal 11 (Segmentation fault) after 0.2 s", ...
+  int leftovers = 0;  // processes it left behind, ended by the grader
+  // "crashed with signal 11 (Segmentation fault) after 0.2 s", ...
+  std::string describe(double timeout) const;
 };
 
 // Where the child runs: its working folder (also its HOME and TMPDIR; "" leaves the grader's,
@@ -32,7 +33,8 @@ struct Confinement {
 // Runs argv[0] with argv in its own process group, stdin from /dev/null, stdout and stderr into
 // `log`, no file larger than max_file_bytes, killed after `timeout` s; then ends every process
 // it left, whatever its group or session.
-Outcome run_bounded(const std::vector<std::string>& argv, double timeout, const std::string& log, uint64_t max_file_bytes,
-                    size_t max_output = 8192, const Confinement& where = {});
+Outcome run_bounded(const std::vector<std::string>& argv, double timeout, const std::string& log,
+                    uint64_t max_file_bytes, size_t max_output = 8192,
+                    const Confinement& where = {});
 
 }  // namespace pt::grade

@@ -18,7 +18,7 @@
 namespace pt::grade {
 
 struct CheckInfo {
-  const char* id;     // "clip.crossings"
+  const char* id;  // "clip.crossings"
   Stage stage;
   const char* title;  // what it compares, with the equation IDs
 };
@@ -38,7 +38,8 @@ struct NamedTolerance {
 };
 // The tolerance of every quantity the grader compares, for the report and the README.
 const std::vector<NamedTolerance>& tolerances();
-// Tolerances a course config sets in place of the defaults, by key (grade/config.h checks the keys).
+// Tolerances a course config sets in place of the defaults, by key (grade/config.h checks the
+// keys).
 using ToleranceOverrides = std::map<std::string, Tolerance>;
 // tolerances() with `overrides` in place.
 std::vector<NamedTolerance> tolerances_in_force(const ToleranceOverrides& overrides);
@@ -53,7 +54,7 @@ const char* to_string(Status s);
 struct CheckResult {
   std::string id;
   Status status = Status::Skipped;
-  std::string message;  // the first divergence (Fail), or why nothing was compared (Skipped)
+  std::string message;   // the first divergence (Fail), or why nothing was compared (Skipped)
   size_t compared = 0;   // items that agreed
   size_t failed = 0;     // items that diverged
   size_t exercised = 0;  // items the reference's trace holds for this check: 0, and nothing is owed
@@ -61,24 +62,27 @@ struct CheckResult {
 
 struct SceneResult {
   std::string name;
-  std::string error;   // no comparison was possible (the submission crashed, the traces differ in scene, ...)
-  std::string output;  // the submission's own output (binary mode), bounded
+  // no comparison was possible (the submission crashed, the traces differ in scene, ...)
+  std::string error;
+  std::string output;               // the submission's own output (binary mode), bounded
   std::vector<CheckResult> checks;  // one per all_checks(), same order
-  std::string first;   // the first divergence, one line; "" when everything compared agreed
+  std::string first;  // the first divergence, one line; "" when everything compared agreed
   std::vector<std::string> notes;
   bool hidden = false;  // one of the hidden scenes (--hidden-scenes, or a course's hidden set)
 };
 
 // A scene whose every check fails with `error` (a crash, a timeout, a broken trace).
-SceneResult failed_scene(const std::string& name, const std::string& error, const std::string& output = "");
+SceneResult failed_scene(const std::string& name, const std::string& error,
+                         const std::string& output = "");
 
 // Compares the submission's trace with the reference's (and the reference's with itself, for
 // what each check owes: CheckResult::exercised). `scratch` is a folder of the grader's
 // own, for private copies of the images. Throws std::runtime_error when the *reference* trace is
 // unreadable (a grader problem); everything wrong with the submission's is in the result.
 // Numbers are compared with `overrides` in place of the default tolerances.
-SceneResult compare_traces(const TraceFolder& reference, const TraceFolder& submission, const std::string& name,
-                           const std::string& scratch, const ToleranceOverrides& overrides = {});
+SceneResult compare_traces(const TraceFolder& reference, const TraceFolder& submission,
+                           const std::string& name, const std::string& scratch,
+                           const ToleranceOverrides& overrides = {});
 
 // A hidden scene's result as students may see it: which parts agree and which diverge, where the
 // scene failed outright (a crash, a timeout), but no numbers, no records, no notes and none of

@@ -44,12 +44,14 @@ void Comparer::raster() {
   }
 }
 
-bool Comparer::raster_polygon(int64_t p, const std::map<int64_t, const Json*>& a, const std::map<int64_t, const Json*>& b) {
+bool Comparer::raster_polygon(int64_t p, const std::map<int64_t, const Json*>& a,
+                              const std::map<int64_t, const Json*>& b) {
   std::set<int64_t> rows;
   for (const auto& [y, r] : a) rows.insert(y);
   for (const auto& [y, r] : b) rows.insert(y);
   for (int64_t y : rows) {
-    const std::string at = "raster: scanline " + std::to_string(y) + " of polygon " + std::to_string(p);
+    const std::string at =
+        "raster: scanline " + std::to_string(y) + " of polygon " + std::to_string(p);
     auto ra = a.find(y), rb = b.find(y);
     const bool attrs = ra != a.end() && field(ra->second, "at_xstart");
     auto rest = [&](std::initializer_list<const char*> ids) {
@@ -57,7 +59,8 @@ bool Comparer::raster_polygon(int64_t p, const std::map<int64_t, const Json*>& a
         if (std::string(id) != "raster.attributes" || attrs) unreached({id}, at);
     };
     auto range = [](const Json* s) {
-      return std::make_pair(as_int(field(s, "first")).value_or(0), as_int(field(s, "last")).value_or(-1));
+      return std::make_pair(as_int(field(s, "first")).value_or(0),
+                            as_int(field(s, "last")).value_or(-1));
     };
     if (rb != b.end())
       if (const std::string why = not_whole_numbers(*rb->second, {"first", "last"}); !why.empty()) {
@@ -67,13 +70,17 @@ bool Comparer::raster_polygon(int64_t p, const std::map<int64_t, const Json*>& a
       }
     if (rb == b.end()) {
       auto [f, l] = range(ra->second);
-      fail("raster.coverage", coverage_diagnosed(at + ": " + interval_text(f, l, "MISSING") + " (no span in the submission)", ra->second, nullptr, {{f, l}}, {}));
+      fail("raster.coverage", coverage_diagnosed(at + ": " + interval_text(f, l, "MISSING") +
+                                                     " (no span in the submission)",
+                                                 ra->second, nullptr, {{f, l}}, {}));
       rest({"raster.edges", "raster.depth", "raster.attributes"});
       return false;
     }
     if (ra == a.end()) {
       auto [f, l] = range(rb->second);
-      fail("raster.coverage", coverage_diagnosed(at + ": " + interval_text(f, l, "EXTRA") + " (the reference has no span there)", nullptr, rb->second, {}, {{f, l}}));
+      fail("raster.coverage", coverage_diagnosed(at + ": " + interval_text(f, l, "EXTRA") +
+                                                     " (the reference has no span there)",
+                                                 nullptr, rb->second, {}, {{f, l}}));
       return false;
     }
     auto [f0, l0] = range(ra->second);
@@ -81,16 +88,20 @@ bool Comparer::raster_polygon(int64_t p, const std::map<int64_t, const Json*>& a
     const auto missing = minus(f0, l0, f1, l1), extra = minus(f1, l1, f0, l0);
     if (!missing.empty() || !extra.empty()) {
       std::string what;
-      for (auto [x0, x1] : missing) what += (what.empty() ? "" : ", ") + interval_text(x0, x1, "MISSING");
-      for (auto [x0, x1] : extra) what += (what.empty() ? "" : ", ") + interval_text(x0, x1, "EXTRA");
-      fail("raster.coverage", coverage_diagnosed(at + ": " + what, ra->second, rb->second, missing, extra));
+      for (auto [x0, x1] : missing)
+        what += (what.empty() ? "" : ", ") + interval_text(x0, x1, "MISSING");
+      for (auto [x0, x1] : extra)
+        what += (what.empty() ? "" : ", ") + interval_text(x0, x1, "EXTRA");
+      fail("raster.coverage",
+           coverage_diagnosed(at + ": " + what, ra->second, rb->second, missing, extra));
       rest({"raster.edges", "raster.depth", "raster.attributes"});
       return false;
     }
     ok("raster.coverage");
     Diff d;
     if (differ_in(*ra->second, *rb->second, {"xstart", "xend"}, geom_tol, d)) {
-      fail("raster.edges", with_diagnosis(at + ": " + d.text() + " (E16)", divergence("raster.edges", d, ra->second, rb->second)));
+      fail("raster.edges", with_diagnosis(at + ": " + d.text() + " (E16)",
+                                          divergence("raster.edges", d, ra->second, rb->second)));
       rest({"raster.depth", "raster.attributes"});
       return false;
     }
@@ -110,9 +121,11 @@ bool Comparer::raster_polygon(int64_t p, const std::map<int64_t, const Json*>& a
   return true;
 }
 
-std::string Comparer::coverage_diagnosed(const std::string& message, const Json* r, const Json* s, const Intervals& missing, const Intervals& extra) {
+std::string Comparer::coverage_diagnosed(const std::string& message, const Json* r, const Json* s,
+                                         const Intervals& missing, const Intervals& extra) {
   Divergence v;
-  v.check = "raster.coverage", v.ref = r, v.sub = s, v.missing = missing, v.extra = extra, v.width = W_;
+  v.check = "raster.coverage", v.ref = r, v.sub = s, v.missing = missing, v.extra = extra,
+  v.width = W_;
   return with_diagnosis(message, v);
 }
 
@@ -122,15 +135,19 @@ bool Comparer::raster_passed_on(int64_t p, const Index& rd, const Index& sd) {
   const std::string at = "raster: polygon " + std::to_string(p);
   if (a == rd.end() || b == sd.end()) {
     if ((a == rd.end()) != (b == sd.end())) {
-      fail("raster.coverage", at + ": the depth stage " + std::string(a == rd.end() ? "received fragments of it, the reference's none" : "received no fragments of it"));
+      fail("raster.coverage",
+           at + ": the depth stage " +
+               std::string(a == rd.end() ? "received fragments of it, the reference's none"
+                                         : "received no fragments of it"));
       return false;
     }
     return true;
   }
   const auto fa = as_int(field(a->second, "fragments")), fb = as_int(field(b->second, "fragments"));
   if (fa != fb) {
-    fail("raster.coverage", at + ": the depth stage received " + (fb ? std::to_string(*fb) : std::string("?")) + " fragments, expected " +
-                                (fa ? std::to_string(*fa) : std::string("?")));
+    fail("raster.coverage",
+         at + ": the depth stage received " + (fb ? std::to_string(*fb) : std::string("?")) +
+             " fragments, expected " + (fa ? std::to_string(*fa) : std::string("?")));
     return false;
   }
   std::set<std::pair<int, int>> pa, pb;  // (row, column)
@@ -140,10 +157,13 @@ bool Comparer::raster_passed_on(int64_t p, const Index& rd, const Index& sd) {
     if (auto q = as_pixel(field(&f, "pixel"), W_, H_)) pb.insert({q->second, q->first});
   if (pa != pb) {
     std::vector<std::pair<int, int>> diff;
-    std::set_symmetric_difference(pa.begin(), pa.end(), pb.begin(), pb.end(), std::back_inserter(diff));
+    std::set_symmetric_difference(pa.begin(), pa.end(), pb.begin(), pb.end(),
+                                  std::back_inserter(diff));
     const auto [j, i] = diff.front();
-    fail("raster.coverage", "raster: scanline " + std::to_string(j) + " of polygon " + std::to_string(p) + ": pixel " + std::to_string(i) +
-                                (pa.count({j, i}) ? " MISSING" : " EXTRA") + " (among the fragments the depth stage received)");
+    fail("raster.coverage", "raster: scanline " + std::to_string(j) + " of polygon " +
+                                std::to_string(p) + ": pixel " + std::to_string(i) +
+                                (pa.count({j, i}) ? " MISSING" : " EXTRA") +
+                                " (among the fragments the depth stage received)");
     return false;
   }
   return true;

@@ -48,7 +48,8 @@ void Comparer::ok(const char* id, size_t n) { check(id).compared += n; }
 void Comparer::unreached(std::initializer_list<const char*> ids, const std::string& at) {
   for (const char* id : ids) {
     CheckResult& c = check(id);
-    if (c.failed++ == 0) c.message = at + ": not compared, since an earlier part of this stage already diverged there";
+    if (c.failed++ == 0)
+      c.message = at + ": not compared, since an earlier part of this stage already diverged there";
   }
 }
 
@@ -93,22 +94,31 @@ bool Comparer::load(Stage s, const Json*& r, const Json*& sb) {
     return false;
   }
   if (!traced(rman_, s)) {
-    all_checks_of(s, [&](CheckResult& c) { c.message = std::string("not compared: the reference trace does not trace the ") + stage_name(s) + " stage"; });
+    all_checks_of(s, [&](CheckResult& c) {
+      c.message = std::string("not compared: the reference trace does not trace the ") +
+                  stage_name(s) + " stage";
+    });
     return false;
   }
   const std::string name = stage_file(s);
   r = field(ref_file(name), "records");
-  if (!r || !r->is_array()) throw std::runtime_error("the reference trace: " + name + " has no records");
+  if (!r || !r->is_array())
+    throw std::runtime_error("the reference trace: " + name + " has no records");
   std::string why;
-  if (!traced(sman_, s)) why = "the submission's trace does not include the " + std::string(stage_name(s)) + " stage (trace.json)";
+  if (!traced(sman_, s))
+    why = "the submission's trace does not include the " + std::string(stage_name(s)) +
+          " stage (trace.json)";
   const Json* file = why.empty() ? sub_.json(name, why) : nullptr;
   if (why.empty()) {
     sb = field(file, "records");
-    if (!sb || !sb->is_array()) why = sub_.where(name) + " has no \"records\" list";
-    else if (as_str(field(file, "stage")) != stage_name(s)) why = sub_.where(name) + " is not the " + std::string(stage_name(s)) + " stage's file";
+    if (!sb || !sb->is_array())
+      why = sub_.where(name) + " has no \"records\" list";
+    else if (as_str(field(file, "stage")) != stage_name(s))
+      why = sub_.where(name) + " is not the " + std::string(stage_name(s)) + " stage's file";
   }
   if (!why.empty()) {
-    all_checks_of(s, [&](CheckResult& c) { fail(c.id.c_str(), std::string(stage_name(s)) + ": " + why); });
+    all_checks_of(
+        s, [&](CheckResult& c) { fail(c.id.c_str(), std::string(stage_name(s)) + ": " + why); });
     broken_ = why;
     return false;
   }
@@ -123,7 +133,8 @@ const Json* Comparer::records(const TraceFolder& f, const Json* manifest, Stage 
   return r && r->is_array() ? r : nullptr;
 }
 
-bool Comparer::final_images(const std::string& name, const char* check, const char* stage, Image& a, Image& b) {
+bool Comparer::final_images(const std::string& name, const char* check, const char* stage, Image& a,
+                            Image& b) {
   if (ref_.size(name) < 0) return false;
   const std::string ea = read_image(ref_, name, scratch_, 0, 16 * W_ * H_, a);
   if (!ea.empty()) throw std::runtime_error("the reference trace: " + ea);
@@ -132,7 +143,8 @@ bool Comparer::final_images(const std::string& name, const char* check, const ch
     fail(check, std::string(stage) + ": " + eb);
     return false;
   }
-  return a.width == W_ && a.height == H_;  // a resolved image of several samples per pixel: not the grid the stages drew
+  // a resolved image of several samples per pixel: not the grid the stages drew
+  return a.width == W_ && a.height == H_;
 }
 
 Comparer::PassedOn Comparer::passed_on(Stage s) {
@@ -146,7 +158,8 @@ const Json* Comparer::header(const TraceFolder& f, Stage s, const char* key) {
   return field(f.json(stage_file(s), err), key);
 }
 
-void Comparer::each_polygon(Stage stage, const Json& R, const Index& sub, const char* missing, bool skip_bad, const Visit& visit,
+void Comparer::each_polygon(Stage stage, const Json& R, const Index& sub, const char* missing,
+                            bool skip_bad, const Visit& visit,
                             const std::function<void(int64_t p, const Json& r)>& on_missing) {
   for (const Json& r : R) {
     const auto p = as_int(field(&r, "polygon"));
@@ -167,11 +180,13 @@ bool Comparer::manifests() {
   std::string why = sub_.check();
   if (why.empty()) {
     sman_ = sub_.json("trace.json", why);
-    if (sman_ && as_int(field(sman_, "pipetrace_trace")) != 1) why = sub_.where("trace.json") + " is not a pipetrace trace (version 1)";
+    if (sman_ && as_int(field(sman_, "pipetrace_trace")) != 1)
+      why = sub_.where("trace.json") + " is not a pipetrace trace (version 1)";
   }
   const Json* img = field(rman_, "image");
   auto w = as_int(field(img, "width")), h = as_int(field(img, "height"));
-  if (!w || !h || *w < 1 || *h < 1 || *w > 65536 || *h > 65536) throw std::runtime_error("the reference trace.json has no image size");
+  if (!w || !h || *w < 1 || *h < 1 || *w > 65536 || *h > 65536)
+    throw std::runtime_error("the reference trace.json has no image size");
   W_ = int(*w), H_ = int(*h);
   bad_px_.assign(size_t(W_) * H_, 0);
   if (why.empty())
@@ -179,14 +194,18 @@ bool Comparer::manifests() {
       const Json* a = field(rman_, key);
       const Json* b = field(sman_, key);
       if (a && (!b || *a != *b)) {
-        why = sub_.where("trace.json") + ": its \"" + key + "\" differs from the reference's: the traces are not of the same scene with the same options";
+        why =
+            sub_.where("trace.json") + ": its \"" + key +
+            "\" differs from the reference's: the traces are not of the same scene with the same options";
         break;
       }
     }
   if (why.empty()) {
     const Json* a = field(field(rman_, "plan"), "full");
     const Json* b = field(field(sman_, "plan"), "full");
-    if (!a || !b || *a != *b) why = sub_.where("trace.json") + " was made with a different --full-plan setting than the reference";
+    if (!a || !b || *a != *b)
+      why = sub_.where("trace.json") +
+            " was made with a different --full-plan setting than the reference";
   }
   if (!why.empty()) {
     res_.error = why;
@@ -198,7 +217,9 @@ bool Comparer::manifests() {
     auto v = [&](int k) { return window->size() == 4 ? as_int(&(*window)[k]).value_or(-1) : -1; };
     complete_ = v(0) <= 0 && v(1) <= 0 && v(2) >= W_ && v(3) >= H_;
   }
-  if (const Json* polys = field(field(rman_, "trace_filter"), "polygons"); polys && polys->is_array()) complete_ = false;
+  if (const Json* polys = field(field(rman_, "trace_filter"), "polygons");
+      polys && polys->is_array())
+    complete_ = false;
   return true;
 }
 

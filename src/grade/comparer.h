@@ -34,8 +34,10 @@ class Comparer {
   std::string scratch_;
   const Json *rman_ = nullptr, *sman_ = nullptr;
   int W_ = 0, H_ = 0;
-  bool complete_ = true;  // every span of the trace is in it (no window, or a window over the whole image)
-  std::string broken_;    // why a stage file of the submission could not be read: nothing later is compared
+  // every span of the trace is in it (no window, or a window over the whole image)
+  bool complete_ = true;
+  // why a stage file of the submission could not be read: nothing later is compared
+  std::string broken_;
   std::set<int64_t> bad_;  // polygons left out of every later comparison
   std::vector<uint8_t> bad_px_;
 
@@ -77,7 +79,8 @@ class Comparer {
   // for messages. Where the submission has none, `missing` fails ("no record in 04-clip.json")
   // and `on_missing` runs; else `visit` compares the two.
   using Visit = std::function<void(int64_t p, const Json& r, const Json& s, const std::string& at)>;
-  void each_polygon(Stage stage, const Json& R, const Index& sub, const char* missing, bool skip_bad, const Visit& visit,
+  void each_polygon(Stage stage, const Json& R, const Index& sub, const char* missing,
+                    bool skip_bad, const Visit& visit,
                     const std::function<void(int64_t p, const Json& r)>& on_missing = {});
 
   // ---- trace.json ----
@@ -96,13 +99,15 @@ class Comparer {
 
   bool clip_polygon(const Json& r, const Json& s, const std::string& at);
 
-  bool crossings(const Json& a, const Json& b, const std::string& where, const Json* before, const Json* sbefore);
+  bool crossings(const Json& a, const Json& b, const std::string& where, const Json* before,
+                 const Json* sbefore);
 
   static bool has_crossings(const Json& r, const char* key);
 
   static std::string crossing_text(const Diff& d);
 
-  bool clip_passed_on(const Json& r, int64_t p, const std::string& at, bool have, const Index& rs, const Index& ss);
+  bool clip_passed_on(const Json& r, int64_t p, const std::string& at, bool have, const Index& rs,
+                      const Index& ss);
 
   // ---- screen: E14, E15 ----
 
@@ -110,7 +115,8 @@ class Comparer {
 
   bool screen_polygon(const Json& r, const Json& s, const std::string& at);
 
-  bool screen_passed_on(int64_t p, const std::string& at, bool have, const Index& rs, const Index& ss);
+  bool screen_passed_on(int64_t p, const std::string& at, bool have, const Index& rs,
+                        const Index& ss);
 
   // ---- raster: E16, E17, E18, E20 ----
 
@@ -119,10 +125,12 @@ class Comparer {
 
   void raster();
 
-  bool raster_polygon(int64_t p, const std::map<int64_t, const Json*>& a, const std::map<int64_t, const Json*>& b);
+  bool raster_polygon(int64_t p, const std::map<int64_t, const Json*>& a,
+                      const std::map<int64_t, const Json*>& b);
 
   using Intervals = std::vector<std::pair<int64_t, int64_t>>;
-  std::string coverage_diagnosed(const std::string& message, const Json* r, const Json* s, const Intervals& missing, const Intervals& extra);
+  std::string coverage_diagnosed(const std::string& message, const Json* r, const Json* s,
+                                 const Intervals& missing, const Intervals& extra);
 
   bool raster_passed_on(int64_t p, const Index& rd, const Index& sd);
 
@@ -142,7 +150,8 @@ class Comparer {
   // The final image `name` of both traces, on the grid the stages drew (not a resolved image of
   // several samples per pixel); false if there is none to compare, with `check` failed (naming
   // `stage`) where the submission's cannot be read.
-  bool final_images(const std::string& name, const char* check, const char* stage, Image& ref, Image& sub);
+  bool final_images(const std::string& name, const char* check, const char* stage, Image& ref,
+                    Image& sub);
   void final_depth();
 
   // ---- shade: E21, E22, E24-E26 ----

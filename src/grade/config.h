@@ -25,7 +25,7 @@ enum class Unexercised { Refuse, FullMarks };
 const char* to_string(Credit c);
 const char* to_string(Visibility v);
 
-struct RubricItem {  // one part of an assignment
+struct RubricItem {   // one part of an assignment
   std::string check;  // "clip.crossings"
   double points = 0;
   Credit credit = Credit::Fraction;
@@ -40,7 +40,8 @@ struct Generator {  // `pipetrace gen --seed S --count K --difficulty D`
 struct SceneSet {
   std::string where;  // how messages name it: "course.json: assignments.clip.hidden"
   std::vector<Generator> generate;
-  std::vector<std::string> files;  // scene files or folders of them, resolved against the config's folder
+  // scene files or folders of them, resolved against the config's folder
+  std::vector<std::string> files;
   Visibility visibility = Visibility::Visible;  // the hidden set's tests on Gradescope
   bool empty() const { return generate.empty() && files.empty(); }
 };
@@ -55,7 +56,7 @@ struct Assignment {
 };
 
 struct Course {
-  std::string file;  // "course.json", or "the built-in default config"
+  std::string file;                     // "course.json", or "the built-in default config"
   std::vector<Assignment> assignments;  // in the file's order
   const Assignment* find(Stage s) const;
 };

@@ -17,15 +17,17 @@ void add_exercised(const Assignment& a, const SceneResult& self, std::vector<siz
 // For each part of `a`, how many of the scenes of `paths` (scene files or folders of them)
 // exercise it; `scenes` is set to how many there are. `scratch` is a folder of the grader's own
 // for the reference's traces.
-std::vector<size_t> exercising_scenes(const Assignment& a, const std::vector<std::string>& paths, const std::string& scratch,
-                                      size_t* scenes = nullptr);
+std::vector<size_t> exercising_scenes(const Assignment& a, const std::vector<std::string>& paths,
+                                      const std::string& scratch, size_t* scenes = nullptr);
 
 // Refuses (InputError) a set that leaves a part of `a` unexercised (count[k] == 0): `set` names
 // it ("course.json: assignments.clip.visible", "--scenes DIR"); says which part and how to fix it.
-void refuse_unexercised(const Assignment& a, const std::vector<size_t>& count, const std::string& set);
+void refuse_unexercised(const Assignment& a, const std::vector<size_t>& count,
+                        const std::string& set);
 
 // `pipetrace config check`: each assignment of the course (or the one on `stage`), its parts,
 // and how many scenes of each set exercise each; refuses as the grader would. The report's text.
-std::string check_course(const Course& course, std::optional<Stage> stage, const std::string& scratch);
+std::string check_course(const Course& course, std::optional<Stage> stage,
+                         const std::string& scratch);
 
 }  // namespace pt::grade

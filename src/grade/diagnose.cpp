@@ -27,7 +27,8 @@ std::optional<double> number(const Json* j) {
 
 // A numeric array of n entries (any n >= 1 when n is 0).
 std::optional<Vec> vec(const Json* j, size_t n = 0) {
-  if (!j || !j->is_array() || j->empty() || j->size() > 16 || (n && j->size() != n)) return std::nullopt;
+  if (!j || !j->is_array() || j->empty() || j->size() > 16 || (n && j->size() != n))
+    return std::nullopt;
   Vec v;
   for (const Json& e : *j) {
     auto x = number(&e);
@@ -37,7 +38,9 @@ std::optional<Vec> vec(const Json* j, size_t n = 0) {
   return v;
 }
 
-std::optional<bool> boolean(const Json* j) { return j && j->is_boolean() ? std::optional<bool>(j->get<bool>()) : std::nullopt; }
+std::optional<bool> boolean(const Json* j) {
+  return j && j->is_boolean() ? std::optional<bool>(j->get<bool>()) : std::nullopt;
+}
 
 double norm(const Vec& v) {
   double s = 0;
@@ -96,10 +99,12 @@ std::string np_turned_round_says(const Divergence& d) {
 
 bool np_normalised(const Divergence& d) {
   auto e = vec(d.expected, 3), g = vec(d.got, 3);
-  return d.path == "Np" && e && g && std::fabs(norm(*e) - 1) > 1e-6 && norm(*e) > 0 && near(*g, scaled(*e, 1 / norm(*e)));
+  return d.path == "Np" && e && g && std::fabs(norm(*e) - 1) > 1e-6 && norm(*e) > 0 &&
+         near(*g, scaled(*e, 1 / norm(*e)));
 }
 std::string np_normalised_says(const Divergence& d) {
-  return "Np is normalised: E9's Np is Newell's sum itself (|Np| = " + fmt(norm(*vec(d.expected, 3))) +
+  return "Np is normalised: E9's Np is Newell's sum itself (|Np| = " +
+         fmt(norm(*vec(d.expected, 3))) +
          ", twice the polygon's area); only its sign against V matters";
 }
 
@@ -108,7 +113,9 @@ std::string v_turned_round_says(const Divergence&) {
   return "V is turned round: E9's V = E - P0 runs from the polygon to the eye (E at the origin, so V = -P0)";
 }
 
-bool verdict_all_inverted(const Divergence& d) { return d.path == "verdict" && d.polygons >= 2 && d.inverted == d.polygons; }
+bool verdict_all_inverted(const Divergence& d) {
+  return d.path == "verdict" && d.polygons >= 2 && d.inverted == d.polygons;
+}
 std::string verdict_all_inverted_says(const Divergence& d) {
   return "every one of the " + std::to_string(d.polygons) +
          " polygons whose Np . V agrees got the opposite verdict: the test is turned round (E9: visible iff Np . V > 0)";
@@ -121,14 +128,17 @@ bool verdict_against_own(const Divergence& d) {
 }
 std::string verdict_against_own_says(const Divergence& d) {
   const double nv = *number(field(d.sub, "Np_dot_V"));
-  return "your own Np . V = " + fmt(nv) + (nv > 0 ? " is > 0, yet culled" : " is <= 0, yet visible") + ": E9's polygon is visible iff Np . V > 0";
+  return "your own Np . V = " + fmt(nv) +
+         (nv > 0 ? " is > 0, yet culled" : " is <= 0, yet visible") +
+         ": E9's polygon is visible iff Np . V > 0";
 }
 
 // ---- clip: E10-E13 ----
 
 bool divided_by_w(const Divergence& d) {
   auto e = vec(d.expected, 4), g = vec(d.got, 4);
-  if (d.path.rfind("clip[", 0) != 0 || !e || !g || (*e)[3] == 0 || std::fabs((*e)[3] - 1) <= 1e-6) return false;
+  if (d.path.rfind("clip[", 0) != 0 || !e || !g || (*e)[3] == 0 || std::fabs((*e)[3] - 1) <= 1e-6)
+    return false;
   return near(*g, scaled(*e, 1 / (*e)[3]));
 }
 std::string divided_by_w_says(const Divergence& d) {
@@ -147,7 +157,8 @@ bool t_from_outside(const Divergence& d) {
 }
 std::string t_from_outside_says(const Divergence& d) {
   auto b0 = number(field(d.ref, "b0"));
-  return "t = 1 - " + fmt(*number(d.expected)) + ": measured from the edge's outside end; E13's t = b0 / (b0 - b1) runs from the inside end" +
+  return "t = 1 - " + fmt(*number(d.expected)) +
+         ": measured from the edge's outside end; E13's t = b0 / (b0 - b1) runs from the inside end" +
          (b0 ? ", where b0 = " + fmt(*b0) + " > 0" : "");
 }
 
@@ -165,7 +176,8 @@ std::optional<std::pair<Vec, Vec>> edge_ends(const Divergence& d) {
   if (!ends || !d.before || !d.before->is_array()) return std::nullopt;
   const double i0 = (*ends)[0], i1 = (*ends)[1];
   const double n = double(d.before->size());
-  if (i0 < 0 || i1 < 0 || i0 >= n || i1 >= n || i0 != std::floor(i0) || i1 != std::floor(i1)) return std::nullopt;
+  if (i0 < 0 || i1 < 0 || i0 >= n || i1 >= n || i0 != std::floor(i0) || i1 != std::floor(i1))
+    return std::nullopt;
   auto p0 = vec(&(*d.before)[size_t(i0)], 4), p1 = vec(&(*d.before)[size_t(i1)], 4);
   if (!p0 || !p1) return std::nullopt;
   return std::make_pair(*p0, *p1);
@@ -180,7 +192,8 @@ bool vertex_not_with_t(const Divergence& d) {
   auto tr = number(field(d.ref, "t")), ts = number(field(d.sub, "t"));
   auto g = vec(d.got, 4);
   auto ends = edge_ends(d);
-  if (d.path != "vertex" || !same_edge(d) || !tr || !ts || !near(*ts, *tr) || !g || !ends) return false;
+  if (d.path != "vertex" || !same_edge(d) || !tr || !ts || !near(*ts, *tr) || !g || !ends)
+    return false;
   // Far from the submission's own P0 + t (P1 - P0), by more than its t's rounding could move it.
   const Vec own = lerp(ends->first, ends->second, *ts);
   Vec gap(4);
@@ -202,16 +215,19 @@ std::string vertex_not_with_t_says(const Divergence& d) {
 
 bool ndc_not_divided(const Divergence& d) {
   auto g = vec(d.got, 3), c = vec(field(d.ref, "clip"), 4);
-  return d.path == "ndc" && g && c && std::fabs((*c)[3] - 1) > 1e-6 && near(*g, Vec(c->begin(), c->begin() + 3));
+  return d.path == "ndc" && g && c && std::fabs((*c)[3] - 1) > 1e-6 &&
+         near(*g, Vec(c->begin(), c->begin() + 3));
 }
 std::string ndc_not_divided_says(const Divergence& d) {
-  return "these are the clip coordinates' x, y, z as they are: E14 divides them by w = " + fmt((*vec(field(d.ref, "clip"), 4))[3]);
+  return "these are the clip coordinates' x, y, z as they are: E14 divides them by w = " +
+         fmt((*vec(field(d.ref, "clip"), 4))[3]);
 }
 
 bool inv_w_is_w(const Divergence& d) {
   auto g = number(d.got);
   auto c = vec(field(d.ref, "clip"), 4);
-  return d.path == "inv_w" && g && c && std::fabs(std::fabs((*c)[3]) - 1) > 1e-6 && near(*g, (*c)[3]);
+  return d.path == "inv_w" && g && c && std::fabs(std::fabs((*c)[3]) - 1) > 1e-6 &&
+         near(*g, (*c)[3]);
 }
 std::string inv_w_is_w_says(const Divergence& d) {
   const double w = (*vec(field(d.ref, "clip"), 4))[3];
@@ -220,7 +236,8 @@ std::string inv_w_is_w_says(const Divergence& d) {
 
 bool y_not_flipped(const Divergence& d) {
   auto e = vec(d.expected), g = vec(d.got);
-  if (d.path != "pixel" || !e || !g || e->size() != g->size() || e->size() < 2 || d.height <= 0) return false;
+  if (d.path != "pixel" || !e || !g || e->size() != g->size() || e->size() < 2 || d.height <= 0)
+    return false;
   const double H = d.height;
   return near((*g)[0], (*e)[0]) && near((*g)[1], H - (*e)[1]) && std::fabs((*e)[1] - H / 2) > 1e-6;
 }
@@ -233,10 +250,12 @@ std::string y_not_flipped_says(const Divergence& d) {
 // Each of px, py right, or scaled by the other side of the image (and one of them so).
 bool sides_swapped(const Divergence& d) {
   auto e = vec(d.expected), g = vec(d.got);
-  if (d.path != "pixel" || !e || !g || e->size() != g->size() || e->size() < 2 || d.width <= 0 || d.height <= 0 || d.width == d.height)
+  if (d.path != "pixel" || !e || !g || e->size() != g->size() || e->size() < 2 || d.width <= 0 ||
+      d.height <= 0 || d.width == d.height)
     return false;
   const double r = double(d.height) / d.width;
-  const bool xs = near((*g)[0], (*e)[0] * r) && !near((*e)[0] * r, (*e)[0]), ys = near((*g)[1], (*e)[1] / r) && !near((*e)[1] / r, (*e)[1]);
+  const bool xs = near((*g)[0], (*e)[0] * r) && !near((*e)[0] * r, (*e)[0]),
+             ys = near((*g)[1], (*e)[1] / r) && !near((*e)[1] / r, (*e)[1]);
   return (xs || near((*g)[0], (*e)[0])) && (ys || near((*g)[1], (*e)[1])) && (xs || ys);
 }
 std::string sides_swapped_says(const Divergence& d) {
@@ -279,7 +298,8 @@ std::optional<Clause> where_e17_puts(const Run& r, const Ends& e, int W, bool ha
   const double ca = double(r.a) + 0.5, cb = double(r.b) + 0.5;
   const bool one = r.a == r.b;
   const std::string who = one ? "pixel " + std::to_string(r.a) + "'s centre " + fmt(ca, 17)
-                              : "pixels " + std::to_string(r.a) + " to " + std::to_string(r.b) + " (centres " + fmt(ca, 17) + " to " + fmt(cb, 17) + ")";
+                              : "pixels " + std::to_string(r.a) + " to " + std::to_string(r.b) +
+                                    " (centres " + fmt(ca, 17) + " to " + fmt(cb, 17) + ")";
   const std::string is = one ? " is " : " are ", your = e.own ? "your " : "";
   Clause c;
   if (r.extra && (r.b < 0 || r.a >= W)) {
@@ -289,12 +309,16 @@ std::optional<Clause> where_e17_puts(const Run& r, const Ends& e, int W, bool ha
     return std::nullopt;
   } else if (r.extra && ca >= e.xe) {
     c.tie = one && ca == e.xe;
-    c.text = who + is + (c.tie ? "exactly on " + your + "xend" : "right of " + your + "xend = " + fmt(e.xe, 6));
+    c.text =
+        who + is +
+        (c.tie ? "exactly on " + your + "xend" : "right of " + your + "xend = " + fmt(e.xe, 6));
   } else if (r.extra && cb < e.xs) {
     c.text = who + is + "left of " + your + "xstart = " + fmt(e.xs, 6);
   } else if (!r.extra && !e.own && ca >= e.xs && cb < e.xe && (has_span || (one && ca == e.xs))) {
     c.tie = one && ca == e.xs;
-    c.text = who + is + (c.tie ? "exactly on xstart" : "in [xstart, xend) = [" + fmt(e.xs, 6) + ", " + fmt(e.xe, 6) + ")");
+    c.text = who + is +
+             (c.tie ? "exactly on xstart"
+                    : "in [xstart, xend) = [" + fmt(e.xs, 6) + ", " + fmt(e.xe, 6) + ")");
   } else {
     return std::nullopt;
   }
@@ -303,7 +327,8 @@ std::optional<Clause> where_e17_puts(const Run& r, const Ends& e, int W, bool ha
 
 std::optional<std::vector<Clause>> coverage_clauses(const Divergence& d) {
   auto e = span_ends(d);
-  if (d.check != "raster.coverage" || !e || d.width <= 0 || (d.missing.empty() && d.extra.empty())) return std::nullopt;
+  if (d.check != "raster.coverage" || !e || d.width <= 0 || (d.missing.empty() && d.extra.empty()))
+    return std::nullopt;
   std::vector<Run> runs;
   for (auto [a, b] : d.missing) runs.push_back({a, b, false});
   for (auto [a, b] : d.extra) runs.push_back({a, b, true});
@@ -321,7 +346,8 @@ std::string against_e17_says(const Divergence& d) {
   const std::vector<Clause> cs = *coverage_clauses(d);
   std::string s;
   bool tie = false, inside = false;
-  for (const Clause& c : cs) s += (s.empty() ? "" : "; ") + c.text, tie |= c.tie, inside |= !c.outside;
+  for (const Clause& c : cs)
+    s += (s.empty() ? "" : "; ") + c.text, tie |= c.tie, inside |= !c.outside;
   if (inside) s += ": E17 holds pixel i iff xstart <= i + 1/2 < xend";
   if (tie) s += " (the top-left rule: a centre on the left edge is in, one on the right edge out)";
   if (!inside) s += ": a span holds only the image's pixels";
@@ -335,9 +361,12 @@ std::optional<double> x_off_centre(const Divergence& d) {
   auto j = number(field(d.ref, "scanline"));
   auto g = number(d.got);
   if (k < 0 || !edges || !edges->is_array() || edges->size() != 2 || !j || !g) return std::nullopt;
-  auto from = vec(field(&(*edges)[size_t(k)], "from"), 2), to = vec(field(&(*edges)[size_t(k)], "to"), 2);
+  auto from = vec(field(&(*edges)[size_t(k)], "from"), 2),
+       to = vec(field(&(*edges)[size_t(k)], "to"), 2);
   if (!from || !to || (*to)[1] == (*from)[1]) return std::nullopt;
-  auto x = [&](double y) { return (*from)[0] + (y - (*from)[1]) * ((*to)[0] - (*from)[0]) / ((*to)[1] - (*from)[1]); };
+  auto x = [&](double y) {
+    return (*from)[0] + (y - (*from)[1]) * ((*to)[0] - (*from)[0]) / ((*to)[1] - (*from)[1]);
+  };
   for (double y : {*j, *j + 1})
     if (near(*g, x(y)) && !near(x(y), x(*j + 0.5))) return y;
   return std::nullopt;
@@ -345,8 +374,10 @@ std::optional<double> x_off_centre(const Divergence& d) {
 bool x_off_centre_holds(const Divergence& d) { return x_off_centre(d).has_value(); }
 std::string x_off_centre_says(const Divergence& d) {
   const double y = *x_off_centre(d), j = *number(field(d.ref, "scanline"));
-  return d.path + " is the " + (d.path == "xstart" ? "left" : "right") + " edge's x at y = " + fmt(y, 17) + ", the pixel row's " +
-         (y == j ? "top" : "bottom") + ": E16 takes x on the scanline through the pixel centres, y = j + 1/2 = " + fmt(j + 0.5, 17);
+  return d.path + " is the " + (d.path == "xstart" ? "left" : "right") +
+         " edge's x at y = " + fmt(y, 17) + ", the pixel row's " + (y == j ? "top" : "bottom") +
+         ": E16 takes x on the scanline through the pixel centres, y = j + 1/2 = " +
+         fmt(j + 0.5, 17);
 }
 
 // ---- depth: E18, E19 ----
@@ -369,7 +400,9 @@ std::optional<SpanZ> span_z(const Divergence& d) {
   if (d.path != "z" || !xa || !xb || !z || !px || *xb == *xa) return std::nullopt;
   return SpanZ{*xa, *xb, (*z)[0], (*z)[1], (*px)[0]};
 }
-double clamp_to_ends(double z, const SpanZ& s) { return std::clamp(z, std::min(s.za, s.zb), std::max(s.za, s.zb)); }
+double clamp_to_ends(double z, const SpanZ& s) {
+  return std::clamp(z, std::min(s.za, s.zb), std::max(s.za, s.zb));
+}
 
 // got is `value` as the buffer stores it, and expected is clearly not. A value at either end of
 // the span is left out: a submission that gives every pixel za (the depth starter) would
@@ -378,10 +411,12 @@ bool is_stored(const Divergence& d, const SpanZ& s, double value) {
   auto e = number(d.expected), g = number(d.got);
   auto q = quantize(value, d.depth_format);
   auto qa = quantize(s.za, d.depth_format), qb = quantize(s.zb, d.depth_format);
-  return e && g && q && std::fabs(*g - *q) <= 2e-7 && std::fabs(*e - *q) > 1e-6 && std::fabs(*q - *qa) > 1e-6 && std::fabs(*q - *qb) > 1e-6;
+  return e && g && q && std::fabs(*g - *q) <= 2e-7 && std::fabs(*e - *q) > 1e-6 &&
+         std::fabs(*q - *qa) > 1e-6 && std::fabs(*q - *qb) > 1e-6;
 }
 
-// E26's weighting applied to zs: 1/ze at the ends, by E14 backwards, is proportional to 1 - zs (F - D)/F.
+// E26's weighting applied to zs: 1/ze at the ends, by E14 backwards, is proportional to 1 - zs (F -
+// D)/F.
 std::optional<double> perspective_z(const Divergence& d) {
   auto s = span_z(d);
   if (!s || !(d.far_ratio > 0)) return std::nullopt;
@@ -401,11 +436,15 @@ std::string depth_perspective_says(const Divergence&) {
 
 bool depth_at_left_edge(const Divergence& d) {
   auto s = span_z(d);
-  return s && is_stored(d, *s, clamp_to_ends(s->za + (s->i - s->xa) / (s->xb - s->xa) * (s->zb - s->za), *s));
+  return s &&
+         is_stored(d, *s,
+                   clamp_to_ends(s->za + (s->i - s->xa) / (s->xb - s->xa) * (s->zb - s->za), *s));
 }
 std::string depth_at_left_edge_says(const Divergence& d) {
   const double i = span_z(d)->i;
-  return "this is E18 at x = " + fmt(i, 17) + ", the pixel's left edge: a fragment's depth is taken at its centre, i + 1/2 = " + fmt(i + 0.5, 17);
+  return "this is E18 at x = " + fmt(i, 17) +
+         ", the pixel's left edge: a fragment's depth is taken at its centre, i + 1/2 = " +
+         fmt(i + 0.5, 17);
 }
 
 // z is the span's depth at xstart at a pixel whose centre is clearly past it.
@@ -413,7 +452,8 @@ bool depth_is_za(const Divergence& d) {
   auto s = span_z(d);
   auto e = number(d.expected), g = number(d.got);
   auto qa = s ? quantize(s->za, d.depth_format) : std::nullopt;
-  return s && e && g && qa && *g == *qa && std::fabs(*e - *qa) > 1e-6 && s->i + 0.5 > s->xa && s->za != s->zb;
+  return s && e && g && qa && *g == *qa && std::fabs(*e - *qa) > 1e-6 && s->i + 0.5 > s->xa &&
+         s->za != s->zb;
 }
 std::string depth_is_za_says(const Divergence&) {
   return "this is za, the span's depth at xstart: E18 interpolates between za at xstart and zb at xend, at the pixel's centre";
@@ -424,13 +464,15 @@ bool cleared_not_far(const Divergence& d) {
   return d.path == "Z_before" && e == 1.0 && g && *g != 1.0;
 }
 std::string cleared_not_far_says(const Divergence& d) {
-  return "nothing was kept at this pixel yet (the reference's Z is 1): E19 clears the z-buffer to 1, the far plane, not " + fmt(*number(d.got));
+  return "nothing was kept at this pixel yet (the reference's Z is 1): E19 clears the z-buffer to 1, the far plane, not " +
+         fmt(*number(d.got));
 }
 
 // The submission's own z and Z at a fragment whose kept differs, where E19 was applied.
 std::optional<std::pair<double, double>> own_z(const Divergence& d) {
   auto z = number(field(d.sub, "z")), Z = number(field(d.sub, "Z_before"));
-  if (d.path != "kept" || !d.depth_test || !z || !Z || !boolean(d.got) || !boolean(d.expected)) return std::nullopt;
+  if (d.path != "kept" || !d.depth_test || !z || !Z || !boolean(d.got) || !boolean(d.expected))
+    return std::nullopt;
   return std::make_pair(*z, *Z);
 }
 bool tie_kept(const Divergence& d) {
@@ -455,7 +497,8 @@ bool nearer_rejected(const Divergence& d) {
 }
 std::string nearer_rejected_says(const Divergence& d) {
   auto z = own_z(d);
-  return "your z = " + fmt(z->first, 9) + " is nearer than your Z = " + fmt(z->second, 9) + ": E19 keeps it (kept iff z < Z)";
+  return "your z = " + fmt(z->first, 9) + " is nearer than your Z = " + fmt(z->second, 9) +
+         ": E19 keeps it (kept iff z < Z)";
 }
 
 // ---- shade: E22, E24, E25 ----
@@ -464,8 +507,8 @@ std::string nearer_rejected_says(const Divergence& d) {
 bool not_unit(const Divergence& d) {
   const std::string v = leaf(d.path);
   auto e = vec(d.expected, 3), g = vec(d.got, 3);
-  return (v == "N" || v == "L" || v == "V" || v == "R") && d.path.rfind("values.", 0) != 0 && e && g && std::fabs(norm(*e) - 1) <= 1e-9 &&
-         std::fabs(norm(*g) - 1) > 1e-6;
+  return (v == "N" || v == "L" || v == "V" || v == "R") && d.path.rfind("values.", 0) != 0 && e &&
+         g && std::fabs(norm(*e) - 1) <= 1e-9 && std::fabs(norm(*g) - 1) > 1e-6;
 }
 std::string not_unit_says(const Divergence& d) {
   const std::string v = leaf(d.path);
@@ -473,7 +516,8 @@ std::string not_unit_says(const Divergence& d) {
   const std::string len = "|" + v + "| = " + fmt(norm(g), 3);
   if (d.path == "reflection.N") return len + ": E22 normalises the interpolated normal before E24";
   const bool along = norm(g) > 0 && near(g, scaled(e, norm(g)));
-  return len + (along ? ": " + v + " is not normalised; E24 takes unit vectors" : ": E24 takes unit vectors");
+  return len + (along ? ": " + v + " is not normalised; E24 takes unit vectors"
+                      : ": E24 takes unit vectors");
 }
 
 bool shade_turned_round(const Divergence& d) {
@@ -482,8 +526,10 @@ bool shade_turned_round(const Divergence& d) {
 }
 std::string shade_turned_round_says(const Divergence& d) {
   const std::string v = leaf(d.path);
-  if (v == "L") return "L is turned round: E24's L is the unit vector from the surface point towards the light (light position - P, or -(light direction))";
-  if (v == "V") return "V is turned round: E24's V is the unit vector from the surface point towards the eye (eye - P)";
+  if (v == "L")
+    return "L is turned round: E24's L is the unit vector from the surface point towards the light (light position - P, or -(light direction))";
+  if (v == "V")
+    return "V is turned round: E24's V is the unit vector from the surface point towards the eye (eye - P)";
   if (v == "R") return "R is turned round: E24's R = 2 (N.L) N - L, the mirror of L about N";
   return "N is turned round: E24's N is the surface's outward unit normal";
 }
@@ -491,7 +537,8 @@ std::string shade_turned_round_says(const Divergence& d) {
 bool diffuse_negative(const Divergence& d) {
   auto e = vec(d.expected), g = vec(d.got);
   if (leaf(d.path) != "kd_Ii_max0_NL" || !e || !g) return false;
-  return std::all_of(e->begin(), e->end(), [](double x) { return x >= 0; }) && std::any_of(g->begin(), g->end(), [](double x) { return x < -1e-12; });
+  return std::all_of(e->begin(), e->end(), [](double x) { return x >= 0; }) &&
+         std::any_of(g->begin(), g->end(), [](double x) { return x < -1e-12; });
 }
 std::string diffuse_negative_says(const Divergence&) {
   return "the diffuse term is negative: E24 takes max(0, N.L), so a light behind the surface adds nothing";
@@ -510,10 +557,12 @@ bool specular_behind(const Divergence& d) {
   auto e = vec(d.expected), g = vec(d.got);
   auto nl = number(field(light_of(d), "N_dot_L"));
   if (leaf(d.path) != "specular" || !e || !g || !nl || *nl > 0) return false;
-  return std::all_of(e->begin(), e->end(), [](double x) { return x == 0; }) && std::any_of(g->begin(), g->end(), [](double x) { return x != 0; });
+  return std::all_of(e->begin(), e->end(), [](double x) { return x == 0; }) &&
+         std::any_of(g->begin(), g->end(), [](double x) { return x != 0; });
 }
 std::string specular_behind_says(const Divergence& d) {
-  return "this light is behind the surface (N.L = " + fmt(*number(field(light_of(d), "N_dot_L"))) + " <= 0): E24's specular term is 0 there";
+  return "this light is behind the surface (N.L = " + fmt(*number(field(light_of(d), "N_dot_L"))) +
+         " <= 0): E24's specular term is 0 there";
 }
 
 const std::vector<DiagnosisRule> kRules = {
@@ -521,7 +570,8 @@ const std::vector<DiagnosisRule> kRules = {
     {"cull.normal", "cull.Np-normalised", np_normalised, np_normalised_says},
     {"cull.normal", "cull.V-turned-round", v_turned_round, v_turned_round_says},
     {"cull.verdict", "cull.verdict-all-inverted", verdict_all_inverted, verdict_all_inverted_says},
-    {"cull.verdict", "cull.verdict-against-own-Np.V", verdict_against_own, verdict_against_own_says},
+    {"cull.verdict", "cull.verdict-against-own-Np.V", verdict_against_own,
+     verdict_against_own_says},
     {"clip.project", "clip.divided-by-w", divided_by_w, divided_by_w_says},
     {"clip.crossings", "clip.t-from-outside-end", t_from_outside, t_from_outside_says},
     {"clip.crossings", "clip.t-negated", t_negated, t_negated_says},

@@ -20,8 +20,9 @@ namespace pt::grade {
 
 // What the grader saw where a check diverged.
 struct Divergence {
-  std::string check;               // "clip.crossings"
-  std::string path;                // the field that differs, as the message names it: "t", "clip[0]", "lights[0].L"
+  std::string check;  // "clip.crossings"
+  // the field that differs, as the message names it: "t", "clip[0]", "lights[0].L"
+  std::string path;
   const ojson* expected = nullptr;  // the reference's value there
   const ojson* got = nullptr;       // the submission's
   // The records `path` is read in (a cull record, a crossing, a corner, a span, a fragment, a
@@ -29,14 +30,20 @@ struct Divergence {
   const ojson* ref = nullptr;
   const ojson* sub = nullptr;
   // What some checks' rules need besides:
-  int width = 0, height = 0;        // screen.viewport: the image (E15)
-  const ojson* before = nullptr;    // clip.crossings: the polygon before this plane (E13's P0, P1), where both traces agree on it corner by corner
-  std::vector<std::pair<int64_t, int64_t>> missing, extra;  // raster.coverage: the pixels, as intervals
-  const ojson* span = nullptr;      // depth.z: the reference's span the fragment is on (06-raster.json)
-  double far_ratio = 0;             // depth.z: (F - D) / F, from E10's P (P[3][2] / P[2][2]); 0 when unknown
-  std::string depth_format;         // depth.z: 07-depth.json's "format" (float32, unorm16, unorm24)
-  bool depth_test = true;           // depth.test: the reference applied E19 (not E18 alone)
-  size_t polygons = 0, inverted = 0;  // cull.verdict: polygons compared, and those whose verdict is the opposite
+  int width = 0, height = 0;  // screen.viewport: the image (E15)
+  // clip.crossings: the polygon before this plane (E13's P0, P1), where both traces agree on it
+  // corner by corner
+  const ojson* before = nullptr;
+  // raster.coverage: the pixels, as intervals
+  std::vector<std::pair<int64_t, int64_t>> missing, extra;
+  // depth.z: the reference's span the fragment is on (06-raster.json)
+  const ojson* span = nullptr;
+  // depth.z: (F - D) / F, from E10's P (P[3][2] / P[2][2]); 0 when unknown
+  double far_ratio = 0;
+  std::string depth_format;  // depth.z: 07-depth.json's "format" (float32, unorm16, unorm24)
+  bool depth_test = true;    // depth.test: the reference applied E19 (not E18 alone)
+  // cull.verdict: polygons compared, and those whose verdict is the opposite
+  size_t polygons = 0, inverted = 0;
 };
 
 struct Diagnosis {

@@ -20,13 +20,16 @@ bool plain_name(const std::string& name) {
   return !name.empty() && name.find('/') == std::string::npos && name != "." && name != "..";
 }
 
-// `text` with every `path` in it written as `name` (OpenImageIO's messages name the file they read).
+// `text` with every `path` in it written as `name` (OpenImageIO's messages name the file they
+// read).
 std::string without(std::string text, const std::string& path, const std::string& name) {
-  for (size_t at = text.find(path); at != std::string::npos; at = text.find(path, at + name.size())) text.replace(at, path.size(), name);
+  for (size_t at = text.find(path); at != std::string::npos; at = text.find(path, at + name.size()))
+    text.replace(at, path.size(), name);
   return text;
 }
 
-// nlohmann's what() without its "[json.exception.parse_error.101] parse error ": "at line 1, column 1: syntax error ...".
+// nlohmann's what() without its "[json.exception.parse_error.101] parse error ": "at line 1, column
+// 1: syntax error ...".
 std::string parse_reason(const std::string& what) {
   const size_t at = what.find(" at line ");
   return at == std::string::npos ? what : what.substr(at + 1);
@@ -47,7 +50,9 @@ std::string TraceFolder::check() const {
   if (::lstat(dir_.c_str(), &st) != 0) return folder + ": no such folder";
   if (S_ISLNK(st.st_mode)) return folder + ": is a symlink; give the trace folder itself";
   if (!S_ISDIR(st.st_mode)) return folder + ": is not a folder";
-  if (size("trace.json") < 0) return folder + ": has no trace.json, so it is not a finished trace (the run stopped before the end, or this is not a trace folder)";
+  if (size("trace.json") < 0)
+    return folder +
+           ": has no trace.json, so it is not a finished trace (the run stopped before the end, or this is not a trace folder)";
   return "";
 }
 
@@ -59,7 +64,8 @@ int64_t TraceFolder::size(const std::string& name) const {
   return int64_t(st.st_size);
 }
 
-std::string TraceFolder::bytes(const std::string& name, uint64_t max_bytes, std::string& error) const {
+std::string TraceFolder::bytes(const std::string& name, uint64_t max_bytes,
+                               std::string& error) const {
   error.clear();
   const std::string path = dir_ + "/" + name;
   if (!plain_name(name)) {
@@ -69,7 +75,10 @@ std::string TraceFolder::bytes(const std::string& name, uint64_t max_bytes, std:
   // O_NOFOLLOW: a symlink, even one swapped in after a check, is refused by the kernel itself.
   const int fd = ::open(path.c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC | O_NONBLOCK);
   if (fd < 0) {
-    error = where(name) + (errno == ELOOP ? ": is a symlink; a trace holds only regular files" : errno == ENOENT ? ": missing" : std::string(": cannot be opened: ") + std::strerror(errno));
+    error = where(name) + (errno == ELOOP ? ": is a symlink; a trace holds only regular files"
+                           : errno == ENOENT
+                               ? ": missing"
+                               : std::string(": cannot be opened: ") + std::strerror(errno));
     return "";
   }
   struct stat st {};
@@ -77,7 +86,8 @@ std::string TraceFolder::bytes(const std::string& name, uint64_t max_bytes, std:
   if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
     error = where(name) + ": is not a regular file";
   } else if (uint64_t(st.st_size) > max_bytes) {
-    error = where(name) + ": is " + human_bytes(uint64_t(st.st_size)) + ", more than the grader reads (" + human_bytes(max_bytes) + ")";
+    error = where(name) + ": is " + human_bytes(uint64_t(st.st_size)) +
+            ", more than the grader reads (" + human_bytes(max_bytes) + ")";
   } else {
     out.resize(size_t(st.st_size));
     size_t got = 0;
@@ -101,14 +111,20 @@ std::string parse_bounded(const std::string& text, int max_depth, ojson& out) {
   for (char c : text) {
     if (c == '\n') ++line;
     if (in_string) {
-      if (escaped) escaped = false;
-      else if (c == '\\') escaped = true;
-      else if (c == '"') in_string = false;
+      if (escaped)
+        escaped = false;
+      else if (c == '\\')
+        escaped = true;
+      else if (c == '"')
+        in_string = false;
       continue;
     }
-    if (c == '"') in_string = true;
+    if (c == '"')
+      in_string = true;
     else if (c == '[' || c == '{') {
-      if (++depth > max_depth) return "is nested deeper than " + std::to_string(max_depth) + " levels (line " + std::to_string(line) + ")";
+      if (++depth > max_depth)
+        return "is nested deeper than " + std::to_string(max_depth) + " levels (line " +
+               std::to_string(line) + ")";
     } else if (c == ']' || c == '}') {
       --depth;
     }
@@ -132,9 +148,12 @@ const ojson* TraceFolder::json(const std::string& name, std::string& error) cons
     if (why.empty()) {
       ojson j;
       why = parse_bounded(text, limits_.max_depth, j);
-      if (!why.empty()) why = where(name) + " " + why;
-      else if (!j.is_object()) why = where(name) + " is JSON but not an object, as every trace file is";
-      else parsed = std::move(j);
+      if (!why.empty())
+        why = where(name) + " " + why;
+      else if (!j.is_object())
+        why = where(name) + " is JSON but not an object, as every trace file is";
+      else
+        parsed = std::move(j);
     }
     it = cache_.emplace(name, std::move(parsed)).first;
     errors_[name] = why;
@@ -143,8 +162,8 @@ const ojson* TraceFolder::json(const std::string& name, std::string& error) cons
   return it->second ? &*it->second : nullptr;
 }
 
-std::string read_image(const TraceFolder& folder, const std::string& name, const std::string& scratch_dir, int width,
-                       int height, Image& out) {
+std::string read_image(const TraceFolder& folder, const std::string& name,
+                       const std::string& scratch_dir, int width, int height, Image& out) {
   std::string error;
   const std::string data = folder.bytes(name, folder.limits().max_image_bytes, error);
   if (!error.empty()) return error;
@@ -154,17 +173,20 @@ std::string read_image(const TraceFolder& folder, const std::string& name, const
   {
     std::ofstream o(copy, std::ios::binary | std::ios::trunc);
     o.write(data.data(), std::streamsize(data.size()));
-    if (!o) return folder.where(name) + ": the grader cannot write its private copy (its scratch folder is full or gone)";
+    if (!o)
+      return folder.where(name) +
+             ": the grader cannot write its private copy (its scratch folder is full or gone)";
   }
   int w = 0, h = 0;
   std::vector<float> rgb;
-  const std::string why = read_rgb_image(copy, width ? (long long)width * height : (long long)height, w, h, rgb);
+  const std::string why =
+      read_rgb_image(copy, width ? (long long)width * height : (long long)height, w, h, rgb);
   std::error_code ec;
   fs::remove(copy, ec);
   if (!why.empty()) return folder.where(name) + ": " + without(why, copy, name);
   if (width && (w != width || h != height))
-    return folder.where(name) + ": is " + std::to_string(w) + " x " + std::to_string(h) + ", but the image is " +
-           std::to_string(width) + " x " + std::to_string(height);
+    return folder.where(name) + ": is " + std::to_string(w) + " x " + std::to_string(h) +
+           ", but the image is " + std::to_string(width) + " x " + std::to_string(height);
   out.width = w, out.height = h, out.channels = 3, out.pixels = std::move(rgb);
   return "";
 }

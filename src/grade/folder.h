@@ -14,11 +14,10 @@
 
 namespace pt::grade {
 
-
 struct FolderLimits {
-  uint64_t max_json_bytes = uint64_t(256) << 20;   // one stage file
-  uint64_t max_image_bytes = uint64_t(64) << 20;   // colour.png, depth.exr
-  int max_depth = 64;                              // JSON nesting (the format needs 8)
+  uint64_t max_json_bytes = uint64_t(256) << 20;  // one stage file
+  uint64_t max_image_bytes = uint64_t(64) << 20;  // colour.png, depth.exr
+  int max_depth = 64;                             // JSON nesting (the format needs 8)
 };
 
 class TraceFolder {
@@ -60,7 +59,7 @@ struct Image {
   std::vector<float> pixels;  // channels per pixel, row 0 at the top
 };
 // `width` x `height` is the size it must have; with width 0, any size up to `height` pixels.
-std::string read_image(const TraceFolder& folder, const std::string& name, const std::string& scratch_dir, int width,
-                       int height, Image& out);
+std::string read_image(const TraceFolder& folder, const std::string& name,
+                       const std::string& scratch_dir, int width, int height, Image& out);
 
 }  // namespace pt::grade

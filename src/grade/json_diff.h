@@ -36,16 +36,21 @@ inline std::optional<int64_t> as_int(const Json* j) {
   return std::nullopt;
 }
 
-// "" if each of `keys` that `record` holds is a whole number, else a type error naming the first that is not.
+// "" if each of `keys` that `record` holds is a whole number, else a type error naming the first
+// that is not.
 inline std::string not_whole_numbers(const Json& record, std::initializer_list<const char*> keys) {
   for (const char* key : keys) {
     const Json* v = field(&record, key);
-    if (v && !as_int(v)) return std::string("type error: \"") + key + "\" is " + v->dump().substr(0, 40) + " (JSON " + v->type_name() + "), not a whole number";
+    if (v && !as_int(v))
+      return std::string("type error: \"") + key + "\" is " + v->dump().substr(0, 40) + " (JSON " +
+             v->type_name() + "), not a whole number";
   }
   return "";
 }
 
-inline std::string as_str(const Json* j) { return j && j->is_string() ? j->get<std::string>() : std::string(); }
+inline std::string as_str(const Json* j) {
+  return j && j->is_string() ? j->get<std::string>() : std::string();
+}
 
 inline std::optional<std::pair<int, int>> as_pixel(const Json* j, int W, int H) {
   if (!j || !j->is_array() || j->size() != 2) return std::nullopt;
@@ -113,7 +118,8 @@ struct Diff {
   const Json* got = nullptr;  // nullptr: missing in the submission
   bool size = false;          // arrays of different lengths
   std::string text() const {
-    if (!got) return path + ": missing in the submission's record (expected " + show(*expected, 6) + ")";
+    if (!got)
+      return path + ": missing in the submission's record (expected " + show(*expected, 6) + ")";
     if (size)
       return path + ": expected " + std::to_string(expected->size()) + " entries, got " +
              (got->is_array() ? std::to_string(got->size()) : show(*got, 6));
@@ -122,7 +128,8 @@ struct Diff {
   }
 };
 
-inline bool differ(const Json& a, const Json& b, const std::string& key, TolFn tol, const std::string& path, Diff& d, int depth = 0) {
+inline bool differ(const Json& a, const Json& b, const std::string& key, TolFn tol,
+                   const std::string& path, Diff& d, int depth = 0) {
   auto report = [&](bool size) {
     d = {path, &a, &b, size};
     return true;
@@ -136,14 +143,16 @@ inline bool differ(const Json& a, const Json& b, const std::string& key, TolFn t
     if (!b.is_array()) return report(false);
     if (b.size() != a.size()) return report(true);
     for (size_t k = 0; k < a.size(); ++k)
-      if (!b[k].is_number() || !close(a[k].get<double>(), b[k].get<double>(), tol(key))) return report(false);
+      if (!b[k].is_number() || !close(a[k].get<double>(), b[k].get<double>(), tol(key)))
+        return report(false);
     return false;
   }
   if (a.is_array()) {
     if (!b.is_array()) return report(false);
     if (b.size() != a.size()) return report(true);
     for (size_t k = 0; k < a.size(); ++k)
-      if (differ(a[k], b[k], key, tol, path + "[" + std::to_string(k) + "]", d, depth + 1)) return true;
+      if (differ(a[k], b[k], key, tol, path + "[" + std::to_string(k) + "]", d, depth + 1))
+        return true;
     return false;
   }
   if (a.is_object()) {
@@ -164,7 +173,8 @@ inline bool differ(const Json& a, const Json& b, const std::string& key, TolFn t
 }
 
 // The first of `keys` that differs between two records (a key missing from both is fine).
-inline bool differ_in(const Json& a, const Json& b, std::initializer_list<const char*> keys, TolFn tol, Diff& d) {
+inline bool differ_in(const Json& a, const Json& b, std::initializer_list<const char*> keys,
+                      TolFn tol, Diff& d) {
   for (const char* k : keys) {
     const Json* x = field(&a, k);
     const Json* y = field(&b, k);
@@ -185,7 +195,8 @@ inline bool differ_in(const Json& a, const Json& b, std::initializer_list<const 
 
 // Does b hold the corners of a, perhaps starting at another corner? The rotation r with
 // b[(k + r) % n] ~ a[k], or -1 (sizes differ: -2).
-inline int rotation(const Json& a, const Json& b, const std::function<bool(const Json&, const Json&)>& same) {
+inline int rotation(const Json& a, const Json& b,
+                    const std::function<bool(const Json&, const Json&)>& same) {
   if (!a.is_array() || !b.is_array() || a.size() != b.size()) return -2;
   const size_t n = a.size();
   if (n == 0) return 0;
@@ -199,11 +210,13 @@ inline int rotation(const Json& a, const Json& b, const std::function<bool(const
 
 inline bool same_geom(const Json& x, const Json& y) {
   Diff d;
-  return !differ(x, y, "", [](const std::string&) { return in_force(kGeomId); }, "", d);
+  return !differ(
+      x, y, "", [](const std::string&) { return in_force(kGeomId); }, "", d);
 }
 inline bool same_exact(const Json& x, const Json& y) {
   Diff d;
-  return !differ(x, y, "", [](const std::string&) { return kExact; }, "", d);
+  return !differ(
+      x, y, "", [](const std::string&) { return kExact; }, "", d);
 }
 
 // Why two polygons (lists of corners) are not the same polygon, or "".
@@ -212,7 +225,8 @@ inline std::string polygon_difference(const Json& a, const Json& b, bool exact) 
   const int r = rotation(a, b, same);
   if (r >= 0) return "";
   if (!b.is_array()) return "expected a list of corners, got " + show(b, 6);
-  if (r == -2) return "expected " + std::to_string(a.size()) + " corners, got " + std::to_string(b.size());
+  if (r == -2)
+    return "expected " + std::to_string(a.size()) + " corners, got " + std::to_string(b.size());
   // Align on the first corner if it is anywhere, and show the first corner that is not there.
   size_t start = 0;
   for (size_t k = 0; k < b.size(); ++k)
@@ -237,10 +251,12 @@ inline Index by_polygon(const Json& records) {
 
 // Pixel sets of intervals, for MISSING and EXTRA.
 inline std::string interval_text(int64_t a, int64_t b, const char* what) {
-  return a == b ? "pixel " + std::to_string(a) + " " + what : "pixels " + std::to_string(a) + " to " + std::to_string(b) + " " + what;
+  return a == b ? "pixel " + std::to_string(a) + " " + what
+                : "pixels " + std::to_string(a) + " to " + std::to_string(b) + " " + what;
 }
 // [a0, a1] minus [b0, b1]: up to two intervals.
-inline std::vector<std::pair<int64_t, int64_t>> minus(int64_t a0, int64_t a1, int64_t b0, int64_t b1) {
+inline std::vector<std::pair<int64_t, int64_t>> minus(int64_t a0, int64_t a1, int64_t b0,
+                                                      int64_t b1) {
   std::vector<std::pair<int64_t, int64_t>> out;
   if (a0 > a1) return out;
   if (b0 > b1 || b1 < a0 || b0 > a1) return {{a0, a1}};

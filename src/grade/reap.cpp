@@ -21,7 +21,10 @@ std::set<pid_t> children_of(pid_t parent) {
   std::error_code ec;
   for (const auto& e : fs::directory_iterator("/proc", ec)) {
     const std::string name = e.path().filename().string();
-    if (name.empty() || !std::all_of(name.begin(), name.end(), [](char c) { return std::isdigit(static_cast<unsigned char>(c)); })) continue;
+    if (name.empty() || !std::all_of(name.begin(), name.end(), [](char c) {
+          return std::isdigit(static_cast<unsigned char>(c));
+        }))
+      continue;
     std::ifstream in(e.path() / "stat");
     std::string stat;
     if (!std::getline(in, stat)) continue;  // it ended meanwhile
@@ -30,7 +33,8 @@ std::set<pid_t> children_of(pid_t parent) {
     if (close == std::string::npos) continue;
     char state = 0;
     int ppid = 0;
-    if (std::sscanf(stat.c_str() + close + 1, " %c %d", &state, &ppid) == 2 && ppid == parent) out.insert(pid_t(std::stoi(name)));
+    if (std::sscanf(stat.c_str() + close + 1, " %c %d", &state, &ppid) == 2 && ppid == parent)
+      out.insert(pid_t(std::stoi(name)));
   }
   return out;
 }
@@ -56,8 +60,7 @@ int Subreaper::end_descendants() {
     if (kids.empty()) break;
     for (pid_t p : kids) ::kill(p, SIGKILL);
     for (pid_t p : kids) {
-      while (::waitpid(p, nullptr, 0) < 0 && errno == EINTR) {
-      }
+      while (::waitpid(p, nullptr, 0) < 0 && errno == EINTR) {}
       ++ended;
     }
   }

@@ -16,7 +16,8 @@ const std::vector<RubricItem>& rubric(Stage s);
 
 struct TestResult {  // one rubric item over every scene (or over the visible or the hidden ones)
   std::string check, name;
-  std::string set;                    // "", or "visible scenes" / "hidden scenes" when the hidden ones have tests of their own
+  // "", or "visible scenes" / "hidden scenes" when the hidden ones have tests of their own
+  std::string set;
   Visibility visibility = Visibility::Visible;
   double score = 0, max_score = 0;
   size_t passed = 0, applicable = 0;  // scenes
@@ -29,7 +30,7 @@ struct Report {
   std::vector<TestResult> tests;
   double score = 0, max_score = 0;
   std::vector<NamedTolerance> tolerances = grade::tolerances();  // in force
-  Visibility hidden_visibility = Visibility::Visible;             // the hidden scenes' tests'
+  Visibility hidden_visibility = Visibility::Visible;            // the hidden scenes' tests'
 };
 
 // Scores the scenes by `course`: each part of the graded assignment (every assignment's, with
@@ -40,9 +41,11 @@ struct Report {
 // split by the number of exercising scenes in each (so the most a part can give is the same),
 // each half scored on its own scenes (all_or_nothing too: the visible half must not give away a
 // hidden scene's result).
-Report make_report(std::vector<SceneResult> scenes, std::optional<Stage> stage, const Course& course = default_course());
+Report make_report(std::vector<SceneResult> scenes, std::optional<Stage> stage,
+                   const Course& course = default_course());
 
-// The tolerances, one per line, as every text report ends (and lessons/assignments/README.md quotes).
+// The tolerances, one per line, as every text report ends (and lessons/assignments/README.md
+// quotes).
 std::string tolerances_text(const std::vector<NamedTolerance>& in_force = tolerances());
 
 std::string to_text(const Report& r);

@@ -31,7 +31,9 @@ RunAs run_as_user(const std::string& user) {
   const std::string name = user.empty() ? "nobody" : user;
   if (const passwd* pw = ::getpwnam(name.c_str())) {
     r.uid = pw->pw_uid, r.gid = pw->pw_gid, r.name = name;
-  } else if (!name.empty() && std::all_of(name.begin(), name.end(), [](char c) { return std::isdigit(static_cast<unsigned char>(c)); }) &&
+  } else if (!name.empty() &&
+             std::all_of(name.begin(), name.end(),
+                         [](char c) { return std::isdigit(static_cast<unsigned char>(c)); }) &&
              name.size() < 10) {
     r.uid = uid_t(std::stoul(name));
     const passwd* byid = ::getpwuid(r.uid);
@@ -40,11 +42,18 @@ RunAs run_as_user(const std::string& user) {
   } else if (user.empty()) {
     r.uid = 65534, r.gid = 65534, r.name = "uid 65534";  // no user named nobody: its usual number
   } else {
-    throw InputError("--run-as " + user + ": no such user on this machine; give an existing unprivileged user (nobody, or a number)");
+    throw InputError(
+        "--run-as " + user +
+        ": no such user on this machine; give an existing unprivileged user (nobody, or a number)");
   }
-  if (r.uid == 0) throw InputError("--run-as " + name + ": that is root; the submission must run as an unprivileged user");
+  if (r.uid == 0)
+    throw InputError("--run-as " + name +
+                     ": that is root; the submission must run as an unprivileged user");
   // Group 0 reads what root's group may: root's files are not all 0700.
-  if (r.gid == 0) throw InputError("--run-as " + name + ": its group is root's (gid 0); the submission must run as an unprivileged user and group");
+  if (r.gid == 0)
+    throw InputError(
+        "--run-as " + name +
+        ": its group is root's (gid 0); the submission must run as an unprivileged user and group");
   return r;
 }
 
@@ -54,8 +63,10 @@ namespace {
 // with no supplementary groups (the child drops them).
 bool allowed(const struct stat& st, const RunAs& user, int want) {
   int bits = st.st_mode & 07;
-  if (st.st_uid == user.uid) bits = (st.st_mode >> 6) & 07;
-  else if (st.st_gid == user.gid) bits = (st.st_mode >> 3) & 07;
+  if (st.st_uid == user.uid)
+    bits = (st.st_mode >> 6) & 07;
+  else if (st.st_gid == user.gid)
+    bits = (st.st_mode >> 3) & 07;
   return (bits & want) == want;
 }
 
@@ -73,20 +84,27 @@ std::string unreachable(const fs::path& path, const RunAs& user, bool run) {
   const fs::path p = fs::absolute(path, ec);
   struct stat st {};
   for (fs::path up = p.parent_path();; up = up.parent_path()) {
-    if (::stat(up.c_str(), &st) != 0) return up.string() + ": cannot be examined: " + std::strerror(errno);
-    if (!allowed(st, user, X_OK)) return "the user " + user.name + " cannot pass through the folder " + up.string() + " (mode " + octal(st.st_mode) + ")";
+    if (::stat(up.c_str(), &st) != 0)
+      return up.string() + ": cannot be examined: " + std::strerror(errno);
+    if (!allowed(st, user, X_OK))
+      return "the user " + user.name + " cannot pass through the folder " + up.string() +
+             " (mode " + octal(st.st_mode) + ")";
     if (up == up.root_path() || up.empty()) break;
   }
-  if (::stat(p.c_str(), &st) != 0) return p.string() + ": cannot be examined: " + std::strerror(errno);
+  if (::stat(p.c_str(), &st) != 0)
+    return p.string() + ": cannot be examined: " + std::strerror(errno);
   if (!allowed(st, user, run ? R_OK | X_OK : R_OK))
-    return "the user " + user.name + " cannot " + (run ? "read and run " : "read ") + p.string() + " (mode " + octal(st.st_mode) + ")";
+    return "the user " + user.name + " cannot " + (run ? "read and run " : "read ") + p.string() +
+           " (mode " + octal(st.st_mode) + ")";
   return "";
 }
 
 void make_private_folder(const std::string& dir, const RunAs& user) {
-  if (::mkdir(dir.c_str(), 0700) != 0) throw std::runtime_error(dir + ": cannot make this folder: " + std::strerror(errno));
+  if (::mkdir(dir.c_str(), 0700) != 0)
+    throw std::runtime_error(dir + ": cannot make this folder: " + std::strerror(errno));
   if (user.drop && ::chown(dir.c_str(), user.uid, user.gid) != 0)
-    throw std::runtime_error(dir + ": cannot hand this folder to " + user.name + ": " + std::strerror(errno));
+    throw std::runtime_error(dir + ": cannot hand this folder to " + user.name + ": " +
+                             std::strerror(errno));
 }
 
 namespace {
@@ -105,7 +123,8 @@ void named_files(const nlohmann::json& j, std::vector<fs::path>& out) {
   if (j.is_object()) {
     for (auto it = j.begin(); it != j.end(); ++it) {
       if (it.key() == "mesh") keep(it.value());
-      if (it.key() == "texture" && it.value().is_object() && it.value().contains("file")) keep(it.value()["file"]);
+      if (it.key() == "texture" && it.value().is_object() && it.value().contains("file"))
+        keep(it.value()["file"]);
       named_files(it.value(), out);
     }
   } else if (j.is_array()) {
@@ -119,7 +138,9 @@ std::string stage_scene(const fs::path& scene, const std::string& dir, const std
   std::error_code ec;
   const std::string copy = dir + "/" + name + ".json";
   fs::copy_file(scene, copy, fs::copy_options::overwrite_existing, ec);
-  if (ec) throw InputError(scene.string() + ": cannot copy this scene for the submission: " + ec.message());
+  if (ec)
+    throw InputError(scene.string() +
+                     ": cannot copy this scene for the submission: " + ec.message());
   std::ifstream in(scene, std::ios::binary);
   const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
   std::vector<fs::path> files;
@@ -129,7 +150,9 @@ std::string stage_scene(const fs::path& scene, const std::string& dir, const std
     if (!fs::is_regular_file(from, ec)) continue;  // missing: the reference says so, naming it
     fs::create_directories(to.parent_path(), ec);
     fs::copy_file(from, to, fs::copy_options::overwrite_existing, ec);
-    if (ec) throw InputError(from.string() + ": cannot copy this file of the scene " + scene.string() + " for the submission: " + ec.message());
+    if (ec)
+      throw InputError(from.string() + ": cannot copy this file of the scene " + scene.string() +
+                       " for the submission: " + ec.message());
   }
   return copy;
 }

@@ -17,7 +17,7 @@ struct RunAs {
   bool drop = false;  // setgid/setuid to uid and gid before exec (the grader is root)
   uid_t uid = 0;
   gid_t gid = 0;
-  std::string name;   // how messages name the user
+  std::string name;  // how messages name the user
 };
 // The user the submission runs as: `user` (a name or a number; "" is nobody, 65534 if there is
 // no such name) when this process is root, else this process's own user (drop false). An
@@ -25,7 +25,8 @@ struct RunAs {
 RunAs run_as_user(const std::string& user);
 
 // Why `user` cannot reach `path` (pass through every folder above it, and read it; run it too
-// when `run`), or "" when it can. Reads the mode bits; a grader that drops nothing is never refused.
+// when `run`), or "" when it can. Reads the mode bits; a grader that drops nothing is never
+// refused.
 std::string unreachable(const std::filesystem::path& path, const RunAs& user, bool run);
 
 // A new folder `dir` only `user` may enter (mode 0700, owned by it).
@@ -34,6 +35,7 @@ void make_private_folder(const std::string& dir, const RunAs& user);
 // Copies the scene file `scene` into `dir` as `name`.json, with the mesh and texture files it
 // names by a relative path inside its own folder (so the submission reads the scene it traces
 // and nothing else of the scene's folder); the copy's path.
-std::string stage_scene(const std::filesystem::path& scene, const std::string& dir, const std::string& name);
+std::string stage_scene(const std::filesystem::path& scene, const std::string& dir,
+                        const std::string& name);
 
 }  // namespace pt::grade

@@ -17,7 +17,7 @@
 namespace pt::llvmpipe {
 
 dmat4 gl_projection(const Camera& camera, double aspect) {
-  dmat4 p = perspective(camera, aspect);                       // E10; glm's p[column][row]
+  dmat4 p = perspective(camera, aspect);                        // E10; glm's p[column][row]
   for (int c = 0; c < 4; ++c) p[c][2] = 2 * p[c][2] - p[c][3];  // row z := 2 z - w
   return p;
 }

@@ -30,9 +30,11 @@ std::vector<GLfloat> floats(const std::vector<dvec3>& v) {
 Mesh::Mesh(const Object& object) {
   for (size_t f = 0; f < object.face_count(); ++f)
     if (object.face_offsets[f + 1] - object.face_offsets[f] != 3)
-      throw std::runtime_error("object \"" + object.name + "\": face " + std::to_string(f) + " is not a triangle");
+      throw std::runtime_error("object \"" + object.name + "\": face " + std::to_string(f) +
+                               " is not a triangle");
   if (object.normals.size() != object.vertices.size())
-    throw std::runtime_error("object \"" + object.name + "\" has no vertex normals (set_mesh gives them)");
+    throw std::runtime_error("object \"" + object.name +
+                             "\" has no vertex normals (set_mesh gives them)");
   glGenBuffers(3, buffers_);
   upload(GL_ARRAY_BUFFER, buffers_[0], floats(object.vertices));
   glVertexPointer(3, GL_FLOAT, 0, nullptr);
@@ -55,7 +57,8 @@ DrawTimes time_draws(const Mesh& mesh, int runs) {
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     mesh.draw();
     glFinish();  // llvmpipe rasterizes on its own threads: wait until the frame is done
-    const double t = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    const double t =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     if (r > 0) ms.push_back(t);  // draw 0 is the warm-up
   }
   return spread_of(ms);

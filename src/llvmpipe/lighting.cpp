@@ -30,10 +30,12 @@ void material(const Material& m) {
 // One point or directional light, in eye space (E6): w = 1 a position, w = 0 a direction
 // towards the light.
 void light(GLenum id, const Light& l, const dmat4& view) {
-  const dvec4 p = l.type == Light::Point ? view * dvec4(l.position, 1) : view * dvec4(-l.direction, 0);
+  const dvec4 p =
+      l.type == Light::Point ? view * dvec4(l.position, 1) : view * dvec4(-l.direction, 0);
   const GLfloat position[4] = {GLfloat(p.x), GLfloat(p.y), GLfloat(p.z), GLfloat(p.w)};
   const GLfloat none[4] = {0, 0, 0, 1};
-  const GLfloat intensity[4] = {GLfloat(l.intensity.r), GLfloat(l.intensity.g), GLfloat(l.intensity.b), 1};
+  const GLfloat intensity[4] = {GLfloat(l.intensity.r), GLfloat(l.intensity.g),
+                                GLfloat(l.intensity.b), 1};
   glEnable(id);
   glLightfv(id, GL_POSITION, position);
   glLightfv(id, GL_AMBIENT, none);
@@ -48,8 +50,10 @@ void set_lighting(const Scene& scene, size_t object) {
   dvec3 ambient(0.0);
   GLenum next = GL_LIGHT0;
   for (const Light& l : scene.lights)
-    if (l.type == Light::Ambient) ambient += l.intensity;
-    else if (next <= GL_LIGHT7) light(next++, l, view);
+    if (l.type == Light::Ambient)
+      ambient += l.intensity;
+    else if (next <= GL_LIGHT7)
+      light(next++, l, view);
   const GLfloat model_ambient[4] = {GLfloat(ambient.r), GLfloat(ambient.g), GLfloat(ambient.b), 1};
   glLightModelfv(GL_LIGHT_MODEL_AMBIENT, model_ambient);
   // V = unit(E - P) towards the eye at the eye-space origin, as E24's, not GL's default (0, 0, 1).

@@ -39,15 +39,18 @@ void set_state(const pt::Scene& scene, size_t object) {
   glDepthFunc(GL_LESS);  // E19: a fragment wins when strictly nearer
   glFrontFace(gl_front_face(scene, object));
   glCullFace(GL_BACK);
-  if (scene.objects[object].cull) glEnable(GL_CULL_FACE);
-  else glDisable(GL_CULL_FACE);
+  if (scene.objects[object].cull)
+    glEnable(GL_CULL_FACE);
+  else
+    glDisable(GL_CULL_FACE);
 }
 
 nlohmann::json run(const Options& o) {
   const pt::Scene scene = pt::bench_sphere_scene(o.frequency, o.cull, o.size);
   Context gl(o.size);
   set_state(scene, 0);
-  const Mesh mesh(scene.objects[0]);  // uploaded before the clock starts, as pipetrace's scene is built
+  // uploaded before the clock starts, as pipetrace's scene is built
+  const Mesh mesh(scene.objects[0]);
   const DrawTimes t = time_draws(mesh, o.runs);
   const char* threads = std::getenv("LP_NUM_THREADS");
   nlohmann::json out = {{"renderer", gl.renderer()},

@@ -6,7 +6,8 @@
 namespace pt::llvmpipe {
 namespace {
 
-const char* const kUsage = "usage: pipetrace-llvmpipe --frequency F --cull on|off --size N --runs R";
+const char* const kUsage =
+    "usage: pipetrace-llvmpipe --frequency F --cull on|off --size N --runs R";
 
 [[noreturn]] void refuse(const std::string& what) { throw UsageError(what + "\n" + kUsage); }
 
@@ -20,7 +21,8 @@ int integer(const std::string& name, const std::string& text, int lo, int hi) {
     used = 0;
   }
   if (text.empty() || used != text.size() || v < lo || v > hi)
-    refuse(name + ": \"" + text + "\" is not a whole number from " + std::to_string(lo) + " to " + std::to_string(hi));
+    refuse(name + ": \"" + text + "\" is not a whole number from " + std::to_string(lo) + " to " +
+           std::to_string(hi));
   return int(v);
 }
 
@@ -30,7 +32,8 @@ Options parse_options(int argc, const char* const* argv) {
   std::map<std::string, std::string> given;
   for (int i = 1; i < argc; i += 2) {
     const std::string name = argv[i];
-    if (name != "--frequency" && name != "--cull" && name != "--size" && name != "--runs") refuse("unknown option \"" + name + "\"");
+    if (name != "--frequency" && name != "--cull" && name != "--size" && name != "--runs")
+      refuse("unknown option \"" + name + "\"");
     if (i + 1 >= argc) refuse(name + " needs a value");
     if (!given.emplace(name, argv[i + 1]).second) refuse(name + " is given twice");
   }

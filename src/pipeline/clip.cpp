@@ -37,8 +37,8 @@ void onto_plane(int plane, dvec4& p) {
 
 // E13 against one plane: keep vertices with b >= 0, add one where an edge strictly crosses.
 // Each crossing goes into `crossings`, when given.
-void clip_plane(int plane, const Attributes& layout, const std::vector<Corner>& in, std::vector<Corner>& out,
-                std::vector<ClipCrossing>* crossings) {
+void clip_plane(int plane, const Attributes& layout, const std::vector<Corner>& in,
+                std::vector<Corner>& out, std::vector<ClipCrossing>* crossings) {
   const int stride = layout.count;
   out.clear();
   const size_t n = in.size();
@@ -55,12 +55,15 @@ void clip_plane(int plane, const Attributes& layout, const std::vector<Corner>& 
       const double bf = forward ? b0 : b1, bt = forward ? b1 : b0;
       const double t = bf / (bf - bt);
       Corner v{from.p + t * (to.p - from.p), {}};
-      for (int k = 0; k < stride; ++k) v.a[k] = from.a[k] + t * (to.a[k] - from.a[k]);  // the same t (E13)
+      // the same t (E13)
+      for (int k = 0; k < stride; ++k) v.a[k] = from.a[k] + t * (to.a[k] - from.a[k]);
       onto_plane(plane, v.p);
       out.push_back(v);
       if (crossings) {
-        const uint32_t fi = uint32_t(forward ? i : (i + 1) % n), ti = uint32_t(forward ? (i + 1) % n : i);
-        crossings->push_back({fi, ti, bf, bt, t, v.p, std::vector<double>(v.a.begin(), v.a.begin() + stride)});
+        const uint32_t fi = uint32_t(forward ? i : (i + 1) % n),
+                       ti = uint32_t(forward ? (i + 1) % n : i);
+        crossings->push_back(
+            {fi, ti, bf, bt, t, v.p, std::vector<double>(v.a.begin(), v.a.begin() + stride)});
       }
     }
   }
@@ -75,7 +78,8 @@ void project_vertices(const Plan& plan, const dmat4& P, const WorldOut& world, c
   clip.resize(n);
   outside.resize(n);
   for (size_t o = 0; o < topo.first_vertex.size(); ++o) {
-    const size_t first = topo.first_vertex[o], end = o + 1 < topo.first_vertex.size() ? topo.first_vertex[o + 1] : n;
+    const size_t first = topo.first_vertex[o],
+                 end = o + 1 < topo.first_vertex.size() ? topo.first_vertex[o + 1] : n;
     if (plan.object_clip[o] == ObjectClip::Reject) {  // none of its polygons is drawn
       std::fill(clip.begin() + first, clip.begin() + end, ClipVertex{dvec4(0, 0, 0, 1)});
       continue;
@@ -99,23 +103,30 @@ std::string short_number(double v) {
 // Clips polygon after polygon into a ClipOut, reusing its corner buffers.
 class Clipper {
  public:
-  Clipper(const Scene& scene, const Plan& plan, const WorldOut& world, const ClipOut& projection, ClipWitness* witness)
-      : scene_(scene), plan_(plan), topo_(world.topology), attributes_(world.attributes), clip_(projection.vertices),
-        outside_(projection.outside), stride_(plan.attributes.count), witness_(witness) {}
+  Clipper(const Scene& scene, const Plan& plan, const WorldOut& world, const ClipOut& projection,
+          ClipWitness* witness)
+      : scene_(scene),
+        plan_(plan),
+        topo_(world.topology),
+        attributes_(world.attributes),
+        clip_(projection.vertices),
+        outside_(projection.outside),
+        stride_(plan.attributes.count),
+        witness_(witness) {}
 
   // E11-E13 for polygon id: appended to `out` unless rejected or clipped away.
   void polygon(uint32_t id, ClipOut& out) {
     const uint32_t object = topo_.object[id];
     const ObjectClip decision = plan_.object_clip[object];
-    ClipPolygon* seen = witness_ && witness_->filter.polygon(id) ? &witness_->polygons.emplace_back(id) : nullptr;
+    ClipPolygon* seen =
+        witness_ && witness_->filter.polygon(id) ? &witness_->polygons.emplace_back(id) : nullptr;
     if (decision == ObjectClip::Reject) {
       if (seen) seen->verdict = ClipVerdict::Reject, seen->by_object = true;
       return;
     }
     // E12 for this polygon: the planes that have every vertex outside, and those that have any.
     int all_out = 0x3f, any_out = 0;
-    for (uint32_t v : topo_.corners(id))
-      all_out &= outside_[v], any_out |= outside_[v];
+    for (uint32_t v : topo_.corners(id)) all_out &= outside_[v], any_out |= outside_[v];
     if (seen)
       for (uint32_t v : topo_.corners(id)) seen->clip.push_back(clip_[v].p);
     if (decision == ObjectClip::Accept || !any_out) {
@@ -148,11 +159,15 @@ class Clipper {
     const double pixels = err / near_w * std::max(scene_.width, scene_.height);
     if (!(pixels > 1)) return;
     const uint32_t o = topo_.object[id];
-    throw InputError(scene_.file + ": " + scene_.objects[o].path + ", face " + std::to_string(topo_.face[id]) + " (polygon " +
-                     std::to_string(id) + "): clipping it (E13) in double precision puts its new corners only within about " +
-                     short_number(pixels) + " pixels of the true ones: its corners are up to " + short_number(far) +
-                     " from the eye in clip coordinates, where the clipped polygon's nearest w is " + short_number(near_w) +
-                     "; split it into smaller polygons, or bring it within about " + short_number(far / pixels) + " of the eye");
+    throw InputError(
+        scene_.file + ": " + scene_.objects[o].path + ", face " + std::to_string(topo_.face[id]) +
+        " (polygon " + std::to_string(id) +
+        "): clipping it (E13) in double precision puts its new corners only within about " +
+        short_number(pixels) + " pixels of the true ones: its corners are up to " +
+        short_number(far) +
+        " from the eye in clip coordinates, where the clipped polygon's nearest w is " +
+        short_number(near_w) + "; split it into smaller polygons, or bring it within about " +
+        short_number(far / pixels) + " of the eye");
   }
 
   // E13 against each plane some vertex is outside of; the result is left in poly_.
@@ -198,7 +213,8 @@ class Clipper {
 
 ClipOut clip_stage(const Scene& scene, const Plan& plan, const WorldOut& world, const EyeOut& eye,
                    const CullOut& cull, ClipWitness* witness, ClipOut out) {
-  if constexpr (!kTracing) witness = nullptr;  // tracing compiled out: the traced branches below go too
+  // tracing compiled out: the traced branches below go too
+  if constexpr (!kTracing) witness = nullptr;
   const dmat4 P = perspective(scene.camera, double(scene.width) / scene.height);  // E10
   if (witness) witness->P = P;
   out.clear();

@@ -30,11 +30,13 @@ inline dvec3 newell_normal(const dvec3* p, size_t n) {
 constexpr size_t kCorners = 8;
 // Inlined by force: the traced witness calls it too, and a second caller made GCC keep it out
 // of the untraced loop, a call per polygon (tools/bench-tracing-overhead shows the cost).
-[[gnu::always_inline]] inline Facing facing(const WorldOut& world, const EyeOut& eye, double orient, uint32_t id, std::vector<dvec3>& p) {
+[[gnu::always_inline]] inline Facing facing(const WorldOut& world, const EyeOut& eye, double orient,
+                                            uint32_t id, std::vector<dvec3>& p) {
   const Topology& t = world.topology;
   const std::span<const uint32_t> vertices = t.corners(id);
   const size_t n = vertices.size();
-  if (n == 0) return {dvec3(0.0), dvec3(0.0), dvec3(0.0), 0.0, orient};  // no corners: no area, never visible
+  // no corners: no area, never visible
+  if (n == 0) return {dvec3(0.0), dvec3(0.0), dvec3(0.0), 0.0, orient};
   std::array<dvec3, kCorners> few;  // most polygons: no vector to fill
   if (n > kCorners) p.resize(n);
   dvec3* corner = n > kCorners ? p.data() : few.data();
@@ -49,12 +51,15 @@ constexpr size_t kCorners = 8;
 std::vector<double> orientations(const Scene& scene, const WorldOut& world) {
   std::vector<double> orient(scene.objects.size());
   for (size_t o = 0; o < orient.size(); ++o)
-    orient[o] = scene.objects[o].cull ? world.orientation[o] * (scene.objects[o].front_ccw ? -1.0 : 1.0) : 0.0;
+    orient[o] = scene.objects[o].cull
+                    ? world.orientation[o] * (scene.objects[o].front_ccw ? -1.0 : 1.0)
+                    : 0.0;
   return orient;
 }
 
 // What the trace shows of polygon id: E9's vectors again (the same bits), and the verdict.
-CullFacing noted(const WorldOut& world, const EyeOut& eye, const std::vector<double>& orient, uint32_t id, bool kept) {
+CullFacing noted(const WorldOut& world, const EyeOut& eye, const std::vector<double>& orient,
+                 uint32_t id, bool kept) {
   const double o = orient[world.topology.object[id]];
   if (o == 0) return {id, true, dvec3(0.0), dvec3(0.0), dvec3(0.0), 0.0, 0.0, true};
   std::vector<dvec3> p;
@@ -64,8 +69,10 @@ CullFacing noted(const WorldOut& world, const EyeOut& eye, const std::vector<dou
 
 }  // namespace
 
-CullOut cull_stage(const Scene& scene, const WorldOut& world, const EyeOut& eye, CullWitness* witness, CullOut out) {
-  if constexpr (!kTracing) witness = nullptr;  // tracing compiled out: the traced branches below go too
+CullOut cull_stage(const Scene& scene, const WorldOut& world, const EyeOut& eye,
+                   CullWitness* witness, CullOut out) {
+  // tracing compiled out: the traced branches below go too
+  if constexpr (!kTracing) witness = nullptr;
   const Topology& t = world.topology;
   // One polygon's verdict does not depend on another's: find them on every thread, then list
   // the visible polygons in draw order.
@@ -84,7 +91,8 @@ CullOut cull_stage(const Scene& scene, const WorldOut& world, const EyeOut& eye,
     if (kept[id]) out.visible.push_back(id);
   if (witness)
     for (uint32_t id = 0; id < t.polygons(); ++id)
-      if (witness->filter.polygon(id)) witness->polygons.push_back(noted(world, eye, orient, id, kept[id]));
+      if (witness->filter.polygon(id))
+        witness->polygons.push_back(noted(world, eye, orient, id, kept[id]));
   return out;
 }
 

@@ -13,7 +13,11 @@ namespace {
 struct SpanDepth {
   double xa, za, slope, lo, hi;
   explicit SpanDepth(const Span& s)
-      : xa(s.xa), za(s.za), slope((s.zb - s.za) / (s.xb - s.xa)), lo(std::min(s.za, s.zb)), hi(std::max(s.za, s.zb)) {}
+      : xa(s.xa),
+        za(s.za),
+        slope((s.zb - s.za) / (s.xb - s.xa)),
+        lo(std::min(s.za, s.zb)),
+        hi(std::max(s.za, s.zb)) {}
   double at(double xc) const { return std::clamp(za + (xc - xa) * slope, lo, hi); }
 };
 
@@ -23,17 +27,22 @@ struct SpanDepth {
 struct DepthQuantizer {
   double levels;  // 2^n - 1, or 0 for float32
   explicit DepthQuantizer(DepthFormat f)
-      : levels(f == DepthFormat::Unorm16 ? 65535.0 : f == DepthFormat::Unorm24 ? 16777215.0 : 0.0) {}
+      : levels(f == DepthFormat::Unorm16   ? 65535.0
+               : f == DepthFormat::Unorm24 ? 16777215.0
+                                           : 0.0) {}
   float operator()(double z) const {
-    return levels == 0 ? float(z) : float(std::nearbyint(std::clamp(z, 0.0, 1.0) * levels) / levels);
+    return levels == 0 ? float(z)
+                       : float(std::nearbyint(std::clamp(z, 0.0, 1.0) * levels) / levels);
   }
 };
 
 // E19 along span si: each pixel's fragment against the z-buffer. With `frags`, the fragments
 // inside the filter's window are listed there. Returns how many fragments were kept.
 // Inlined by force into both loops, traced and untraced (see cull.cpp's facing).
-[[gnu::always_inline]] inline uint32_t test_span(const Span& s, uint32_t si, bool test, const DepthQuantizer& quantize, DepthOut& d,
-                   const TraceFilter* filter, std::vector<DepthFragment>* frags) {
+[[gnu::always_inline]] inline uint32_t test_span(const Span& s, uint32_t si, bool test,
+                                                 const DepthQuantizer& quantize, DepthOut& d,
+                                                 const TraceFilter* filter,
+                                                 std::vector<DepthFragment>* frags) {
   float* Z = &d.z[size_t(s.y) * d.width];
   int32_t* owner = &d.owner[size_t(s.y) * d.width];
   const SpanDepth depth(s);
@@ -59,15 +68,17 @@ void test_all(const RasterOut& raster, bool test, const DepthQuantizer& quantize
         std::fill_n(&d.owner[size_t(y) * d.width], d.width, -1);
       }
     for (uint32_t si = 0; si < raster.spans.size(); ++si)
-      if (band.owns(raster.spans[si].y)) test_span(raster.spans[si], si, test, quantize, d, nullptr, nullptr);
+      if (band.owns(raster.spans[si].y))
+        test_span(raster.spans[si], si, test, quantize, d, nullptr, nullptr);
   });
 }
 
 }  // namespace
 
-DepthOut depth_stage(const Scene& scene, const Plan& plan, const ScreenOut& screen, const RasterOut& raster,
-                     DepthWitness* witness, DepthOut d) {
-  if constexpr (!kTracing) witness = nullptr;  // tracing compiled out: the traced branches below go too
+DepthOut depth_stage(const Scene& scene, const Plan& plan, const ScreenOut& screen,
+                     const RasterOut& raster, DepthWitness* witness, DepthOut d) {
+  // tracing compiled out: the traced branches below go too
+  if constexpr (!kTracing) witness = nullptr;
   d.width = scene.width, d.height = scene.height;
   const bool test = plan.depth_test;
   const DepthQuantizer quantize(scene.depth_format);

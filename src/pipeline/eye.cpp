@@ -11,7 +11,8 @@ EyeOut eye_stage(const Scene& scene, const WorldOut& world, EyeOut out) {
   out.clear();
   out.positions.resize(world.positions.size());
   parallel_for(out.positions.size(), 8192, false, [&](size_t b, size_t e) {
-    for (size_t v = b; v < e; ++v) out.positions[v] = dvec3(view.matrix * dvec4(world.positions[v], 1.0));
+    for (size_t v = b; v < e; ++v)
+      out.positions[v] = dvec3(view.matrix * dvec4(world.positions[v], 1.0));
   });
   return out;
 }

@@ -34,8 +34,8 @@ int64_t floor_div(int64_t a, int64_t b) { return -ceil_div(-a, b); }  // b > 0
 struct ExactEdge {
   int64_t tx, ty, bx, by;  // top and bottom, in 1/256 pixel
   double tz, bz;
-  bool left;  // the span starts at a left edge and ends at a right edge
-  int64_t j0, j1;  // the scanlines it owns: centres ty <= 256 j + 128 < by
+  bool left;        // the span starts at a left edge and ends at a right edge
+  int64_t j0, j1;   // the scanlines it owns: centres ty <= 256 j + 128 < by
   int64_t num = 0;  // x at the current scanline is num / den (E16), in 1/256 pixel
   const double *ta = nullptr, *ba = nullptr;  // the attributes at top and bottom
   int64_t den() const { return by - ty; }
@@ -44,14 +44,20 @@ struct ExactEdge {
   // The first pixel whose centre is at or right of x, 256 i + 128 >= num / den (E17).
   int64_t first_pixel_at_or_right() const { return ceil_div(num - kHalf * den(), kSub * den()); }
   double x() const { return double(num) / double(den() * kSub); }
-  double z(int64_t j) const { return tz + double(j * kSub + kHalf - ty) / double(den()) * (bz - tz); }
+  double z(int64_t j) const {
+    return tz + double(j * kSub + kHalf - ty) / double(den()) * (bz - tz);
+  }
   // E20 as the lecture writes it, Ia = [I1 (ys - y2) + I2 (y1 - ys)] / (y1 - y2), 1 the top.
   void values(int64_t j, int n, double* out) const {
     const double ys = double(j * kSub + kHalf), y1 = double(ty), y2 = double(by);
     for (int k = 0; k < n; ++k) out[k] = (ta[k] * (ys - y2) + ba[k] * (y1 - ys)) / (y1 - y2);
   }
   RasterEdge note() const {
-    return {{double(tx) / kSub, double(ty) / kSub}, {double(bx) / kSub, double(by) / kSub}, x(), num, den() * kSub};
+    return {{double(tx) / kSub, double(ty) / kSub},
+            {double(bx) / kSub, double(by) / kSub},
+            x(),
+            num,
+            den() * kSub};
   }
 };
 
@@ -112,7 +118,15 @@ struct ExactMode {
     p.snapped_area2 = a2;
   }
   static Edge edge(const Corner<N>& t, const Corner<N>& u, bool left) {
-    return {t.x, t.y, u.x, u.y, t.z, u.z, left, ceil_div(t.y - kHalf, kSub), ceil_div(u.y - kHalf, kSub) - 1};
+    return {t.x,
+            t.y,
+            u.x,
+            u.y,
+            t.z,
+            u.z,
+            left,
+            ceil_div(t.y - kHalf, kSub),
+            ceil_div(u.y - kHalf, kSub) - 1};
   }
 };
 
@@ -127,14 +141,28 @@ struct StepMode {
   }
   static Edge edge(const Corner<N>& t, const Corner<N>& u, bool left) {
     const T dy = u.y - t.y;
-    return {t.x, t.y, u.x, u.y, T(t.z), T(u.z), left, int64_t(std::ceil(t.y - T(0.5))),
-            int64_t(std::ceil(u.y - T(0.5))) - 1, (u.x - t.x) / dy, (T(u.z) - T(t.z)) / dy, 0, 0, nullptr, nullptr};
+    return {t.x,
+            t.y,
+            u.x,
+            u.y,
+            T(t.z),
+            T(u.z),
+            left,
+            int64_t(std::ceil(t.y - T(0.5))),
+            int64_t(std::ceil(u.y - T(0.5))) - 1,
+            (u.x - t.x) / dy,
+            (T(u.z) - T(t.z)) / dy,
+            0,
+            0,
+            nullptr,
+            nullptr};
   }
 };
 
 // The scanline loop (E16, E17): on each row, the last left edge and the first right edge.
 template <class Edge>
-void spans(std::vector<Edge>& edges, uint32_t k, uint32_t id, int W, int H, RasterOut& out, RasterWitness* witness) {
+void spans(std::vector<Edge>& edges, uint32_t k, uint32_t id, int W, int H, RasterOut& out,
+           RasterWitness* witness) {
   if (edges.empty()) return;
   int64_t j0 = INT64_MAX, j1 = INT64_MIN;
   for (const Edge& e : edges) j0 = std::min(j0, e.j0), j1 = std::max(j1, e.j1);
@@ -169,18 +197,21 @@ void spans(std::vector<Edge>& edges, uint32_t k, uint32_t id, int W, int H, Rast
 template <class Mode>
 class Rasterizer {
  public:
-  Rasterizer(const Scene& scene, RasterOut& out, RasterWitness* witness) : scene_(scene), out_(out), witness_(witness) {}
+  Rasterizer(const Scene& scene, RasterOut& out, RasterWitness* witness)
+      : scene_(scene), out_(out), witness_(witness) {}
 
   void polygon(const ScreenOut& screen, uint32_t k) {
     v_.clear();
     for (uint32_t i : screen.corners(k)) {
       const ScreenVertex& s = screen.vertices[i];
-      if (!std::isfinite(s.x) || !std::isfinite(s.y)) return;  // the loader refuses overflow; never convert NaN
-      v_.push_back({Mode::coord(guard(s.x, scene_.width)), Mode::coord(guard(s.y, scene_.height)), s.z,
-                    uint32_t(v_.size())});
+      // the loader refuses overflow; never convert NaN
+      if (!std::isfinite(s.x) || !std::isfinite(s.y)) return;
+      v_.push_back({Mode::coord(guard(s.x, scene_.width)), Mode::coord(guard(s.y, scene_.height)),
+                    s.z, uint32_t(v_.size())});
     }
     const typename Mode::N a2 = area2(v_);
-    if (witness_ && witness_->filter.polygon(screen.ids[k])) Mode::note(v_, a2, witness_->polygons.emplace_back(screen.ids[k]));
+    if (witness_ && witness_->filter.polygon(screen.ids[k]))
+      Mode::note(v_, a2, witness_->polygons.emplace_back(screen.ids[k]));
     edges_.clear();
     if (a2 == 0 || !holds_a_centre()) return;  // no span can start: skip making its edges
     corner_values(screen, k);
@@ -204,7 +235,8 @@ class Rasterizer {
   void corner_values(const ScreenOut& screen, uint32_t k) {
     values_.clear();
     for (uint32_t i : screen.corners(k)) {
-      const double* a = screen.attributes.data() + size_t(i) * screen.layout.count;  // none when count is 0
+      // none when count is 0
+      const double* a = screen.attributes.data() + size_t(i) * screen.layout.count;
       const double scale = out_.perspective ? screen.vertices[i].inv_w : 1.0;
       for (int c = 0; c < screen.layout.count; ++c) values_.push_back(a[c] * scale);
       if (out_.perspective) values_.push_back(screen.vertices[i].inv_w);
@@ -221,8 +253,11 @@ class Rasterizer {
     } else {
       if (v_.empty()) return false;
       int64_t x0 = INT64_MAX, x1 = INT64_MIN, y0 = INT64_MAX, y1 = INT64_MIN;
-      for (const auto& c : v_) x0 = std::min(x0, c.x), x1 = std::max(x1, c.x), y0 = std::min(y0, c.y), y1 = std::max(y1, c.y);
-      return ceil_div(x0 - kHalf, kSub) <= floor_div(x1 - kHalf, kSub) && ceil_div(y0 - kHalf, kSub) <= floor_div(y1 - kHalf, kSub);
+      for (const auto& c : v_)
+        x0 = std::min(x0, c.x), x1 = std::max(x1, c.x), y0 = std::min(y0, c.y),
+        y1 = std::max(y1, c.y);
+      return ceil_div(x0 - kHalf, kSub) <= floor_div(x1 - kHalf, kSub) &&
+             ceil_div(y0 - kHalf, kSub) <= floor_div(y1 - kHalf, kSub);
     }
   }
 
@@ -237,7 +272,8 @@ class Rasterizer {
 // Polygons [b, e) of the screen list, their spans appended to `out`; out.offsets gets the end
 // of each polygon's spans.
 template <class Mode>
-void raster_range(const Scene& scene, const ScreenOut& screen, size_t b, size_t e, RasterOut& out, RasterWitness* witness) {
+void raster_range(const Scene& scene, const ScreenOut& screen, size_t b, size_t e, RasterOut& out,
+                  RasterWitness* witness) {
   Rasterizer<Mode> r(scene, out, witness);
   for (uint32_t k = uint32_t(b); k < e; ++k) {
     r.polygon(screen, k);
@@ -263,7 +299,8 @@ void start(const Scene& scene, const ScreenOut& screen, size_t polygons, RasterO
 // pieces in order, so the spans come out exactly as one thread would have made them. Traced, one
 // thread does it all, so that the witness's span indices are those of `out`.
 template <class Mode>
-void raster_all(const Scene& scene, const ScreenOut& screen, RasterOut& out, RasterWitness* witness) {
+void raster_all(const Scene& scene, const ScreenOut& screen, RasterOut& out,
+                RasterWitness* witness) {
   const Split parts = split(screen.size(), 2048, witness != nullptr);
   out.pieces.resize(parts.parts - 1);
   run_parts(parts, [&](int k, size_t b, size_t e) {
@@ -281,8 +318,10 @@ void raster_all(const Scene& scene, const ScreenOut& screen, RasterOut& out, Ras
 
 }  // namespace
 
-RasterOut raster_stage(const Scene& scene, const ScreenOut& screen, RasterWitness* witness, RasterOut out) {
-  if constexpr (!kTracing) witness = nullptr;  // tracing compiled out: the traced branches below go too
+RasterOut raster_stage(const Scene& scene, const ScreenOut& screen, RasterWitness* witness,
+                       RasterOut out) {
+  // tracing compiled out: the traced branches below go too
+  if constexpr (!kTracing) witness = nullptr;
   start(scene, screen, screen.size(), out);
   out.offsets.reserve(screen.size() + 1);
   out.offsets.push_back(0);

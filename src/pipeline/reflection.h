@@ -19,13 +19,13 @@ struct Reflection {
 
 // E24's terms for one light that is not ambient, as they were summed.
 struct LightTerms {
-  bool point;          // a point light (else directional)
-  dvec3 Ii, L;         // its intensity, and the unit vector towards it
+  bool point;   // a point light (else directional)
+  dvec3 Ii, L;  // its intensity, and the unit vector towards it
   double N_dot_L;
-  dvec3 R;             // 2 (N.L) N - L
+  dvec3 R;  // 2 (N.L) N - L
   double R_dot_V;
-  dvec3 diffuse;       // Ii kd max(0, N.L)
-  dvec3 specular;      // Ii ks max(0, R.V)^n, 0 where N.L <= 0
+  dvec3 diffuse;   // Ii kd max(0, N.L)
+  dvec3 specular;  // Ii ks max(0, R.V)^n, 0 where N.L <= 0
 };
 // Every vector and term of E24 at one point, so that a learner can redo the sum.
 struct ReflectionTerms {
@@ -38,7 +38,7 @@ struct ReflectionTerms {
 
 // E24 at world point P with unit normal N, seen from the eye E. When `terms` is given, it gets
 // every vector and term (a traced run's witness).
-Reflection reflect(const Scene& scene, const Material& m, const dvec3& P, const dvec3& N, const dvec3& E,
-                   ReflectionTerms* terms = nullptr);
+Reflection reflect(const Scene& scene, const Material& m, const dvec3& P, const dvec3& N,
+                   const dvec3& E, ReflectionTerms* terms = nullptr);
 
 }  // namespace pt

@@ -1,5 +1,6 @@
 // Step 5: perspective division (E14) and the viewport (E15).
-// Its records (records/screen.cpp) need nothing from inside the loop: they are made from its output.
+// Its records (records/screen.cpp) need nothing from inside the loop: they are made from its
+// output.
 #include "base/parallel.h"
 #include "pipeline/stages.h"
 #include "scene/transforms.h"
@@ -12,7 +13,8 @@ ScreenOut screen_stage(const Scene& scene, const ClipOut& clip, ScreenOut out) {
   out.offsets = clip.offsets;  // copies into the buffers kept from the last run
   out.corner_vertex = clip.corner_vertex;
   out.ids = clip.ids;
-  out.attributes = clip.attributes;  // unchanged: E26 divides them by w only where they are interpolated
+  // unchanged: E26 divides them by w only where they are interpolated
+  out.attributes = clip.attributes;
   out.layout = clip.layout;
   out.vertices.resize(clip.vertices.size());  // E14 and E15 once per vertex, not per corner
   parallel_for(clip.vertices.size(), 8192, false, [&](size_t b, size_t e) {
@@ -20,7 +22,7 @@ ScreenOut screen_stage(const Scene& scene, const ClipOut& clip, ScreenOut out) {
       const dvec4& p = clip.vertices[i].p;
       const double inv_w = 1.0 / p.w;  // w >= h > 0 after the near plane
       const double xs = p.x * inv_w, ys = p.y * inv_w, zs = p.z * inv_w;  // E14
-      out.vertices[i] = {(xs + 1) / 2 * W, (1 - ys) / 2 * H, zs, inv_w};   // E15
+      out.vertices[i] = {(xs + 1) / 2 * W, (1 - ys) / 2 * H, zs, inv_w};  // E15
     }
   });
   return out;

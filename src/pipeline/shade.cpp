@@ -32,7 +32,8 @@ struct PolygonShading {
 
 class Shader {
  public:
-  Shader(const Scene& scene, const WorldOut& world, const ScreenOut& screen, const RasterOut& raster)
+  Shader(const Scene& scene, const WorldOut& world, const ScreenOut& screen,
+         const RasterOut& raster)
       : scene_(scene), world_(world), screen_(screen), raster_(raster), a_(raster.layout) {
     for (const Object& obj : scene.objects) objects_.push_back(object_shading(obj));
   }
@@ -40,18 +41,24 @@ class Shader {
   // What polygon k of the screen stage's list needs at every pixel; with `terms`, E25's terms.
   // Made afresh when asked (E25 for a flat one), the same every time. Inlined by force: it is
   // asked once per polygon that is not Gouraud-shaded, and a call would cost more than its work.
-  [[gnu::always_inline]] PolygonShading polygon(uint32_t k, ReflectionTerms* terms = nullptr) const {
+  [[gnu::always_inline]] PolygonShading polygon(uint32_t k,
+                                                ReflectionTerms* terms = nullptr) const {
     const uint32_t id = screen_.ids[k];
     const Object& obj = scene_.objects[world_.topology.object[id]];
     PolygonShading ps{how(k), {}, {}};
     if (ps.how.model == Shading::Flat)
-      ps.flat = reflect(scene_, obj.material, world_.centroids[id], world_.face_normals[id], scene_.camera.eye, terms);
-    if (!ps.how.per_pixel) ps.colour = ps.how.model == Shading::Flat ? ps.flat.I(obj.material.colour) : obj.material.colour;
+      ps.flat = reflect(scene_, obj.material, world_.centroids[id], world_.face_normals[id],
+                        scene_.camera.eye, terms);
+    if (!ps.how.per_pixel)
+      ps.colour =
+          ps.how.model == Shading::Flat ? ps.flat.I(obj.material.colour) : obj.material.colour;
     return ps;
   }
 
   // How polygon k of the screen stage's list is shaded: its object's way.
-  [[gnu::always_inline]] const ObjectShading& how(uint32_t k) const { return objects_[world_.topology.object[screen_.ids[k]]]; }
+  [[gnu::always_inline]] const ObjectShading& how(uint32_t k) const {
+    return objects_[world_.topology.object[screen_.ids[k]]];
+  }
 
   // The colour of span si's fragment at pixel column i, ps being its polygon's; with `note`,
   // everything that went in.
@@ -68,18 +75,22 @@ class Shader {
       case Shading::Flat: I = ps.flat.I(C); break;
       case Shading::Gouraud:
         I = a_.I >= 0 && !material.texture ? dvec3(v[a_.I], v[a_.I + 1], v[a_.I + 2])
-                                           : C * dvec3(v[a_.A], v[a_.A + 1], v[a_.A + 2]) + dvec3(v[a_.S], v[a_.S + 1], v[a_.S + 2]);
+                                           : C * dvec3(v[a_.A], v[a_.A + 1], v[a_.A + 2]) +
+                                                 dvec3(v[a_.S], v[a_.S + 1], v[a_.S + 2]);
         break;
       case Shading::Phong: {
         const dvec3 N(v[a_.N], v[a_.N + 1], v[a_.N + 2]), P(v[a_.P], v[a_.P + 1], v[a_.P + 2]);
         // E22: the interpolated normal is shorter than 1 between the vertices: normalise it.
-        I = reflect(scene_, material, P, unit_or_zero(N), scene_.camera.eye, note ? &note->reflection : nullptr).I(C);
+        I = reflect(scene_, material, P, unit_or_zero(N), scene_.camera.eye,
+                    note ? &note->reflection : nullptr)
+                .I(C);
         if (note) note->phong = true, note->N_interpolated = N;
         break;
       }
     }
     if (note) {
-      note->span = si, note->i = i, note->model = ps.how.model, note->C = C, note->uv = uv, note->I = I;
+      note->span = si, note->i = i, note->model = ps.how.model, note->C = C, note->uv = uv,
+      note->I = I;
       std::copy_n(v, raster_.stride, note->values.begin());
     }
     return I;
@@ -94,7 +105,8 @@ class Shader {
       if (seen[o]) continue;
       seen[o] = true;
       w.drawn[int(objects_[o].model)] = true;
-      w.interpolated |= (objects_[o].per_pixel && objects_[o].model != Shading::Flat) || objects_[o].material->texture != nullptr;
+      w.interpolated |= (objects_[o].per_pixel && objects_[o].model != Shading::Flat) ||
+                        objects_[o].material->texture != nullptr;
     }
   }
 
@@ -126,14 +138,16 @@ class Shader {
 // What the trace shows: the polygons it names, and for its pixel window every fragment that
 // reached each pixel, shaded as it would be had it won, in draw order, marked visible or not
 // (the pixel history of `pipetrace explain`).
-void witness(const Shader& shader, const RasterOut& raster, const ScreenOut& screen, const DepthOut& depth, ShadeWitness& w) {
+void witness(const Shader& shader, const RasterOut& raster, const ScreenOut& screen,
+             const DepthOut& depth, ShadeWitness& w) {
   shader.drawn(w);
   for (uint32_t k = 0; k < screen.size(); ++k)
     if (w.filter.polygon(screen.ids[k])) w.polygons.push_back(shader.note(k));
   if (!w.filter.window) return;
   for (uint32_t si = 0; si < raster.spans.size(); ++si) {
     const Span& s = raster.spans[si];
-    if (!w.filter.polygon(screen.ids[s.polygon]) || !w.filter.window_overlaps(s.first, s.last, s.y)) continue;
+    if (!w.filter.polygon(screen.ids[s.polygon]) || !w.filter.window_overlaps(s.first, s.last, s.y))
+      continue;
     for (int32_t i = s.first; i <= s.last; ++i) {
       if (!w.filter.pixel(i, s.y)) continue;
       ShadeFragment& f = w.fragments.emplace_back();
@@ -144,8 +158,8 @@ void witness(const Shader& shader, const RasterOut& raster, const ScreenOut& scr
 }
 
 // The pixels of span si that it won (E19), in the general case: Shader::colour at each.
-[[gnu::noinline]] void shade_span(const Shader& shader, const PolygonShading& ps, const Span& s, uint32_t si, const int32_t* owner,
-                                  float* rgb) {
+[[gnu::noinline]] void shade_span(const Shader& shader, const PolygonShading& ps, const Span& s,
+                                  uint32_t si, const int32_t* owner, float* rgb) {
   for (int32_t i = s.first; i <= s.last; ++i)
     if (owner[i] == int32_t(si)) {
       const dvec3 c = shader.colour(ps, si, i, nullptr);
@@ -154,7 +168,8 @@ void witness(const Shader& shader, const RasterOut& raster, const ScreenOut& scr
 }
 
 // E21 at the centre xs = i + 1/2 of pixel column i: Is = [Ia (xb - xs) + Ib (xs - xa)] / (xb - xa),
-// for one value with Ia at the span's end xa and Ib at xb. Inline: it is the shade stage's inner loop.
+// for one value with Ia at the span's end xa and Ib at xb. Inline: it is the shade stage's inner
+// loop.
 [[gnu::always_inline]] inline double e21(const Span& s, int32_t i, double Ia, double Ib) {
   const double xs = i + 0.5;
   return (Ia * (s.xb - xs) + Ib * (xs - s.xa)) / (s.xb - s.xa);
@@ -162,7 +177,8 @@ void witness(const Shader& shader, const RasterOut& raster, const ScreenOut& scr
 
 // Gouraud's intensity, the common case: E21 at each pixel that the span won, on I alone (a and
 // b: I at the span's two ends).
-[[gnu::always_inline]] inline void shade_gouraud_span(const Span& s, uint32_t si, const double* a, const double* b, const int32_t* owner,
+[[gnu::always_inline]] inline void shade_gouraud_span(const Span& s, uint32_t si, const double* a,
+                                                      const double* b, const int32_t* owner,
                                                       float* rgb) {
   for (int32_t i = s.first; i <= s.last; ++i) {
     if (owner[i] != int32_t(si)) continue;  // a nearer fragment won this pixel
@@ -188,13 +204,15 @@ void fill_background(const dvec3& background, const DepthOut& depth, RowBand ban
 // draw order. A Gouraud polygon's spans need only its object's way of shading and the span's
 // two intensities; the polygon's whole PolygonShading (E25's terms and all) is made only for the
 // other models, whose spans go through Shader::colour.
-void shade_rows(const Shader& shader, const dvec3& background, const RasterOut& raster, const DepthOut& depth, RowBand band,
-                Frame& f) {
+void shade_rows(const Shader& shader, const dvec3& background, const RasterOut& raster,
+                const DepthOut& depth, RowBand band, Frame& f) {
   fill_background(background, depth, band, f);
   const Span* spans = raster.spans.data();
   const size_t count = raster.spans.size(), width = size_t(f.width), stride = size_t(raster.stride);
-  const double* attributes = raster.attributes.data();  // span si's values: [2 si stride], [(2 si + 1) stride]
-  const int I = raster.layout.I;  // the plan carries I (>= 0) wherever a polygon is Gouraud-shaded untextured
+  // span si's values: [2 si stride], [(2 si + 1) stride]
+  const double* attributes = raster.attributes.data();
+  // the plan carries I (>= 0) wherever a polygon is Gouraud-shaded untextured
+  const int I = raster.layout.I;
   const int32_t* owner = depth.owner.data();
   float* rgb = f.rgb.data();
   uint32_t current = UINT32_MAX;  // the polygon `ps` is for: spans come polygon by polygon
@@ -213,8 +231,8 @@ void shade_rows(const Shader& shader, const dvec3& background, const RasterOut& 
     if (gouraud) {
       const double* a = attributes + 2 * si * stride + size_t(I);
       shade_gouraud_span(s, si, a, a + stride, owner + row, rgb + 3 * row);
-    }
-    else shade_span(shader, ps, s, si, owner + row, rgb + 3 * row);
+    } else
+      shade_span(shader, ps, s, si, owner + row, rgb + 3 * row);
   }
 }
 
@@ -235,15 +253,18 @@ void interpolate_at(const RasterOut& raster, uint32_t si, int32_t i, double* v) 
 
 // The plan is not read: how each object is shaded is the scene's (Scene::shading_of), and the
 // values the plan laid out arrive in raster.layout.
-Frame shade_stage(const Scene& scene, const Plan& /*plan*/, const WorldOut& world, const ScreenOut& screen,
-                  const RasterOut& raster, const DepthOut& depth, ShadeWitness* w, Frame f) {
+Frame shade_stage(const Scene& scene, const Plan& /*plan*/, const WorldOut& world,
+                  const ScreenOut& screen, const RasterOut& raster, const DepthOut& depth,
+                  ShadeWitness* w, Frame f) {
   if constexpr (!kTracing) w = nullptr;  // tracing compiled out: the traced branches below go too
   const Shader shader(scene, world, screen, raster);
   f.width = depth.width, f.height = depth.height;
   f.rgb.resize(size_t(f.width) * f.height * 3);
   f.depth.resize(depth.z.size());
   // Each pixel's colour depends on that pixel alone: the rows may be shared out.
-  for_row_bands(f.height, w != nullptr, [&](RowBand band) { shade_rows(shader, scene.background, raster, depth, band, f); });
+  for_row_bands(f.height, w != nullptr, [&](RowBand band) {
+    shade_rows(shader, scene.background, raster, depth, band, f);
+  });
   if (w) witness(shader, raster, screen, depth, *w);
   return f;
 }

@@ -9,6 +9,8 @@ namespace pt {
 dvec3 sample(const Texture& t, dvec2 uv);
 
 // The colour C that E24 multiplies: the texture's at uv, else the material's.
-inline dvec3 surface_colour(const Material& m, dvec2 uv) { return m.texture ? sample(*m.texture, uv) : m.colour; }
+inline dvec3 surface_colour(const Material& m, dvec2 uv) {
+  return m.texture ? sample(*m.texture, uv) : m.colour;
+}
 
 }  // namespace pt

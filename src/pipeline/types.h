@@ -22,14 +22,19 @@ namespace pt {
 struct Topology {
   std::vector<uint32_t> corner_vertex;  // corner by corner, polygon by polygon: its vertex
   std::vector<uint32_t> offsets;        // polygon p: corner_vertex[offsets[p] .. offsets[p+1])
-  std::vector<uint32_t> object;   // per polygon
-  std::vector<uint32_t> face;     // per polygon, index within its object
-  std::vector<uint32_t> first_vertex;  // per object: where its vertices start
-  size_t vertices = 0;                 // all objects' vertices together
+  std::vector<uint32_t> object;         // per polygon
+  std::vector<uint32_t> face;           // per polygon, index within its object
+  std::vector<uint32_t> first_vertex;   // per object: where its vertices start
+  size_t vertices = 0;                  // all objects' vertices together
   size_t polygons() const { return object.size(); }
   // Polygon p's vertices, corner by corner (each an index into a stage's vertex arrays).
-  std::span<const uint32_t> corners(uint32_t p) const { return {corner_vertex.data() + offsets[p], corner_vertex.data() + offsets[p + 1]}; }
-  void clear() { corner_vertex.clear(), offsets.clear(), object.clear(), face.clear(), first_vertex.clear(), vertices = 0; }
+  std::span<const uint32_t> corners(uint32_t p) const {
+    return {corner_vertex.data() + offsets[p], corner_vertex.data() + offsets[p + 1]};
+  }
+  void clear() {
+    corner_vertex.clear(), offsets.clear(), object.clear(), face.clear(), first_vertex.clear(),
+        vertices = 0;
+  }
 };
 
 // world: model -> world (E5), normals (E7, E8).
@@ -42,10 +47,12 @@ struct WorldOut {
   // an untraced run when no drawn object needs them (all Gouraud or Phong with the mesh's normals).
   std::vector<dvec3> face_normals;
   std::vector<dvec3> centroids;
-  std::vector<dvec3> vertex_normals;  // per vertex, unit, world space (E23 or the mesh's, E7); empty unless needed
-  std::vector<double> attributes;     // per vertex, the plan's Attributes slots one after another
+  // per vertex, unit, world space (E23 or the mesh's, E7); empty unless needed
+  std::vector<dvec3> vertex_normals;
+  std::vector<double> attributes;  // per vertex, the plan's Attributes slots one after another
   void clear() {
-    topology.clear(), positions.clear(), matrices.clear(), orientation.clear(), face_normals.clear(), centroids.clear();
+    topology.clear(), positions.clear(), matrices.clear(), orientation.clear(),
+        face_normals.clear(), centroids.clear();
     vertex_normals.clear(), attributes.clear();
   }
 };
@@ -69,7 +76,7 @@ struct CullOut {
 template <class Vertex>
 struct PolygonList {
   std::vector<Vertex> vertices;
-  std::vector<double> attributes;       // per vertex, layout.count values
+  std::vector<double> attributes;  // per vertex, layout.count values
   Attributes layout;
   std::vector<uint32_t> corner_vertex;  // corner by corner, polygon by polygon: its vertex
   std::vector<uint32_t> offsets{0};     // polygon k: corner_vertex[offsets[k] .. offsets[k+1])
@@ -91,7 +98,10 @@ struct PolygonList {
     fresh = uint32_t(vertices.size());
     ids.push_back(id), offsets.push_back(uint32_t(corner_vertex.size()));
   }
-  void clear() { vertices.clear(), attributes.clear(), layout = {}, corner_vertex.clear(), offsets.assign(1, 0), ids.clear(), fresh = 0; }
+  void clear() {
+    vertices.clear(), attributes.clear(), layout = {}, corner_vertex.clear(), offsets.assign(1, 0),
+                                          ids.clear(), fresh = 0;
+  }
 };
 
 // clip: homogeneous clip coordinates (E10) after Sutherland-Hodgman (E11-E13); a new vertex's
@@ -123,20 +133,23 @@ struct Span {
   double xa, xb, za, zb;
 };
 struct RasterOut {
-  std::vector<Span> spans;        // polygon by polygon, top row first
+  std::vector<Span> spans;  // polygon by polygon, top row first
   // Per span, the attributes at xa then at xb (E20), `stride` values each. Affine: the values;
   // perspective-correct (E26): each value divided by w, then 1/w itself.
   std::vector<double> attributes;
   Attributes layout;
   bool perspective = false;
-  int stride = 0;  // layout.count, + 1 for 1/w when perspective
+  int stride = 0;                 // layout.count, + 1 for 1/w when perspective
   std::vector<uint32_t> offsets;  // ScreenOut polygon k: spans[offsets[k] .. offsets[k+1])
   // ScreenOut polygon k's spans: each an index into spans (and, stride values apart, attributes).
   IndexRange spans_of(size_t k) const { return {offsets[k], offsets[k + 1]}; }
   // Untraced, with several threads: the spans of the later polygon ranges, made on other
   // threads and then appended to these. Kept only so that their buffers are reused.
   std::vector<RasterOut> pieces;
-  void clear() { spans.clear(), attributes.clear(), layout = {}, perspective = false, stride = 0, offsets.clear(); }
+  void clear() {
+    spans.clear(), attributes.clear(), layout = {}, perspective = false, stride = 0,
+                                       offsets.clear();
+  }
 };
 
 // depth: the z-buffer (E19), and which span last wrote each pixel (-1: background).

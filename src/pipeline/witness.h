@@ -20,18 +20,19 @@ namespace pt {
 // World (E1-E8, E23, E24): what the trace shows beyond the stage's output.
 struct WorldWitness {
   explicit WorldWitness(const TraceFilter& f) : filter(f) {}
-  const TraceFilter& filter;  // which polygons (and so which vertices) to witness
-  std::vector<std::vector<uint32_t>> around;            // per vertex: the polygons E23 summed
-  std::map<uint32_t, ReflectionTerms> light;            // by vertex: E24's terms at each traced Gouraud vertex
+  const TraceFilter& filter;                  // which polygons (and so which vertices) to witness
+  std::vector<std::vector<uint32_t>> around;  // per vertex: the polygons E23 summed
+  // by vertex: E24's terms at each traced Gouraud vertex
+  std::map<uint32_t, ReflectionTerms> light;
 };
 
 // Cull (E9): one entry per polygon the trace shows, in id order.
 struct CullFacing {
   uint32_t id;
-  bool culling_off;    // culling is off for its object: drawn from both sides, no E9
-  dvec3 P0, Np, V;     // its first corner, Newell's normal (times orient), and E - P0
+  bool culling_off;  // culling is off for its object: drawn from both sides, no E9
+  dvec3 P0, Np, V;   // its first corner, Newell's normal (times orient), and E - P0
   double Np_dot_V;
-  double orient;       // -1 where Np was turned around (a mirrored object, or front faces ccw)
+  double orient;  // -1 where Np was turned around (a mirrored object, or front faces ccw)
   bool visible;
 };
 struct CullWitness {
@@ -49,9 +50,9 @@ struct ClipCrossing {  // E13: one edge cut by one plane
   dvec4 vertex;        // the new corner, P0 + t (P1 - P0), put exactly on the plane
   std::vector<double> attributes;  // its attributes with the same t (the plan's layout)
 };
-struct ClipPlane {     // E13 against one plane
+struct ClipPlane {  // E13 against one plane
   explicit ClipPlane(int p) : plane(p) {}
-  int plane;           // E11's order: left, right, bottom, top, near, far
+  int plane;  // E11's order: left, right, bottom, top, near, far
   std::vector<ClipCrossing> crossings;
   std::vector<dvec4> after;  // the polygon's corners once clipped by this plane
 };
@@ -60,9 +61,11 @@ struct ClipPolygon {
   explicit ClipPolygon(uint32_t polygon) : id(polygon) {}
   uint32_t id;
   ClipVerdict verdict = ClipVerdict::Accept;
-  bool by_object = false;   // decided for the whole object by the plan (Plan::object_why says why)
-  std::vector<dvec4> clip;  // E10: each corner's clip coordinates (none when the object is rejected)
-  int outside = 0;          // E12's trivial reject: the planes every corner is outside (bit per plane)
+  bool by_object = false;  // decided for the whole object by the plan (Plan::object_why says why)
+  // E10: each corner's clip coordinates (none when the object is rejected)
+  std::vector<dvec4> clip;
+  // E12's trivial reject: the planes every corner is outside (bit per plane)
+  int outside = 0;
   std::vector<ClipPlane> planes;  // E13 plane by plane, for Clipped and ClippedAway
 };
 struct ClipWitness {
@@ -81,14 +84,14 @@ struct RasterPolygon {  // E17's corners and the winding their signed area gives
   int64_t snapped_area2 = 0;  // exact: twice the signed area, in (1/256 pixel)^2; > 0 clockwise
   double area2 = 0;           // float, double: the same, in pixels^2
 };
-struct RasterEdge {  // E16: one edge on one scanline
-  dvec2 from, to;    // its top and bottom corner, in pixels
-  double x;          // where it crosses the scanline's centre
+struct RasterEdge {              // E16: one edge on one scanline
+  dvec2 from, to;                // its top and bottom corner, in pixels
+  double x;                      // where it crosses the scanline's centre
   int64_t x_num = 0, x_den = 0;  // exact arithmetic: x = x_num / x_den, both in 1/256 pixel
 };
 struct RasterSpan {
-  uint32_t id;    // the source polygon
-  uint32_t span;  // its index in RasterOut::spans
+  uint32_t id;                    // the source polygon
+  uint32_t span;                  // its index in RasterOut::spans
   std::vector<RasterEdge> edges;  // the left edge and the right edge that bound it
 };
 struct RasterWitness {
@@ -101,7 +104,7 @@ struct RasterWitness {
 // Depth (E18, E19): one entry per polygon the trace shows, in draw order.
 struct DepthFragment {  // E19 at one pixel inside the trace's window
   int32_t i, j;
-  float z, Z_before;    // the fragment's depth and the z-buffer's before it
+  float z, Z_before;  // the fragment's depth and the z-buffer's before it
   bool kept;
 };
 struct DepthPolygon {
@@ -131,20 +134,21 @@ struct ShadePolygon {  // what the polygon needs at every pixel
 };
 struct ShadeFragment {  // a fragment in the window, shaded as it would be had it won the pixel
   uint32_t span;
-  int32_t i;                     // its pixel column (the row is the span's)
+  int32_t i;  // its pixel column (the row is the span's)
   Shading model = Shading::None;
-  std::array<double, kMaxValues> values{};  // the attributes E21 (and E26) gave at the pixel centre, raster.layout's slots
-  dvec3 C{0.0};                  // the surface colour: the material's, or the texel's
+  // the attributes E21 (and E26) gave at the pixel centre, raster.layout's slots
+  std::array<double, kMaxValues> values{};
+  dvec3 C{0.0};  // the surface colour: the material's, or the texel's
   dvec2 uv{0.0};
-  bool phong = false;            // Phong: E24 at the pixel, with these terms
+  bool phong = false;  // Phong: E24 at the pixel, with these terms
   ReflectionTerms reflection;
-  dvec3 N_interpolated{0.0};     // Phong: the normal as interpolated, before E22 normalised it
-  dvec3 I{0.0};                  // its colour
-  bool visible = false;          // it won the pixel (E19)
+  dvec3 N_interpolated{0.0};  // Phong: the normal as interpolated, before E22 normalised it
+  dvec3 I{0.0};               // its colour
+  bool visible = false;       // it won the pixel (E19)
 };
 struct ShadeWitness {
   explicit ShadeWitness(const TraceFilter& f) : filter(f) {}
-  const TraceFilter& filter;  // which polygons and pixels to witness
+  const TraceFilter& filter;    // which polygons and pixels to witness
   std::array<bool, 4> drawn{};  // the shading models (Shading's order) of the polygons drawn
   bool interpolated = false;    // a drawn polygon interpolates values along its spans (E21)
   std::vector<ShadePolygon> polygons;

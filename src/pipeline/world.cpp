@@ -28,8 +28,10 @@ void build_topology(const Scene& scene, Topology& t) {
     const uint32_t faces = uint32_t(obj.face_count());
     if (faces) {
       const uint32_t first = obj.face_offsets[0], start = uint32_t(t.corner_vertex.size());
-      for (uint32_t k = first; k < obj.face_offsets[faces]; ++k) t.corner_vertex.push_back(base + obj.corners[k]);
-      for (uint32_t f = 0; f < faces; ++f) t.offsets.push_back(start + obj.face_offsets[f + 1] - first);
+      for (uint32_t k = first; k < obj.face_offsets[faces]; ++k)
+        t.corner_vertex.push_back(base + obj.corners[k]);
+      for (uint32_t f = 0; f < faces; ++f)
+        t.offsets.push_back(start + obj.face_offsets[f + 1] - first);
       t.object.insert(t.object.end(), faces, o);
       for (uint32_t f = 0; f < faces; ++f) t.face.push_back(f);
     }
@@ -54,7 +56,8 @@ void world_positions(const Scene& scene, WorldOut& out) {
 // E23: a vertex's normal is the normalised sum of the unit normals of the polygons around it;
 // a mesh's own normals are carried to the world by the normal matrix instead (E7).
 // With `around`, each vertex's list of the polygons summed for it.
-void vertex_normals(const Scene& scene, const std::vector<dmat3>& nm, WorldOut& out, std::vector<std::vector<uint32_t>>* around) {
+void vertex_normals(const Scene& scene, const std::vector<dmat3>& nm, WorldOut& out,
+                    std::vector<std::vector<uint32_t>>* around) {
   // The sums run polygon by polygon in draw order on one thread (a sum's rounding depends on
   // its order); normalising is per vertex, so it may be split.
   const Topology& t = out.topology;
@@ -65,7 +68,8 @@ void vertex_normals(const Scene& scene, const std::vector<dmat3>& nm, WorldOut& 
   const size_t summed = out.face_normals.empty() ? 0 : t.polygons();
   for (size_t p = 0; p < summed; ++p) {
     const Object& obj = scene.objects[t.object[p]];
-    if (!obj.normals.empty()) {  // it brings its own normals: skip its faces (consecutive, build_topology)
+    // it brings its own normals: skip its faces (consecutive, build_topology)
+    if (!obj.normals.empty()) {
       p += obj.face_count() - 1;
       continue;
     }
@@ -89,7 +93,8 @@ void vertex_normals(const Scene& scene, const std::vector<dmat3>& nm, WorldOut& 
 // The values each vertex carries to the clipper (the plan's Attributes): E24 at the vertex for
 // Gouraud, the normal and position for Phong, texture coordinates for a texture.
 // With `light`, E24's terms at each Gouraud vertex that `wanted` names.
-void vertex_attributes(const Scene& scene, const Plan& plan, WorldOut& out, std::map<uint32_t, ReflectionTerms>* light,
+void vertex_attributes(const Scene& scene, const Plan& plan, WorldOut& out,
+                       std::map<uint32_t, ReflectionTerms>* light,
                        const std::vector<bool>& wanted) {
   const Attributes& a = plan.attributes;
   const Topology& t = out.topology;
@@ -104,14 +109,19 @@ void vertex_attributes(const Scene& scene, const Plan& plan, WorldOut& out, std:
       const size_t id = t.first_vertex[o] + v;
       double* at = &out.attributes[id * a.count];
       auto put = [&](int slot, const auto& value) {
-        if (slot < 0) throw std::logic_error("world stage: an attribute the plan gave no slot; this is a bug in pipetrace");
+        if (slot < 0)
+          throw std::logic_error(
+              "world stage: an attribute the plan gave no slot; this is a bug in pipetrace");
         for (int c = 0; c < value.length(); ++c) at[slot + c] = value[c];
       };
       if (model == Shading::Gouraud) {
         ReflectionTerms* terms = light && wanted[id] ? &(*light)[uint32_t(id)] : nullptr;
-        const Reflection r = reflect(scene, obj.material, out.positions[id], out.vertex_normals[id], scene.camera.eye, terms);
-        if (textured) put(a.A, r.A), put(a.S, r.S);
-        else put(a.I, r.I(obj.material.colour));
+        const Reflection r = reflect(scene, obj.material, out.positions[id], out.vertex_normals[id],
+                                     scene.camera.eye, terms);
+        if (textured)
+          put(a.A, r.A), put(a.S, r.S);
+        else
+          put(a.I, r.I(obj.material.colour));
       }
       if (model == Shading::Phong) put(a.N, out.vertex_normals[id]), put(a.P, out.positions[id]);
       if (textured) put(a.uv, obj.uv[v]);
@@ -149,7 +159,8 @@ void face_normals(const Scene& scene, const std::vector<dmat3>& nm, WorldOut& ou
 bool face_normals_needed(const Scene& scene, const Plan& plan) {
   for (size_t o = 0; o < scene.objects.size(); ++o) {
     const Object& obj = scene.objects[o];
-    if (plan.object_clip[o] == ObjectClip::Reject || scene.shading_of(obj) == Shading::None) continue;
+    if (plan.object_clip[o] == ObjectClip::Reject || scene.shading_of(obj) == Shading::None)
+      continue;
     if (scene.shading_of(obj) == Shading::Flat || obj.normals.empty()) return true;
   }
   return false;
@@ -167,19 +178,23 @@ std::vector<bool> traced_vertices(const Topology& t, const TraceFilter& filter) 
 }
 
 WorldOut world_stage(const Scene& scene, const Plan& plan, WorldWitness* witness, WorldOut out) {
-  if constexpr (!kTracing) witness = nullptr;  // tracing compiled out: the traced branches below go too
+  // tracing compiled out: the traced branches below go too
+  if constexpr (!kTracing) witness = nullptr;
   out.clear();
   build_topology(scene, out.topology);
   out.matrices = world_matrices(scene);  // E5
-  for (const dmat4& m : out.matrices) out.orientation.push_back(glm::determinant(dmat3(m)) < 0 ? -1.0 : 1.0);
+  for (const dmat4& m : out.matrices)
+    out.orientation.push_back(glm::determinant(dmat3(m)) < 0 ? -1.0 : 1.0);
   world_positions(scene, out);  // E1
   std::vector<dmat3> nm;
   for (const dmat4& m : out.matrices) nm.push_back(normal_matrix(m));
   // Traced, the face normals are made for the trace to show even where no drawn object needs them.
   if (plan.lighting && (witness || face_normals_needed(scene, plan))) face_normals(scene, nm, out);
   if (plan.vertex_normals) vertex_normals(scene, nm, out, witness ? &witness->around : nullptr);
-  const std::vector<bool> wanted = witness ? traced_vertices(out.topology, witness->filter) : std::vector<bool>();
-  if (plan.attributes.count) vertex_attributes(scene, plan, out, witness ? &witness->light : nullptr, wanted);
+  const std::vector<bool> wanted =
+      witness ? traced_vertices(out.topology, witness->filter) : std::vector<bool>();
+  if (plan.attributes.count)
+    vertex_attributes(scene, plan, out, witness ? &witness->light : nullptr, wanted);
   return out;
 }
 

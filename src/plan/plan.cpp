@@ -30,7 +30,8 @@ ObjectClip classify(const Object& obj, const dmat4& to_clip, std::string& why) {
     Boundaries b = boundaries(q);
     // The clip stage computes these values in another order and rounds differently: decide
     // for the whole object only with a margin, and leave the near-ties to the clipper.
-    const double margin = 1e-9 * std::max({std::abs(q.x), std::abs(q.y), std::abs(q.z), std::abs(q.w)});
+    const double margin =
+        1e-9 * std::max({std::abs(q.x), std::abs(q.y), std::abs(q.z), std::abs(q.w)});
     for (int p = 0; p < 6; ++p) {
       if (b.b[p] <= margin) inside_all = false;
       if (b.b[p] < -margin) ++outside_count[p];
@@ -39,8 +40,8 @@ ObjectClip classify(const Object& obj, const dmat4& to_clip, std::string& why) {
   for (int p = 0; p < 6; ++p)
     if (outside_count[p] == 8) out_all.push_back(p);
   if (!out_all.empty()) {
-    why = "trivial reject (E12): its bounding box lies outside the " + plane_list(out_all) + " plane" +
-          (out_all.size() > 1 ? "s" : "");
+    why = "trivial reject (E12): its bounding box lies outside the " + plane_list(out_all) +
+          " plane" + (out_all.size() > 1 ? "s" : "");
     return ObjectClip::Reject;
   }
   if (inside_all) {
@@ -50,8 +51,8 @@ ObjectClip classify(const Object& obj, const dmat4& to_clip, std::string& why) {
   std::vector<int> crossed;
   for (int p = 0; p < 6; ++p)
     if (outside_count[p] > 0) crossed.push_back(p);
-  why = "its bounding box crosses the " + plane_list(crossed) + " plane" + (crossed.size() > 1 ? "s" : "") +
-        ": each polygon is clipped (E12, E13)";
+  why = "its bounding box crosses the " + plane_list(crossed) + " plane" +
+        (crossed.size() > 1 ? "s" : "") + ": each polygon is clipped (E12, E13)";
   return ObjectClip::Clip;
 }
 
@@ -60,8 +61,11 @@ std::string shading_summary(const Scene& scene, const std::vector<size_t>& drawn
   const char* eq[] = {"", "E25", "E20, E21", "E22"};
   std::string s;
   for (Shading m : {Shading::Flat, Shading::Gouraud, Shading::Phong}) {
-    size_t n = std::count_if(drawn.begin(), drawn.end(), [&](size_t i) { return scene.shading_of(scene.objects[i]) == m; });
-    if (n) s += std::string(s.empty() ? "" : "; ") + to_string(m) + " shading (" + eq[int(m)] + ") for " + std::to_string(n) + " object(s)";
+    size_t n = std::count_if(drawn.begin(), drawn.end(),
+                             [&](size_t i) { return scene.shading_of(scene.objects[i]) == m; });
+    if (n)
+      s += std::string(s.empty() ? "" : "; ") + to_string(m) + " shading (" + eq[int(m)] +
+           ") for " + std::to_string(n) + " object(s)";
   }
   return s + ", with the Phong reflection model (E24)";
 }
@@ -81,9 +85,14 @@ void plan_attributes(const Scene& scene, const std::vector<size_t>& drawn, Plan&
   Attributes& a = plan.attributes;
   auto why = [&](const std::string& w) { plan.attribute_why.push_back(w); };
   if (intensity) a.I = a.add(3), why("I: Gouraud interpolates the vertex intensities (E20, E21)");
-  if (parts) a.A = a.add(3), a.S = a.add(3), why("A, S: textured Gouraud interpolates E24's parts; the texel colour multiplies A per pixel");
-  if (phong) a.N = a.add(3), a.P = a.add(3), why("N, P: Phong interpolates normals and positions, then applies E24 per pixel (E22)");
-  if (textured) a.uv = a.add(2), why("uv: a textured object needs its texture coordinates per pixel");
+  if (parts)
+    a.A = a.add(3), a.S = a.add(3),
+    why("A, S: textured Gouraud interpolates E24's parts; the texel colour multiplies A per pixel");
+  if (phong)
+    a.N = a.add(3), a.P = a.add(3),
+    why("N, P: Phong interpolates normals and positions, then applies E24 per pixel (E22)");
+  if (textured)
+    a.uv = a.add(2), why("uv: a textured object needs its texture coordinates per pixel");
   plan.vertex_lighting = intensity || parts;
   plan.vertex_normals = plan.vertex_lighting || phong;
 }
@@ -98,7 +107,8 @@ bool closed_convex(const Object& obj, std::string& why) {
   edges.reserve(obj.corners.size());
   for (size_t f = 0; f < faces; ++f) {
     uint32_t s = obj.face_offsets[f], e = obj.face_offsets[f + 1];
-    for (uint32_t k = s; k < e; ++k) edges.push_back(uint64_t(obj.corners[k]) << 32 | obj.corners[k + 1 < e ? k + 1 : s]);
+    for (uint32_t k = s; k < e; ++k)
+      edges.push_back(uint64_t(obj.corners[k]) << 32 | obj.corners[k + 1 < e ? k + 1 : s]);
   }
   std::sort(edges.begin(), edges.end());
   auto count = [&](uint64_t edge) {
@@ -109,8 +119,8 @@ bool closed_convex(const Object& obj, std::string& why) {
     const uint64_t edge = edges[i];
     const auto n = count(edge);
     if (n != 1 || count(edge << 32 | edge >> 32) != 1) {
-      why = "it is not closed: edge " + std::to_string(edge >> 32) + "-" + std::to_string(uint32_t(edge)) +
-            " does not have exactly one opposite neighbour";
+      why = "it is not closed: edge " + std::to_string(edge >> 32) + "-" +
+            std::to_string(uint32_t(edge)) + " does not have exactly one opposite neighbour";
       return false;
     }
     i += size_t(n);
@@ -121,7 +131,8 @@ bool closed_convex(const Object& obj, std::string& why) {
   }
   for (size_t f = 0; f < faces; ++f) {
     std::vector<dvec3> p;
-    for (uint32_t k = obj.face_offsets[f]; k < obj.face_offsets[f + 1]; ++k) p.push_back(obj.vertices[obj.corners[k]]);
+    for (uint32_t k = obj.face_offsets[f]; k < obj.face_offsets[f + 1]; ++k)
+      p.push_back(obj.vertices[obj.corners[k]]);
     const dvec3 n = front_normal(p, obj.front_ccw);  // E9: outward
     double size = 0;
     for (const dvec3& v : p) size = std::max(size, glm::length(v - p[0]));
@@ -146,8 +157,10 @@ Plan make_plan(const Scene& scene, const PlanOptions& options) {
   set(Stage::World, true, "every vertex is placed in the world (E5)");
   set(Stage::Eye, true, "every vertex is seen from the camera (E6)");
 
-  bool any_cull = std::any_of(scene.objects.begin(), scene.objects.end(), [](const Object& o) { return o.cull && o.face_count(); });
-  set(Stage::Cull, any_cull, any_cull ? "back faces are removed (E9)" : "culling is off for every object",
+  bool any_cull = std::any_of(scene.objects.begin(), scene.objects.end(),
+                              [](const Object& o) { return o.cull && o.face_count(); });
+  set(Stage::Cull, any_cull,
+      any_cull ? "back faces are removed (E9)" : "culling is off for every object",
       "the back-face test (E9)");
 
   const dmat4 to_eye = view_matrix(scene.camera).matrix;
@@ -170,8 +183,10 @@ Plan make_plan(const Scene& scene, const PlanOptions& options) {
     plan.object_why.push_back(why);
   }
   set(Stage::Clip, to_clip_count > 0,
-      to_clip_count > 0 ? std::to_string(to_clip_count) + " object(s) cross the clip volume: their polygons are clipped (E11-E13)"
-                        : "projection (E10) only: every object was trivially accepted or rejected (E12)",
+      to_clip_count > 0
+          ? std::to_string(to_clip_count) +
+                " object(s) cross the clip volume: their polygons are clipped (E11-E13)"
+          : "projection (E10) only: every object was trivially accepted or rejected (E12)",
       "Sutherland-Hodgman clipping (E13)");
   set(Stage::Screen, true, "perspective division and viewport (E14, E15)");
   set(Stage::Raster, true, "scanline spans (E16, E17)");
@@ -184,21 +199,27 @@ Plan make_plan(const Scene& scene, const PlanOptions& options) {
   std::string why;
   bool convex_alone = !options.full && drawn.size() == 1 && scene.objects[drawn[0]].cull &&
                       closed_convex(scene.objects[drawn[0]], why);
-  if (options.full) why = "full plan: every fragment is depth-tested";
-  else if (drawn.size() != 1) why = std::to_string(drawn.size()) + " objects are drawn: they may hide each other";
-  else if (!scene.objects[drawn[0]].cull) why = "culling is off, so back faces may hide front faces";
-  else if (!convex_alone) why = "the one object drawn may hide itself: " + why;
+  if (options.full)
+    why = "full plan: every fragment is depth-tested";
+  else if (drawn.size() != 1)
+    why = std::to_string(drawn.size()) + " objects are drawn: they may hide each other";
+  else if (!scene.objects[drawn[0]].cull)
+    why = "culling is off, so back faces may hide front faces";
+  else if (!convex_alone)
+    why = "the one object drawn may hide itself: " + why;
   plan.depth_test = !convex_alone;
   set(Stage::Depth, plan.depth_test,
-      convex_alone ? "one closed convex object with culling: culling alone solves visibility (seed 000); pixels are written in draw order"
-                   : "z-buffer (E18, E19): " + why,
+      convex_alone
+          ? "one closed convex object with culling: culling alone solves visibility (seed 000); pixels are written in draw order"
+          : "z-buffer (E18, E19): " + why,
       "the depth test (E19)");
 
   plan.lighting = scene.lit();
   set(Stage::Shade, true,
       plan.lighting ? shading_summary(scene, drawn)
-      : scene.lights.empty() ? "no lights: each material colour is shown as it is; no normals are computed"
-                             : "shading is \"none\": each material colour is shown as it is; no normals are computed");
+      : scene.lights.empty()
+          ? "no lights: each material colour is shown as it is; no normals are computed"
+          : "shading is \"none\": each material colour is shown as it is; no normals are computed");
   plan_attributes(scene, drawn, plan);
   return plan;
 }
@@ -214,28 +235,43 @@ std::string joined(const std::vector<std::string>& parts) {
 ojson Plan::to_json() const {
   ojson stages = ojson::array();
   for (int i = 0; i < kStageCount; ++i) {
-    ojson s = {{"stage", stage_name(Stage(i))}, {"work", reduced(Stage(i)) ? "reduced" : "full"}, {"why", why[i]}};
+    ojson s = {{"stage", stage_name(Stage(i))},
+               {"work", reduced(Stage(i)) ? "reduced" : "full"},
+               {"why", why[i]}};
     if (reduced(Stage(i))) s["left_out"] = left_out[i];
     stages.push_back(std::move(s));
   }
   ojson effects = ojson::array();
-  effects.push_back({{"effect", "depth_test"}, {"on", depth_test}, {"why", why[int(Stage::Depth)]}});
+  effects.push_back(
+      {{"effect", "depth_test"}, {"on", depth_test}, {"why", why[int(Stage::Depth)]}});
   effects.push_back({{"effect", "lighting"}, {"on", lighting}, {"why", why[int(Stage::Shade)]}});
-  effects.push_back({{"effect", "normals"}, {"on", lighting}, {"why", lighting ? "lighting needs face normals (E7, E9, E25)" : "nothing is lit"}});
-  effects.push_back({{"effect", "vertex_normals"}, {"on", vertex_normals},
-                     {"why", vertex_normals ? "a Gouraud or Phong object is lit: normals at the vertices (E23, E7)"
-                                            : "no lit Gouraud or Phong object: face normals are enough"}});
-  effects.push_back({{"effect", "vertex_lighting"}, {"on", vertex_lighting},
-                     {"why", vertex_lighting ? "a Gouraud object is lit: E24 at each vertex (E20)" : "no lit Gouraud object"}});
-  effects.push_back({{"effect", "interpolated_attributes"}, {"on", attributes.count > 0},
-                     {"why", attribute_why.empty() ? std::string("flat or unlit, untextured: a polygon's colour is one value") : joined(attribute_why)},
-                     {"slots", attributes.to_json()}});
+  effects.push_back(
+      {{"effect", "normals"},
+       {"on", lighting},
+       {"why", lighting ? "lighting needs face normals (E7, E9, E25)" : "nothing is lit"}});
+  effects.push_back(
+      {{"effect", "vertex_normals"},
+       {"on", vertex_normals},
+       {"why", vertex_normals
+                   ? "a Gouraud or Phong object is lit: normals at the vertices (E23, E7)"
+                   : "no lit Gouraud or Phong object: face normals are enough"}});
+  effects.push_back({{"effect", "vertex_lighting"},
+                     {"on", vertex_lighting},
+                     {"why", vertex_lighting ? "a Gouraud object is lit: E24 at each vertex (E20)"
+                                             : "no lit Gouraud object"}});
+  effects.push_back(
+      {{"effect", "interpolated_attributes"},
+       {"on", attributes.count > 0},
+       {"why", attribute_why.empty()
+                   ? std::string("flat or unlit, untextured: a polygon's colour is one value")
+                   : joined(attribute_why)},
+       {"slots", attributes.to_json()}});
   ojson objects = ojson::array();
   const char* names[] = {"accept", "reject", "clip"};
   for (size_t i = 0; i < object_clip.size(); ++i)
-    objects.push_back({{"object", i}, {"clip", names[int(object_clip[i])]}, {"why", object_why[i]}});
+    objects.push_back(
+        {{"object", i}, {"clip", names[int(object_clip[i])]}, {"why", object_why[i]}});
   return {{"full", full}, {"stages", stages}, {"effects", effects}, {"objects", objects}};
 }
 
 }  // namespace pt
-

@@ -4,9 +4,9 @@
 #include <string>
 #include <vector>
 
+#include "base/stage.h"
 #include "plan/attributes.h"
 #include "scene/scene.h"
-#include "base/stage.h"
 
 namespace pt {
 
@@ -21,8 +21,8 @@ struct Plan {
   std::array<std::string, kStageCount> why;
   std::array<std::string, kStageCount> left_out;
   bool reduced(Stage s) const { return !left_out[int(s)].empty(); }
-  bool depth_test = true;  // E19; false only where culling alone solves visibility
-  bool lighting = true;    // E24; false for an unlit scene: colours are shown as they are
+  bool depth_test = true;        // E19; false only where culling alone solves visibility
+  bool lighting = true;          // E24; false for an unlit scene: colours are shown as they are
   bool vertex_normals = false;   // E23 (or the mesh's): a Gouraud or Phong object is lit
   bool vertex_lighting = false;  // E24 at the vertices: a Gouraud object is lit
   Attributes attributes;

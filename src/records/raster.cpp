@@ -13,8 +13,10 @@ ojson polygon_json(const RasterPolygon& p, bool exact) {
   else
     for (const dvec2& c : p.vertices) corners.push_back({c.x, c.y});
   ojson rec = {{"polygon", p.id}, {"eq", "E17"}, {exact ? "snapped" : "vertices", corners}};
-  if (exact) rec["area2"] = p.snapped_area2;
-  else rec["area2"] = p.area2;
+  if (exact)
+    rec["area2"] = p.snapped_area2;
+  else
+    rec["area2"] = p.area2;
   rec["winding"] = winding(exact ? double(p.snapped_area2) : p.area2);
   return rec;
 }
@@ -30,11 +32,13 @@ ojson span_json(const RasterOut& raster, const RasterSpan& w, bool exact) {
   ojson edges = ojson::array();
   for (const RasterEdge& e : w.edges) edges.push_back(edge_json(e, exact));
   ojson rec = {{"polygon", w.id}, {"scanline", s.y}, {"y", double(s.y) + 0.5}, {"eq", "E16"},
-               {"edges", edges}, {"xstart", s.xa}, {"xend", s.xb},
-               {"first", s.first}, {"last", s.last}, {"fill", "E17"}, {"z", {s.za, s.zb}}, {"eq_z", "E18"}};
+               {"edges", edges},  {"xstart", s.xa},  {"xend", s.xb},           {"first", s.first},
+               {"last", s.last},  {"fill", "E17"},   {"z", {s.za, s.zb}},      {"eq_z", "E18"}};
   if (const int n = raster.stride) {
     const double* ends = &raster.attributes[size_t(w.span) * 2 * n];
-    rec["eq_attributes"] = raster.perspective ? ojson::array({"E20", "E26"}) : ojson::array({"E20"});  // E26: on a/w and 1/w
+    // E26: on a/w and 1/w
+    rec["eq_attributes"] =
+        raster.perspective ? ojson::array({"E20", "E26"}) : ojson::array({"E20"});
     rec["at_xstart"] = raster.layout.named(ends, raster.perspective);
     rec["at_xend"] = raster.layout.named(ends + n, raster.perspective);
   }
@@ -43,23 +47,34 @@ ojson span_json(const RasterOut& raster, const RasterSpan& w, bool exact) {
 
 }  // namespace
 
-void record_raster(const Scene& scene, const RasterOut& raster, const RasterWitness& witness, StageLog& log) {
+void record_raster(const Scene& scene, const RasterOut& raster, const RasterWitness& witness,
+                   StageLog& log) {
   const bool exact = scene.arithmetic == Arithmetic::Exact;
   for (const RasterSpan& s : witness.spans) log.add(span_json(raster, s, exact));
   log.set("eq", ojson::array({"E16", "E17"}));
   if (exact)
-    log.set("arithmetic", {{"mode", "exact"}, {"subpixel_bits", 8}, {"snap", "nearest 1/256 pixel, ties to even"},
-                           {"coverage", "64-bit integers: pixel i in span iff xstart <= i + 1/2 < xend"}});
+    log.set("arithmetic",
+            {{"mode", "exact"},
+             {"subpixel_bits", 8},
+             {"snap", "nearest 1/256 pixel, ties to even"},
+             {"coverage", "64-bit integers: pixel i in span iff xstart <= i + 1/2 < xend"}});
   else
-    log.set("arithmetic", {{"mode", to_string(scene.arithmetic)}, {"snap", "none"},
-                           {"coverage", "incremental: x += dx/dy per scanline, pixel i in span iff xstart <= i + 1/2 < xend"}});
+    log.set(
+        "arithmetic",
+        {{"mode", to_string(scene.arithmetic)},
+         {"snap", "none"},
+         {"coverage",
+          "incremental: x += dx/dy per scanline, pixel i in span iff xstart <= i + 1/2 < xend"}});
   ojson polys = ojson::array();
   for (const RasterPolygon& p : witness.polygons) polys.push_back(polygon_json(p, exact));
   log.set("polygons", polys);
   if (raster.stride)
-    log.set("attributes", {{"slots", raster.layout.to_json()}, {"interpolation", to_string(scene.interpolation)},
-                           {"eq", raster.perspective ? ojson::array({"E20", "E26"}) : ojson::array({"E20"})},
-                           {"along_edges", raster.perspective ? "E20 applied to each value divided by w, and to 1/w" : "E20"}});
+    log.set("attributes",
+            {{"slots", raster.layout.to_json()},
+             {"interpolation", to_string(scene.interpolation)},
+             {"eq", raster.perspective ? ojson::array({"E20", "E26"}) : ojson::array({"E20"})},
+             {"along_edges",
+              raster.perspective ? "E20 applied to each value divided by w, and to 1/w" : "E20"}});
 }
 
 }  // namespace pt

@@ -3,7 +3,8 @@
 
 namespace pt {
 
-void record_screen(const Scene& scene, const ClipOut& clip, const ScreenOut& screen, StageLog& log) {
+void record_screen(const Scene& scene, const ClipOut& clip, const ScreenOut& screen,
+                   StageLog& log) {
   log.set("eq", ojson::array({"E14", "E15"}));
   log.set("viewport", {{"width", scene.width}, {"height", scene.height}});
   for (size_t k = 0; k < screen.size(); ++k) {
@@ -13,10 +14,16 @@ void record_screen(const Scene& scene, const ClipOut& clip, const ScreenOut& scr
       const dvec4& c = clip.vertices[i].p;
       const ScreenVertex& s = screen.vertices[i];
       const double inv_w = s.inv_w;  // E14 again with the stage's own 1/w: the same products
-      verts.push_back({{"clip", arr(c)}, {"ndc", {c.x * inv_w, c.y * inv_w, c.z * inv_w}}, {"pixel", {s.x, s.y}}, {"inv_w", inv_w}});
-      if (screen.layout.count) verts.back()["attributes"] = screen.layout.named(&screen.attributes[size_t(i) * screen.layout.count]);
+      verts.push_back({{"clip", arr(c)},
+                       {"ndc", {c.x * inv_w, c.y * inv_w, c.z * inv_w}},
+                       {"pixel", {s.x, s.y}},
+                       {"inv_w", inv_w}});
+      if (screen.layout.count)
+        verts.back()["attributes"] =
+            screen.layout.named(&screen.attributes[size_t(i) * screen.layout.count]);
     }
-    log.add({{"polygon", screen.ids[k]}, {"eq", "E14"}, {"eq_viewport", "E15"}, {"vertices", verts}});
+    log.add(
+        {{"polygon", screen.ids[k]}, {"eq", "E14"}, {"eq_viewport", "E15"}, {"vertices", verts}});
   }
 }
 

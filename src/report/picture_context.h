@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "run/pipeline.h"
 #include "report/canvas.h"
+#include "run/pipeline.h"
 
 namespace pt::pictures {
 
@@ -38,7 +38,8 @@ struct Context {
   }
 };
 
-inline ojson save(const Canvas& canvas, const Context& c, const std::string& folder, const std::string& name, const std::string& shows) {
+inline ojson save(const Canvas& canvas, const Context& c, const std::string& folder,
+                  const std::string& name, const std::string& shows) {
   canvas.save(c.dir + "/" + folder + "/" + name);
   return {{"file", folder + "/" + name}, {"shows", shows}};
 }
@@ -55,8 +56,10 @@ inline dvec2 to_pixel(const Context& c, const dvec3& e) {
 inline bool project_edge(const Context& c, dvec3 a, dvec3 b, dvec2& pa, dvec2& pb) {
   const double zc = c.scene.camera.D * 1e-3;
   if (!(a.z >= zc) && !(b.z >= zc)) return false;
-  if (!(a.z >= zc)) a += (b - a) * ((zc - a.z) / (b.z - a.z));
-  else if (!(b.z >= zc)) b += (a - b) * ((zc - b.z) / (a.z - b.z));
+  if (!(a.z >= zc))
+    a += (b - a) * ((zc - a.z) / (b.z - a.z));
+  else if (!(b.z >= zc))
+    b += (a - b) * ((zc - b.z) / (a.z - b.z));
   pa = to_pixel(c, a), pb = to_pixel(c, b);
   return true;
 }
@@ -82,16 +85,22 @@ inline dvec3 clip_to_eye(const Context& c, const dvec4& p, int64_t source) {
 }
 
 // Objects drawn, with their colour, for a legend (at most 8 lines).
-inline void object_keys(const Context& c, std::vector<Key>& keys, Key::Kind kind, const std::string& suffix) {
+inline void object_keys(const Context& c, std::vector<Key>& keys, Key::Kind kind,
+                        const std::string& suffix) {
   std::vector<bool> seen(c.scene.objects.size());
   for (uint32_t id : c.polygons()) seen[c.s.world.topology.object[id]] = true;
   int shown = 0, more = 0;
   for (uint32_t o = 0; o < seen.size(); ++o) {
     if (!seen[o]) continue;
-    if (shown++ < 8) keys.push_back({kind, object_colour(o), "object " + std::to_string(o) + ": " + c.scene.objects[o].name + suffix});
-    else ++more;
+    if (shown++ < 8)
+      keys.push_back({kind, object_colour(o),
+                      "object " + std::to_string(o) + ": " + c.scene.objects[o].name + suffix});
+    else
+      ++more;
   }
-  if (more) keys.push_back({Key::Note, kWhite, "and " + std::to_string(more) + " more objects (the colours repeat)"});
+  if (more)
+    keys.push_back(
+        {Key::Note, kWhite, "and " + std::to_string(more) + " more objects (the colours repeat)"});
 }
 
 // The line width of polygon outlines: thin lines for a dense mesh.
@@ -110,8 +119,8 @@ ojson clip_picture(const Context& c, const std::string& folder);                
 ojson screen_picture(const Context& c, const std::string& folder);                  // 05-screen
 ojson raster_picture(const Context& c, const std::string& folder);                  // 06-raster
 bool window_area(const Context& c, Area& a);  // the --window close-up's pixels, if there is one
-ojson window_picture(const Context& c, const std::string& folder, const Area& a);   // 06-raster
-ojson depth_picture(const Context& c, const std::string& folder);                   // 07-depth
-ojson shade_picture(const Context& c, const std::string& folder);                   // 08-shade
+ojson window_picture(const Context& c, const std::string& folder, const Area& a);  // 06-raster
+ojson depth_picture(const Context& c, const std::string& folder);                  // 07-depth
+ojson shade_picture(const Context& c, const std::string& folder);                  // 08-shade
 
 }  // namespace pt::pictures

@@ -34,7 +34,12 @@ void draw_pictures(const Scene& scene, const Plan& plan, const RunResult& result
   const StageLog* any = nullptr;
   for (int s = 0; s < kStageCount && !any; ++s) any = rec.stage(Stage(s));
   if (!any) return;
-  const Context c{scene, plan, result.stages, result.frame, any->filter(), rec.dir(),
+  const Context c{scene,
+                  plan,
+                  result.stages,
+                  result.frame,
+                  any->filter(),
+                  rec.dir(),
                   perspective(scene.camera, double(scene.width) / scene.height)};
   // Each stage's pictures are drawn from the stage outputs alone, into files of their own: they
   // are drawn on as many threads as there are, and named in their stage's header in order.
@@ -47,10 +52,13 @@ void draw_pictures(const Scene& scene, const Plan& plan, const RunResult& result
   auto stage = [&](Stage s, std::function<ojson(const std::string&)> draw) {
     if (rec.stage(s)) tasks.push_back({s, std::move(draw), {}});
   };
-  stage(Stage::Eye, [&](const std::string& f) { return ojson::array({eye_picture(c, f, EyeAxis::Top), eye_picture(c, f, EyeAxis::Side)}); });
+  stage(Stage::Eye, [&](const std::string& f) {
+    return ojson::array({eye_picture(c, f, EyeAxis::Top), eye_picture(c, f, EyeAxis::Side)});
+  });
   stage(Stage::Cull, [&](const std::string& f) { return ojson::array({cull_picture(c, f)}); });
   stage(Stage::Clip, [&](const std::string& f) {
-    return ojson::array({clip_eye_picture(c, f, EyeAxis::Top), clip_eye_picture(c, f, EyeAxis::Side), clip_picture(c, f)});
+    return ojson::array({clip_eye_picture(c, f, EyeAxis::Top),
+                         clip_eye_picture(c, f, EyeAxis::Side), clip_picture(c, f)});
   });
   stage(Stage::Screen, [&](const std::string& f) { return ojson::array({screen_picture(c, f)}); });
   stage(Stage::Raster, [&](const std::string& f) {
@@ -61,8 +69,11 @@ void draw_pictures(const Scene& scene, const Plan& plan, const RunResult& result
   });
   stage(Stage::Depth, [&](const std::string& f) { return ojson::array({depth_picture(c, f)}); });
   stage(Stage::Shade, [&](const std::string& f) { return ojson::array({shade_picture(c, f)}); });
-  for (const Task& t : tasks) std::filesystem::create_directories(rec.dir() + "/" + rec.stage(t.stage)->json_name());
-  for_each_task(tasks.size(), false, [&](size_t i) { tasks[i].pictures = tasks[i].draw(rec.stage(tasks[i].stage)->json_name()); });
+  for (const Task& t : tasks)
+    std::filesystem::create_directories(rec.dir() + "/" + rec.stage(t.stage)->json_name());
+  for_each_task(tasks.size(), false, [&](size_t i) {
+    tasks[i].pictures = tasks[i].draw(rec.stage(tasks[i].stage)->json_name());
+  });
   for (Task& t : tasks) rec.stage(t.stage)->set("pictures", std::move(t.pictures));
 }
 

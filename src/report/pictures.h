@@ -18,7 +18,8 @@ namespace pt {
 // Draws the pictures of every traced stage into the trace folder (DIR/02-eye/top.png, ...) and
 // names them in that stage's JSON header as "pictures": [{"file": ..., "shows": ...}]. Call
 // before Recorder::write_stages. --stages, --polygons and --window apply as to the records.
-void draw_pictures(const Scene& scene, const Plan& plan, const RunResult& result, Recorder& recorder);
+void draw_pictures(const Scene& scene, const Plan& plan, const RunResult& result,
+                   Recorder& recorder);
 
 // ---- What the pictures draw, for tests and for readers who measure them.
 
@@ -27,8 +28,8 @@ struct Rgb {
   bool operator==(const Rgb&) const = default;
 };
 namespace okabe_ito {
-constexpr Rgb black{0, 0, 0}, orange{230, 159, 0}, sky{86, 180, 233}, green{0, 158, 115}, yellow{240, 228, 66},
-              blue{0, 114, 178}, vermillion{213, 94, 0}, purple{204, 121, 167};
+constexpr Rgb black{0, 0, 0}, orange{230, 159, 0}, sky{86, 180, 233}, green{0, 158, 115},
+    yellow{240, 228, 66}, blue{0, 114, 178}, vermillion{213, 94, 0}, purple{204, 121, 167};
 }
 constexpr Rgb kWhite{255, 255, 255};
 constexpr Rgb kFront = okabe_ito::blue;         // cull: a face kept (E9), solid
@@ -36,7 +37,7 @@ constexpr Rgb kCulled = okabe_ito::vermillion;  // cull: a face culled, dashed
 constexpr Rgb kFrustum = okabe_ito::black;      // eye: the frustum's edges
 constexpr Rgb kViewPlane = okabe_ito::green;    // eye: z = D
 constexpr Rgb kFarPlane = okabe_ito::purple;    // eye: z = F
-Rgb object_colour(uint32_t object);  // eye, clip, screen: polygons by object
+Rgb object_colour(uint32_t object);             // eye, clip, screen: polygons by object
 // raster, depth: polygon k of the screen stage's list (Span::polygon; draw order), six colours
 // in turn, so that neighbours in draw order differ.
 Rgb polygon_colour(uint32_t k);
@@ -56,7 +57,8 @@ struct Mapping {
 // across and up; it fits the drawn polygons, the eye, the view plane and (unless more than
 // 1.5 times farther than anything drawn) the far plane.
 enum class EyeAxis { Top, Side };
-Mapping eye_mapping(const Scene& scene, const StageOutputs& stages, const TraceFilter& filter, EyeAxis axis);
+Mapping eye_mapping(const Scene& scene, const StageOutputs& stages, const TraceFilter& filter,
+                    EyeAxis axis);
 // 03-cull/cull.png, 04-clip/clip.png, 05-screen/screen.png: u, v are pixel x, y (E15), with a
 // margin of a quarter of the image on every side for what the viewport clips off.
 Mapping screen_mapping(const Scene& scene);
@@ -69,6 +71,7 @@ Mapping window_mapping(const std::array<int, 4>& window);
 // 08-shade/terms.png, panel k: 0 ambient, 1 diffuse, 2 specular, 3 I (the frame); with a Gouraud
 // polygon drawn also 4-7, the same with E24 at each pixel. Image pixel (i, j) is the square of
 // side m = sx at (ox + m i, oy + m j); a panel shows only the box around the pixels drawn.
-Mapping shade_mapping(const Scene& scene, const Plan& plan, const StageOutputs& stages, const TraceFilter& filter, int panel);
+Mapping shade_mapping(const Scene& scene, const Plan& plan, const StageOutputs& stages,
+                      const TraceFilter& filter, int panel);
 
 }  // namespace pt

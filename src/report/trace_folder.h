@@ -16,6 +16,7 @@ ojson write_frame(const Frame& frame, const std::string& dir);
 // Writes a whole trace folder: every stage's JSON, the frame, and trace.json last. With
 // `pictures`, each traced stage's state is first drawn as PNG files in its folder and named in
 // its JSON header (report/pictures.h); without, nothing of them is computed.
-void write_trace(const Scene& scene, const Plan& plan, const RunResult& result, Recorder& recorder, bool pictures = false);
+void write_trace(const Scene& scene, const Plan& plan, const RunResult& result, Recorder& recorder,
+                 bool pictures = false);
 
 }  // namespace pt

@@ -19,9 +19,9 @@
 #include <random>
 #include <stdexcept>
 
-#include "run/pipeline.h"
 #include "pipeline/stages.h"
 #include "plan/plan.h"
+#include "run/pipeline.h"
 #include "scene/load.h"
 
 namespace pt {
@@ -148,11 +148,13 @@ Scene image(int w, int h, Arithmetic a) {
 }
 
 // The rasterizer's input, built by hand: pixel coordinates, a depth per vertex (0.5 if none).
-ScreenOut screen_of(const std::vector<Outline>& polys, const std::vector<std::vector<double>>& z = {}) {
+ScreenOut screen_of(const std::vector<Outline>& polys,
+                    const std::vector<std::vector<double>>& z = {}) {
   ScreenOut out;
   for (uint32_t k = 0; k < polys.size(); ++k) {
     for (size_t v = 0; v < polys[k].size(); ++v)
-      out.vertices.push_back({double(polys[k][v].x), double(polys[k][v].y), z.empty() ? 0.5 : z[k][v], 1.0});
+      out.vertices.push_back(
+          {double(polys[k][v].x), double(polys[k][v].y), z.empty() ? 0.5 : z[k][v], 1.0});
     out.close(k);
   }
   return out;
@@ -209,7 +211,8 @@ Outline grid_outline(const At& at, int n) {
 // A scene seen by the default camera (eye at the origin looking down +z, up +y), so that the
 // world and eye coordinates coincide and the vertices below are eye coordinates (E6 is the
 // identity). Every polygon is its own object with culling off: all of them are drawn.
-Scene eye_scene(int w, int h, double D, double F, Arithmetic a, DepthFormat f = DepthFormat::Float32) {
+Scene eye_scene(int w, int h, double D, double F, Arithmetic a,
+                DepthFormat f = DepthFormat::Float32) {
   Scene s = image(w, h, a);
   s.camera.D = D, s.camera.F = F, s.camera.h = 1.0;
   s.shading = Shading::None;
@@ -295,20 +298,22 @@ struct AfterClip {
   double min_w = INFINITY;
   bool ok() const { return not_finite == 0 && w_not_positive == 0 && off_screen == 0; }
   std::string text() const {
-    return std::to_string(vertices) + " clipped vertices, " + std::to_string(not_finite) + " not finite, " +
-           std::to_string(w_not_positive) + " with w <= 0 (min w " + num(min_w) + "), " + std::to_string(off_screen) +
-           " off the screen";
+    return std::to_string(vertices) + " clipped vertices, " + std::to_string(not_finite) +
+           " not finite, " + std::to_string(w_not_positive) + " with w <= 0 (min w " + num(min_w) +
+           "), " + std::to_string(off_screen) + " off the screen";
   }
 };
 
 AfterClip after_clip(const Stages& st, int w, int h) {
   AfterClip r;
-  for (uint32_t k : st.clip.corner_vertex) {  // every corner drawn, as before the vertices were shared
+  // every corner drawn, as before the vertices were shared
+  for (uint32_t k : st.clip.corner_vertex) {
     const dvec4& p = st.clip.vertices[k].p;
     const ScreenVertex& s = st.screen.vertices[k];
     ++r.vertices;
-    const bool finite = std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z) && std::isfinite(p.w) &&
-                        std::isfinite(s.x) && std::isfinite(s.y) && std::isfinite(s.z) && std::isfinite(s.inv_w);
+    const bool finite = std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z) &&
+                        std::isfinite(p.w) && std::isfinite(s.x) && std::isfinite(s.y) &&
+                        std::isfinite(s.z) && std::isfinite(s.inv_w);
     r.not_finite += !finite;
     r.w_not_positive += !(p.w > 0);
     r.min_w = std::min(r.min_w, p.w);
@@ -318,7 +323,8 @@ AfterClip after_clip(const Stages& st, int w, int h) {
   return r;
 }
 
-// ---- Case 1: watertight meshes -------------------------------------------------------------------
+// ---- Case 1: watertight meshes
+// -------------------------------------------------------------------
 
 // A fan of 360 triangles (outer edges 0.39 px) and a small fan of 12 about a pixel centre
 // (every edge shorter than a pixel, all of them meeting at a centre).
@@ -338,7 +344,8 @@ HardCaseResult watertight_fan(Arithmetic a) {
   fan(P(10.5, 60.5), 0.9, 12);
   const CoverageCheck c = tiling_check(64, 64, a, tiles, outline);
   r.holds = c.ok();
-  r.detail = "fans of 360 (r 22.3, rim edges 0.39 px) and 12 (r 0.9 about a pixel centre): " + c.text();
+  r.detail =
+      "fans of 360 (r 22.3, rim edges 0.39 px) and 12 (r 0.9 about a pixel centre): " + c.text();
   put(r, c);
   return r;
 }
@@ -367,7 +374,8 @@ HardCaseResult watertight_strip(Arithmetic a) {
   for (int k = 0; k < n; ++k) {
     const double t = 2 * std::numbers::pi * k / n;
     inner.push_back(P(double(c.x) + 8.0 * std::cos(t), double(c.y) + 8.0 * std::sin(t)));
-    outer.push_back(P(double(c.x) + 9.1 * std::cos(t + std::numbers::pi / n), double(c.y) + 9.1 * std::sin(t + std::numbers::pi / n)));
+    outer.push_back(P(double(c.x) + 9.1 * std::cos(t + std::numbers::pi / n),
+                      double(c.y) + 9.1 * std::sin(t + std::numbers::pi / n)));
   }
   for (int k = 0; k < n; ++k) {
     tiles.push_back({inner[k], outer[k], inner[(k + 1) % n]});
@@ -391,7 +399,10 @@ HardCaseResult watertight_split_quads(Arithmetic a) {
   const double cell = 3.9;
   const int n = 5;
   for (double deg : {15.0, 33.7, 60.0}) {
-    auto at = [&](int i, int j) { return rotate(P(double(c.x) + (i - n / 2.0) * cell, double(c.y) + (j - n / 2.0) * cell), c, deg); };
+    auto at = [&](int i, int j) {
+      return rotate(P(double(c.x) + (i - n / 2.0) * cell, double(c.y) + (j - n / 2.0) * cell), c,
+                    deg);
+    };
     std::vector<Outline> split[2];
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i) {
@@ -405,7 +416,8 @@ HardCaseResult watertight_split_quads(Arithmetic a) {
     apart += differ(cov[0], cov[1]);
   }
   r.holds = total.ok() && apart == 0;
-  r.detail = "3 angles x 2 splits of 25 quads: " + total.text() + "; the two splits differ at " + std::to_string(apart) + " pixels";
+  r.detail = "3 angles x 2 splits of 25 quads: " + total.text() + "; the two splits differ at " +
+             std::to_string(apart) + " pixels";
   put(r, total);
   r.numbers["differ"] = double(apart);
   return r;
@@ -420,9 +432,13 @@ HardCaseResult watertight_rotated_grid(Arithmetic a) {
   for (double deg : {0.0, 7.5, 15.0, 22.5, 30.0, 45.0, 60.0, 75.0, 82.5, 90.0}) {
     std::vector<Outline> tiles, outline;
     auto grid = [&](PixelPoint c, int n, double cell) {
-      auto at = [&](int i, int j) { return rotate(P(double(c.x) + (i - n / 2.0) * cell, double(c.y) + (j - n / 2.0) * cell), c, deg); };
+      auto at = [&](int i, int j) {
+        return rotate(P(double(c.x) + (i - n / 2.0) * cell, double(c.y) + (j - n / 2.0) * cell), c,
+                      deg);
+      };
       for (int j = 0; j < n; ++j)
-        for (int i = 0; i < n; ++i) tiles.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)});
+        for (int i = 0; i < n; ++i)
+          tiles.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)});
       outline.push_back(grid_outline(at, n));
     };
     grid(P(40.1, 39.7), 4, 4.7);
@@ -436,7 +452,8 @@ HardCaseResult watertight_rotated_grid(Arithmetic a) {
   return r;
 }
 
-// ---- Case 2: vertex order and whole-pixel shifts -------------------------------------------------
+// ---- Case 2: vertex order and whole-pixel shifts
+// -------------------------------------------------
 
 // Two triangles sharing a diagonal through pixel centres (ties on every row), and a quad. The
 // edge (3.1, 21.7)-(25.5, 24.5) has slope 8: in decimal it passes through the centres
@@ -471,7 +488,8 @@ HardCaseResult vertex_order(Arithmetic a) {
   // The base order against the reference: the two triangles tile the quad they make.
   Coverage all(W, H);
   all.add(b);
-  const CoverageCheck chk = check_coverage(all, CentreTest({{base[0][0], base[0][2], base[0][1], base[1][1]}, base[2]}, a).fn());
+  const CoverageCheck chk = check_coverage(
+      all, CentreTest({{base[0][0], base[0][2], base[0][1], base[1][1]}, base[2]}, a).fn());
   const std::vector<Outline> t1 = orders(base[0]), t2 = orders(base[1]), q = orders(base[2]);
   long diff = 0;
   int runs = 0;
@@ -487,8 +505,10 @@ HardCaseResult vertex_order(Arithmetic a) {
   // The property is about order alone; the reference check is reported beside it (float and
   // double can miss it on a centre 1e-15 px from an edge without any order mattering).
   r.holds = diff == 0;
-  r.detail = std::to_string(runs) + " orders of 2 triangles (6 each) and a quad (8): " + std::to_string(diff) +
-             " pixels differ from the first order; the first order against the reference: " + chk.text();
+  r.detail =
+      std::to_string(runs) +
+      " orders of 2 triangles (6 each) and a quad (8): " + std::to_string(diff) +
+      " pixels differ from the first order; the first order against the reference: " + chk.text();
   put(r, chk);
   r.numbers["differ"] = double(diff);
   return r;
@@ -506,8 +526,9 @@ HardCaseResult integer_shift(Arithmetic a) {
   for (int j = 0; j < H; ++j)
     for (int i = 0; i < W; ++i) covered += base.at(i, j) > 0;
   r.holds = dx == 0 && dy == 0;
-  r.detail = std::to_string(covered) + " pixels covered; shifted by 4096 px right, " + std::to_string(dx) +
-             " differ; shifted 4096 px down, " + std::to_string(dy) + " differ";
+  r.detail = std::to_string(covered) + " pixels covered; shifted by 4096 px right, " +
+             std::to_string(dx) + " differ; shifted 4096 px down, " + std::to_string(dy) +
+             " differ";
   r.numbers["differ_x"] = double(dx), r.numbers["differ_y"] = double(dy);
   return r;
 }
@@ -532,8 +553,10 @@ HardCaseResult near_centre_vertices(Arithmetic a) {
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i) {
       const PixelPoint q[4] = {at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)};
-      if ((i + j) % 2 == 0) tiles.push_back({q[0], q[1], q[2]}), tiles.push_back({q[0], q[2], q[3]});
-      else tiles.push_back({q[0], q[1], q[3]}), tiles.push_back({q[1], q[2], q[3]});
+      if ((i + j) % 2 == 0)
+        tiles.push_back({q[0], q[1], q[2]}), tiles.push_back({q[0], q[2], q[3]});
+      else
+        tiles.push_back({q[0], q[1], q[3]}), tiles.push_back({q[1], q[2], q[3]});
     }
   const CoverageCheck c = tiling_check(52, 52, a, tiles, {grid_outline(at, n)});
   r.holds = c.ok();
@@ -550,13 +573,14 @@ HardCaseResult near_plane(Arithmetic a) {
   const double D = 1, F = 50;
   Scene s = eye_scene(W, H, D, F, a);
   const std::vector<std::vector<dvec3>> polys = {
-      {{-3, -2, 4}, {2.5, -1, 6}, {0.5, 1.5, -3}},              // one vertex behind the eye
+      {{-3, -2, 4}, {2.5, -1, 6}, {0.5, 1.5, -3}},                   // one vertex behind the eye
       {{-1, -0.5, 0.5}, {1, -0.5, 0.5}, {1, 0.7, 3}, {-1, 0.7, 3}},  // a quad across the near plane
-      {{0.3, 0.2, 0}, {2, -1, 5}, {-2, 0.5, 8}},                // a vertex at ze = 0: w = 0
-      {{0.1, 0.1, 1.0}, {1.5, 1.0, 4}, {-1, 1.2, 2}},           // a vertex on the near plane
-      {{0, 0, -1}, {1, 0, -2}, {0, 1, -3}},                     // wholly behind the eye
-      {{-40, 3, -20}, {0.7, -0.4, 3}, {1.9, 0.6, 9}},           // far behind: a naive divide flips it
-      {{-2, -1, 30}, {2, -1, 30}, {0, 1, 80}},                  // across the far plane
+      {{0.3, 0.2, 0}, {2, -1, 5}, {-2, 0.5, 8}},                     // a vertex at ze = 0: w = 0
+      {{0.1, 0.1, 1.0}, {1.5, 1.0, 4}, {-1, 1.2, 2}},                // a vertex on the near plane
+      {{0, 0, -1}, {1, 0, -2}, {0, 1, -3}},                          // wholly behind the eye
+      // far behind: a naive divide flips it
+      {{-40, 3, -20}, {0.7, -0.4, 3}, {1.9, 0.6, 9}},
+      {{-2, -1, 30}, {2, -1, 30}, {0, 1, 80}},                   // across the far plane
       {{5, -10, 10}, {5, 10, 10}, {5, 60, 200}, {5, -60, 200}},  // a wall from ze = 10 to 4 F
   };
   int behind = 0;
@@ -587,20 +611,26 @@ HardCaseResult near_plane(Arithmetic a) {
   for (uint32_t id = 0; id < polys.size(); ++id) {
     const Outline ref = reference_projection(polys[id], s.camera, W, H);
     Coverage c(W, H);
-    if (const int k = screen_index(st.screen, id); k >= 0) c.add(st.raster, uint32_t(k), uint32_t(k) + 1);
+    if (const int k = screen_index(st.screen, id); k >= 0)
+      c.add(st.raster, uint32_t(k), uint32_t(k) + 1);
     const CoverageCheck chk = check_coverage(c, CentreTest(ref, a).fn());
     diff += chk.missing + chk.stray + chk.doubled;
     ref_pixels += chk.inside;
   }
   r.holds = ac.ok() && depth_ok && diff == 0;
-  r.detail = std::to_string(polys.size()) + " polygons, " + std::to_string(behind) + " vertices at ze <= 0; " + ac.text() +
-             "; " + std::to_string(fragments) + " fragments, zs in [" + num(zmin, 17) + ", " + num(zmax, 17) + "], ze in [" +
+  r.detail = std::to_string(polys.size()) + " polygons, " + std::to_string(behind) +
+             " vertices at ze <= 0; " + ac.text() + "; " + std::to_string(fragments) +
+             " fragments, zs in [" + num(zmin, 17) + ", " + num(zmax, 17) + "], ze in [" +
              num(ze_of(zmin), 6) + ", " + num(ze_of(zmax), 6) + "] (D = 1, F = 50" +
-             (beyond > 0 ? "; zs leaves [0, 1] by " + num(beyond, 2) + ", within the 4-ulp rounding allowance" : std::string()) +
-             "); " + std::to_string(diff) + " of " +
-             std::to_string(ref_pixels) + " reference pixels differ";
-  r.numbers["differ"] = double(diff), r.numbers["zs_min"] = zmin, r.numbers["zs_max"] = zmax, r.numbers["zs_beyond"] = beyond;
-  r.numbers["w_not_positive"] = double(ac.w_not_positive), r.numbers["not_finite"] = double(ac.not_finite);
+             (beyond > 0 ? "; zs leaves [0, 1] by " + num(beyond, 2) +
+                               ", within the 4-ulp rounding allowance"
+                         : std::string()) +
+             "); " + std::to_string(diff) + " of " + std::to_string(ref_pixels) +
+             " reference pixels differ";
+  r.numbers["differ"] = double(diff), r.numbers["zs_min"] = zmin, r.numbers["zs_max"] = zmax,
+  r.numbers["zs_beyond"] = beyond;
+  r.numbers["w_not_positive"] = double(ac.w_not_positive),
+  r.numbers["not_finite"] = double(ac.not_finite);
   return r;
 }
 
@@ -622,13 +652,17 @@ HardCaseResult huge_coordinates(Arithmetic a) {
     std::vector<dvec3> rim;
     for (int k = 0; k < 16; ++k) {
       const double t = 2 * std::numbers::pi * k / 16;
-      rim.push_back(fan == 0 ? c + dvec3(R * std::cos(t), R * std::sin(t), 0) : c + dvec3(R * std::cos(t), 0, R * std::sin(t)));
-      if (fan == 0) reach = std::max({reach, std::abs(rim.back().x) / rim.back().z, std::abs(rim.back().y) / rim.back().z});
+      rim.push_back(fan == 0 ? c + dvec3(R * std::cos(t), R * std::sin(t), 0)
+                             : c + dvec3(R * std::cos(t), 0, R * std::sin(t)));
+      if (fan == 0)
+        reach = std::max(
+            {reach, std::abs(rim.back().x) / rim.back().z, std::abs(rim.back().y) / rim.back().z});
     }
     for (int k = 0; k < 16; ++k) add_polygon(s, {c, rim[k], rim[(k + 1) % 16]});
     const Stages st = run_stages(s);
     const AfterClip ac = after_clip(st, W, H);
-    all.vertices += ac.vertices, all.not_finite += ac.not_finite, all.w_not_positive += ac.w_not_positive;
+    all.vertices += ac.vertices, all.not_finite += ac.not_finite,
+        all.w_not_positive += ac.w_not_positive;
     all.off_screen += ac.off_screen, all.min_w = std::min(all.min_w, ac.min_w);
     Coverage cov(W, H);
     cov.add(st.raster);
@@ -636,13 +670,16 @@ HardCaseResult huge_coordinates(Arithmetic a) {
   }
   r.holds = all.ok() && total.ok();
   r.detail = "2 fans of radius 70000 (the facing one reaching " + num(reach, 4) +
-             " w outside, the ground one from w = 0 to behind the eye): " + all.text() + "; " + total.text();
+             " w outside, the ground one from w = 0 to behind the eye): " + all.text() + "; " +
+             total.text();
   put(r, total);
-  r.numbers["not_finite"] = double(all.not_finite), r.numbers["w_not_positive"] = double(all.w_not_positive);
+  r.numbers["not_finite"] = double(all.not_finite),
+  r.numbers["w_not_positive"] = double(all.w_not_positive);
   return r;
 }
 
-// ---- Case 6: slivers and needles, zero area -------------------------------------------------------
+// ---- Case 6: slivers and needles, zero area
+// -------------------------------------------------------
 
 HardCaseResult slivers_needles(Arithmetic a) {
   HardCaseResult r;
@@ -654,10 +691,13 @@ HardCaseResult slivers_needles(Arithmetic a) {
   const std::vector<Sliver> slivers = {
       {{P(0, 0), P(1000, 1), P(1000, 1.01)}, {0.1, 0.9, 0.2}},
       {{P(1.3, 2.2), P(1020.6, 2.8), P(1020.6, 2.8004)}, {0.0, 0.95, 0.5}},
-      {{P(500.499, 0.2), P(500.502, 0.3), P(500.5, 7.9)}, {0.0, 0.95, 0.5}},  // nearly vertical, on a column of centres
+      // nearly vertical, on a column of centres
+      {{P(500.499, 0.2), P(500.502, 0.3), P(500.5, 7.9)}, {0.0, 0.95, 0.5}},
       {{P(10.5, 3.5), P(1009.5, 7.5), P(1009.49, 7.501)}, {0.3, 0.7, 0.1}},
-      {{P(0.5, 5.5), P(1000.5, 5.5 + 1.0 / 64), P(1000.5, 5.5 - 1.0 / 128)}, {0.95, 0.0, 0.5}},  // apex on a centre
-      {{P(2.3, 0.1), P(1001.7, 63.8), P(1001.9, 63.8)}, {0.0, 0.9, 0.3}},  // 64 rows, 0.2 px at its widest
+      // apex on a centre
+      {{P(0.5, 5.5), P(1000.5, 5.5 + 1.0 / 64), P(1000.5, 5.5 - 1.0 / 128)}, {0.95, 0.0, 0.5}},
+      // 64 rows, 0.2 px at its widest
+      {{P(2.3, 0.1), P(1001.7, 63.8), P(1001.9, 63.8)}, {0.0, 0.9, 0.3}},
   };
   long spans = 0, fragments = 0, bad_span = 0, bad_weight = 0, bad_depth = 0, dropped = 0, diff = 0;
   double tmin = INFINITY, tmax = -INFINITY;
@@ -667,17 +707,20 @@ HardCaseResult slivers_needles(Arithmetic a) {
     const ScreenOut screen = screen_of({sl.v}, {sl.z});
     const RasterOut ras = raster_stage(sc, screen, nullptr);
     const DepthOut dep = depth_stage(sc, plan, screen, ras, nullptr);
-    const double lo = *std::min_element(sl.z.begin(), sl.z.end()), hi = *std::max_element(sl.z.begin(), sl.z.end());
+    const double lo = *std::min_element(sl.z.begin(), sl.z.end()),
+                 hi = *std::max_element(sl.z.begin(), sl.z.end());
     for (const Span& s : ras.spans) {
       ++spans;
-      bad_span += !(std::isfinite(s.xa) && std::isfinite(s.xb) && s.za >= lo && s.za <= hi && s.zb >= lo && s.zb <= hi);
+      bad_span += !(std::isfinite(s.xa) && std::isfinite(s.xb) && s.za >= lo && s.za <= hi &&
+                    s.zb >= lo && s.zb <= hi);
       for (int i = s.first; i <= s.last; ++i, ++fragments) {
         // The span's depth parameter at the centre, and E18's depth there, before any clamp.
         const double t = (i + 0.5 - s.xa) / (s.xb - s.xa);
         const double z = s.za + (i + 0.5 - s.xa) * ((s.zb - s.za) / (s.xb - s.xa));
         tmin = std::min(tmin, t), tmax = std::max(tmax, t);
         bad_weight += !(t >= 0 && t <= 1);
-        bad_depth += !(z >= std::min(s.za, s.zb) && z <= std::max(s.za, s.zb) && z >= lo && z <= hi);
+        bad_depth +=
+            !(z >= std::min(s.za, s.zb) && z <= std::max(s.za, s.zb) && z >= lo && z <= hi);
         const size_t px = size_t(s.y) * W + i;
         dropped += dep.owner[px] < 0 || !std::isfinite(dep.z[px]);  // alone, every fragment is kept
       }
@@ -690,11 +733,14 @@ HardCaseResult slivers_needles(Arithmetic a) {
   // The property is about interpolation; coverage against the reference is reported beside it
   // (float and double can miss a centre that lies on an edge in decimal but not in binary).
   r.holds = bad_span == 0 && bad_weight == 0 && bad_depth == 0 && dropped == 0;
-  r.detail = std::to_string(slivers.size()) + " slivers, " + std::to_string(spans) + " spans, " + std::to_string(fragments) +
-             " fragments: " + std::to_string(bad_span) + " spans with x not finite or z outside the vertices' z, weights in [" +
-             num(tmin, 6) + ", " + num(tmax, 6) + "] (" + std::to_string(bad_weight) + " outside [0, 1]), " +
-             std::to_string(bad_depth) + " depths outside the span's end depths or the vertices' z, " + std::to_string(dropped) +
-             " fragments dropped by the z-buffer, " + std::to_string(diff) + " pixels differ from the reference";
+  r.detail = std::to_string(slivers.size()) + " slivers, " + std::to_string(spans) + " spans, " +
+             std::to_string(fragments) + " fragments: " + std::to_string(bad_span) +
+             " spans with x not finite or z outside the vertices' z, weights in [" + num(tmin, 6) +
+             ", " + num(tmax, 6) + "] (" + std::to_string(bad_weight) + " outside [0, 1]), " +
+             std::to_string(bad_depth) +
+             " depths outside the span's end depths or the vertices' z, " +
+             std::to_string(dropped) + " fragments dropped by the z-buffer, " +
+             std::to_string(diff) + " pixels differ from the reference";
   r.numbers["bad_weight"] = double(bad_weight), r.numbers["bad_depth"] = double(bad_depth);
   r.numbers["differ"] = double(diff), r.numbers["fragments"] = double(fragments);
   return r;
@@ -705,15 +751,17 @@ HardCaseResult zero_area(Arithmetic a) {
   const int W = 64, H = 16;
   const double q = 1.0 / 1024;  // a quarter of the 1/256 snapping step
   const std::vector<Outline> polys = {
-      {P(2.5, 0.5), P(6.5, 4.5), P(10.5, 8.5)},                    // collinear, through pixel centres
-      {P(10.3, 1.2), P(20.3, 3.2), P(30.3, 5.2)},                  // collinear in decimal
-      {P(5.5, 5.5), P(5.5, 5.5), P(40.5, 12.5)},                   // a repeated corner
-      {P(7.5, 7.5), P(7.5, 7.5), P(7.5, 7.5)},                     // a point
+      // collinear, through pixel centres
+      {P(2.5, 0.5), P(6.5, 4.5), P(10.5, 8.5)},
+      {P(10.3, 1.2), P(20.3, 3.2), P(30.3, 5.2)},                   // collinear in decimal
+      {P(5.5, 5.5), P(5.5, 5.5), P(40.5, 12.5)},                    // a repeated corner
+      {P(7.5, 7.5), P(7.5, 7.5), P(7.5, 7.5)},                      // a point
       {P(1.5, 10.5), P(20.5, 10.5), P(40.5, 10.5), P(60.5, 10.5)},  // a horizontal line on centres
-      {P(50.5, 0.5), P(50.5, 15.5), P(50.5, 5.5)},                 // a vertical line on centres, doubling back
-      {P(3, 3), P(9, 9)},                                          // two corners
-      {P(4, 4)},                                                   // one corner
-      {},                                                          // none
+      // a vertical line on centres, doubling back
+      {P(50.5, 0.5), P(50.5, 15.5), P(50.5, 5.5)},
+      {P(3, 3), P(9, 9)},  // two corners
+      {P(4, 4)},           // one corner
+      {},                  // none
       // Zero area only after snapping: every y (or x) is within 1/512 px of 2.5 (or 30.5).
       {P(2, 2.5 - q), P(40, 2.5 - q), P(21, 2.5 + q)},
       {P(30.5 - q, 1.0), P(30.5 + q, 15.0), P(30.5 - q / 2, 8.0)},
@@ -735,15 +783,17 @@ HardCaseResult zero_area(Arithmetic a) {
     }
   }
   r.holds = diff == 0 && degenerate_pixels == 0;
-  r.detail = std::to_string(degenerate) + " polygons of zero area: " + std::to_string(degenerate_pixels) +
-             " pixels; 3 of zero area only after snapping: the reference of this arithmetic expects " +
-             std::to_string(expected) + " pixels, " + std::to_string(diff) + " differ";
+  r.detail =
+      std::to_string(degenerate) + " polygons of zero area: " + std::to_string(degenerate_pixels) +
+      " pixels; 3 of zero area only after snapping: the reference of this arithmetic expects " +
+      std::to_string(expected) + " pixels, " + std::to_string(diff) + " differ";
   r.numbers["degenerate_pixels"] = double(degenerate_pixels), r.numbers["differ"] = double(diff);
   r.numbers["expected"] = double(expected);
   return r;
 }
 
-// ---- Case 7: a long edge with a slope binary cannot hold -------------------------------------------
+// ---- Case 7: a long edge with a slope binary cannot hold
+// -------------------------------------------
 
 // A parallelogram 2.75 px wide whose left and right edges fall 409.6 px over 4096 scanlines
 // (dx/dy = 0.1). Exact: every span end is compared with E16's fraction on the snapped
@@ -766,11 +816,15 @@ HardCaseResult long_edge_drift(Arithmetic a) {
       const double x = side ? s.xb : s.xa;
       long double truth;
       if (exact) {
-        const int64_t tx = int64_t(std::nearbyint(double(p0.x) * 256)), ty = int64_t(std::nearbyint(double(p0.y) * 256));
-        const int64_t bx = int64_t(std::nearbyint(double(p1.x) * 256)), by = int64_t(std::nearbyint(double(p1.y) * 256));
+        const int64_t tx = int64_t(std::nearbyint(double(p0.x) * 256)),
+                      ty = int64_t(std::nearbyint(double(p0.y) * 256));
+        const int64_t bx = int64_t(std::nearbyint(double(p1.x) * 256)),
+                      by = int64_t(std::nearbyint(double(p1.y) * 256));
         // E16 at y = j + 1/2 as the fraction n / d pixels; E17's first centre at or right of it.
-        const int64_t n = tx * (by - ty) + (256 * int64_t(s.y) + 128 - ty) * (bx - tx), d = 256 * (by - ty);
-        const int64_t first = -floor_div(-(2 * n - d), 2 * d);  // ceil((2n - d) / 2d): i + 1/2 >= n / d
+        const int64_t n = tx * (by - ty) + (256 * int64_t(s.y) + 128 - ty) * (bx - tx),
+                      d = 256 * (by - ty);
+        // ceil((2n - d) / 2d): i + 1/2 >= n / d
+        const int64_t first = -floor_div(-(2 * n - d), 2 * d);
         decisions_off += side ? (s.last != first - 1) : (s.first != first);
         truth = (long double)n / d;
         rel = std::max(rel, double(std::abs(x - truth) / (std::nextafter(x, INFINITY) - x)));
@@ -786,13 +840,15 @@ HardCaseResult long_edge_drift(Arithmetic a) {
   put(r, chk);
   if (exact) {
     r.holds = chk.ok() && decisions_off == 0 && rel <= 0.5 && ras.spans.size() == size_t(H);
-    r.detail = std::to_string(ras.spans.size()) + " scanlines: first and last pixel differ from E16's exact fraction on " +
-               std::to_string(decisions_off) + "; the reported x is " + num(drift, 2) + " px (" + num(rel, 2) +
-               " ulp) from it at most; " + chk.text();
+    r.detail = std::to_string(ras.spans.size()) +
+               " scanlines: first and last pixel differ from E16's exact fraction on " +
+               std::to_string(decisions_off) + "; the reported x is " + num(drift, 2) + " px (" +
+               num(rel, 2) + " ulp) from it at most; " + chk.text();
   } else {
     r.holds = chk.ok() && ras.spans.size() == size_t(H);
-    r.detail = "max drift " + num(drift, 3) + " px over " + std::to_string(ras.spans.size()) + " scanlines (at row " +
-               std::to_string(drift_row) + "); against the exact coverage of its vertices: " + chk.text();
+    r.detail = "max drift " + num(drift, 3) + " px over " + std::to_string(ras.spans.size()) +
+               " scanlines (at row " + std::to_string(drift_row) +
+               "); against the exact coverage of its vertices: " + chk.text();
   }
   return r;
 }
@@ -806,11 +862,14 @@ HardCaseResult t_junction(Arithmetic a) {
   HardCaseResult r;
   const int W = 64, H = 64;
   const PixelPoint A = P(3.3, 5.1), B = P(60.7, 57.4), C = P(55.2, 4.4), D = P(6.1, 59.3);
-  const double nx = -double(B.y - A.y), ny = double(B.x - A.x), len = std::hypot(nx, ny), off = 0.45;
-  const PixelPoint M = P(double(A.x + B.x) / 2 + off * nx / len, double(A.y + B.y) / 2 + off * ny / len);
+  const double nx = -double(B.y - A.y), ny = double(B.x - A.x), len = std::hypot(nx, ny),
+               off = 0.45;
+  const PixelPoint M =
+      P(double(A.x + B.x) / 2 + off * nx / len, double(A.y + B.y) / 2 + off * ny / len);
   const Outline outline = {A, C, B, D};
   Coverage unsplit(W, H);
-  const CoverageCheck u = tiling_check(W, H, a, {{A, C, B}, {A, M, D}, {M, B, D}}, {outline}, &unsplit);
+  const CoverageCheck u =
+      tiling_check(W, H, a, {{A, C, B}, {A, M, D}, {M, B, D}}, {outline}, &unsplit);
   const CoverageCheck s = tiling_check(W, H, a, {{A, C, B, M}, {A, M, D}, {M, B, D}}, {outline});
   // The cracks should be exactly the centres in the sliver A M B.
   const CentreTest gap(Outline{A, M, B}, a);
@@ -818,15 +877,17 @@ HardCaseResult t_junction(Arithmetic a) {
   for (int j = 0; j < H; ++j)
     for (int i = 0; i < W; ++i) gap_centres += gap.inside(i, j);
   r.holds = s.ok();
-  r.detail = "unsplit: " + std::to_string(u.missing) + " cracks (the sliver A M B holds " + std::to_string(gap_centres) +
-             " centres), " + std::to_string(u.doubled) + " doubled; split at M: " + s.text();
+  r.detail = "unsplit: " + std::to_string(u.missing) + " cracks (the sliver A M B holds " +
+             std::to_string(gap_centres) + " centres), " + std::to_string(u.doubled) +
+             " doubled; split at M: " + s.text();
   r.numbers["cracks_unsplit"] = double(u.missing), r.numbers["gap_centres"] = double(gap_centres);
   r.numbers["doubled_unsplit"] = double(u.doubled);
   put(r, s);
   return r;
 }
 
-// ---- Case 10: NaN or infinity in the input ----------------------------------------------------------
+// ---- Case 10: NaN or infinity in the input
+// ----------------------------------------------------------
 
 // Each bad input must raise an InputError whose message names the place: the JSON path of the
 // vertex, or the OBJ file and line. Nothing may be drawn from it.
@@ -841,18 +902,24 @@ HardCaseResult non_finite_input(Arithmetic a) {
   std::random_device rd;
   const fs::path dir = fs::temp_directory_path() / ("pipetrace-hard-cases-" + std::to_string(rd()));
   fs::create_directories(dir);
-  auto write = [&](const std::string& name, const std::string& text) { std::ofstream(dir / name) << text; };
+  auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream(dir / name) << text;
+  };
   write("nan.obj", "# a triangle\nv 0 0 5\nv 0 nan 5\nv 1 0 5\nf 1 2 3\n");
   write("inf.obj", "v inf 0 5\nv 0 1 5\nv 1 0 5\nf 1 2 3\n");
   struct Bad {
     std::string what, text, must_name;
   };
   const std::vector<Bad> bad = {
-      {"1e999 in a vertex", scene("{\"vertices\": [[0, 0, 5], [0, 1e999, 5], [1, 0, 5]], " + tri + "}"), "objects[0].vertices[1]"},
+      {"1e999 in a vertex",
+       scene("{\"vertices\": [[0, 0, 5], [0, 1e999, 5], [1, 0, 5]], " + tri + "}"),
+       "objects[0].vertices[1]"},
       {"-1e999 in a child's vertex",
-       scene("{\"children\": [{\"vertices\": [[0, 0, 5], [0, 1, 5], [-1e999, 0, 5]], " + tri + "}]}"),
+       scene("{\"children\": [{\"vertices\": [[0, 0, 5], [0, 1, 5], [-1e999, 0, 5]], " + tri +
+             "}]}"),
        "objects[0].children[0].vertices[2]"},
-      {"NaN in a vertex (not JSON)", scene("{\"vertices\": [[0, 0, 5],\n [0, NaN, 5], [1, 0, 5]], " + tri + "}"), "line 3"},
+      {"NaN in a vertex (not JSON)",
+       scene("{\"vertices\": [[0, 0, 5],\n [0, NaN, 5], [1, 0, 5]], " + tri + "}"), "line 3"},
       {"an OBJ vertex with nan", scene("{\"mesh\": \"nan.obj\"}"), "line 3"},
       {"an OBJ vertex with inf", scene("{\"mesh\": \"inf.obj\"}"), "line 1"},
   };
@@ -864,8 +931,10 @@ HardCaseResult non_finite_input(Arithmetic a) {
       failures += "; " + b.what + ": accepted";
     } catch (const InputError& e) {
       const std::string msg = e.what();
-      if (msg.find(b.must_name) != std::string::npos) ++refused;
-      else failures += "; " + b.what + ": the message does not name \"" + b.must_name + "\": " + msg;
+      if (msg.find(b.must_name) != std::string::npos)
+        ++refused;
+      else
+        failures += "; " + b.what + ": the message does not name \"" + b.must_name + "\": " + msg;
     } catch (const std::exception& e) {
       failures += "; " + b.what + ": not an InputError: " + e.what();
     }
@@ -873,7 +942,8 @@ HardCaseResult non_finite_input(Arithmetic a) {
   std::error_code ec;
   fs::remove_all(dir, ec);
   r.holds = refused == int(bad.size());
-  r.detail = std::to_string(refused) + " of " + std::to_string(bad.size()) + " refused with a message naming the place" + failures;
+  r.detail = std::to_string(refused) + " of " + std::to_string(bad.size()) +
+             " refused with a message naming the place" + failures;
   r.numbers["refused"] = refused, r.numbers["cases"] = double(bad.size());
   return r;
 }
@@ -887,23 +957,46 @@ struct Case {
 };
 
 const Case kCases[] = {
-    {"watertight-fan", "fans with sub-pixel edges cover every centre of their union exactly once", watertight_fan},
-    {"watertight-strip", "strips with sub-pixel edges (and a ring) cover every centre of their union exactly once", watertight_strip},
-    {"watertight-split-quads", "rotated quads split on either diagonal cover the same centres, each once", watertight_split_quads},
-    {"watertight-rotated-grid", "grids of quads rotated 0..90 degrees cover every centre of their union exactly once", watertight_rotated_grid},
-    {"vertex-order", "every rotation and winding of each polygon's corners covers the same pixels", vertex_order},
-    {"integer-shift", "shifting the scene by 4096 px shifts its coverage by exactly 4096 px", integer_shift},
-    {"near-centre-vertices", "vertices within 2^-14 px of pixel centres: shared edges drawn exactly once", near_centre_vertices},
-    {"near-plane", "behind the eye and across the near plane: w > 0 after clipping, D <= ze <= F, coverage as the reference", near_plane},
-    {"huge-coordinates", "70000-radius fans 35000 w outside: finite after clipping, every centre covered exactly once", huge_coordinates},
-    {"slivers-needles", "slivers and needles: weights in [0, 1], depths within the vertices', no Inf, no lost fragment", slivers_needles},
-    {"zero-area", "zero-area polygons (also after snapping) draw nothing and crash nothing", zero_area},
-    {"long-edge-drift", "an edge of slope 0.1 over 4096 scanlines covers exactly what E16 gives", long_edge_drift},
-    {"t-junction", "cracks at a T-junction are counted, and splitting the long edge removes them", t_junction},
-    {"non-finite-input", "NaN or Inf in a scene or mesh: an InputError naming the vertex, never a picture", non_finite_input},
+    {"watertight-fan", "fans with sub-pixel edges cover every centre of their union exactly once",
+     watertight_fan},
+    {"watertight-strip",
+     "strips with sub-pixel edges (and a ring) cover every centre of their union exactly once",
+     watertight_strip},
+    {"watertight-split-quads",
+     "rotated quads split on either diagonal cover the same centres, each once",
+     watertight_split_quads},
+    {"watertight-rotated-grid",
+     "grids of quads rotated 0..90 degrees cover every centre of their union exactly once",
+     watertight_rotated_grid},
+    {"vertex-order", "every rotation and winding of each polygon's corners covers the same pixels",
+     vertex_order},
+    {"integer-shift", "shifting the scene by 4096 px shifts its coverage by exactly 4096 px",
+     integer_shift},
+    {"near-centre-vertices",
+     "vertices within 2^-14 px of pixel centres: shared edges drawn exactly once",
+     near_centre_vertices},
+    {"near-plane",
+     "behind the eye and across the near plane: w > 0 after clipping, D <= ze <= F, coverage as the reference",
+     near_plane},
+    {"huge-coordinates",
+     "70000-radius fans 35000 w outside: finite after clipping, every centre covered exactly once",
+     huge_coordinates},
+    {"slivers-needles",
+     "slivers and needles: weights in [0, 1], depths within the vertices', no Inf, no lost fragment",
+     slivers_needles},
+    {"zero-area", "zero-area polygons (also after snapping) draw nothing and crash nothing",
+     zero_area},
+    {"long-edge-drift", "an edge of slope 0.1 over 4096 scanlines covers exactly what E16 gives",
+     long_edge_drift},
+    {"t-junction", "cracks at a T-junction are counted, and splitting the long edge removes them",
+     t_junction},
+    {"non-finite-input",
+     "NaN or Inf in a scene or mesh: an InputError naming the vertex, never a picture",
+     non_finite_input},
 };
 
-// ---- Case 8: depth precision ------------------------------------------------------------------------
+// ---- Case 8: depth precision
+// ------------------------------------------------------------------------
 
 // Two parallel planes, tilted a little (ze = ze0 + kx xe + ky ye, about +-1.4 % of ze0 across the
 // view, so the pixels sample every phase of the depth levels) and s apart along the view axis.
@@ -914,7 +1007,8 @@ bool planes_in_order(double D, double F, double ze, double s, DepthFormat f) {
   auto plane = [&](double z0) {
     const double X = 2 * a * ze / D, Y = 2 * ze / D;  // twice the view at ze
     std::vector<dvec3> q;
-    for (auto [x, y] : {std::pair{-X, -Y}, {X, -Y}, {X, Y}, {-X, Y}}) q.push_back({x, y, z0 + kx * x + ky * y});
+    for (auto [x, y] : {std::pair{-X, -Y}, {X, -Y}, {X, Y}, {-X, Y}})
+      q.push_back({x, y, z0 + kx * x + ky * y});
     return q;
   };
   for (int near_first = 0; near_first < 2; ++near_first) {
@@ -930,7 +1024,7 @@ bool planes_in_order(double D, double F, double ze, double s, DepthFormat f) {
 }
 
 double predicted_separation(double D, double F, double ze, DepthFormat f) {
-  const double zs = F * (1 - D / ze) / (F - D);    // E14
+  const double zs = F * (1 - D / ze) / (F - D);      // E14
   const double slope = F * D / ((F - D) * ze * ze);  // dzs/dze
   double step;
   if (f == DepthFormat::Float32) {

@@ -17,8 +17,10 @@ struct HardCaseResult {
   std::string id;        // short name, e.g. "watertight-fan"
   std::string property;  // what must hold, in words
   bool holds = false;
-  std::string detail;    // numbers behind the verdict: counts of missing or doubled pixels, drift, ...
-  std::map<std::string, double> numbers;  // the same numbers by name ("missing", "doubled", ...), for tests
+  // numbers behind the verdict: counts of missing or doubled pixels, drift, ...
+  std::string detail;
+  // the same numbers by name ("missing", "doubled", ...), for tests
+  std::map<std::string, double> numbers;
 };
 
 std::vector<std::string> hard_case_ids();
@@ -52,7 +54,8 @@ using Outline = std::vector<PixelPoint>;
 class CentreTest {
  public:
   CentreTest(const std::vector<Outline>& outlines, Arithmetic arithmetic);
-  CentreTest(const Outline& outline, Arithmetic arithmetic) : CentreTest(std::vector<Outline>{outline}, arithmetic) {}
+  CentreTest(const Outline& outline, Arithmetic arithmetic)
+      : CentreTest(std::vector<Outline>{outline}, arithmetic) {}
   bool inside(int i, int j) const;
   std::function<bool(int, int)> fn() const {
     return [this](int i, int j) { return inside(i, j); };
@@ -65,7 +68,7 @@ class CentreTest {
   bool exact_;
   std::vector<Edge> edges_;
   int i0_ = 0, i1_ = -1, j0_ = 0, j1_ = -1;  // no centre outside these can be inside
-  std::vector<int64_t> snapped_;  // exact: x1, y1, x2, y2 per edge
+  std::vector<int64_t> snapped_;             // exact: x1, y1, x2, y2 per edge
 };
 
 // How many times spans cover each pixel.

@@ -1,7 +1,7 @@
 #include "scene/bench_sphere.h"
 
-#include "scene/transforms.h"
 #include "scene/sphere.h"
+#include "scene/transforms.h"
 
 namespace pt {
 
@@ -22,7 +22,8 @@ Scene bench_sphere_scene(int frequency, bool cull, int size) {
   o.material.ka = 1, o.material.kd = 0.8, o.material.ks = 0.4, o.material.n = 20;
   o.shading = Shading::Gouraud;
   o.cull = cull;
-  set_mesh(o, icosphere(1.0, frequency));  // with the sphere's exact normals, carried by the normal matrix (E7)
+  // with the sphere's exact normals, carried by the normal matrix (E7)
+  set_mesh(o, icosphere(1.0, frequency));
   s.objects.push_back(std::move(o));
   return s;
 }

@@ -11,8 +11,9 @@ namespace pt {
 using Patch = std::array<glm::dvec3, 16>;
 
 struct PatchPoint {
-  glm::dvec3 p;       // S(u, v)
-  glm::dvec3 du, dv;  // the partial derivatives dS/du, dS/dv; their cross product is normal to the surface
+  glm::dvec3 p;  // S(u, v)
+  // the partial derivatives dS/du, dS/dv; their cross product is normal to the surface
+  glm::dvec3 du, dv;
 };
 
 PatchPoint eval_patch(const Patch& P, double u, double v);

@@ -13,11 +13,14 @@ constexpr int kMaxDepth = 64;  // deeper documents are refused before anything r
 class PathTracker : public nlohmann::json_sax<ojson> {
  public:
   std::string path() const {
-    // Appended piece by piece: GCC 12 warns wrongly (-Wrestrict, its bug 105329) on "[" + ... + "]".
+    // Appended piece by piece: GCC 12 warns wrongly (-Wrestrict, its bug 105329) on "[" + ... +
+    // "]".
     std::string p;
     for (const Level& l : stack_) {
-      if (l.array) p += '[', p += std::to_string(l.index), p += ']';
-      else p += p.empty() ? "" : ".", p += l.key;
+      if (l.array)
+        p += '[', p += std::to_string(l.index), p += ']';
+      else
+        p += p.empty() ? "" : ".", p += l.key;
     }
     return p.empty() ? "(top level)" : p;
   }
@@ -37,7 +40,8 @@ class PathTracker : public nlohmann::json_sax<ojson> {
     return true;
   }
   // Called (not thrown) for the overflow: the path so far is where the number stands.
-  bool parse_error(std::size_t, const std::string& token, const nlohmann::detail::exception&) override {
+  bool parse_error(std::size_t, const std::string& token,
+                   const nlohmann::detail::exception&) override {
     token_ = token;
     value();  // the overflowing number takes its place in an array
     return false;
@@ -54,7 +58,8 @@ class PathTracker : public nlohmann::json_sax<ojson> {
   std::vector<Level> stack_;
   std::string token_;
   bool value() {  // a value arrives: in an array it is the next element
-    if (!stack_.empty() && stack_.back().array) stack_.back().index += stack_.back().started, stack_.back().started = true;
+    if (!stack_.empty() && stack_.back().array)
+      stack_.back().index += stack_.back().started, stack_.back().started = true;
     return true;
   }
   bool open(bool array) {
@@ -111,15 +116,19 @@ ojson read_json_document(const std::string& text, const std::string& file) {
   try {
     // The callback sees every value's depth before it is built: refuse deep documents early.
     j = ojson::parse(text, [&](int depth, ojson::parse_event_t, ojson&) {
-      if (depth > kMaxDepth) throw InputError(file + ": nested more than " + std::to_string(kMaxDepth) + " levels deep; a scene never needs that");
+      if (depth > kMaxDepth)
+        throw InputError(file + ": nested more than " + std::to_string(kMaxDepth) +
+                         " levels deep; a scene never needs that");
       return true;
     });
   } catch (const ojson::parse_error& e) {
     std::string what = e.what();
     auto at = what.find("parse error");
-    throw InputError(file + ": malformed JSON: " + (at == std::string::npos ? what : what.substr(at)));
+    throw InputError(file +
+                     ": malformed JSON: " + (at == std::string::npos ? what : what.substr(at)));
   } catch (const ojson::out_of_range&) {
-    throw InputError(file + ": " + overflowing_number(text) + "is too large for a double; write a smaller one");
+    throw InputError(file + ": " + overflowing_number(text) +
+                     "is too large for a double; write a smaller one");
   }
   return j;
 }

@@ -79,7 +79,8 @@ class Node {
   long long integer(long long lo, long long hi) const {
     if (!j_.is_number()) fail("expected a whole number, found " + type_name(j_));
     double v = j_.get<double>();
-    if (!std::isfinite(v) || v != std::floor(v)) fail("expected a whole number, found " + j_.dump());
+    if (!std::isfinite(v) || v != std::floor(v))
+      fail("expected a whole number, found " + j_.dump());
     if (v < double(lo) || v > double(hi))
       fail("the value " + j_.dump() + " is out of range: expected " + std::to_string(lo) + " to " +
            std::to_string(hi));
@@ -94,7 +95,8 @@ class Node {
     return j_.get<std::string>();
   }
   dvec3 vec3() const {
-    if (!j_.is_array() || j_.size() != 3) fail("expected an array of 3 numbers [x, y, z], found " + brief());
+    if (!j_.is_array() || j_.size() != 3)
+      fail("expected an array of 3 numbers [x, y, z], found " + brief());
     return {at(0).number(), at(1).number(), at(2).number()};
   }
   std::string brief() const {

@@ -23,14 +23,16 @@ int whole(const std::string& knob, const std::string& value) {
   } catch (...) {
     used = 0;
   }
-  if (value.empty() || used != value.size()) throw InputError("--" + knob + ": \"" + value + "\" is not a whole number");
+  if (value.empty() || used != value.size())
+    throw InputError("--" + knob + ": \"" + value + "\" is not a whole number");
   return v;
 }
 
 }  // namespace
 
 const std::vector<std::string>& knob_names() {
-  static const std::vector<std::string> names = {"shading", "interpolation", "arithmetic", "samples", "tessellation", "depth"};
+  static const std::vector<std::string> names = {"shading", "interpolation", "arithmetic",
+                                                 "samples", "tessellation",  "depth"};
   return names;
 }
 
@@ -64,21 +66,25 @@ std::string knob_value(const Scene& scene, const std::string& knob) {
 
 void set_knob(Scene& scene, const std::string& knob, const std::string& value) {
   if (knob == "shading") {
-    scene.shading = pick(knob, value, {Shading::None, Shading::Flat, Shading::Gouraud, Shading::Phong});
+    scene.shading =
+        pick(knob, value, {Shading::None, Shading::Flat, Shading::Gouraud, Shading::Phong});
     for (Object& o : scene.objects) o.shading = scene.shading;
     scene.override_knob("", "shading", value + " (every object)");
   } else if (knob == "interpolation") {
     scene.interpolation = pick(knob, value, {Interpolation::Affine, Interpolation::Perspective});
     scene.override_knob("", "interpolation", value);
   } else if (knob == "arithmetic") {
-    scene.arithmetic = pick(knob, value, {Arithmetic::Exact, Arithmetic::Float, Arithmetic::Double});
+    scene.arithmetic =
+        pick(knob, value, {Arithmetic::Exact, Arithmetic::Float, Arithmetic::Double});
     scene.override_knob("raster", "arithmetic", value);
   } else if (knob == "depth") {
-    scene.depth_format = pick(knob, value, {DepthFormat::Float32, DepthFormat::Unorm16, DepthFormat::Unorm24});
+    scene.depth_format =
+        pick(knob, value, {DepthFormat::Float32, DepthFormat::Unorm16, DepthFormat::Unorm24});
     scene.override_knob("depth", "format", value);
   } else if (knob == "samples") {
     const int n = whole(knob, value);
-    if (n != 1 && n != 4 && n != 16) throw InputError("--samples: expected 1, 4 or 16 samples per pixel; found " + value);
+    if (n != 1 && n != 4 && n != 16)
+      throw InputError("--samples: expected 1, 4 or 16 samples per pixel; found " + value);
     try {
       scene.set_samples(n);
     } catch (const InputError& e) {

@@ -2,10 +2,10 @@
 
 #include <array>
 #include <cmath>
-#include <map>
-#include <filesystem>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include <tiny_obj_loader.h>
@@ -15,10 +15,13 @@
 namespace pt {
 
 void load_obj(const std::string& file, const std::string& where, Object& obj) {
-  auto fail = [&](const std::string& what) { throw InputError(file + " (from " + where + "): " + what); };
+  auto fail = [&](const std::string& what) {
+    throw InputError(file + " (from " + where + "): " + what);
+  };
   std::error_code ec;
   if (std::filesystem::is_directory(file, ec)) fail("is a folder, not a mesh file");
-  if (!std::filesystem::is_regular_file(file, ec)) fail("no such mesh file; the path is relative to the scene file");
+  if (!std::filesystem::is_regular_file(file, ec))
+    fail("no such mesh file; the path is relative to the scene file");
   {
     std::ifstream probe(file);
     if (!probe) fail("cannot be read (permissions?)");
@@ -46,8 +49,10 @@ void load_obj(const std::string& file, const std::string& where, Object& obj) {
         size_t corners = 0;
         for (std::string w; words >> w;) ++corners;
         if (corners < 3)
-          fail("line " + std::to_string(n) + ": a face (\"f\") of " + std::to_string(corners) + " corner" + (corners == 1 ? "" : "s") +
-               "; a polygon needs at least 3 (an edge alone is an \"l\" line, which pipetrace does not draw)");
+          fail(
+              "line " + std::to_string(n) + ": a face (\"f\") of " + std::to_string(corners) +
+              " corner" + (corners == 1 ? "" : "s") +
+              "; a polygon needs at least 3 (an edge alone is an \"l\" line, which pipetrace does not draw)");
         continue;
       }
       if (keyword != "v" && keyword != "vn" && keyword != "vt") continue;
@@ -71,28 +76,40 @@ void load_obj(const std::string& file, const std::string& where, Object& obj) {
         if (index_of(ix) < 0) return false;
     return true;
   };
-  const bool has_vn = !attrib.normals.empty() && every_corner([](const tinyobj::index_t& ix) { return ix.normal_index; });
-  const bool has_vt = !attrib.texcoords.empty() && every_corner([](const tinyobj::index_t& ix) { return ix.texcoord_index; });
+  const bool has_vn = !attrib.normals.empty() &&
+                      every_corner([](const tinyobj::index_t& ix) { return ix.normal_index; });
+  const bool has_vt = !attrib.texcoords.empty() &&
+                      every_corner([](const tinyobj::index_t& ix) { return ix.texcoord_index; });
   std::map<std::array<int, 3>, uint32_t> vertex_of;
   auto vertex = [&](const tinyobj::index_t& ix, size_t face) -> uint32_t {
     auto bad = [&](const char* what, const char* many, int idx, size_t count) {
-      fail("face " + std::to_string(face) + " (counting faces from 0) names " + what + " " + std::to_string(idx + 1) +
-           ", but the file has " + (count == 0 ? "no " : "only " + std::to_string(count) + " ") + many);
+      fail("face " + std::to_string(face) + " (counting faces from 0) names " + what + " " +
+           std::to_string(idx + 1) + ", but the file has " +
+           (count == 0 ? "no " : "only " + std::to_string(count) + " ") + many);
     };
-    if (ix.vertex_index < 0 || size_t(ix.vertex_index) >= positions.size()) bad("vertex", "vertices", ix.vertex_index, positions.size());
+    if (ix.vertex_index < 0 || size_t(ix.vertex_index) >= positions.size())
+      bad("vertex", "vertices", ix.vertex_index, positions.size());
     // A corner naming a normal or texture coordinate the file does not have at all.
-    if (ix.normal_index >= 0 && attrib.normals.empty()) bad("normal", "normals (\"vn\" lines)", ix.normal_index, 0);
-    if (ix.texcoord_index >= 0 && attrib.texcoords.empty()) bad("texture coordinate", "texture coordinates (\"vt\" lines)", ix.texcoord_index, 0);
+    if (ix.normal_index >= 0 && attrib.normals.empty())
+      bad("normal", "normals (\"vn\" lines)", ix.normal_index, 0);
+    if (ix.texcoord_index >= 0 && attrib.texcoords.empty())
+      bad("texture coordinate", "texture coordinates (\"vt\" lines)", ix.texcoord_index, 0);
     if (!has_vn && !has_vt) return uint32_t(ix.vertex_index);
     const int vn = has_vn ? ix.normal_index : -1, vt = has_vt ? ix.texcoord_index : -1;
-    if (has_vn && size_t(vn) * 3 >= attrib.normals.size()) bad("normal", "normals (\"vn\" lines)", vn, attrib.normals.size() / 3);
-    if (has_vt && size_t(vt) * 2 >= attrib.texcoords.size()) bad("texture coordinate", "texture coordinates (\"vt\" lines)", vt, attrib.texcoords.size() / 2);
-    auto [it, fresh] = vertex_of.try_emplace({ix.vertex_index, vn, vt}, uint32_t(obj.vertices.size()));
+    if (has_vn && size_t(vn) * 3 >= attrib.normals.size())
+      bad("normal", "normals (\"vn\" lines)", vn, attrib.normals.size() / 3);
+    if (has_vt && size_t(vt) * 2 >= attrib.texcoords.size())
+      bad("texture coordinate", "texture coordinates (\"vt\" lines)", vt,
+          attrib.texcoords.size() / 2);
+    auto [it, fresh] =
+        vertex_of.try_emplace({ix.vertex_index, vn, vt}, uint32_t(obj.vertices.size()));
     if (fresh) {
       obj.vertices.push_back(positions[ix.vertex_index]);
       if (has_vn) {
-        const dvec3 n(attrib.normals[3 * vn], attrib.normals[3 * vn + 1], attrib.normals[3 * vn + 2]);
-        if (glm::length(n) < 1e-12) fail("normal " + std::to_string(vn + 1) + " is the zero vector");
+        const dvec3 n(attrib.normals[3 * vn], attrib.normals[3 * vn + 1],
+                      attrib.normals[3 * vn + 2]);
+        if (glm::length(n) < 1e-12)
+          fail("normal " + std::to_string(vn + 1) + " is the zero vector");
         obj.normals.push_back(n);
       }
       if (has_vt) obj.uv.push_back({attrib.texcoords[2 * vt], attrib.texcoords[2 * vt + 1]});
@@ -117,7 +134,8 @@ void load_obj(const std::string& file, const std::string& where, Object& obj) {
         corners.push_back(obj.vertices[idx]);
       }
       if (n < 3) fail("face " + std::to_string(face) + " has fewer than 3 corners");
-      if (std::string p = polygon_problem(corners); !p.empty()) fail("face " + std::to_string(face) + ": " + p);
+      if (std::string p = polygon_problem(corners); !p.empty())
+        fail("face " + std::to_string(face) + ": " + p);
       obj.face_offsets.push_back(uint32_t(obj.corners.size()));
       ++face;
     }

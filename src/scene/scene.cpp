@@ -12,7 +12,9 @@ const char* to_string(Shading s) {
   return "?";
 }
 
-const char* to_string(Interpolation i) { return i == Interpolation::Affine ? "affine" : "perspective"; }
+const char* to_string(Interpolation i) {
+  return i == Interpolation::Affine ? "affine" : "perspective";
+}
 
 const char* to_string(Sampling s) { return s == Sampling::Nearest ? "nearest" : "bilinear"; }
 
@@ -51,7 +53,8 @@ bool Scene::lit() const {
   return false;
 }
 
-void Scene::override_knob(const std::string& section, const std::string& key, const std::string& value) {
+void Scene::override_knob(const std::string& section, const std::string& key,
+                          const std::string& value) {
   if (section.empty()) {  // a top-level key such as "shading"
     defaults_applied.erase(key);
     overrides[key] = value;
@@ -65,9 +68,11 @@ void Scene::set_samples(int n) {
   const int side = n == 16 ? 4 : n == 4 ? 2 : 1;
   const long long w = (long long)image_width() * side, h = (long long)image_height() * side;
   if (w > kMaxImageSide || h > kMaxImageSide || w * h > kMaxImagePixels)
-    throw InputError(std::to_string(n) + " samples per pixel make a " + std::to_string(w) + " x " + std::to_string(h) +
-                     " sample grid, past the limit of " + std::to_string(kMaxImageSide) + " per side and " +
-                     std::to_string(kMaxImagePixels) + " in all; use fewer samples or a smaller image");
+    throw InputError(std::to_string(n) + " samples per pixel make a " + std::to_string(w) + " x " +
+                     std::to_string(h) + " sample grid, past the limit of " +
+                     std::to_string(kMaxImageSide) + " per side and " +
+                     std::to_string(kMaxImagePixels) +
+                     " in all; use fewer samples or a smaller image");
   width = int(w), height = int(h), samples = n;
 }
 

@@ -105,17 +105,20 @@ struct AnimationState {
   int frame = 0;
   double t = 0;
   dmat4 matrix{1.0};  // M_anim(t) = T(t) R(t) S(t), applied after the transform list
-  ojson tracks = ojson::object();  // per track: the two keys, the fraction u between them, the value
+  // per track: the two keys, the fraction u between them, the value
+  ojson tracks = ojson::object();
 };
 
 // A curved surface an object was tessellated from (its polygons are that tessellation). Kept so
 // the accuracy reference can ray-cast the surface itself, and so a knob can re-tessellate it.
 struct Surface {
   enum Kind { Sphere, Bezier } kind = Sphere;
-  std::string name;                  // "sphere", "teapot" or "bezier", as written
-  double radius = 1;                 // sphere: centred at the model-space origin
-  std::vector<std::array<dvec3, 16>> patches;  // bezier (and the teapot): model space, see scene/bezier.h
-  int tessellation = 1;              // sphere: icosphere frequency (20 f^2 triangles); patch: f x f quads, 2 triangles each
+  std::string name;   // "sphere", "teapot" or "bezier", as written
+  double radius = 1;  // sphere: centred at the model-space origin
+  // bezier (and the teapot): model space, see scene/bezier.h
+  std::vector<std::array<dvec3, 16>> patches;
+  // sphere: icosphere frequency (20 f^2 triangles); patch: f x f quads, 2 triangles each
+  int tessellation = 1;
   bool exact_normals = false;        // vertex normals from the surface itself, not E23's averages
   std::vector<uint32_t> face_patch;  // bezier: per face of the object, the patch it tessellates
 };
@@ -134,13 +137,14 @@ struct Object {
   Material material;
   Shading shading = Shading::Flat;  // the scene's, unless the object (or a parent) says otherwise
   bool cull = true;
-  bool front_ccw = false;  // E9: clockwise front faces unless the scene says otherwise
-  std::vector<dvec3> vertices;          // model space
-  std::vector<uint32_t> corners;        // polygon corners, indices into vertices
-  std::vector<uint32_t> face_offsets;   // polygon f is corners[face_offsets[f] .. face_offsets[f+1])
-  std::vector<dvec3> normals;           // model-space vertex normals, if given (else E23)
-  std::vector<dvec2> uv;                // texture coordinates per vertex, if given
-  std::optional<Surface> surface;       // set when the polygons tessellate a curved surface
+  bool front_ccw = false;         // E9: clockwise front faces unless the scene says otherwise
+  std::vector<dvec3> vertices;    // model space
+  std::vector<uint32_t> corners;  // polygon corners, indices into vertices
+  // polygon f is corners[face_offsets[f] .. face_offsets[f+1])
+  std::vector<uint32_t> face_offsets;
+  std::vector<dvec3> normals;      // model-space vertex normals, if given (else E23)
+  std::vector<dvec2> uv;           // texture coordinates per vertex, if given
+  std::optional<Surface> surface;  // set when the polygons tessellate a curved surface
   size_t face_count() const { return face_offsets.empty() ? 0 : face_offsets.size() - 1; }
 };
 
@@ -184,8 +188,8 @@ struct Scene {
   ojson defaults_applied = ojson::object();  // JSON path -> value, for every default used
   ojson overrides = ojson::object();         // JSON path -> value, for every command-line override
   ojson source;                              // the scene as written, for the trace
-  bool lit() const;                      // any object shaded with E24, and a light to do it
-  bool lit(const Object& o) const;       // this object
+  bool lit() const;                          // any object shaded with E24, and a light to do it
+  bool lit(const Object& o) const;           // this object
   // The one decision of how an object is shaded: as it asks, or None (its colour as it is) when
   // E24 has no light to work with. Every stage and picture that shades asks this.
   Shading shading_of(const Object& o) const { return lit(o) ? o.shading : Shading::None; }
@@ -195,8 +199,8 @@ struct Scene {
   void override_knob(const std::string& section, const std::string& key, const std::string& value);
 };
 
-constexpr int kMaxImageSide = 16384;          // refused above this, per side
-constexpr long long kMaxImagePixels = 1LL << 26;  // and above 64 Mpixel in all
+constexpr int kMaxImageSide = 16384;                // refused above this, per side
+constexpr long long kMaxImagePixels = 1LL << 26;    // and above 64 Mpixel in all
 constexpr long long kMaxTexturePixels = 1LL << 24;  // a texture of more than 16 Mpixel is refused
 
 }  // namespace pt

@@ -18,10 +18,10 @@ std::array<dvec3, 12> ico_vertices() {
   return {dvec3{-1, g, 0}, {1, g, 0},  {-1, -g, 0}, {1, -g, 0}, {0, -1, g},  {0, 1, g},
           {0, -1, -g},     {0, 1, -g}, {g, 0, -1},  {g, 0, 1},  {-g, 0, -1}, {-g, 0, 1}};
 }
-constexpr std::array<std::array<int, 3>, 20> kIcoFaces = {{{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
-                                                          {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-                                                          {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
-                                                          {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}}};
+constexpr std::array<std::array<int, 3>, 20> kIcoFaces = {
+    {{0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+     {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
+     {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}}};
 
 // A lattice point of a face, named by its weights on the icosahedron's vertices, sorted by
 // vertex: the same point reached from two faces gets the same key, so edges share vertices.
@@ -46,7 +46,8 @@ TriMesh icosphere(double radius, int frequency) {
       Key key = key_of({{{face[0], k}, {face[1], i}, {face[2], j}}});
       auto [it, fresh] = index.try_emplace(key, uint32_t(m.vertices.size()));
       if (fresh) {
-        dvec3 p = (double(k) * ico[face[0]] + double(i) * ico[face[1]] + double(j) * ico[face[2]]) / double(f);
+        dvec3 p = (double(k) * ico[face[0]] + double(i) * ico[face[1]] + double(j) * ico[face[2]]) /
+                  double(f);
         dvec3 n = glm::normalize(p);
         m.vertices.push_back(radius * n);
         m.normals.push_back(n);

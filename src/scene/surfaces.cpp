@@ -14,7 +14,9 @@ namespace {
 using Curve = std::array<dvec3, 4>;
 
 struct Less {
-  bool operator()(const dvec3& a, const dvec3& b) const { return std::tie(a.x, a.y, a.z) < std::tie(b.x, b.y, b.z); }
+  bool operator()(const dvec3& a, const dvec3& b) const {
+    return std::tie(a.x, a.y, a.z) < std::tie(b.x, b.y, b.z);
+  }
 };
 
 // The point k/n along a patch's boundary curve. Two patches that share the curve (the same
@@ -23,7 +25,8 @@ struct Less {
 dvec3 boundary_point(Curve c, int k, int n) {
   if (c[0] == c[1] && c[1] == c[2] && c[2] == c[3]) return c[0];  // a collapsed edge is one point
   const Curve r = {c[3], c[2], c[1], c[0]};
-  if (std::lexicographical_compare(r.begin(), r.end(), c.begin(), c.end(), Less())) c = r, k = n - k;
+  if (std::lexicographical_compare(r.begin(), r.end(), c.begin(), c.end(), Less()))
+    c = r, k = n - k;
   const double t = double(k) / n, s = double(n - k) / n;
   return (s * s * s) * c[0] + (3 * t * s * s) * c[1] + (3 * t * t * s) * c[2] + (t * t * t) * c[3];
 }
@@ -100,7 +103,8 @@ Mesh tessellate_patches(const Surface& s) {
   Mesh m;
   const size_t points = size_t(n + 1) * (n + 1);
   m.positions.reserve(points * s.patches.size()), m.normal_sum.reserve(points * s.patches.size());
-  m.corners.reserve(6 * size_t(n) * n * s.patches.size()), m.face_patch.reserve(2 * size_t(n) * n * s.patches.size());
+  m.corners.reserve(6 * size_t(n) * n * s.patches.size()),
+      m.face_patch.reserve(2 * size_t(n) * n * s.patches.size());
   std::vector<uint32_t> grid(points);
   for (size_t p = 0; p < s.patches.size(); ++p) {
     const Patch& P = s.patches[p];
@@ -108,7 +112,8 @@ Mesh tessellate_patches(const Surface& s) {
     for (int i = 0; i <= n; ++i)
       for (int j = 0; j <= n; ++j) {
         const uint32_t id = m.vertex(grid_point(P, i, j, n), on_boundary(i, j, n));
-        if (s.exact_normals) m.normal_sum[id] += patch_normal(P, double(i) / n, double(j) / n, scale);
+        if (s.exact_normals)
+          m.normal_sum[id] += patch_normal(P, double(i) / n, double(j) / n, scale);
         grid[size_t(i) * (n + 1) + j] = id;
       }
     auto at = [&](int i, int j) { return grid[size_t(i) * (n + 1) + j]; };
@@ -133,22 +138,30 @@ Mesh tessellate_sphere(const Surface& s) {
 }  // namespace
 
 long long surface_triangles(const Surface& s, long long level) {
-  return s.kind == Surface::Sphere ? 20 * level * level : 2 * level * level * (long long)s.patches.size();
+  return s.kind == Surface::Sphere ? 20 * level * level
+                                   : 2 * level * level * (long long)s.patches.size();
 }
 
 std::string tessellation_problem(const Surface& s, long long level) {
   const long long most = s.kind == Surface::Sphere ? kMaxSphereTessellation : kMaxPatchTessellation;
   if (level < 1 || level > most)
-    return "the tessellation " + std::to_string(level) + " is out of range: expected a whole number from 1 to " + std::to_string(most) +
-           (s.kind == Surface::Sphere ? " (the icosphere's frequency: 20 f^2 triangles)" : " (quads along each side of a patch: 2 f^2 triangles each)");
+    return "the tessellation " + std::to_string(level) +
+           " is out of range: expected a whole number from 1 to " + std::to_string(most) +
+           (s.kind == Surface::Sphere
+                ? " (the icosphere's frequency: 20 f^2 triangles)"
+                : " (quads along each side of a patch: 2 f^2 triangles each)");
   const long long triangles = surface_triangles(s, level);
   if (triangles <= kMaxSurfaceTriangles) return "";
   long long fit = 0;
   while (fit < most && surface_triangles(s, fit + 1) <= kMaxSurfaceTriangles) ++fit;
-  const std::string what = s.kind == Surface::Sphere ? "the sphere" : "its " + std::to_string(s.patches.size()) + " patches";
-  return "at tessellation " + std::to_string(level) + " " + what + " would make " + std::to_string(triangles) +
-         " triangles, more than the limit of " + std::to_string(kMaxSurfaceTriangles) + " for one object; " +
-         (fit ? "use a tessellation of at most " + std::to_string(fit) : "split the patches over several objects");
+  const std::string what = s.kind == Surface::Sphere
+                               ? "the sphere"
+                               : "its " + std::to_string(s.patches.size()) + " patches";
+  return "at tessellation " + std::to_string(level) + " " + what + " would make " +
+         std::to_string(triangles) + " triangles, more than the limit of " +
+         std::to_string(kMaxSurfaceTriangles) + " for one object; " +
+         (fit ? "use a tessellation of at most " + std::to_string(fit)
+              : "split the patches over several objects");
 }
 
 void tessellate(Object& obj) {
@@ -161,7 +174,9 @@ void tessellate(Object& obj) {
     if (renumber[c] == UINT32_MAX) {
       renumber[c] = uint32_t(obj.vertices.size());
       obj.vertices.push_back(m.positions[c]);
-      if (s.exact_normals) obj.normals.push_back(glm::length(m.normal_sum[c]) > 0 ? glm::normalize(m.normal_sum[c]) : dvec3(0.0));
+      if (s.exact_normals)
+        obj.normals.push_back(glm::length(m.normal_sum[c]) > 0 ? glm::normalize(m.normal_sum[c])
+                                                               : dvec3(0.0));
     }
     c = renumber[c];
   }
@@ -181,10 +196,13 @@ void set_tessellation(Scene& scene, int level) {
     if (obj.surface) {
       any = true;
       if (std::string problem = tessellation_problem(*obj.surface, level); !problem.empty())
-        throw InputError("--tessellation " + std::to_string(level) + ": " + scene.file + ": " + obj.path + ".surface: " + problem);
+        throw InputError("--tessellation " + std::to_string(level) + ": " + scene.file + ": " +
+                         obj.path + ".surface: " + problem);
     }
   if (!any)
-    throw InputError("--tessellation: " + scene.file + " has no curved surface to tessellate (an object with \"surface\"); leave the option out");
+    throw InputError(
+        "--tessellation: " + scene.file +
+        " has no curved surface to tessellate (an object with \"surface\"); leave the option out");
   for (Object& obj : scene.objects)
     if (obj.surface) {
       obj.surface->tessellation = level;
@@ -200,9 +218,14 @@ ojson surfaces_json(const Scene& scene) {
     if (!obj.surface) continue;
     const Surface& s = *obj.surface;
     const bool sphere = s.kind == Surface::Sphere;
-    ojson rec = {{"object", o}, {"kind", s.name}, {"tessellation", s.tessellation}, {"triangles", obj.face_count()}};
-    if (sphere) rec["radius"] = s.radius;
-    else rec["patches"] = s.patches.size();
+    ojson rec = {{"object", o},
+                 {"kind", s.name},
+                 {"tessellation", s.tessellation},
+                 {"triangles", obj.face_count()}};
+    if (sphere)
+      rec["radius"] = s.radius;
+    else
+      rec["patches"] = s.patches.size();
     rec["normals"] = !s.exact_normals ? "averaged: E23"
                      : sphere         ? "exact: the sphere's own, position / radius"
                                       : "exact: cross(dS/du, dS/dv) of the patch";

@@ -12,8 +12,8 @@
 
 namespace pt {
 
-constexpr int kMaxSphereTessellation = 1024;  // icosphere frequency
-constexpr int kMaxPatchTessellation = 256;    // quads along each side of a patch
+constexpr int kMaxSphereTessellation = 1024;           // icosphere frequency
+constexpr int kMaxPatchTessellation = 256;             // quads along each side of a patch
 constexpr long long kMaxSurfaceTriangles = 4'000'000;  // for one object
 
 // How many triangles `s` makes at `level` before the zero-area ones are dropped: 20 f^2 for a

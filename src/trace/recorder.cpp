@@ -14,15 +14,16 @@
 #include <malloc.h>
 #endif
 
-#include "frame/image_io.h"
 #include "base/parallel.h"
+#include "frame/image_io.h"
 
 namespace pt {
 namespace {
 
 void check_finite(const ojson& j, const std::string& where) {
   if (j.is_number_float() && !std::isfinite(j.get<double>()))
-    throw std::logic_error("a trace value at " + where + " is not finite; this is a bug in pipetrace");
+    throw std::logic_error("a trace value at " + where +
+                           " is not finite; this is a bug in pipetrace");
   if (j.is_structured())
     for (auto it = j.begin(); it != j.end(); ++it) check_finite(*it, where);
 }
@@ -80,11 +81,13 @@ class SnapshotWriter {
     for (std::thread& t : workers_) t.join();
   }
 
-  void add(std::string dir, std::string rel, int w, int h, std::vector<float> z, double zlo, double zhi) {
+  void add(std::string dir, std::string rel, int w, int h, std::vector<float> z, double zlo,
+           double zhi) {
     Job job{std::move(dir), std::move(rel), w, h, std::move(z), zlo, zhi};
     if (workers_.empty()) return write(job);
     std::unique_lock lock(mutex_);
-    room_.wait(lock, [&] { return queue_.size() < max_queued_ || failed_; });  // bounds the copies held
+    // bounds the copies held
+    room_.wait(lock, [&] { return queue_.size() < max_queued_ || failed_; });
     if (failed_) std::rethrow_exception(failed_);
     queue_.push_back(std::move(job));
     wake_.notify_one();
@@ -152,8 +155,9 @@ std::string StageLog::json_name() const {
 void StageLog::count(size_t n) {
   entries_ += n;
   if (entries_ > kMaxTraceRecords)
-    throw std::runtime_error(std::string("the ") + stage_name(stage_) + " stage would write more than " +
-                             std::to_string(kMaxTraceRecords) + " records; narrow the trace with --polygons or --window");
+    throw std::runtime_error(std::string("the ") + stage_name(stage_) +
+                             " stage would write more than " + std::to_string(kMaxTraceRecords) +
+                             " records; narrow the trace with --polygons or --window");
 }
 
 void StageLog::add(ojson record) {
@@ -161,12 +165,14 @@ void StageLog::add(ojson record) {
   records_.push_back(std::move(record));
 }
 
-std::string StageLog::depth_snapshot(const std::string& name, int w, int h, const std::vector<float>& z, double zlo, double zhi) {
+std::string StageLog::depth_snapshot(const std::string& name, int w, int h,
+                                     const std::vector<float>& z, double zlo, double zhi) {
   // Limited by pixels written, not files: a big image fills the disk with few snapshots.
   pixels_ += size_t(w) * h;
   if (files_.size() >= kMaxSnapshots || pixels_ > kMaxSnapshotPixels)
-    throw std::runtime_error(std::string("the ") + stage_name(stage_) + " stage would write more than " +
-                             std::to_string(kMaxSnapshots) + " snapshots or " + std::to_string(kMaxSnapshotPixels) +
+    throw std::runtime_error(std::string("the ") + stage_name(stage_) +
+                             " stage would write more than " + std::to_string(kMaxSnapshots) +
+                             " snapshots or " + std::to_string(kMaxSnapshotPixels) +
                              " pixels of them; use --snapshot-every K (0: only the final one)");
   std::filesystem::create_directories(dir_ + "/" + json_name());
   const std::string rel = json_name() + "/" + name;
@@ -189,14 +195,17 @@ ojson StageLog::to_json() const {
   return j;
 }
 
-Recorder::Recorder(std::string dir, TraceFilter filter) : dir_(std::move(dir)), filter_(std::move(filter)) {
+Recorder::Recorder(std::string dir, TraceFilter filter)
+    : dir_(std::move(dir)), filter_(std::move(filter)) {
   keep_freed_memory();
   if (!kTracing)
-    throw std::runtime_error("this pipetrace was built with PIPETRACE_TRACING=OFF, to measure what tracing costs, and cannot trace; "
-                             "build it with the default (cmake -DPIPETRACE_TRACING=ON)");
+    throw std::runtime_error(
+        "this pipetrace was built with PIPETRACE_TRACING=OFF, to measure what tracing costs, and cannot trace; "
+        "build it with the default (cmake -DPIPETRACE_TRACING=ON)");
   snapshots_ = std::make_unique<SnapshotWriter>(pipeline_threads());
   logs_.reserve(kStageCount);
-  for (int i = 0; i < kStageCount; ++i) logs_.emplace_back(Stage(i), filter_, dir_, snapshots_.get());
+  for (int i = 0; i < kStageCount; ++i)
+    logs_.emplace_back(Stage(i), filter_, dir_, snapshots_.get());
 }
 
 Recorder::Recorder() = default;

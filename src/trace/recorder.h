@@ -37,7 +37,8 @@ class StageLog {
   // zlo white, zhi dark, empty black); returns their path relative to the trace folder, without
   // the .exr and .png (snapshot_json names both). The files are written from a copy of z,
   // perhaps on another thread, by the time Recorder::write_stages returns.
-  std::string depth_snapshot(const std::string& name, int w, int h, const std::vector<float>& z, double zlo, double zhi);
+  std::string depth_snapshot(const std::string& name, int w, int h, const std::vector<float>& z,
+                             double zlo, double zhi);
 
   Stage stage() const { return stage_; }
   ojson to_json() const;
@@ -78,8 +79,11 @@ class Recorder {
   std::vector<StageLog> logs_;
 };
 
-// The two files of a depth snapshot, {"exr": ..., "png": ...}, from the path depth_snapshot returned.
-inline ojson snapshot_json(const std::string& rel) { return {{"exr", rel + ".exr"}, {"png", rel + ".png"}}; }
+// The two files of a depth snapshot, {"exr": ..., "png": ...}, from the path depth_snapshot
+// returned.
+inline ojson snapshot_json(const std::string& rel) {
+  return {{"exr", rel + ".exr"}, {"png", rel + ".png"}};
+}
 
 // Writes JSON deterministically: keys in insertion order, a final newline; one record per line
 // unless `pretty` (indented, for the manifest). Refuses NaN and infinity (nlohmann would write

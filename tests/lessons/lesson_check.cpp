@@ -3,7 +3,8 @@
 // wrong pictures come from wrong builds that the unit tests do not have:
 //
 //   pipetrace_lesson_check --source . --out DIR --binary build/pipetrace=build/pipetrace
-//       --binary build-gallery/clip-after-divide/pipetrace=... [--pictures] lessons/gallery/README.md
+//       --binary build-gallery/clip-after-divide/pipetrace=... [--pictures]
+//       lessons/gallery/README.md
 //
 // Only commands whose binary is given are run; the markers on their traces are checked. Exit
 // status 0 when every command ran and every checked marker holds, 1 otherwise (each problem on
@@ -27,9 +28,12 @@ int main(int argc, char** argv) {
       }
       return argv[++i];
     };
-    if (a == "--source") o.source = value();
-    else if (a == "--out") o.scratch = value();
-    else if (a == "--pictures") o.pictures = true;
+    if (a == "--source")
+      o.source = value();
+    else if (a == "--out")
+      o.scratch = value();
+    else if (a == "--pictures")
+      o.pictures = true;
     else if (a == "--binary") {
       const std::string b = value();
       const size_t eq = b.find('=');
@@ -38,10 +42,13 @@ int main(int argc, char** argv) {
         return 2;
       }
       o.binaries[b.substr(0, eq)] = b.substr(eq + 1);
-    } else readmes.push_back(a);
+    } else
+      readmes.push_back(a);
   }
   if (o.source.empty() || o.scratch.empty() || readmes.empty() || o.binaries.empty()) {
-    std::fprintf(stderr, "usage: pipetrace_lesson_check --source DIR --out DIR --binary NAME=EXE... [--pictures] README...\n");
+    std::fprintf(
+        stderr,
+        "usage: pipetrace_lesson_check --source DIR --out DIR --binary NAME=EXE... [--pictures] README...\n");
     return 2;
   }
   int failures = 0, checked_total = 0;
@@ -51,10 +58,11 @@ int main(int argc, char** argv) {
     std::vector<std::string> problems = r.problems;
     for (const std::string& p : lm::run_commands(r, o, unmapped)) problems.push_back(p);
     int checked = 0;
-    for (const std::string& p : lm::check_claims(r, o.scratch, unmapped, &checked)) problems.push_back(p);
+    for (const std::string& p : lm::check_claims(r, o.scratch, unmapped, &checked))
+      problems.push_back(p);
     for (const std::string& p : problems) std::cout << p << "\n";
-    std::cout << file << ": " << r.commands.size() - unmapped.size() << " commands run, " << checked << " markers checked, "
-              << problems.size() << " problems\n";
+    std::cout << file << ": " << r.commands.size() - unmapped.size() << " commands run, " << checked
+              << " markers checked, " << problems.size() << " problems\n";
     failures += int(problems.size());
     checked_total += checked;
   }

@@ -76,8 +76,10 @@ inline std::vector<std::string> split(const std::string& s, char sep) {
   std::vector<std::string> out;
   std::string cur;
   for (char c : s) {
-    if (c == sep) out.push_back(cur), cur.clear();
-    else cur += c;
+    if (c == sep)
+      out.push_back(cur), cur.clear();
+    else
+      cur += c;
   }
   out.push_back(cur);
   return out;
@@ -89,7 +91,8 @@ inline bool is_number(const std::string& s) {
 }
 
 // The text a marker at `at` vouches for, and where it starts; empty when there is none.
-inline std::pair<std::string, size_t> shown_before(const std::string& line, size_t at, bool& tuple) {
+inline std::pair<std::string, size_t> shown_before(const std::string& line, size_t at,
+                                                   bool& tuple) {
   tuple = false;
   if (at == 0) return {"", at};
   const char last = line[at - 1];
@@ -106,17 +109,22 @@ inline std::pair<std::string, size_t> shown_before(const std::string& line, size
     return {line.substr(start + 1, at - 2 - start), start};
   }
   size_t start = at;
-  while (start > 0 && (std::isalnum(static_cast<unsigned char>(line[start - 1])) || std::string("_.+-").find(line[start - 1]) != std::string::npos))
+  while (start > 0 && (std::isalnum(static_cast<unsigned char>(line[start - 1])) ||
+                       std::string("_.+-").find(line[start - 1]) != std::string::npos))
     --start;
   return {line.substr(start, at - start), start};
 }
 
 // Decimal numbers outside code blocks and markers: each must carry a marker.
-inline void find_unmarked(const std::string& name, int lineno, const std::string& blanked, std::vector<std::string>& problems) {
-  static const std::regex decimal(R"((^|[^0-9A-Za-z_.])(-?[0-9]+\.[0-9]+)(?![.0-9]))");  // not 127.0.0.1
-  for (auto it = std::sregex_iterator(blanked.begin(), blanked.end(), decimal); it != std::sregex_iterator(); ++it)
-    problems.push_back(name + ":" + std::to_string(lineno) + ": the number " + (*it)[2].str() +
-                       " has no marker: follow it with <!-- FILE: PATH --> naming the trace value it quotes");
+inline void find_unmarked(const std::string& name, int lineno, const std::string& blanked,
+                          std::vector<std::string>& problems) {
+  // not 127.0.0.1
+  static const std::regex decimal(R"((^|[^0-9A-Za-z_.])(-?[0-9]+\.[0-9]+)(?![.0-9]))");
+  for (auto it = std::sregex_iterator(blanked.begin(), blanked.end(), decimal);
+       it != std::sregex_iterator(); ++it)
+    problems.push_back(
+        name + ":" + std::to_string(lineno) + ": the number " + (*it)[2].str() +
+        " has no marker: follow it with <!-- FILE: PATH --> naming the trace value it quotes");
 }
 
 inline Readme parse_readme(const std::string& file, const std::string& name) {
@@ -141,21 +149,24 @@ inline Readme parse_readme(const std::string& file, const std::string& name) {
       std::istringstream words(line);
       Command c{lineno, "", {}};
       words >> c.binary;
-      if (c.binary.find("pipetrace") != std::string::npos && c.binary.find('/') != std::string::npos) {
+      if (c.binary.find("pipetrace") != std::string::npos &&
+          c.binary.find('/') != std::string::npos) {
         for (std::string w; words >> w;) c.args.push_back(w);
         r.commands.push_back(c);
       }
       continue;
     }
     std::string blanked = line;
-    for (auto it = std::sregex_iterator(line.begin(), line.end(), marker); it != std::sregex_iterator(); ++it) {
+    for (auto it = std::sregex_iterator(line.begin(), line.end(), marker);
+         it != std::sregex_iterator(); ++it) {
       const size_t at = size_t(it->position(0));
       const std::string body = trim((*it)[1].str());
       const size_t colon = body.find(".json:");
       Claim c;
       c.line = lineno;
       if (colon == std::string::npos) {
-        r.problems.push_back(name + ":" + std::to_string(lineno) + ": a comment that is not a marker <!-- FILE.json: PATH -->: " + body);
+        r.problems.push_back(name + ":" + std::to_string(lineno) +
+                             ": a comment that is not a marker <!-- FILE.json: PATH -->: " + body);
         continue;
       }
       c.file = trim(body.substr(0, colon + 5));
@@ -165,7 +176,8 @@ inline Readme parse_readme(const std::string& file, const std::string& name) {
       size_t start = at;
       std::tie(c.shown, start) = shown_before(line, at, c.tuple);
       if (trim(c.shown).empty()) {
-        r.problems.push_back(name + ":" + std::to_string(lineno) + ": the marker for " + c.path + " follows no number or word");
+        r.problems.push_back(name + ":" + std::to_string(lineno) + ": the marker for " + c.path +
+                             " follows no number or word");
         continue;
       }
       for (size_t k = start; k < at + size_t(it->length(0)); ++k) blanked[k] = ' ';
@@ -190,16 +202,19 @@ inline bool matches(const json& element, const Condition& c) {
     const std::vector<std::string> parts = split(c.value, ';');
     if (!v.is_array() || v.size() != parts.size()) return false;
     for (size_t k = 0; k < parts.size(); ++k)
-      if (!v[k].is_number() || !is_number(parts[k]) || v[k].get<double>() != std::stod(parts[k])) return false;
+      if (!v[k].is_number() || !is_number(parts[k]) || v[k].get<double>() != std::stod(parts[k]))
+        return false;
     return true;
   }
   if (is_number(c.value)) return v.is_number() && v.get<double>() == std::stod(c.value);
-  if (c.value == "true" || c.value == "false") return v.is_boolean() && v.get<bool>() == (c.value == "true");
+  if (c.value == "true" || c.value == "false")
+    return v.is_boolean() && v.get<bool>() == (c.value == "true");
   return v.is_string() && v.get<std::string>() == c.value;
 }
 
 // The values `path` selects in `root`; an error message instead when a step finds nothing.
-inline std::vector<const json*> select(const json& root, const std::string& path, std::string& error) {
+inline std::vector<const json*> select(const json& root, const std::string& path,
+                                       std::string& error) {
   std::vector<const json*> nodes{&root};
   size_t i = 0;
   auto fail = [&](const std::string& why) {
@@ -264,7 +279,8 @@ inline double tolerance(const std::string& shown) {
   std::string mantissa = shown;
   int exponent = 0;
   const size_t e = shown.find_first_of("eE");
-  if (e != std::string::npos) mantissa = shown.substr(0, e), exponent = std::stoi(shown.substr(e + 1));
+  if (e != std::string::npos)
+    mantissa = shown.substr(0, e), exponent = std::stoi(shown.substr(e + 1));
   const size_t dot = mantissa.find('.');
   const int decimals = dot == std::string::npos ? 0 : int(mantissa.size() - dot - 1);
   return 0.5 * std::pow(10.0, exponent - decimals) * (1 + 1e-9);
@@ -283,14 +299,16 @@ inline std::string compare_one(const std::string& shown_raw, const json& value) 
     return s.str();
   }
   if (value.is_string()) return value.get<std::string>() == shown ? "" : value.dump();
-  if (value.is_boolean()) return (shown == (value.get<bool>() ? "true" : "false")) ? "" : value.dump();
+  if (value.is_boolean())
+    return (shown == (value.get<bool>() ? "true" : "false")) ? "" : value.dump();
   return value.dump();
 }
 
 // Checks each claim against the files under `out_root`. A claim whose file lies under one of
 // `skipped` (traces another binary makes) is not checked here; `checked` counts the others.
 inline std::vector<std::string> check_claims(const Readme& r, const std::filesystem::path& out_root,
-                                             const std::vector<std::string>& skipped, int* checked = nullptr) {
+                                             const std::vector<std::string>& skipped,
+                                             int* checked = nullptr) {
   std::vector<std::string> problems;
   std::map<std::string, json> cache;
   for (const Claim& c : r.claims) {
@@ -324,11 +342,13 @@ inline std::vector<std::string> check_claims(const Readme& r, const std::filesys
     if (checked) ++*checked;
     if (c.count) {
       const std::string got = compare_one(c.shown, json(nodes.size()));
-      if (!got.empty()) problems.push_back(where + "shows " + c.shown + ", but " + what + " is " + got);
+      if (!got.empty())
+        problems.push_back(where + "shows " + c.shown + ", but " + what + " is " + got);
       continue;
     }
     if (nodes.size() != 1) {
-      problems.push_back(where + what + " selects " + std::to_string(nodes.size()) + " values, not one: narrow it");
+      problems.push_back(where + what + " selects " + std::to_string(nodes.size()) +
+                         " values, not one: narrow it");
       continue;
     }
     const json& v = *nodes[0];
@@ -340,7 +360,8 @@ inline std::vector<std::string> check_claims(const Readme& r, const std::filesys
       }
       for (size_t k = 0; k < parts.size(); ++k)
         if (const std::string got = compare_one(parts[k], v[k]); !got.empty())
-          problems.push_back(where + "shows (" + c.shown + "), but " + what + "[" + std::to_string(k) + "] is " + got);
+          problems.push_back(where + "shows (" + c.shown + "), but " + what + "[" +
+                             std::to_string(k) + "] is " + got);
       continue;
     }
     if (const std::string got = compare_one(c.shown, v); !got.empty())
@@ -352,11 +373,12 @@ inline std::vector<std::string> check_claims(const Readme& r, const std::filesys
 // --- running the README's commands --------------------------------------------------------
 
 struct RunOptions {
-  std::filesystem::path source;                     // the top of the source tree
-  std::filesystem::path scratch;                    // out/... goes here
-  std::map<std::string, std::string> binaries;      // README binary -> executable to run
-  bool pictures = false;                            // keep pictures and snapshots
-  std::vector<std::string> only;                    // if given: run only the commands writing under these
+  std::filesystem::path source;                 // the top of the source tree
+  std::filesystem::path scratch;                // out/... goes here
+  std::map<std::string, std::string> binaries;  // README binary -> executable to run
+  bool pictures = false;                        // keep pictures and snapshots
+  // if given: run only the commands writing under these
+  std::vector<std::string> only;
 };
 
 inline std::string shell_quote(const std::string& s) {
@@ -394,7 +416,8 @@ inline std::string output_of(const Command& c) {
 // left out: it serves until stopped).
 // Returns the problems (a command that failed, with its output), and in `unmapped` the output
 // folders of the commands that were not run.
-inline std::vector<std::string> run_commands(const Readme& r, const RunOptions& o, std::vector<std::string>& unmapped) {
+inline std::vector<std::string> run_commands(const Readme& r, const RunOptions& o,
+                                             std::vector<std::string>& unmapped) {
   std::vector<std::string> problems;
   for (const Command& c : r.commands) {
     auto exe = o.binaries.find(c.binary);
@@ -407,7 +430,8 @@ inline std::vector<std::string> run_commands(const Readme& r, const RunOptions& 
     if (!c.args.empty() && c.args[0] == "view") continue;
     const std::filesystem::path log = o.scratch / "command.log";
     std::filesystem::create_directories(o.scratch);
-    const std::string cmd = command_line(c, o, exe->second) + " > " + shell_quote(log.string()) + " 2>&1";
+    const std::string cmd =
+        command_line(c, o, exe->second) + " > " + shell_quote(log.string()) + " 2>&1";
     const int status = std::system(cmd.c_str());
     const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     if (code != 0) {
@@ -416,7 +440,8 @@ inline std::vector<std::string> run_commands(const Readme& r, const RunOptions& 
       out << in.rdbuf();
       std::string shown = c.binary;
       for (const std::string& a : c.args) shown += " " + a;
-      problems.push_back(r.name + ":" + std::to_string(c.line) + ": `" + shown + "` exits with " + std::to_string(code) + ": " + out.str());
+      problems.push_back(r.name + ":" + std::to_string(c.line) + ": `" + shown + "` exits with " +
+                         std::to_string(code) + ": " + out.str());
     }
   }
   return problems;

@@ -2,8 +2,8 @@
 // keep the functions' signatures and what they put in the witness (pipeline/witness.h): the
 // trace's records are written from it, and the grader compares them with the reference's,
 // field by field. Build it in your kit,
-// where this file is clip.cpp at the top: cmake -S . -B build && cmake --build build && ./grade.sh run
-// See lessons/assignments/clip/README.md for what is graded.
+// where this file is clip.cpp at the top: cmake -S . -B build && cmake --build build && ./grade.sh
+// run See lessons/assignments/clip/README.md for what is graded.
 //
 // As it is, this starter projects (E10), computes the boundary values (E11) and trivially accepts
 // and rejects (E12), but drops every polygon that crosses a plane: such polygons vanish from the
@@ -11,8 +11,8 @@
 #include <algorithm>
 #include <array>
 
-#include "pipeline/stages.h"
 #include "base/boundaries.h"
+#include "pipeline/stages.h"
 #include "scene/transforms.h"
 
 namespace pt {
@@ -49,8 +49,8 @@ struct Corner {
 //     corner's index in `in` and its outside corner's, b at the inside end and at the outside
 //     end, t, P, and the new corner's layout.count attributes.
 // The starter drops every polygon that crosses a plane (it returns no corners).
-void clip_plane(int plane, const Attributes& layout, const std::vector<Corner>& in, std::vector<Corner>& out,
-                std::vector<ClipCrossing>* crossings) {
+void clip_plane(int plane, const Attributes& layout, const std::vector<Corner>& in,
+                std::vector<Corner>& out, std::vector<ClipCrossing>* crossings) {
   out.clear();
   (void)plane, (void)layout, (void)in, (void)crossings;
 }
@@ -83,7 +83,8 @@ ClipOut clip_stage(const Scene& scene, const Plan& plan, const WorldOut& world, 
   for (uint32_t id : cull.visible) {
     const uint32_t object = topo.object[id];
     const ObjectClip decision = plan.object_clip[object];
-    ClipPolygon* seen = witness && witness->filter.polygon(id) ? &witness->polygons.emplace_back(id) : nullptr;
+    ClipPolygon* seen =
+        witness && witness->filter.polygon(id) ? &witness->polygons.emplace_back(id) : nullptr;
     if (decision == ObjectClip::Reject) {  // the plan rejects the whole object
       if (seen) seen->verdict = ClipVerdict::Reject, seen->by_object = true;
       continue;

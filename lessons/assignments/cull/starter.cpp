@@ -14,7 +14,8 @@ namespace pt {
 // The last argument is this stage's output of the previous run, handed back so that its buffers
 // can be refilled (the reference does, to save allocating them anew each frame). You may ignore it.
 // `witness` is null unless the run is traced: then each polygon the trace shows gets an entry.
-CullOut cull_stage(const Scene& scene, const WorldOut& world, const EyeOut& eye, CullWitness* witness, CullOut /*reuse*/) {
+CullOut cull_stage(const Scene& scene, const WorldOut& world, const EyeOut& eye,
+                   CullWitness* witness, CullOut /*reuse*/) {
   const Topology& t = world.topology;
   CullOut out;
   out.visible.reserve(t.polygons());
@@ -23,7 +24,8 @@ CullOut cull_stage(const Scene& scene, const WorldOut& world, const EyeOut& eye,
     const Object& obj = scene.objects[t.object[id]];
     if (!obj.cull) {
       out.visible.push_back(id);
-      if (witness && witness->filter.polygon(id)) witness->polygons.push_back({id, true, dvec3(0.0), dvec3(0.0), dvec3(0.0), 0.0, 0.0, true});
+      if (witness && witness->filter.polygon(id))
+        witness->polygons.push_back({id, true, dvec3(0.0), dvec3(0.0), dvec3(0.0), 0.0, 0.0, true});
       continue;
     }
     p.clear();  // the polygon's corners in eye space, in order
@@ -39,7 +41,8 @@ CullOut cull_stage(const Scene& scene, const WorldOut& world, const EyeOut& eye,
     // TODO (E9): visible iff Np . V > 0. The starter keeps everything.
     const bool visible = true;
     if (visible) out.visible.push_back(id);
-    if (witness && witness->filter.polygon(id)) witness->polygons.push_back({id, false, p[0], Np, V, d, orient, visible});
+    if (witness && witness->filter.polygon(id))
+      witness->polygons.push_back({id, false, p[0], Np, V, d, orient, visible});
   }
   return out;
 }

@@ -1,8 +1,8 @@
 // Assignment: the z-buffer (E18, E19). Replace each TODO; keep the function's signature and what
 // it puts in the witness (pipeline/witness.h): the trace's records are written from it, and the
 // grader compares them with the reference's, field by field. Build it in your kit,
-// where this file is depth.cpp at the top: cmake -S . -B build && cmake --build build && ./grade.sh run
-// See lessons/assignments/depth/README.md for what is graded.
+// where this file is depth.cpp at the top: cmake -S . -B build && cmake --build build && ./grade.sh
+// run See lessons/assignments/depth/README.md for what is graded.
 //
 // As it is, this starter gives each span one depth (its left end's) and keeps every fragment,
 // so whatever is drawn last is in front.
@@ -31,9 +31,12 @@ struct SpanDepth {
 struct DepthQuantizer {
   double levels;  // 2^n - 1, or 0 for float32
   explicit DepthQuantizer(DepthFormat f)
-      : levels(f == DepthFormat::Unorm16 ? 65535.0 : f == DepthFormat::Unorm24 ? 16777215.0 : 0.0) {}
+      : levels(f == DepthFormat::Unorm16   ? 65535.0
+               : f == DepthFormat::Unorm24 ? 16777215.0
+                                           : 0.0) {}
   float operator()(double z) const {
-    return levels == 0 ? float(z) : float(std::nearbyint(std::clamp(z, 0.0, 1.0) * levels) / levels);
+    return levels == 0 ? float(z)
+                       : float(std::nearbyint(std::clamp(z, 0.0, 1.0) * levels) / levels);
   }
 };
 
@@ -42,8 +45,8 @@ struct DepthQuantizer {
 // The last argument is this stage's output of the previous run, handed back so that its buffers
 // can be refilled (the reference does, to save allocating them anew each frame). You may ignore it.
 // `witness` is null unless the run is traced: then each polygon the trace shows gets an entry.
-DepthOut depth_stage(const Scene& scene, const Plan& plan, const ScreenOut& screen, const RasterOut& raster,
-                     DepthWitness* witness, DepthOut /*reuse*/) {
+DepthOut depth_stage(const Scene& scene, const Plan& plan, const ScreenOut& screen,
+                     const RasterOut& raster, DepthWitness* witness, DepthOut /*reuse*/) {
   DepthOut d;
   d.width = scene.width, d.height = scene.height;
   d.z.assign(size_t(d.width) * d.height, 1.0f);  // E19: start at the far plane (given)
@@ -72,7 +75,8 @@ DepthOut depth_stage(const Scene& scene, const Plan& plan, const ScreenOut& scre
       }
     }
     if (!traced) continue;
-    if (witness->after_polygon) p.snapshot = witness->after_polygon(k, d.z);  // a picture of the z-buffer (given)
+    // a picture of the z-buffer (given)
+    if (witness->after_polygon) p.snapshot = witness->after_polygon(k, d.z);
     witness->polygons.push_back(std::move(p));
   }
   return d;

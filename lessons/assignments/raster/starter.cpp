@@ -2,8 +2,8 @@
 // keep the function's signature and what it puts in the witness (pipeline/witness.h): the
 // trace's records are written from it and from the spans you return, and the grader compares
 // them with the reference's, field by field. Build it in your kit,
-// where this file is raster.cpp at the top: cmake -S . -B build && cmake --build build && ./grade.sh run
-// See lessons/assignments/raster/README.md for what is graded.
+// where this file is raster.cpp at the top: cmake -S . -B build && cmake --build build &&
+// ./grade.sh run See lessons/assignments/raster/README.md for what is graded.
 //
 // As it is, this starter fills each polygon's bounding box with the depth and the attributes of
 // its first corner: every polygon shows as a flat rectangle.
@@ -35,15 +35,18 @@ struct Corner {
 // can be refilled (the reference does, to save allocating them anew each frame). You may ignore it.
 // `witness` is null unless the run is traced: then each polygon the trace shows gets an entry,
 // and each of its spans inside the trace's window.
-RasterOut raster_stage(const Scene& scene, const ScreenOut& screen, RasterWitness* witness, RasterOut /*reuse*/) {
+RasterOut raster_stage(const Scene& scene, const ScreenOut& screen, RasterWitness* witness,
+                       RasterOut /*reuse*/) {
   RasterOut out;
   out.layout = screen.layout;
   out.perspective = screen.layout.count > 0 && scene.interpolation == Interpolation::Perspective;
-  out.stride = screen.layout.count + (out.perspective ? 1 : 0);  // with E26, the values over w, then 1/w
+  // with E26, the values over w, then 1/w
+  out.stride = screen.layout.count + (out.perspective ? 1 : 0);
   out.offsets.push_back(0);
   const int n = out.stride;
   std::vector<Corner> v;
-  std::vector<double> values;  // per corner, n values: the attributes (divided by w and then 1/w for E26)
+  // per corner, n values: the attributes (divided by w and then 1/w for E26)
+  std::vector<double> values;
   for (uint32_t k = 0; k < screen.size(); ++k) {
     const uint32_t id = screen.ids[k];
     v.clear(), values.clear();
@@ -53,7 +56,9 @@ RasterOut raster_stage(const Scene& scene, const ScreenOut& screen, RasterWitnes
       finite &= std::isfinite(s.x) && std::isfinite(s.y);
       // E17: snap to the nearest 1/256 pixel, ties to even (clamped near the image: clipping
       // keeps every corner inside up to rounding).
-      auto snap = [](double p, double hi) { return int64_t(std::nearbyint(std::clamp(p, -1.0, hi + 1.0) * kSub)); };
+      auto snap = [](double p, double hi) {
+        return int64_t(std::nearbyint(std::clamp(p, -1.0, hi + 1.0) * kSub));
+      };
       v.push_back({finite ? snap(s.x, scene.width) : 0, finite ? snap(s.y, scene.height) : 0, s.z});
       const double* a = screen.attributes.data() + size_t(i) * screen.layout.count;
       const double scale = out.perspective ? s.inv_w : 1.0;  // E26: interpolate a/w and 1/w
@@ -66,7 +71,8 @@ RasterOut raster_stage(const Scene& scene, const ScreenOut& screen, RasterWitnes
     }
     // Twice the signed area, in 1/256 pixel squared (y down): positive is clockwise on screen.
     int64_t area2 = 0;
-    for (size_t i = 0; i < v.size(); ++i) area2 += v[i].x * v[(i + 1) % v.size()].y - v[(i + 1) % v.size()].x * v[i].y;
+    for (size_t i = 0; i < v.size(); ++i)
+      area2 += v[i].x * v[(i + 1) % v.size()].y - v[(i + 1) % v.size()].x * v[i].y;
     const bool traced = witness && witness->filter.polygon(id);
     if (traced) {
       RasterPolygon& p = witness->polygons.emplace_back(id);
@@ -81,11 +87,15 @@ RasterOut raster_stage(const Scene& scene, const ScreenOut& screen, RasterWitnes
     // TODO (E20): the attributes at xstart and xend, interpolated along the two edges.
     // The starter fills the bounding box, with the first corner's depth and attributes.
     int64_t x0 = v[0].x, x1 = v[0].x, y0 = v[0].y, y1 = v[0].y;
-    for (const Corner& c : v) x0 = std::min(x0, c.x), x1 = std::max(x1, c.x), y0 = std::min(y0, c.y), y1 = std::max(y1, c.y);
-    const int64_t j0 = std::max<int64_t>(0, ceil_div(y0 - kHalf, kSub)), j1 = std::min<int64_t>(scene.height - 1, ceil_div(y1 - kHalf, kSub) - 1);
+    for (const Corner& c : v)
+      x0 = std::min(x0, c.x), x1 = std::max(x1, c.x), y0 = std::min(y0, c.y),
+      y1 = std::max(y1, c.y);
+    const int64_t j0 = std::max<int64_t>(0, ceil_div(y0 - kHalf, kSub)),
+                  j1 = std::min<int64_t>(scene.height - 1, ceil_div(y1 - kHalf, kSub) - 1);
     for (int64_t j = j0; j <= j1; ++j) {
       const double xstart = double(x0) / kSub, xend = double(x1) / kSub;
-      const int64_t first = std::max<int64_t>(0, ceil_div(x0 - kHalf, kSub)), last = std::min<int64_t>(scene.width - 1, ceil_div(x1 - kHalf, kSub) - 1);
+      const int64_t first = std::max<int64_t>(0, ceil_div(x0 - kHalf, kSub)),
+                    last = std::min<int64_t>(scene.width - 1, ceil_div(x1 - kHalf, kSub) - 1);
       if (first > last) continue;
       const Span s{k, int32_t(j), int32_t(first), int32_t(last), xstart, xend, v[0].z, v[0].z};
       out.spans.push_back(s);

@@ -1,8 +1,8 @@
 // Assignment: perspective division and the viewport (E14, E15). Replace each TODO; keep the
 // function's signature. When the run is traced, pipetrace writes this stage's records from what
 // it returns (the grader compares them with the reference's, field by field). Build it in your kit,
-// where this file is screen.cpp at the top: cmake -S . -B build && cmake --build build && ./grade.sh run
-// See lessons/assignments/screen/README.md for what is graded.
+// where this file is screen.cpp at the top: cmake -S . -B build && cmake --build build &&
+// ./grade.sh run See lessons/assignments/screen/README.md for what is graded.
 //
 // As it is, this starter neither divides nor maps to pixels: every polygon lands, undivided, in
 // the few pixels around the image's top-left corner.
@@ -18,7 +18,8 @@ ScreenOut screen_stage(const Scene& scene, const ClipOut& clip, ScreenOut /*reus
   out.vertices.reserve(clip.vertices.size());
   out.offsets = clip.offsets;
   out.ids = clip.ids;
-  out.attributes = clip.attributes;  // unchanged: E26 divides them by w only where they are interpolated
+  // unchanged: E26 divides them by w only where they are interpolated
+  out.attributes = clip.attributes;
   out.layout = clip.layout;
   for (const ClipVertex& v : clip.vertices) {
     // TODO (E14): the perspective division, xs = x/w, ys = y/w, zs = z/w (after clipping,

@@ -2,13 +2,14 @@
 // and what they put in the witness (pipeline/witness.h) and in E24's terms (ReflectionTerms,
 // pipeline/reflection.h): the trace's records are written from them, and the grader compares
 // them with the reference's, field by field. Build it in your kit,
-// where this file is shade.cpp at the top: cmake -S . -B build && cmake --build build && ./grade.sh run
-// See lessons/assignments/shade/README.md for what is graded.
+// where this file is shade.cpp at the top: cmake -S . -B build && cmake --build build && ./grade.sh
+// run See lessons/assignments/shade/README.md for what is graded.
 //
 // What this file does, once done:
 //   flat (E25): the Phong reflection model (E24) once per polygon, at its centroid;
-//   Gouraud (E20, E21): E24 at the vertices (the world stage did that), intensities interpolated along the span;
-//   Phong (E22): normals (and positions) interpolated, normalised, E24 at every pixel.
+//   Gouraud (E20, E21): E24 at the vertices (the world stage did that), intensities interpolated
+//   along the span; Phong (E22): normals (and positions) interpolated, normalised, E24 at every
+//   pixel.
 // As it is, this starter's E24 gives only the ambient term, and nothing is interpolated along a
 // span: every polygon is dim, and Gouraud and Phong polygons show stripes.
 #include <algorithm>
@@ -23,15 +24,16 @@ namespace {
 
 // TODO (E24): the Phong reflection model at world point P with unit normal N, seen from the
 // eye E, split by what multiplies the surface colour C (I = C A + S, see reflection.h):
-//   A = ka I_amb + sum over lights of Ii kd max(0, N.L),  S = sum over lights of Ii ks max(0, R.V)^n,
+//   A = ka I_amb + sum over lights of Ii kd max(0, N.L),  S = sum over lights of Ii ks max(0,
+//   R.V)^n,
 // L, V unit vectors from P towards the light (a point light: its position - P; a directional one:
 // minus its direction) and the eye, R = 2 (N.L) N - L, the specular term 0 where N.L <= 0 or
 // R.V <= 0. When `terms` is given, fill it as the reference does (the grader compares them):
 // P, N, V, the material's ka, kd, ks and n, I_amb and ka_I_amb, one LightTerms per light that is
 // not ambient (in the scene's order), and A and S.
 // The starter gives the ambient term alone, so everything is dim and flat.
-Reflection reflection(const Scene& scene, const Material& m, const dvec3& P, const dvec3& N, const dvec3& E,
-                      ReflectionTerms* terms = nullptr) {
+Reflection reflection(const Scene& scene, const Material& m, const dvec3& P, const dvec3& N,
+                      const dvec3& E, ReflectionTerms* terms = nullptr) {
   dvec3 ambient(0.0);
   for (const Light& l : scene.lights)
     if (l.type == Light::Ambient) ambient += l.intensity;
@@ -45,14 +47,15 @@ Reflection reflection(const Scene& scene, const Material& m, const dvec3& P, con
 struct PolygonShading {
   Shading model = Shading::None;
   const Material* material = nullptr;
-  Reflection flat;          // E25: A and S at the centroid
-  bool per_pixel = false;   // false: one colour for the whole polygon
-  dvec3 colour{0.0};        // when !per_pixel
+  Reflection flat;         // E25: A and S at the centroid
+  bool per_pixel = false;  // false: one colour for the whole polygon
+  dvec3 colour{0.0};       // when !per_pixel
 };
 
 class Shader {
  public:
-  Shader(const Scene& scene, const WorldOut& world, const ScreenOut& screen, const RasterOut& raster, ShadeWitness* witness)
+  Shader(const Scene& scene, const WorldOut& world, const ScreenOut& screen,
+         const RasterOut& raster, ShadeWitness* witness)
       : scene_(scene), world_(world), screen_(screen), raster_(raster), a_(raster.layout) {
     polys_.resize(screen.size());
     for (uint32_t k = 0; k < screen.size(); ++k) setup(k, witness);
@@ -73,13 +76,16 @@ class Shader {
       case Shading::Flat: I = ps.flat.I(C); break;
       case Shading::Gouraud:
         I = a_.I >= 0 && !ps.material->texture ? dvec3(v[a_.I], v[a_.I + 1], v[a_.I + 2])
-                                               : C * dvec3(v[a_.A], v[a_.A + 1], v[a_.A + 2]) + dvec3(v[a_.S], v[a_.S + 1], v[a_.S + 2]);
+                                               : C * dvec3(v[a_.A], v[a_.A + 1], v[a_.A + 2]) +
+                                                     dvec3(v[a_.S], v[a_.S + 1], v[a_.S + 2]);
         break;
       case Shading::Phong: {
         const dvec3 N(v[a_.N], v[a_.N + 1], v[a_.N + 2]), P(v[a_.P], v[a_.P + 1], v[a_.P + 2]);
         // TODO (E22): the interpolated normal is shorter than 1 between the vertices: normalise it
         // (unit_or_zero in transforms.h) before E24. The starter does not.
-        I = reflection(scene_, *ps.material, P, N, scene_.camera.eye, note ? &note->reflection : nullptr).I(C);
+        I = reflection(scene_, *ps.material, P, N, scene_.camera.eye,
+                       note ? &note->reflection : nullptr)
+                .I(C);
         if (note) note->phong = true, note->N_interpolated = N;
         break;
       }
@@ -107,12 +113,15 @@ class Shader {
     PolygonShading& ps = polys_[k];
     ps.material = &obj.material;
     ps.model = scene_.shading_of(obj);  // None where E24 has no light
-    ps.per_pixel = obj.material.texture || ps.model == Shading::Gouraud || ps.model == Shading::Phong;
+    ps.per_pixel =
+        obj.material.texture || ps.model == Shading::Gouraud || ps.model == Shading::Phong;
     const bool traced = witness && witness->filter.polygon(id);
     ShadePolygon note(id);  // what the trace shows of this polygon (given)
     if (ps.model == Shading::Flat)
-      ps.flat = reflection(scene_, obj.material, world_.centroids[id], world_.face_normals[id], scene_.camera.eye, traced ? &note.flat : nullptr);
-    if (!ps.per_pixel) ps.colour = ps.model == Shading::Flat ? ps.flat.I(obj.material.colour) : obj.material.colour;
+      ps.flat = reflection(scene_, obj.material, world_.centroids[id], world_.face_normals[id],
+                           scene_.camera.eye, traced ? &note.flat : nullptr);
+    if (!ps.per_pixel)
+      ps.colour = ps.model == Shading::Flat ? ps.flat.I(obj.material.colour) : obj.material.colour;
     if (!traced) return;
     note.model = ps.model, note.per_pixel = ps.per_pixel, note.colour = ps.colour;
     witness->polygons.push_back(std::move(note));
@@ -127,11 +136,14 @@ class Shader {
 };
 
 // For the trace's pixel window: every fragment that reached each pixel, shaded as it would be
-// had it won, in draw order, marked visible or not (the pixel history of `pipetrace explain`). Given.
-void witness_window(const Shader& shader, const RasterOut& raster, const ScreenOut& screen, const DepthOut& depth, ShadeWitness& w) {
+// had it won, in draw order, marked visible or not (the pixel history of `pipetrace explain`).
+// Given.
+void witness_window(const Shader& shader, const RasterOut& raster, const ScreenOut& screen,
+                    const DepthOut& depth, ShadeWitness& w) {
   for (uint32_t si = 0; si < raster.spans.size(); ++si) {
     const Span& s = raster.spans[si];
-    if (!w.filter.polygon(screen.ids[s.polygon]) || !w.filter.window_overlaps(s.first, s.last, s.y)) continue;
+    if (!w.filter.polygon(screen.ids[s.polygon]) || !w.filter.window_overlaps(s.first, s.last, s.y))
+      continue;
     for (int32_t i = s.first; i <= s.last; ++i) {
       if (!w.filter.pixel(i, s.y)) continue;
       ShadeFragment& f = w.fragments.emplace_back();
@@ -162,15 +174,17 @@ void interpolate_at(const RasterOut& raster, uint32_t si, int32_t i, double* v) 
 // can be refilled (the reference does, to save allocating them anew each frame). You may ignore it.
 // The plan is not read: how each object is shaded is the scene's (Scene::shading_of), and the
 // values the plan laid out arrive in raster.layout.
-Frame shade_stage(const Scene& scene, const Plan& /*plan*/, const WorldOut& world, const ScreenOut& screen,
-                  const RasterOut& raster, const DepthOut& depth, ShadeWitness* witness, Frame /*reuse*/) {
+Frame shade_stage(const Scene& scene, const Plan& /*plan*/, const WorldOut& world,
+                  const ScreenOut& screen, const RasterOut& raster, const DepthOut& depth,
+                  ShadeWitness* witness, Frame /*reuse*/) {
   const Shader shader(scene, world, screen, raster, witness);
   Frame f;
   f.width = depth.width, f.height = depth.height;
   f.rgb.resize(size_t(f.width) * f.height * 3);
   for (size_t p = 0; p < depth.owner.size(); ++p) {
     const int32_t si = depth.owner[p];
-    const dvec3 c = si < 0 ? scene.background : shader.colour(uint32_t(si), int32_t(p % f.width), nullptr);
+    const dvec3 c =
+        si < 0 ? scene.background : shader.colour(uint32_t(si), int32_t(p % f.width), nullptr);
     f.rgb[3 * p] = float(c.r), f.rgb[3 * p + 1] = float(c.g), f.rgb[3 * p + 2] = float(c.b);
   }
   f.depth = depth.z;
