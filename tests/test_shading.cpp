@@ -12,6 +12,7 @@
 #include <csignal>
 #include <cstdlib>
 #include <filesystem>
+#include <memory>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -149,14 +150,17 @@ Scene clip_scene() {
 }
 
 // One triangle through clip_stage with 5 attributes per vertex (I: 3, uv: 2), traced.
+// The world output is kept beside the clip output, whose world vertices' values are a view of it.
 struct ClipResult {
+  std::unique_ptr<WorldOut> world;
   ClipOut out;
   ojson record;
 };
 ClipResult clip_triangle(const std::vector<dvec3>& eye_pts,
                          const std::vector<std::vector<double>>& attributes) {
   const Scene s = clip_scene();
-  WorldOut w;
+  auto world = std::make_unique<WorldOut>();
+  WorldOut& w = *world;
   Topology& t = w.topology;
   t.offsets = {0, 3}, t.corner_vertex = {0, 1, 2}, t.object = {0}, t.face = {0},
   t.first_vertex = {0}, t.vertices = 3;
@@ -171,7 +175,7 @@ ClipResult clip_triangle(const std::vector<dvec3>& eye_pts,
   TraceFilter filter;
   StageLog log(Stage::Clip, filter, "unused-trace-dir");
   ClipWitness seen{filter};
-  ClipResult r{clip_stage(s, plan, w, eye, cull, &seen), {}};
+  ClipResult r{std::move(world), clip_stage(s, plan, w, eye, cull, &seen), {}};
   record_clip(plan, w, eye, seen, log);
   const ojson j = log.to_json();
   if (j["records"].size() == 1) r.record = j["records"][0];
@@ -187,7 +191,7 @@ void check_vertex(const ClipOut& c, uint32_t i, const dvec4& p, const std::vecto
   for (int k = 0; k < 4; ++k) CHECK(c.vertices[v].p[k] == doctest::Approx(p[k]).epsilon(1e-12));
   REQUIRE(c.layout.count == int(a.size()));
   for (size_t k = 0; k < a.size(); ++k)
-    CHECK(c.attributes[v * a.size() + k] == doctest::Approx(a[k]).epsilon(1e-12));
+    CHECK(c.attributes_of(v)[k] == doctest::Approx(a[k]).epsilon(1e-12));
 }
 
 }  // namespace
@@ -854,8 +858,8 @@ TEST_CASE("shading: E13 gives a new vertex the attributes at the same t as its p
     //   A->B: t = 1 / (1 - -1) = 0.5:   p = (0.1, 0, 0, 1)
     //         a = A + 0.5 (B - A) = (0.5, 0.35, 0.5, 0.5, 0.25)
     //   C->B: t = 0.5 / (0.5 - -1) = 1/3:   p = (-0.5 + 0.7/3, 0.5 - 0.5/3, 0, 1.25 - 0.75/3)
-    //         a = C + (B - C)/3 = (0.3 + 0.6/3, 0.8 - 0.3/3, 0.05 + 0.65/3, 0.25 + 0.75/3, 1 -
-    //         0.5/3)
+    //         a = C + (B - C)/3
+    //           = (0.3 + 0.6/3, 0.8 - 0.3/3, 0.05 + 0.65/3, 0.25 + 0.75/3, 1 - 0.5/3)
     //           = (0.5, 0.7, 0.2666..., 0.5, 0.8333...)
     const ClipResult r = clip_triangle({{0, 0, 1.5}, {0.2, 0, 0.5}, {-0.5, 0.5, 1.25}}, attr);
     REQUIRE(r.out.size() == 1);
@@ -873,14 +877,29 @@ TEST_CASE("shading: E13 gives a new vertex the attributes at the same t as its p
     check_crossing(x[0], 0, 1, 0.5, ab);
     check_crossing(x[1], 2, 1, 1.0 / 3, cb);
   }
+  SUBCASE("inside every plane: passed whole, its values the world's, not copied") {
+    // Eye points (0, 0, 1.5), (0.2, 0, 1.5), (0, 0.2, 1.5): clip (x, y, 1, 1.5), every boundary
+    // positive (z = 1, w - z = 0.5, w -+ x and w -+ y >= 1.3). The polygon keeps the world's three
+    // vertices, and a vertex's values are stored once: read where the world stage put them.
+    const ClipResult r = clip_triangle({{0, 0, 1.5}, {0.2, 0, 1.5}, {0, 0.2, 1.5}}, attr);
+    REQUIRE(r.out.size() == 1);
+    const auto corners = r.out.corners(0);
+    REQUIRE(corners.size() == 3);
+    for (uint32_t i = 0; i < 3; ++i) {
+      CHECK(corners[i] == i);
+      CHECK(r.out.attributes_of(i) == &r.world->attributes[i * attr[i].size()]);
+      check_vertex(r.out, i, {0.2 * (i == 1), 0.2 * (i == 2), 1, 1.5}, attr[i]);
+    }
+    CHECK(r.out.attributes.empty());
+  }
   SUBCASE("the right plane") {
     // Eye points A (0, 0, 1.5), B (2, 0, 1.5), C (-0.5, 0.5, 1.5); clip A (0, 0, 1, 1.5),
     // B (2, 0, 1, 1.5), C (-0.5, 0.5, 1, 1.5). Right boundary w - x: A 1.5, B -0.5, C 2; the others
     // are positive (near z = 1, far w - z = 0.5, left w + x 1.5 / 3.5 / 1, w -+ y >= 1).
     //   A->B: t = 1.5 / (1.5 + 0.5) = 0.75:  p = (1.5, 0, 1, 1.5)
     //         a = A + 0.75 (B - A) = (0.1 + 0.6, 0.2 + 0.225, 0.3 + 0.3, 0.75, 0.375)
-    //   C->B: t = 2 / (2 + 0.5) = 0.8:       p = (-0.5 + 0.8*2.5, 0.5 - 0.8*0.5, 1, 1.5) = (1.5,
-    //   0.1, 1, 1.5)
+    //   C->B: t = 2 / (2 + 0.5) = 0.8:       p = (-0.5 + 0.8*2.5, 0.5 - 0.8*0.5, 1, 1.5)
+    //                                          = (1.5, 0.1, 1, 1.5)
     //         a = C + 0.8 (B - C) = (0.3 + 0.48, 0.8 - 0.24, 0.05 + 0.52, 0.25 + 0.6, 1 - 0.4)
     const ClipResult r = clip_triangle({{0, 0, 1.5}, {2, 0, 1.5}, {-0.5, 0.5, 1.5}}, attr);
     REQUIRE(r.out.size() == 1);

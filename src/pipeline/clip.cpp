@@ -220,8 +220,9 @@ ClipOut clip_stage(const Scene& scene, const Plan& plan, const WorldOut& world, 
   out.clear();
   out.layout = plan.attributes;
   project_vertices(plan, P, world, eye, out.vertices, out.outside);
-  out.attributes = world.attributes;  // the world vertices' own; the clipped ones' are appended
-  out.fresh = uint32_t(out.vertices.size());
+  // The world vertices' values are viewed, not copied; the clipped ones' are appended.
+  out.shared = world.attributes;
+  out.first_own = out.fresh = uint32_t(out.vertices.size());
   // One thread: most polygons pass whole and only their corners' indices are copied; the
   // projection above is split.
   const size_t n = cull.visible.size();

@@ -236,7 +236,7 @@ class Rasterizer {
     values_.clear();
     for (uint32_t i : screen.corners(k)) {
       // none when count is 0
-      const double* a = screen.attributes.data() + size_t(i) * screen.layout.count;
+      const double* a = screen.attributes_of(i);
       const double scale = out_.perspective ? screen.vertices[i].inv_w : 1.0;
       for (int c = 0; c < screen.layout.count; ++c) values_.push_back(a[c] * scale);
       if (out_.perspective) values_.push_back(screen.vertices[i].inv_w);

@@ -76,14 +76,24 @@ struct CullOut {
 template <class Vertex>
 struct PolygonList {
   std::vector<Vertex> vertices;
-  std::vector<double> attributes;  // per vertex, layout.count values
+  // A vertex's values (layout.count of them) are stored once: those of vertices below
+  // `first_own` are the world stage's (a view of WorldOut::attributes, which run_pipeline keeps
+  // beside this list), `attributes` holds the rest, from vertex first_own on.
+  std::vector<double> attributes;
+  std::span<const double> shared;
+  uint32_t first_own = 0;
   Attributes layout;
   std::vector<uint32_t> corner_vertex;  // corner by corner, polygon by polygon: its vertex
   std::vector<uint32_t> offsets{0};     // polygon k: corner_vertex[offsets[k] .. offsets[k+1])
   std::vector<uint32_t> ids;            // the source polygon of each
   uint32_t fresh = 0;                   // the first vertex that no polygon has taken yet (close)
   size_t size() const { return ids.size(); }
-  // Polygon k's corners: each an index into vertices (and, layout.count values apart, attributes).
+  // Vertex v's values, layout.count of them.
+  const double* attributes_of(uint32_t v) const {
+    const size_t n = size_t(layout.count);
+    return v < first_own ? shared.data() + v * n : attributes.data() + (v - first_own) * n;
+  }
+  // Polygon k's corners: each an index into vertices (and attributes_of).
   std::span<const uint32_t> corners(size_t k) const {
     return {corner_vertex.data() + offsets[k], corner_vertex.data() + offsets[k + 1]};
   }
@@ -99,8 +109,8 @@ struct PolygonList {
     ids.push_back(id), offsets.push_back(uint32_t(corner_vertex.size()));
   }
   void clear() {
-    vertices.clear(), attributes.clear(), layout = {}, corner_vertex.clear(), offsets.assign(1, 0),
-                                          ids.clear(), fresh = 0;
+    vertices.clear(), attributes.clear(), shared = {}, first_own = 0, layout = {};
+    corner_vertex.clear(), offsets.assign(1, 0), ids.clear(), fresh = 0;
   }
 };
 

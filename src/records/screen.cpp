@@ -19,8 +19,7 @@ void record_screen(const Scene& scene, const ClipOut& clip, const ScreenOut& scr
                        {"pixel", {s.x, s.y}},
                        {"inv_w", inv_w}});
       if (screen.layout.count)
-        verts.back()["attributes"] =
-            screen.layout.named(&screen.attributes[size_t(i) * screen.layout.count]);
+        verts.back()["attributes"] = screen.layout.named(screen.attributes_of(i));
     }
     log.add(
         {{"polygon", screen.ids[k]}, {"eq", "E14"}, {"eq_viewport", "E15"}, {"vertices", verts}});

@@ -60,7 +60,7 @@ RasterOut raster_stage(const Scene& scene, const ScreenOut& screen, RasterWitnes
         return int64_t(std::nearbyint(std::clamp(p, -1.0, hi + 1.0) * kSub));
       };
       v.push_back({finite ? snap(s.x, scene.width) : 0, finite ? snap(s.y, scene.height) : 0, s.z});
-      const double* a = screen.attributes.data() + size_t(i) * screen.layout.count;
+      const double* a = screen.attributes_of(i);
       const double scale = out.perspective ? s.inv_w : 1.0;  // E26: interpolate a/w and 1/w
       for (int c = 0; c < screen.layout.count; ++c) values.push_back(a[c] * scale);
       if (out.perspective) values.push_back(s.inv_w);

@@ -18,8 +18,8 @@ ScreenOut screen_stage(const Scene& scene, const ClipOut& clip, ScreenOut /*reus
   out.vertices.reserve(clip.vertices.size());
   out.offsets = clip.offsets;
   out.ids = clip.ids;
-  // unchanged: E26 divides them by w only where they are interpolated
-  out.attributes = clip.attributes;
+  // The values unchanged (E26 divides them by w only where they are interpolated).
+  out.attributes = clip.attributes, out.shared = clip.shared, out.first_own = clip.first_own;
   out.layout = clip.layout;
   for (const ClipVertex& v : clip.vertices) {
     // TODO (E14): the perspective division, xs = x/w, ys = y/w, zs = z/w (after clipping,
