@@ -8,6 +8,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include <malloc.h>
+
 #include "accuracy/bench.h"
 #include "base/parallel.h"
 #include "cli/batch.h"
@@ -148,6 +150,11 @@ void trace_into(const Scene& scene, const Plan& plan, const TraceFilter& filter,
 }  // namespace
 
 int main(int argc, char** argv) {
+  // One malloc arena for every thread. The stages' threads make few, large buffers (a range of
+  // polygons' spans, a band of rows); in an arena of their own, what they freed stayed resident
+  // (glibc trims a thread's arena only from its top): 23 MB after bench --scaling's smaller rows.
+  // They allocate too seldom to wait on each other for it.
+  mallopt(M_ARENA_MAX, 1);
   CLI::App app{"pipetrace: the classical rendering pipeline, one visible step at a time"};
   app.require_subcommand(1);
   std::string scene_path, out_dir, stages, polygons, window;
