@@ -13,10 +13,8 @@ ScreenOut screen_stage(const Scene& scene, const ClipOut& clip, ScreenOut out) {
   out.offsets = clip.offsets;  // copies into the buffers kept from the last run
   out.corner_vertex = clip.corner_vertex;
   out.ids = clip.ids;
-  // The values unchanged (E26 divides them by w only where they are interpolated): the world
-  // vertices' still viewed where they are, the clipped ones' copied.
-  out.attributes = clip.attributes, out.shared = clip.shared, out.first_own = clip.first_own;
-  out.layout = clip.layout;
+  // The values unchanged: E26 divides them by w only where they are interpolated.
+  out.share_values(clip);
   out.vertices.resize(clip.vertices.size());  // E14 and E15 once per vertex, not per corner
   parallel_for(clip.vertices.size(), 8192, false, [&](size_t b, size_t e) {
     for (size_t i = b; i < e; ++i) {

@@ -88,6 +88,12 @@ struct PolygonList {
   std::vector<uint32_t> ids;            // the source polygon of each
   uint32_t fresh = 0;                   // the first vertex that no polygon has taken yet (close)
   size_t size() const { return ids.size(); }
+  // The values of `from`'s vertices, vertex for vertex: the world stage's still only viewed.
+  template <class Other>
+  void share_values(const PolygonList<Other>& from) {
+    attributes = from.attributes, shared = from.shared, first_own = from.first_own;
+    layout = from.layout;
+  }
   // Vertex v's values, layout.count of them.
   const double* attributes_of(uint32_t v) const {
     const size_t n = size_t(layout.count);

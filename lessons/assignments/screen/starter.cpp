@@ -19,8 +19,7 @@ ScreenOut screen_stage(const Scene& scene, const ClipOut& clip, ScreenOut /*reus
   out.offsets = clip.offsets;
   out.ids = clip.ids;
   // The values unchanged (E26 divides them by w only where they are interpolated).
-  out.attributes = clip.attributes, out.shared = clip.shared, out.first_own = clip.first_own;
-  out.layout = clip.layout;
+  out.share_values(clip);
   for (const ClipVertex& v : clip.vertices) {
     // TODO (E14): the perspective division, xs = x/w, ys = y/w, zs = z/w (after clipping,
     // w >= h > 0); keep inv_w = 1/w, which perspective-correct interpolation needs (E26).
