@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <regex>
 
+#include "frame/image_module.h"
 #include "scene/scene.h"
 #include "trace/recorder.h"
 
@@ -50,6 +51,9 @@ bool ours(const fs::path& entry, bool in_stage_folder) {
 }  // namespace
 
 void prepare_output(const std::string& dir) {
+  // Every command with an output folder writes images: without the image module it stops
+  // here, before the folder is touched, rather than after half a trace.
+  image_module();
   std::error_code ec;
   if (fs::exists(dir, ec)) {
     if (!fs::is_directory(dir, ec))
