@@ -7,6 +7,10 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
+# A multiply and an add are rounded apart, as the lecture's equations are written, whatever the
+# processor: GCC fuses them into one FMA by default wherever the target has it (C++20 or not),
+# which changes values in the last bit (src/base/wide_vectors.h).
+add_compile_options(-ffp-contract=off)
 
 find_package(glm REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
