@@ -183,10 +183,10 @@ void spans(std::vector<Edge>& edges, uint32_t k, uint32_t id, int W, int H, Rast
     Span s{k, int32_t(j), int32_t(first), int32_t(last), le->x(), re->x(), le->z(j), re->z(j)};
     out.spans.push_back(s);
     const int n = out.stride;
-    if (n) {
-      double ends[2 * kMaxValues];  // the values at each span end
-      le->values(j, n, ends), re->values(j, n, ends + n);
-      out.attributes.insert(out.attributes.end(), ends, ends + 2 * n);
+    if (n) {  // the values at each span end, written in place (a copy's memmove cost more)
+      const size_t at = out.attributes.size();
+      out.attributes.resize(at + 2 * size_t(n));
+      le->values(j, n, &out.attributes[at]), re->values(j, n, &out.attributes[at + n]);
     }
     if (traced && witness->filter.window_overlaps(s.first, s.last, s.y))
       witness->spans.push_back({id, uint32_t(out.spans.size() - 1), {le->note(), re->note()}});
