@@ -1,8 +1,8 @@
 // Splitting a stage's work across the machine's cores, for untraced runs. A traced stage runs
 // on one thread, since its records must come out in draw order.
 //
-// A split gives each thread one contiguous range of the work (polygons or vertices), or a
-// share of the image rows, and every part writes only its own outputs, computed exactly as one
+// A split gives each thread one contiguous range of the work (polygons or vertices), and every
+// part writes only its own outputs, computed exactly as one
 // thread would compute them: nothing depends on the number of threads (tests/test_threads.cpp
 // renders with 1, 2 and 3 and compares every byte).
 #pragma once
@@ -73,21 +73,6 @@ void for_each_task(size_t n, bool serial, F&& f) {
   run_parts(Split{parts, size_t(parts)}, [&](int, size_t, size_t) {
     for (size_t i; (i = next++) < n;) f(i);
   });
-}
-
-// For work by image rows (depth, shade): the rows one thread owns. Rows go out in bands of
-// kRows in turn, so that each thread gets a share of every part of the image.
-struct RowBand {
-  static constexpr int kRows = 16;
-  int part = 0, parts = 1;
-  bool owns(int y) const { return parts == 1 || (y / kRows) % parts == part; }
-};
-
-// Calls f(band) on each thread, with that thread's RowBand of an image `height` rows high.
-template <class F>
-void for_row_bands(int height, bool serial, F&& f) {
-  const int parts = split(size_t(height), 4 * RowBand::kRows, serial).parts;
-  run_parts(Split{parts, size_t(parts)}, [&](int k, size_t, size_t) { f(RowBand{k, parts}); });
 }
 
 }  // namespace pt

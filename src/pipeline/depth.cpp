@@ -2,7 +2,7 @@
 // A traced run fills a DepthWitness; records/depth.cpp turns it into the records.
 #include <algorithm>
 
-#include "base/parallel.h"
+#include "base/wide_vectors.h"
 #include "pipeline/stages.h"
 
 namespace pt {
@@ -18,7 +18,13 @@ struct SpanDepth {
         slope((s.zb - s.za) / (s.xb - s.xa)),
         lo(std::min(s.za, s.zb)),
         hi(std::max(s.za, s.zb)) {}
-  double at(double xc) const { return std::clamp(za + (xc - xa) * slope, lo, hi); }
+  // std::clamp's rule, with both comparisons made every time, so that a loop of it has no branch
+  // and vectorises
+  double at(double xc) const {
+    const double z = za + (xc - xa) * slope;
+    const bool below = z < lo, above = hi < z;
+    return below ? lo : above ? hi : z;
+  }
 };
 
 // The value a z-buffer of the scene's format holds for depth z (E19): float32 rounds to the
@@ -38,7 +44,6 @@ struct DepthQuantizer {
 
 // E19 along span si: each pixel's fragment against the z-buffer. With `frags`, the fragments
 // inside the filter's window are listed there. Returns how many fragments were kept.
-// Inlined by force into both loops, traced and untraced (see cull.cpp's facing).
 [[gnu::always_inline]] inline uint32_t test_span(const Span& s, uint32_t si, bool test,
                                                  const DepthQuantizer& quantize, DepthOut& d,
                                                  const TraceFilter* filter,
@@ -58,19 +63,53 @@ struct DepthQuantizer {
   return kept;
 }
 
-// Untraced: each thread clears its own rows (E19: to the far plane) and tests the spans on
-// them, in draw order, so every pixel sees the same fragments in the same order as on one thread.
-void test_all(const RasterOut& raster, bool test, const DepthQuantizer& quantize, DepthOut& d) {
-  for_row_bands(d.height, false, [&](RowBand band) {
-    for (int y = 0; y < d.height; ++y)
-      if (band.owns(y)) {
-        std::fill_n(&d.z[size_t(y) * d.width], d.width, 1.0f);
-        std::fill_n(&d.owner[size_t(y) * d.width], d.width, -1);
-      }
-    for (uint32_t si = 0; si < raster.spans.size(); ++si)
-      if (band.owns(raster.spans[si].y))
-        test_span(raster.spans[si], si, test, quantize, d, nullptr, nullptr);
-  });
+// E19 along span si, untraced: test_span's comparisons with no branch in the loop, so that the
+// compiler can vectorise it (each lane does one pixel's arithmetic exactly as test_span does).
+// kFloat32: the buffer is float32, whose quantizer is a conversion.
+template <bool kTest, bool kFloat32>
+[[gnu::always_inline]] inline void test_span_untraced(const Span& s, uint32_t si,
+                                                      const DepthQuantizer& quantize, DepthOut& d) {
+  float* Z = &d.z[size_t(s.y) * d.width];
+  int32_t* owner = &d.owner[size_t(s.y) * d.width];
+  const SpanDepth depth(s);
+  const int32_t last = s.last;  // read once: a store to owner[] might otherwise change it
+  for (int32_t i = s.first; i <= last; ++i) {
+    const double at = depth.at(i + 0.5);
+    const float z = kFloat32 ? float(at) : quantize(at), was = Z[i];
+    const bool keep = z < (kTest ? was : 1.0f);
+    Z[i] = keep ? z : was;
+    // keep ? si : owner[i] as a mask: the compiler makes the ternary a store under a branch
+    const int32_t mask = -int32_t(keep);
+    owner[i] = (owner[i] & ~mask) | (int32_t(si) & mask);
+  }
+}
+
+// Untraced: E19 along every span, in draw order; a short span pixel by pixel (vector code would
+// cost more than it saves), a long one in vectors.
+template <bool kTest, bool kFloat32>
+[[gnu::always_inline]] inline void test_spans(const RasterOut& raster,
+                                              const DepthQuantizer& quantize, DepthOut& d) {
+  constexpr int32_t kShort = 16;
+  for (uint32_t si = 0; si < raster.spans.size(); ++si) {
+    const Span& s = raster.spans[si];
+    if (s.last - s.first < kShort)
+      test_span(s, si, kTest, quantize, d, nullptr, nullptr);
+    else
+      test_span_untraced<kTest, kFloat32>(s, si, quantize, d);
+  }
+}
+
+// The untraced run: one loop for each combination of the test and the format. On one thread:
+// split by rows between two cores, each read every span, and the cache lines of the spans going
+// between the cores cost more than the second core saved (README, "Speed").
+PT_WIDE_VECTORS void test_all(const RasterOut& raster, bool test, bool float32,
+                              const DepthQuantizer& quantize, DepthOut& d) {
+  if (test)
+    float32 ? test_spans<true, true>(raster, quantize, d)
+            : test_spans<true, false>(raster, quantize, d);
+  else
+    float32 ? test_spans<false, true>(raster, quantize, d)
+            : test_spans<false, false>(raster, quantize, d);
 }
 
 }  // namespace
@@ -82,13 +121,12 @@ DepthOut depth_stage(const Scene& scene, const Plan& plan, const ScreenOut& scre
   d.width = scene.width, d.height = scene.height;
   const bool test = plan.depth_test;
   const DepthQuantizer quantize(scene.depth_format);
-  if (!witness) {
-    d.z.resize(size_t(d.width) * d.height), d.owner.resize(d.z.size());
-    test_all(raster, test, quantize, d);
-    return d;
-  }
   d.z.assign(size_t(d.width) * d.height, 1.0f);  // E19: start at the far plane
   d.owner.assign(d.z.size(), -1);
+  if (!witness) {
+    test_all(raster, test, scene.depth_format == DepthFormat::Float32, quantize, d);
+    return d;
+  }
   const TraceFilter& f = witness->filter;
   for (uint32_t k = 0; k < screen.size(); ++k) {
     DepthPolygon p(screen.ids[k]);

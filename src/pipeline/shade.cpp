@@ -8,7 +8,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "base/parallel.h"
+#include "base/wide_vectors.h"
 #include "pipeline/reflection.h"
 #include "pipeline/stages.h"
 #include "scene/transforms.h"
@@ -176,37 +176,62 @@ void witness(const Shader& shader, const RasterOut& raster, const ScreenOut& scr
 }
 
 // Gouraud's intensity, the common case: E21 at each pixel that the span won, on I alone (a and
-// b: I at the span's two ends).
-[[gnu::always_inline]] inline void shade_gouraud_span(const Span& s, uint32_t si, const double* a,
-                                                      const double* b, const int32_t* owner,
-                                                      float* rgb) {
+// b: I at the span's two ends), pixel by pixel.
+[[gnu::always_inline]] inline void shade_short_span(const Span& s, uint32_t si, const double* a,
+                                                    const double* b, const int32_t* owner,
+                                                    float* rgb) {
   for (int32_t i = s.first; i <= s.last; ++i) {
     if (owner[i] != int32_t(si)) continue;  // a nearer fragment won this pixel
     for (int c = 0; c < 3; ++c) rgb[3 * i + c] = float(e21(s, i, a[c], b[c]));
   }
 }
 
-// The background where no fragment won, and the depth of every pixel, in the band's rows.
-void fill_background(const dvec3& background, const DepthOut& depth, RowBand band, Frame& f) {
-  const float bg[3] = {float(background.r), float(background.g), float(background.b)};
-  for (int y = 0; y < f.height; ++y) {
-    if (!band.owns(y)) continue;
-    const size_t row = size_t(y) * f.width;
-    const int32_t* owner = &depth.owner[row];
-    float* rgb = &f.rgb[3 * row];
-    for (int32_t i = 0; i < f.width; ++i)
-      if (owner[i] < 0) rgb[3 * i] = bg[0], rgb[3 * i + 1] = bg[1], rgb[3 * i + 2] = bg[2];
-    std::copy_n(&depth.z[row], f.width, &f.depth[row]);
+// The same for a long span, in chunks, each loop without a branch so that the compiler
+// vectorises it (a lane does one pixel's arithmetic exactly as shade_short_span does): how many
+// pixels of the chunk the span won; if any, E21 at all of them into a small buffer; then the
+// ones it won copied out, all at once when it won them all. A short span costs more this way
+// than it saves.
+[[gnu::always_inline]] inline void shade_gouraud_span(const Span& s, uint32_t si, const double* a,
+                                                      const double* b, const int32_t* owner,
+                                                      float* rgb) {
+  constexpr int32_t kShort = 16, kChunk = 64;
+  if (s.last - s.first < kShort) return shade_short_span(s, si, a, b, owner, rgb);
+  float I[3][kChunk];
+  for (int32_t first = s.first; first <= s.last; first += kChunk) {
+    const int32_t n = std::min(kChunk, s.last - first + 1);
+    const int32_t* won = owner + first;
+    int32_t wins = 0;
+    for (int32_t k = 0; k < n; ++k) wins += won[k] == int32_t(si);
+    if (wins == 0) continue;
+    for (int c = 0; c < 3; ++c)
+      for (int32_t k = 0; k < n; ++k) I[c][k] = float(e21(s, first + k, a[c], b[c]));
+    float* out = rgb + 3 * size_t(first);
+    if (wins == n)
+      for (int32_t k = 0; k < n; ++k)
+        out[3 * k] = I[0][k], out[3 * k + 1] = I[1][k], out[3 * k + 2] = I[2][k];
+    else
+      for (int32_t k = 0; k < n; ++k)
+        if (won[k] == int32_t(si))  // a nearer fragment won the others
+          out[3 * k] = I[0][k], out[3 * k + 1] = I[1][k], out[3 * k + 2] = I[2][k];
   }
 }
 
-// The rows of one band: the background, then each span's pixels that it won, span by span in
-// draw order. A Gouraud polygon's spans need only its object's way of shading and the span's
-// two intensities; the polygon's whole PolygonShading (E25's terms and all) is made only for the
-// other models, whose spans go through Shader::colour.
-void shade_rows(const Shader& shader, const dvec3& background, const RasterOut& raster,
-                const DepthOut& depth, RowBand band, Frame& f) {
-  fill_background(background, depth, band, f);
+// The background in every pixel, and every pixel's depth. The spans then paint the pixels they
+// won over it: one pass of stores costs less than reading each pixel's owner to skip them.
+void fill_background(const dvec3& background, const DepthOut& depth, Frame& f) {
+  const float bg[3] = {float(background.r), float(background.g), float(background.b)};
+  for (size_t p = 0; p < size_t(f.width) * size_t(f.height); ++p)
+    f.rgb[3 * p] = bg[0], f.rgb[3 * p + 1] = bg[1], f.rgb[3 * p + 2] = bg[2];
+  f.depth.assign(depth.z.begin(), depth.z.end());
+}
+
+// The background, then each span's pixels that it won, span by span in draw order. A Gouraud
+// polygon's spans need only its object's way of shading and the span's two intensities; the
+// polygon's whole PolygonShading (E25's terms and all) is made only for the other models, whose
+// spans go through Shader::colour. On one thread, as the z-buffer (depth.cpp says why).
+PT_WIDE_VECTORS void shade_spans(const Shader& shader, const dvec3& background,
+                                 const RasterOut& raster, const DepthOut& depth, Frame& f) {
+  fill_background(background, depth, f);
   const Span* spans = raster.spans.data();
   const size_t count = raster.spans.size(), width = size_t(f.width), stride = size_t(raster.stride);
   // span si's values: [2 si stride], [(2 si + 1) stride]
@@ -220,7 +245,6 @@ void shade_rows(const Shader& shader, const dvec3& background, const RasterOut& 
   bool gouraud = false;
   for (uint32_t si = 0; si < count; ++si) {
     const Span& s = spans[si];
-    if (!band.owns(s.y)) continue;
     if (s.polygon != current) {  // a Gouraud polygon needs no more than its object's way
       const ObjectShading& how = shader.how(s.polygon);
       gouraud = how.model == Shading::Gouraud && !how.material->texture && !raster.perspective;
@@ -260,11 +284,7 @@ Frame shade_stage(const Scene& scene, const Plan& /*plan*/, const WorldOut& worl
   const Shader shader(scene, world, screen, raster);
   f.width = depth.width, f.height = depth.height;
   f.rgb.resize(size_t(f.width) * f.height * 3);
-  f.depth.resize(depth.z.size());
-  // Each pixel's colour depends on that pixel alone: the rows may be shared out.
-  for_row_bands(f.height, w != nullptr, [&](RowBand band) {
-    shade_rows(shader, scene.background, raster, depth, band, f);
-  });
+  shade_spans(shader, scene.background, raster, depth, f);
   if (w) witness(shader, raster, screen, depth, *w);
   return f;
 }
