@@ -159,9 +159,27 @@ struct StepMode {
   }
 };
 
+// Where the scanline loop puts its spans: at the end of `out` (one thread), nowhere but in a
+// count (a split's first pass: how many spans each range makes), or into room already made in
+// `out` from span `next` on (the split's second pass, each range after the ones before it).
+struct SpanSink {
+  enum Mode { Append, Count, Place } mode;
+  RasterOut& out;
+  size_t next = 0;  // the index the next span gets
+
+  // Span s stored at index next; returns where its 2 * stride values go (nullptr: nowhere).
+  double* put(const Span& s) {
+    const size_t n = 2 * size_t(out.stride), at = next++;
+    if (mode == Count) return nullptr;
+    if (mode == Append) out.spans.push_back(s), out.attributes.resize(out.attributes.size() + n);
+    if (mode == Place) out.spans[at] = s;
+    return out.attributes.data() + at * n;
+  }
+};
+
 // The scanline loop (E16, E17): on each row, the last left edge and the first right edge.
 template <class Edge>
-void spans(std::vector<Edge>& edges, uint32_t k, uint32_t id, int W, int H, RasterOut& out,
+void spans(std::vector<Edge>& edges, uint32_t k, uint32_t id, int W, int H, SpanSink& sink,
            RasterWitness* witness) {
   if (edges.empty()) return;
   int64_t j0 = INT64_MAX, j1 = INT64_MIN;
@@ -180,16 +198,13 @@ void spans(std::vector<Edge>& edges, uint32_t k, uint32_t id, int W, int H, Rast
     if (!le || !re || j < 0 || j >= H) continue;
     first = std::max<int64_t>(first, 0), last = std::min<int64_t>(last, W - 1);
     if (first > last) continue;
-    Span s{k, int32_t(j), int32_t(first), int32_t(last), le->x(), re->x(), le->z(j), re->z(j)};
-    out.spans.push_back(s);
-    const int n = out.stride;
-    if (n) {  // the values at each span end, written in place (a copy's memmove cost more)
-      const size_t at = out.attributes.size();
-      out.attributes.resize(at + 2 * size_t(n));
-      le->values(j, n, &out.attributes[at]), re->values(j, n, &out.attributes[at + n]);
-    }
+    const Span s{k,       int32_t(j), int32_t(first), int32_t(last),
+                 le->x(), re->x(),    le->z(j),       re->z(j)};
+    // the values at each span end, written in place (a copy's memmove cost more)
+    if (double* v = sink.put(s); v && sink.out.stride)
+      le->values(j, sink.out.stride, v), re->values(j, sink.out.stride, v + sink.out.stride);
     if (traced && witness->filter.window_overlaps(s.first, s.last, s.y))
-      witness->spans.push_back({id, uint32_t(out.spans.size() - 1), {le->note(), re->note()}});
+      witness->spans.push_back({id, uint32_t(sink.next - 1), {le->note(), re->note()}});
   }
 }
 
@@ -197,8 +212,8 @@ void spans(std::vector<Edge>& edges, uint32_t k, uint32_t id, int W, int H, Rast
 template <class Mode>
 class Rasterizer {
  public:
-  Rasterizer(const Scene& scene, RasterOut& out, RasterWitness* witness)
-      : scene_(scene), out_(out), witness_(witness) {}
+  Rasterizer(const Scene& scene, SpanSink& sink, RasterWitness* witness)
+      : scene_(scene), sink_(sink), out_(sink.out), witness_(witness) {}
 
   void polygon(const ScreenOut& screen, uint32_t k) {
     v_.clear();
@@ -214,7 +229,7 @@ class Rasterizer {
       Mode::note(v_, a2, witness_->polygons.emplace_back(screen.ids[k]));
     edges_.clear();
     if (a2 == 0 || !holds_a_centre()) return;  // no span can start: skip making its edges
-    corner_values(screen, k);
+    if (sink_.mode != SpanSink::Count) corner_values(screen, k);
     for (size_t i = 0; i < v_.size() && a2 != 0; ++i) {
       const auto &a = v_[i], &b = v_[i + 1 < v_.size() ? i + 1 : 0];
       if (a.y == b.y) continue;  // a horizontal edge owns no scanline
@@ -226,7 +241,7 @@ class Rasterizer {
         edges_.back().ba = &values_[(down ? b : a).i * out_.stride];
       }
     }
-    spans(edges_, k, screen.ids[k], scene_.width, scene_.height, out_, witness_);
+    spans(edges_, k, screen.ids[k], scene_.width, scene_.height, sink_, witness_);
   }
 
  private:
@@ -262,58 +277,67 @@ class Rasterizer {
   }
 
   const Scene& scene_;
-  RasterOut& out_;
+  SpanSink& sink_;
+  const RasterOut& out_;  // the layout of the values: stride, perspective
   RasterWitness* witness_;
   std::vector<Corner<typename Mode::N>> v_;
   std::vector<typename Mode::Edge> edges_;
   std::vector<double> values_;  // per corner, out_.stride values
 };
 
-// Polygons [b, e) of the screen list, their spans appended to `out`; out.offsets gets the end
-// of each polygon's spans.
+// Polygons [b, e) of the screen list into `sink`; out.offsets[k + 1] gets the end of polygon k's
+// spans (not when only counting).
 template <class Mode>
-void raster_range(const Scene& scene, const ScreenOut& screen, size_t b, size_t e, RasterOut& out,
+void raster_range(const Scene& scene, const ScreenOut& screen, size_t b, size_t e, SpanSink& sink,
                   RasterWitness* witness) {
-  Rasterizer<Mode> r(scene, out, witness);
+  Rasterizer<Mode> r(scene, sink, witness);
   for (uint32_t k = uint32_t(b); k < e; ++k) {
     r.polygon(screen, k);
-    out.offsets.push_back(uint32_t(out.spans.size()));
+    if (sink.mode != SpanSink::Count) sink.out.offsets[k + 1] = uint32_t(sink.next);
   }
 }
 
-// An empty output, laid out for this screen list's attributes, with room for one span per
-// polygon of `polygons`. A fine mesh has fewer spans than polygons; growing a vector by doubling
-// to that size left each smaller buffer it outgrew resident (about 40 MB at 1M triangles), and
-// room never written costs no memory.
-void start(const Scene& scene, const ScreenOut& screen, size_t polygons, RasterOut& out) {
+// An empty output, laid out for this screen list's attributes.
+void start(const Scene& scene, const ScreenOut& screen, RasterOut& out) {
   out.clear();
   out.layout = screen.layout;
   out.perspective = screen.layout.count > 0 && scene.interpolation == Interpolation::Perspective;
   out.stride = screen.layout.count + (out.perspective ? 1 : 0);
-  out.spans.reserve(polygons);
-  out.attributes.reserve(polygons * 2 * size_t(out.stride));
+  out.offsets.assign(screen.size() + 1, 0);
 }
 
-// Polygons are independent until the z-buffer: split the list into ranges, rasterize each on
-// its own thread (the first straight into `out`, the others into out.pieces), then append the
-// pieces in order, so the spans come out exactly as one thread would have made them. Traced, one
-// thread does it all, so that the witness's span indices are those of `out`.
+// Polygons are independent until the z-buffer. One thread (and a traced run, so that the
+// witness's span indices are those of `out`) appends polygon after polygon, with room for one
+// span per polygon made first: a fine mesh has fewer spans than polygons, growing a vector by
+// doubling to that size left each smaller buffer it outgrew resident (about 40 MB at 1M
+// triangles), and room never written costs no memory. Several threads split the list into
+// ranges and go over it twice: each counts its range's spans, then, with room made for all of
+// them, writes its own from the count of the ranges before it on. The spans come out exactly as
+// one thread makes them, and no range is made in a buffer of its own and copied in after (which
+// held a second copy of half the spans at the peak, 16-34 MB at 1M triangles).
 template <class Mode>
 void raster_all(const Scene& scene, const ScreenOut& screen, RasterOut& out,
                 RasterWitness* witness) {
   const Split parts = split(screen.size(), 2048, witness != nullptr);
-  out.pieces.resize(parts.parts - 1);
-  run_parts(parts, [&](int k, size_t b, size_t e) {
-    RasterOut& into = k == 0 ? out : out.pieces[k - 1];
-    if (k > 0) start(scene, screen, e - b, into);
-    raster_range<Mode>(scene, screen, b, e, into, witness);
-  });
-  for (const RasterOut& piece : out.pieces) {
-    const uint32_t base = uint32_t(out.spans.size());
-    out.spans.insert(out.spans.end(), piece.spans.begin(), piece.spans.end());
-    out.attributes.insert(out.attributes.end(), piece.attributes.begin(), piece.attributes.end());
-    for (uint32_t end : piece.offsets) out.offsets.push_back(base + end);
+  if (parts.parts == 1) {
+    out.spans.reserve(screen.size());
+    out.attributes.reserve(screen.size() * 2 * size_t(out.stride));
+    SpanSink all{SpanSink::Append, out};
+    return raster_range<Mode>(scene, screen, 0, screen.size(), all, witness);
   }
+  std::vector<size_t> first(size_t(parts.parts) + 1);  // first[k]: range k's first span
+  run_parts(parts, [&](int k, size_t b, size_t e) {
+    SpanSink count{SpanSink::Count, out};
+    raster_range<Mode>(scene, screen, b, e, count, nullptr);
+    first[k + 1] = count.next;
+  });
+  for (int k = 0; k < parts.parts; ++k) first[k + 1] += first[k];
+  out.spans.resize(first[parts.parts]);
+  out.attributes.resize(first[parts.parts] * 2 * size_t(out.stride));
+  run_parts(parts, [&](int k, size_t b, size_t e) {
+    SpanSink place{SpanSink::Place, out, first[k]};
+    raster_range<Mode>(scene, screen, b, e, place, nullptr);
+  });
 }
 
 }  // namespace
@@ -322,9 +346,7 @@ RasterOut raster_stage(const Scene& scene, const ScreenOut& screen, RasterWitnes
                        RasterOut out) {
   // tracing compiled out: the traced branches below go too
   if constexpr (!kTracing) witness = nullptr;
-  start(scene, screen, screen.size(), out);
-  out.offsets.reserve(screen.size() + 1);
-  out.offsets.push_back(0);
+  start(scene, screen, out);
   switch (scene.arithmetic) {
     case Arithmetic::Exact: raster_all<ExactMode>(scene, screen, out, witness); break;
     case Arithmetic::Float: raster_all<StepMode<float>>(scene, screen, out, witness); break;

@@ -159,9 +159,6 @@ struct RasterOut {
   std::vector<uint32_t> offsets;  // ScreenOut polygon k: spans[offsets[k] .. offsets[k+1])
   // ScreenOut polygon k's spans: each an index into spans (and, stride values apart, attributes).
   IndexRange spans_of(size_t k) const { return {offsets[k], offsets[k + 1]}; }
-  // Untraced, with several threads: the spans of the later polygon ranges, made on other
-  // threads and then appended to these. Kept only so that their buffers are reused.
-  std::vector<RasterOut> pieces;
   void clear() {
     spans.clear(), attributes.clear(), layout = {}, perspective = false, stride = 0,
                                        offsets.clear();
