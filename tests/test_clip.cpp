@@ -73,7 +73,7 @@ ClipRun run_clip(const std::vector<dvec3>& eye_pts, ObjectClip decision = Object
   Topology& t = w.topology;
   t.offsets = {0, uint32_t(eye_pts.size())};
   for (uint32_t k = 0; k < eye_pts.size(); ++k) t.corner_vertex.push_back(k);
-  t.object = {0}, t.face = {0}, t.first_vertex = {0};
+  t.object = {0}, t.first_polygon = {0}, t.first_vertex = {0};
   EyeOut eye{eye_pts};
   CullOut cull{{0}};
   Plan plan;

@@ -162,7 +162,7 @@ ClipResult clip_triangle(const std::vector<dvec3>& eye_pts,
   auto world = std::make_unique<WorldOut>();
   WorldOut& w = *world;
   Topology& t = w.topology;
-  t.offsets = {0, 3}, t.corner_vertex = {0, 1, 2}, t.object = {0}, t.face = {0},
+  t.offsets = {0, 3}, t.corner_vertex = {0, 1, 2}, t.object = {0}, t.first_polygon = {0},
   t.first_vertex = {0}, t.vertices = 3;
   for (const auto& a : attributes) w.attributes.insert(w.attributes.end(), a.begin(), a.end());
   Plan plan;

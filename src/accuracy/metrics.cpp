@@ -77,7 +77,7 @@ Rendered rendered_from(const Scene& scene, const RunResult& run, int s) {
     const uint32_t id = run.stages.screen.ids[run.stages.raster.spans[span].polygon];
     const uint32_t object = topo.object[id];
     return std::pair<int32_t, int32_t>{int32_t(object),
-                                       part_of(scene.objects[object], topo.face[id])};
+                                       part_of(scene.objects[object], topo.face(id))};
   };
   for (int j = 0; j < r.height; ++j)
     for (int i = 0; i < r.width; ++i) {

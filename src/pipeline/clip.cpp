@@ -160,7 +160,7 @@ class Clipper {
     if (!(pixels > 1)) return;
     const uint32_t o = topo_.object[id];
     throw InputError(
-        scene_.file + ": " + scene_.objects[o].path + ", face " + std::to_string(topo_.face[id]) +
+        scene_.file + ": " + scene_.objects[o].path + ", face " + std::to_string(topo_.face(id)) +
         " (polygon " + std::to_string(id) +
         "): clipping it (E13) in double precision puts its new corners only within about " +
         short_number(pixels) + " pixels of the true ones: its corners are up to " +

@@ -23,17 +23,19 @@ struct Topology {
   std::vector<uint32_t> corner_vertex;  // corner by corner, polygon by polygon: its vertex
   std::vector<uint32_t> offsets;        // polygon p: corner_vertex[offsets[p] .. offsets[p+1])
   std::vector<uint32_t> object;         // per polygon
-  std::vector<uint32_t> face;           // per polygon, index within its object
+  std::vector<uint32_t> first_polygon;  // per object: its first polygon
   std::vector<uint32_t> first_vertex;   // per object: where its vertices start
   size_t vertices = 0;                  // all objects' vertices together
   size_t polygons() const { return object.size(); }
+  // Polygon p's index among its object's faces.
+  uint32_t face(uint32_t p) const { return p - first_polygon[object[p]]; }
   // Polygon p's vertices, corner by corner (each an index into a stage's vertex arrays).
   std::span<const uint32_t> corners(uint32_t p) const {
     return {corner_vertex.data() + offsets[p], corner_vertex.data() + offsets[p + 1]};
   }
   void clear() {
-    corner_vertex.clear(), offsets.clear(), object.clear(), face.clear(), first_vertex.clear(),
-        vertices = 0;
+    corner_vertex.clear(), offsets.clear(), object.clear(), first_polygon.clear(),
+        first_vertex.clear(), vertices = 0;
   }
 };
 

@@ -25,6 +25,7 @@ void build_topology(const Scene& scene, Topology& t) {
   for (uint32_t o = 0; o < scene.objects.size(); ++o) {
     const Object& obj = scene.objects[o];
     t.first_vertex.push_back(base);
+    t.first_polygon.push_back(uint32_t(t.object.size()));
     const uint32_t faces = uint32_t(obj.face_count());
     if (faces) {
       const uint32_t first = obj.face_offsets[0], start = uint32_t(t.corner_vertex.size());
@@ -33,7 +34,6 @@ void build_topology(const Scene& scene, Topology& t) {
       for (uint32_t f = 0; f < faces; ++f)
         t.offsets.push_back(start + obj.face_offsets[f + 1] - first);
       t.object.insert(t.object.end(), faces, o);
-      for (uint32_t f = 0; f < faces; ++f) t.face.push_back(f);
     }
     base += uint32_t(obj.vertices.size());
   }

@@ -9,14 +9,14 @@ void record_cull(const WorldOut& world, const CullWitness& witness, StageLog& lo
     if (f.culling_off) {
       log.add({{"polygon", f.id},
                {"object", t.object[f.id]},
-               {"face", t.face[f.id]},
+               {"face", t.face(f.id)},
                {"verdict", "kept"},
                {"why", "culling is off for this object"}});
       continue;
     }
     ojson rec = {{"polygon", f.id},
                  {"object", t.object[f.id]},
-                 {"face", t.face[f.id]},
+                 {"face", t.face(f.id)},
                  {"eq", "E9"},
                  {"P0", arr(f.P0)},
                  {"Np", arr(f.Np)},
