@@ -10,9 +10,7 @@ namespace pt {
 ScreenOut screen_stage(const Scene& scene, const ClipOut& clip, ScreenOut out) {
   const double W = scene.width, H = scene.height;
   out.clear();
-  out.offsets = clip.offsets;  // copies into the buffers kept from the last run
-  out.corner_vertex = clip.corner_vertex;
-  out.ids = clip.ids;
+  out.share_polygons(clip);  // copies into the buffers kept from the last run
   // The values unchanged: E26 divides them by w only where they are interpolated.
   out.share_values(clip);
   out.vertices.resize(clip.vertices.size());  // E14 and E15 once per vertex, not per corner

@@ -96,6 +96,12 @@ struct PolygonList {
     attributes = from.attributes, shared = from.shared, first_own = from.first_own;
     layout = from.layout;
   }
+  // The polygons of `from`, corner for corner, id for id (each corner an index into this list's
+  // vertices, which must then be `from`'s, vertex for vertex).
+  template <class Other>
+  void share_polygons(const PolygonList<Other>& from) {
+    corner_vertex = from.corner_vertex, offsets = from.offsets, ids = from.ids;
+  }
   // Vertex v's values, layout.count of them.
   const double* attributes_of(uint32_t v) const {
     const size_t n = size_t(layout.count);

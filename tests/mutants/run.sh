@@ -7,7 +7,7 @@
 # divergence is "STAGE: ..." (one line), no scene's is at another stage, the score is below
 # full marks, and the first divergence is diagnosed as the bug (the table below). The reference
 # itself, graded as a submission, must score full marks in every stage, and the starters the
-# bundles' test does not build must run and score low.
+# bundles' test does not build must run (the first divergence at their own stage) and score low.
 #   run.sh PIPETRACE BUILD_DIR
 # Prints a table: each mutant, where it was caught and why, its score; and the time taken.
 set -euo pipefail
@@ -109,6 +109,12 @@ for bin in "$build"/pipetrace-starter-*; do
   grade "$bin" "$stage"
   read -r got max < "$work/score"
   echo "starter $stage: runs, scores $got / $max"
+  # It runs: its first divergence is at its own stage, not a crash or a hang before it.
+  if ! grep -q "FIRST DIVERGENCE $stage: " "$work/report.txt"; then
+    echo "FAIL: the $stage starter does not reach its own stage:"
+    grep "FIRST DIVERGENCE" "$work/report.txt" || true
+    failed=1
+  fi
   if ! awk -v s="$got" -v m="$max" 'BEGIN { exit !(s <= 0.3 * m) }'; then
     echo "FAIL: the $stage starter should score low"
     failed=1

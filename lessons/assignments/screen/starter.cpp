@@ -16,9 +16,9 @@ ScreenOut screen_stage(const Scene& scene, const ClipOut& clip, ScreenOut /*reus
   const double W = scene.width, H = scene.height;
   ScreenOut out;
   out.vertices.reserve(clip.vertices.size());
-  out.offsets = clip.offsets;
-  out.ids = clip.ids;
-  // The values unchanged (E26 divides them by w only where they are interpolated).
+  // The same polygons, vertex for vertex; the values unchanged (E26 divides them by w only
+  // where they are interpolated).
+  out.share_polygons(clip);
   out.share_values(clip);
   for (const ClipVertex& v : clip.vertices) {
     // TODO (E14): the perspective division, xs = x/w, ys = y/w, zs = z/w (after clipping,
