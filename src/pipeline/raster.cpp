@@ -229,14 +229,16 @@ class Rasterizer {
       Mode::note(v_, a2, witness_->polygons.emplace_back(screen.ids[k]));
     edges_.clear();
     if (a2 == 0 || !holds_a_centre()) return;  // no span can start: skip making its edges
-    if (sink_.mode != SpanSink::Count) corner_values(screen, k);
+    // counting spans needs no values
+    const bool values = out_.stride > 0 && sink_.mode != SpanSink::Count;
+    if (values) corner_values(screen, k);
     for (size_t i = 0; i < v_.size() && a2 != 0; ++i) {
       const auto &a = v_[i], &b = v_[i + 1 < v_.size() ? i + 1 : 0];
       if (a.y == b.y) continue;  // a horizontal edge owns no scanline
       const bool down = b.y > a.y;
       // Clockwise on screen, edges going down bound the span on the right.
       edges_.push_back(Mode::edge(down ? a : b, down ? b : a, down != (a2 > 0)));
-      if (out_.stride) {
+      if (values) {
         edges_.back().ta = &values_[(down ? a : b).i * out_.stride];
         edges_.back().ba = &values_[(down ? b : a).i * out_.stride];
       }
