@@ -6,7 +6,7 @@
 #   - its library defines none of the symbols the reference stage's object defines, nor the
 #     stage's helpers (shade: pt::reflect), and the reference binary has no symbol table;
 #   - built with the reference stage file as the student's, ./grade.sh gives full marks; built
-#     with the starter, it does not;
+#     with the starter, it does not, and the starter runs (its first divergence at its own stage);
 #   - a file that calls the helper the kit hides does not build (shade: reflect; cull: Newell).
 #   test-kit.sh STAGE SOURCE BUILD
 set -euo pipefail
@@ -84,6 +84,11 @@ for p in "${parts[@]}"; do
 done
 echo "workflow: ${#parts[@]} parts worth 10 points, each passed by the reference (${parts[*]})"
 if grade "$src/lessons/assignments/$stage/starter.cpp"; then fail "the starter, built from the kit, is given full marks"; fi
+# It runs: its first divergence is at its own stage, not a crash or a hang before it.
+if ! grep -q "FIRST DIVERGENCE $stage: " "$kit/build/grade/report.txt"; then
+  grep "FIRST DIVERGENCE" "$kit/build/grade/report.txt" || true
+  fail "the starter, built from the kit, does not reach its own stage"
+fi
 failed=0
 for p in "${parts[@]}"; do "$kit/grade.sh" part "$p" > /dev/null || failed=$((failed + 1)); done
 [ $failed -gt 0 ] || fail "the starter passes every part of the workflow"
