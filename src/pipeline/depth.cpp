@@ -99,11 +99,13 @@ template <bool kTest, bool kFloat32>
   }
 }
 
-// The untraced run: one loop for each combination of the test and the format. On one thread:
-// split by rows between two cores, each read every span, and the cache lines of the spans going
-// between the cores cost more than the second core saved (README, "Speed").
-PT_WIDE_VECTORS void test_all(const RasterOut& raster, bool test, bool float32,
-                              const DepthQuantizer& quantize, DepthOut& d) {
+// The untraced run: one loop for each combination of the test and the format (float32: the
+// quantizer is a conversion). On one thread: split by rows between two cores, each read every
+// span, and the cache lines of the spans going between the cores cost more than the second core
+// saved (README, "Speed").
+PT_WIDE_VECTORS void test_all(const RasterOut& raster, bool test, const DepthQuantizer& quantize,
+                              DepthOut& d) {
+  const bool float32 = quantize.levels == 0;
   if (test)
     float32 ? test_spans<true, true>(raster, quantize, d)
             : test_spans<true, false>(raster, quantize, d);
@@ -124,7 +126,7 @@ DepthOut depth_stage(const Scene& scene, const Plan& plan, const ScreenOut& scre
   d.z.assign(size_t(d.width) * d.height, 1.0f);  // E19: start at the far plane
   d.owner.assign(d.z.size(), -1);
   if (!witness) {
-    test_all(raster, test, scene.depth_format == DepthFormat::Float32, quantize, d);
+    test_all(raster, test, quantize, d);
     return d;
   }
   const TraceFilter& f = witness->filter;
