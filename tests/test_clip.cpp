@@ -415,3 +415,103 @@ TEST_CASE("E13: a triangle from behind the eye is cut to exactly its part inside
   const ClipRun r = run_clip({{0, 0, -1}, {0, 0.5, 2}, {0.5, 0, 2}});
   check_clipped(r, {{0, 1.0 / 3, 0, 1}, {0, 0.5, 2, 2}, {0.5, 0, 2, 2}, {1.0 / 3, 0, 0, 1}});
 }
+
+// ---- lists that pass whole are viewed, not copied ----------------------------------------------
+
+TEST_CASE(
+    "IndexList: a view reads the list it views, and a write or a copy makes a list of its own") {
+  const std::vector<uint32_t> source{4, 5, 6};
+  IndexList l;
+  l.view(source);
+  CHECK(l.viewing());
+  CHECK(l.data() == source.data());
+  CHECK(std::vector<uint32_t>(l.begin(), l.end()) == source);
+  const IndexList copy = l;  // a copy owns its values
+  CHECK_FALSE(copy.viewing());
+  CHECK(copy.data() != source.data());
+  CHECK(copy == l);
+  l.push_back(7);  // a write: the view becomes a list of its own, the viewed list untouched
+  CHECK_FALSE(l.viewing());
+  CHECK(std::vector<uint32_t>(l.begin(), l.end()) == std::vector<uint32_t>{4, 5, 6, 7});
+  CHECK(source == std::vector<uint32_t>{4, 5, 6});
+  // A list viewed by another keeps its buffer when moved, so the view still reads it.
+  IndexList owner{1, 2, 3}, viewer;
+  viewer.view(owner);
+  const uint32_t* buffer = owner.data();
+  const IndexList moved = std::move(owner);
+  CHECK(moved.data() == buffer);
+  CHECK(viewer.data() == buffer);
+  CHECK(owner.empty());  // the list moved from is empty, not a view of the moved buffer
+  viewer.clear();
+  CHECK_FALSE(viewer.viewing());
+  CHECK(viewer.empty());
+}
+
+namespace {
+
+// Two triangles at ze = 1.5 (inside the clip scene's frustum: |xe|, |ye| <= ze, 1 <= ze <= 2)
+// sharing the edge 1-2, unless `out_x` moves vertex 3 outside the right plane (xe > ze).
+struct TwoTriangles {
+  WorldOut world;
+  EyeOut eye;
+  CullOut cull{{0, 1}};
+  Plan plan;
+  explicit TwoTriangles(double out_x = 0.5) {
+    Topology& t = world.topology;
+    t.corner_vertex = {0, 1, 2, 2, 1, 3}, t.offsets = {0, 3, 6};
+    t.object = {0, 0}, t.first_polygon = {0}, t.first_vertex = {0}, t.vertices = 4;
+    eye.positions = {{-0.5, 0.5, 1.5}, {0.5, 0.5, 1.5}, {-0.5, -0.5, 1.5}, {out_x, -0.5, 1.5}};
+    plan.object_clip = {ObjectClip::Clip};
+    plan.object_why = {"by hand"};
+  }
+  ClipOut clip(bool traced) const {
+    TraceFilter filter;
+    ClipWitness seen{filter};
+    return clip_stage(clip_scene(), plan, world, eye, cull, traced ? &seen : nullptr);
+  }
+};
+
+std::vector<uint32_t> values(const IndexList& l) { return {l.begin(), l.end()}; }
+
+}  // namespace
+
+TEST_CASE("E12: when every polygon passes whole, the clipper's lists are the world's, viewed") {
+  const TwoTriangles in;
+  const ClipOut untraced = in.clip(false), traced = in.clip(true);
+  // By hand: both triangles whole, corner for corner, in the cull's order.
+  const std::vector<uint32_t> corners{0, 1, 2, 2, 1, 3}, offsets{0, 3, 6}, ids{0, 1};
+  for (const ClipOut* c : {&untraced, &traced}) {
+    CHECK(values(c->corner_vertex) == corners);
+    CHECK(values(c->offsets) == offsets);
+    CHECK(values(c->ids) == ids);
+    CHECK(c->vertices.size() == 4);  // no new vertex
+  }
+  CHECK(untraced.corner_vertex.data() == in.world.topology.corner_vertex.data());
+  CHECK(untraced.offsets.data() == in.world.topology.offsets.data());
+  CHECK(untraced.ids.data() == in.cull.visible.data());
+  CHECK_FALSE(traced.corner_vertex.viewing());  // a traced run builds them as it notes each
+  // The screen stage's polygons are the clipper's, viewed in turn.
+  const ScreenOut s = screen_stage(clip_scene(), untraced);
+  CHECK(s.corner_vertex.data() == in.world.topology.corner_vertex.data());
+  CHECK(values(s.ids) == ids);
+}
+
+TEST_CASE(
+    "E12: a polygon culled, or one vertex outside a plane, and the clipper builds its lists") {
+  TwoTriangles culled;
+  culled.cull.visible = {1};
+  const ClipOut c = culled.clip(false);
+  CHECK_FALSE(c.corner_vertex.viewing());
+  CHECK(values(c.corner_vertex) == std::vector<uint32_t>{2, 1, 3});
+  CHECK(values(c.ids) == std::vector<uint32_t>{1});
+  // Vertex 3 at xe = 2 > ze = 1.5: triangle 1 is cut by the right plane and gets new vertices
+  // (from 4 on); triangle 0 still passes whole, referring to the world's vertices.
+  const TwoTriangles cut(2.0);
+  const ClipOut k = cut.clip(false);
+  CHECK_FALSE(k.corner_vertex.viewing());
+  REQUIRE(k.size() == 2);
+  CHECK(values(k.ids) == std::vector<uint32_t>{0, 1});
+  CHECK(std::vector<uint32_t>(k.corners(0).begin(), k.corners(0).end()) ==
+        std::vector<uint32_t>{0, 1, 2});
+  for (uint32_t v : k.corners(1)) CHECK(v >= 4);
+}

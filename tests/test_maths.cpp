@@ -160,7 +160,7 @@ TEST_CASE("E14 E15: screen_stage divides by w and maps to pixel coordinates, row
   clip.close(7);
   const ScreenOut out = screen_stage(s, clip);
   REQUIRE(out.vertices.size() == 3);
-  CHECK(out.ids == std::vector<uint32_t>{7});
+  CHECK(std::vector<uint32_t>(out.ids.begin(), out.ids.end()) == std::vector<uint32_t>{7});
   // (1, -0.5, 1.5, 2): xs = 0.5, ys = -0.25, zs = 0.75; px = 1.5/2*8 = 6, py = 1.25/2*4 = 2.5.
   CHECK(out.vertices[0].x == doctest::Approx(6.0));
   CHECK(out.vertices[0].y == doctest::Approx(2.5));

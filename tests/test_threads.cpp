@@ -68,6 +68,11 @@ bool same_bytes(const std::vector<T>& a, const std::vector<T>& b) {
          (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
 }
 
+bool same_bytes(const IndexList& a, const IndexList& b) {
+  return same_bytes(std::vector<uint32_t>(a.begin(), a.end()),
+                    std::vector<uint32_t>(b.begin(), b.end()));
+}
+
 bool same_spans(const std::vector<Span>& a, const std::vector<Span>& b) {
   if (a.size() != b.size()) return false;
   for (size_t i = 0; i < a.size(); ++i) {

@@ -93,6 +93,26 @@ void project_vertices(const Plan& plan, const dmat4& P, const WorldOut& world, c
   }
 }
 
+// Every polygon is drawn and passes whole: none was culled (E9), no object was rejected, and
+// each object was trivially accepted or has no vertex outside any plane (E12). The clipper's
+// polygons are then the world's, one for one.
+bool every_polygon_whole(const Plan& plan, const Topology& t, const std::vector<uint8_t>& outside,
+                         const CullOut& cull) {
+  if (cull.visible.size() != t.polygons()) return false;
+  for (size_t o = 0; o < t.first_vertex.size(); ++o) {
+    const size_t first = t.first_vertex[o],
+                 end = o + 1 < t.first_vertex.size() ? t.first_vertex[o + 1] : outside.size();
+    const bool has_faces =
+        t.first_polygon[o] <
+        (o + 1 < t.first_polygon.size() ? t.first_polygon[o + 1] : uint32_t(t.polygons()));
+    if (!has_faces || plan.object_clip[o] == ObjectClip::Accept) continue;
+    if (plan.object_clip[o] == ObjectClip::Reject) return false;
+    for (size_t v = first; v < end; ++v)
+      if (outside[v]) return false;
+  }
+  return true;
+}
+
 // A number to 4 significant digits, for a message.
 std::string short_number(double v) {
   char b[32];
@@ -223,6 +243,12 @@ ClipOut clip_stage(const Scene& scene, const Plan& plan, const WorldOut& world, 
   // The world vertices' values are viewed, not copied; the clipped ones' are appended.
   out.shared = world.attributes;
   out.first_own = out.fresh = uint32_t(out.vertices.size());
+  if (!witness && every_polygon_whole(plan, world.topology, out.outside, cull)) {
+    // Its polygons are the world's, in the cull's order: viewed, not copied (IndexList).
+    const Topology& t = world.topology;
+    out.view_polygons(t.corner_vertex, t.offsets, cull.visible);
+    return out;
+  }
   // One thread: most polygons pass whole and only their corners' indices are copied; the
   // projection above is split.
   const size_t n = cull.visible.size();

@@ -10,7 +10,7 @@ namespace pt {
 ScreenOut screen_stage(const Scene& scene, const ClipOut& clip, ScreenOut out) {
   const double W = scene.width, H = scene.height;
   out.clear();
-  out.share_polygons(clip);  // copies into the buffers kept from the last run
+  out.share_polygons(clip);  // viewed, not copied: run_pipeline keeps `clip` beside `out`
   // The values unchanged: E26 divides them by w only where they are interpolated.
   out.share_values(clip);
   out.vertices.resize(clip.vertices.size());  // E14 and E15 once per vertex, not per corner

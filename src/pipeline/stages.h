@@ -29,7 +29,8 @@ CullOut cull_stage(const Scene& scene, const WorldOut& world, const EyeOut& eye,
 ClipOut clip_stage(const Scene& scene, const Plan& plan, const WorldOut& world, const EyeOut& eye,
                    // E10-E13
                    const CullOut& cull, ClipWitness* witness, ClipOut reuse = {});
-// E14, E15
+// E14, E15. Its polygons are views of clip's (and clip's may be views of the world's and the
+// cull's): keep those outputs as long as this one, as run_pipeline does.
 ScreenOut screen_stage(const Scene& scene, const ClipOut& clip, ScreenOut reuse = {});
 // E16, E17
 RasterOut raster_stage(const Scene& scene, const ScreenOut& screen, RasterWitness* witness,

@@ -11,6 +11,7 @@
 #include <span>
 #include <vector>
 
+#include "base/index_list.h"
 #include "base/index_range.h"
 #include "frame/frame.h"
 #include "plan/attributes.h"
@@ -85,10 +86,11 @@ struct PolygonList {
   std::span<const double> shared;
   uint32_t first_own = 0;
   Attributes layout;
-  std::vector<uint32_t> corner_vertex;  // corner by corner, polygon by polygon: its vertex
-  std::vector<uint32_t> offsets{0};     // polygon k: corner_vertex[offsets[k] .. offsets[k+1])
-  std::vector<uint32_t> ids;            // the source polygon of each
-  uint32_t fresh = 0;                   // the first vertex that no polygon has taken yet (close)
+  // The polygons: their own lists, or views of the lists of the stage before (IndexList).
+  IndexList corner_vertex;  // corner by corner, polygon by polygon: its vertex
+  IndexList offsets{0};     // polygon k: corner_vertex[offsets[k] .. offsets[k+1])
+  IndexList ids;            // the source polygon of each
+  uint32_t fresh = 0;       // the first vertex that no polygon has taken yet (close)
   size_t size() const { return ids.size(); }
   // The values of `from`'s vertices, vertex for vertex: the world stage's still only viewed.
   template <class Other>
@@ -97,10 +99,15 @@ struct PolygonList {
     layout = from.layout;
   }
   // The polygons of `from`, corner for corner, id for id (each corner an index into this list's
-  // vertices, which must then be `from`'s, vertex for vertex).
+  // vertices, which must then be `from`'s, vertex for vertex): viewed, not copied, so `from`
+  // must be kept beside this list.
   template <class Other>
   void share_polygons(const PolygonList<Other>& from) {
-    corner_vertex = from.corner_vertex, offsets = from.offsets, ids = from.ids;
+    view_polygons(from.corner_vertex, from.offsets, from.ids);
+  }
+  void view_polygons(std::span<const uint32_t> corners, std::span<const uint32_t> starts,
+                     std::span<const uint32_t> sources) {
+    corner_vertex.view(corners), offsets.view(starts), ids.view(sources);
   }
   // Vertex v's values, layout.count of them.
   const double* attributes_of(uint32_t v) const {
@@ -113,7 +120,7 @@ struct PolygonList {
   }
   // Polygon `id`, whose corners are these vertices, already in the list.
   void add(uint32_t id, std::span<const uint32_t> corners) {
-    corner_vertex.insert(corner_vertex.end(), corners.begin(), corners.end());
+    corner_vertex.append(corners);
     ids.push_back(id), offsets.push_back(uint32_t(corner_vertex.size()));
   }
   // Polygon `id`, whose corners are the vertices appended since the last close, in order.

@@ -52,8 +52,8 @@ RasterOut carry_terms(const Context& c) {
   }
   Plan plan = c.plan;
   plan.attributes = layout;
-  const ScreenOut screen =
-      screen_stage(c.scene, clip_stage(c.scene, plan, w, c.s.eye, c.s.cull, nullptr));
+  const ClipOut clip = clip_stage(c.scene, plan, w, c.s.eye, c.s.cull, nullptr);
+  const ScreenOut screen = screen_stage(c.scene, clip);  // views clip's polygons
   RasterOut r = raster_stage(c.scene, screen, nullptr);
   if (r.spans.size() != c.s.raster.spans.size())
     throw std::logic_error(
