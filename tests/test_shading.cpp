@@ -633,8 +633,16 @@ TEST_CASE(
   const Scene s = parse(j);
   const Plan plan = make_plan(s);
   REQUIRE(plan.vertex_normals);
-  const WorldOut w = world_stage(s, plan, nullptr);
+  const TraceFilter all;
+  WorldWitness seen(all);
+  const WorldOut w = world_stage(s, plan, &seen);  // traced: the normals are kept to be shown
   REQUIRE(w.vertex_normals.size() == model.size());
+  // Untraced, the mesh brings its own normals, so none is kept: each is made where Phong's N
+  // slot takes it (E7), the same values.
+  const WorldOut quick = world_stage(s, plan, nullptr);
+  CHECK(quick.vertex_normals.empty());
+  const Attributes& slots = plan.attributes;
+  REQUIRE(slots.N >= 0);
   const dmat3 M3(1.0, 0, 0, 0, 1.0, 0, 0, 0, 0.1);  // diag(1, 1, 0.1)
   double worst_e7 = 0, worst_plain = 0;
   for (size_t v = 0; v < model.size(); ++v) {
@@ -645,6 +653,8 @@ TEST_CASE(
     CHECK(glm::length(N) == doctest::Approx(1.0).epsilon(1e-12));
     // By hand: (M3^-1)^T n = (nx, ny, 10 nz), normalised.
     CHECK(max_diff(N, glm::normalize(dvec3(n.x, n.y, 10 * n.z))) < 1e-12);
+    const double* slot = &quick.attributes[v * slots.count + slots.N];
+    CHECK(max_diff(dvec3(slot[0], slot[1], slot[2]), N) == 0);
     const dvec3 plain = glm::normalize(M3 * n);
     for (const dvec3& t : {t1, t2}) {
       const dvec3 T = glm::normalize(M3 * t);  // the tangent, carried by M

@@ -50,7 +50,8 @@ struct WorldOut {
   // an untraced run when no drawn object needs them (all Gouraud or Phong with the mesh's normals).
   std::vector<dvec3> face_normals;
   std::vector<dvec3> centroids;
-  // per vertex, unit, world space (E23 or the mesh's, E7); empty unless needed
+  // Per vertex, unit, world space (E23 or the mesh's, E7). Empty unless needed, and in an
+  // untraced run unless E23 sums them: a mesh's own are then made where they are used.
   std::vector<dvec3> vertex_normals;
   std::vector<double> attributes;  // per vertex, the plan's Attributes slots one after another
   void clear() {

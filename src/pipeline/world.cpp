@@ -53,6 +53,11 @@ void world_positions(const Scene& scene, WorldOut& out) {
   }
 }
 
+// E7: a mesh's own normal, carried to the world by the normal matrix.
+dvec3 mesh_normal(const dmat3& nm, const dvec3& model) {
+  return unit_or_zero(nm * unit_or_zero(model));
+}
+
 // E23: a vertex's normal is the normalised sum of the unit normals of the polygons around it;
 // a mesh's own normals are carried to the world by the normal matrix instead (E7).
 // With `around`, each vertex's list of the polygons summed for it.
@@ -83,8 +88,8 @@ void vertex_normals(const Scene& scene, const std::vector<dmat3>& nm, WorldOut& 
     parallel_for(obj.vertices.size(), kGrain, false, [&](size_t b, size_t e) {
       for (size_t v = b; v < e; ++v) {
         dvec3& n = out.vertex_normals[t.first_vertex[o] + v];
-        if (!obj.normals.empty()) n = nm[o] * unit_or_zero(obj.normals[v]);
-        n = unit_or_zero(n);  // zero for a vertex of zero-area polygons only: never lit by it
+        // zero for a vertex of zero-area polygons only: never lit by it
+        n = obj.normals.empty() ? unit_or_zero(n) : mesh_normal(nm[o], obj.normals[v]);
       }
     });
   }
@@ -93,8 +98,8 @@ void vertex_normals(const Scene& scene, const std::vector<dmat3>& nm, WorldOut& 
 // The values each vertex carries to the clipper (the plan's Attributes): E24 at the vertex for
 // Gouraud, the normal and position for Phong, texture coordinates for a texture.
 // With `light`, E24's terms at each Gouraud vertex that `wanted` names.
-void vertex_attributes(const Scene& scene, const Plan& plan, WorldOut& out,
-                       std::map<uint32_t, ReflectionTerms>* light,
+void vertex_attributes(const Scene& scene, const Plan& plan, const std::vector<dmat3>& nm,
+                       WorldOut& out, std::map<uint32_t, ReflectionTerms>* light,
                        const std::vector<bool>& wanted) {
   const Attributes& a = plan.attributes;
   const Topology& t = out.topology;
@@ -105,6 +110,11 @@ void vertex_attributes(const Scene& scene, const Plan& plan, WorldOut& out,
     const Object& obj = scene.objects[o];
     const Shading model = scene.shading_of(obj);
     const bool textured = obj.material.texture != nullptr;
+    // The vertex normals kept, or (none kept) the mesh's own, made here (vertex_normals_kept).
+    auto normal = [&](size_t id, size_t v) {
+      return out.vertex_normals.empty() ? mesh_normal(nm[o], obj.normals[v])
+                                        : out.vertex_normals[id];
+    };
     auto vertex = [&](size_t v) {
       const size_t id = t.first_vertex[o] + v;
       double* at = &out.attributes[id * a.count];
@@ -116,14 +126,14 @@ void vertex_attributes(const Scene& scene, const Plan& plan, WorldOut& out,
       };
       if (model == Shading::Gouraud) {
         ReflectionTerms* terms = light && wanted[id] ? &(*light)[uint32_t(id)] : nullptr;
-        const Reflection r = reflect(scene, obj.material, out.positions[id], out.vertex_normals[id],
-                                     scene.camera.eye, terms);
+        const Reflection r =
+            reflect(scene, obj.material, out.positions[id], normal(id, v), scene.camera.eye, terms);
         if (textured)
           put(a.A, r.A), put(a.S, r.S);
         else
           put(a.I, r.I(obj.material.colour));
       }
-      if (model == Shading::Phong) put(a.N, out.vertex_normals[id]), put(a.P, out.positions[id]);
+      if (model == Shading::Phong) put(a.N, normal(id, v)), put(a.P, out.positions[id]);
       if (textured) put(a.uv, obj.uv[v]);
     };
     parallel_for(obj.vertices.size(), kGrain, light != nullptr, [&](size_t b, size_t e) {
@@ -166,6 +176,21 @@ bool face_normals_needed(const Scene& scene, const Plan& plan) {
   return false;
 }
 
+// The vertex normals are kept in WorldOut where E23 must sum them (a drawn, lit Gouraud or Phong
+// object without normals of its own) or a traced run shows them. Otherwise every such object
+// brings its own, and each is made where E24 or the Phong slot needs it (E7): at a million
+// triangles that is 12 MB not kept.
+bool vertex_normals_kept(const Scene& scene, const Plan& plan, bool traced) {
+  if (traced) return true;
+  for (size_t o = 0; o < scene.objects.size(); ++o) {
+    const Object& obj = scene.objects[o];
+    const Shading model = scene.shading_of(obj);
+    const bool smooth = model == Shading::Gouraud || model == Shading::Phong;
+    if (plan.object_clip[o] != ObjectClip::Reject && smooth && obj.normals.empty()) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 std::vector<bool> traced_vertices(const Topology& t, const TraceFilter& filter) {
@@ -190,11 +215,12 @@ WorldOut world_stage(const Scene& scene, const Plan& plan, WorldWitness* witness
   for (const dmat4& m : out.matrices) nm.push_back(normal_matrix(m));
   // Traced, the face normals are made for the trace to show even where no drawn object needs them.
   if (plan.lighting && (witness || face_normals_needed(scene, plan))) face_normals(scene, nm, out);
-  if (plan.vertex_normals) vertex_normals(scene, nm, out, witness ? &witness->around : nullptr);
+  if (plan.vertex_normals && vertex_normals_kept(scene, plan, witness))
+    vertex_normals(scene, nm, out, witness ? &witness->around : nullptr);
   const std::vector<bool> wanted =
       witness ? traced_vertices(out.topology, witness->filter) : std::vector<bool>();
   if (plan.attributes.count)
-    vertex_attributes(scene, plan, out, witness ? &witness->light : nullptr, wanted);
+    vertex_attributes(scene, plan, nm, out, witness ? &witness->light : nullptr, wanted);
   return out;
 }
 
