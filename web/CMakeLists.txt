@@ -24,6 +24,11 @@ set_tests_properties(web.viewer.accuracy PROPERTIES
   ENVIRONMENT "PIPETRACE_BIN=$<TARGET_FILE:pipetrace>;PIPETRACE_ARTEFACTS=${viewer_artefacts}"
   TIMEOUT 120)
 
+# web.server: `pipetrace view`'s server without a browser: the Host check, idle connections
+# timed out while others are served, --port 0 (web/tests/server.test.mjs).
+add_test(NAME web.server COMMAND ${NODE} --test ${PROJECT_SOURCE_DIR}/web/tests/server.test.mjs)
+set_tests_properties(web.server PROPERTIES ENVIRONMENT "PIPETRACE_BIN=$<TARGET_FILE:pipetrace>" TIMEOUT 120)
+
 # web.engines: every npm package in the lock file accepts Debian 12's Node and the Node in use
 # (web/engines.mjs, which tools/deps also runs).
 add_test(NAME web.engines COMMAND ${NODE} --test ${PROJECT_SOURCE_DIR}/web/tests/engines.test.mjs)

@@ -264,8 +264,8 @@ int main(int argc, char** argv) {
   std::string trace_dir, pixel;
   int port = 0;
   view->add_option("trace", trace_dir, "trace folder (written by pipetrace trace -o)")->required();
-  view->add_option("--port", port, "port to listen on (default: a free one)")
-      ->check(CLI::Range(1, 65535));
+  view->add_option("--port", port, "port to listen on (0, the default: a free one)")
+      ->check(CLI::Range(0, 65535));
   bool as_json = false;
   explain->add_option("trace", trace_dir, "trace folder (written by pipetrace trace -o)")
       ->required();

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <string_view>
 
 #include <httplib.h>
 
@@ -54,6 +55,27 @@ bool send_file(const std::string& path, httplib::Response& res) {
   ss << in.rdbuf();
   res.set_content(ss.str(), kTypes.at(fs::path(path).extension().string()).c_str());
   return true;
+}
+
+// A browser keeps a few connections open between requests, and each open connection holds one
+// of the server's threads (cpp-httplib serves a connection on one thread until it closes). So
+// that idle or slow clients cannot hold them all: many threads, and a connection that sends
+// nothing for a second is closed (a browser simply opens another). One that trickles a byte a
+// second still holds its thread; there are 64 of them.
+void configure_connections(httplib::Server& server) {
+  server.new_task_queue = [] { return new httplib::ThreadPool(64); };
+  server.set_read_timeout(1, 0);
+  server.set_write_timeout(5, 0);
+  server.set_keep_alive_timeout(1);
+}
+
+// The Host header a browser sends for this server: 127.0.0.1, localhost or [::1], with its
+// port. Anything else is a page elsewhere that a DNS name now points here (DNS rebinding).
+bool local_host(std::string_view host, int port) {
+  const std::string p = std::to_string(port);
+  for (std::string_view name : {"127.0.0.1:", "localhost:", "[::1]:"})
+    if (host.starts_with(name) && host.substr(name.size()) == p) return true;
+  return false;
 }
 
 fs::path canonical_dir(const std::string& dir, const std::string& what) {
@@ -102,6 +124,7 @@ int serve_viewer(const std::string& trace_dir, int port,
   const fs::path katex = fs::canonical(katex_dir);
 
   httplib::Server server;
+  configure_connections(server);
   server.set_default_headers(
       {{"X-Content-Type-Options", "nosniff"},
        {"Cache-Control", "no-store"},
@@ -113,7 +136,17 @@ int serve_viewer(const std::string& trace_dir, int port,
   // highest level, which takes a second per file here. On 127.0.0.1 compression buys nothing:
   // drop the request's Accept-Encoding before routing. (The Request is the server's own,
   // non-const object, handed to handlers as const.)
-  server.set_pre_routing_handler([](const httplib::Request& req, httplib::Response&) {
+  int bound = 0;  // the port, once bound (below)
+  server.set_pre_routing_handler([&](const httplib::Request& req, httplib::Response& res) {
+    if (!local_host(req.get_header_value("Host"), bound)) {
+      res.status = 403;
+      res.set_content(
+          "refused: pipetrace view answers only requests addressed to 127.0.0.1, localhost or "
+          "[::1] with its port (this one named another host: a page elsewhere, through DNS "
+          "rebinding?)\n",
+          "text/plain");
+      return httplib::Server::HandlerResponse::Handled;
+    }
     const_cast<httplib::Request&>(req).headers.erase("Accept-Encoding");
     return httplib::Server::HandlerResponse::Unhandled;
   });
@@ -134,12 +167,12 @@ int serve_viewer(const std::string& trace_dir, int port,
                       "text/plain");
     }
   });
-  const int bound = port ? (server.bind_to_port("127.0.0.1", port) ? port : -1)
-                         : server.bind_to_any_port("127.0.0.1");
+  bound = port ? (server.bind_to_port("127.0.0.1", port) ? port : -1)
+               : server.bind_to_any_port("127.0.0.1");
   if (bound <= 0)
     throw InputError(
         "--port " + std::to_string(port) +
-        ": cannot listen on 127.0.0.1 there (in use?); leave --port out to pick a free one");
+        ": cannot listen on 127.0.0.1 there (in use?); leave --port out (or give 0) to pick a free one");
   ready("http://127.0.0.1:" + std::to_string(bound) + "/");
   return server.listen_after_bind() ? 0 : 3;
 }

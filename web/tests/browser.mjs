@@ -12,9 +12,9 @@ export const ARTEFACTS = process.env.PIPETRACE_ARTEFACTS || path.join(os.tmpdir(
 export const CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking", "--disable-component-update",
   "--disable-sync", "--no-first-run"];
 
-export function startServer(dir) {
+export function startServer(dir, args = []) {
   return new Promise((resolve, reject) => {
-    const child = spawn(BIN, ["view", dir], { stdio: ["ignore", "pipe", "pipe"] });
+    const child = spawn(BIN, ["view", dir, ...args], { stdio: ["ignore", "pipe", "pipe"] });
     let out = "";
     child.stdout.on("data", (d) => {
       out += d;
