@@ -4,26 +4,11 @@
 #include <string>
 
 #include "cli_helpers.h"
+#include "two_squares.h"
 
 using nlohmann::json;
 
 namespace {
-
-// Two unlit squares facing the eye, parallel to the view plane: the near one (ze = 3, red) is
-// drawn first, the far one (ze = 5, blue) second, so in their overlap the far fragment fails E19.
-// Camera: D = 1, F = 10, h = 1 on a 20 x 20 image; both squares cover the image centre.
-const char* kTwoSquares = R"({
-  "pipetrace": 1,
-  "image": { "width": 20, "height": 20 },
-  "camera": { "eye": [0, 0, 0], "target": [0, 0, 1], "up": [0, 1, 0], "D": 1, "F": 10, "h": 1 },
-  "shading": "none",
-  "objects": [
-    { "name": "near <b>red</b>", "material": { "color": [0.8, 0.1, 0.1] },
-      "vertices": [[-1, -1, 3], [-1, 1, 3], [1, 1, 3], [1, -1, 3]], "faces": [[0, 1, 2, 3]] },
-    { "name": "far blue", "material": { "color": [0.1, 0.1, 0.8] },
-      "vertices": [[-2, -2, 5], [-2, 2, 5], [2, 2, 5], [2, -2, 5]], "faces": [[0, 1, 2, 3]] }
-  ]
-})";
 
 // E14: zs = F (1 - D / ze) / (F - D).
 double zs(double ze) { return 10.0 * (1.0 - 1.0 / ze) / 9.0; }

@@ -14,6 +14,7 @@
 #include "base/parallel.h"
 #include "cli/batch.h"
 #include "cli/bench.h"
+#include "cli/diff.h"
 #include "cli/explain.h"
 #include "cli/frames.h"
 #include "cli/output.h"
@@ -259,6 +260,16 @@ int main(int argc, char** argv) {
   auto* explain = app.add_subcommand(
       "explain",
       "the history of one pixel in a trace made with --window: every fragment, its depth test and shading");
+  auto* diff = app.add_subcommand(
+      "diff", "compare two traces of one scene stage by stage, with the grader's tolerances");
+  std::string diff_a, diff_b, diff_pictures;
+  bool diff_json = false;
+  diff->add_option("A", diff_a, "the first trace folder (in the grader's reference's place)")
+      ->required();
+  diff->add_option("B", diff_b, "the second trace folder")->required();
+  diff->add_option("-o,--out", diff_pictures,
+                   "a folder for the difference pictures colour-diff.png and depth-diff.png");
+  diff->add_flag("--json", diff_json, "print JSON instead of text");
   auto* view = app.add_subcommand(
       "view", "serve the web viewer and a trace on 127.0.0.1, and print the address to open");
   std::string trace_dir, pixel;
@@ -279,6 +290,7 @@ int main(int argc, char** argv) {
   if (auto code = grade::run_commands(*grade_commands)) return *code;
   if (hard->parsed()) return print_hard_cases();
   try {
+    if (diff->parsed()) return diff_traces(diff_a, diff_b, diff_pictures, diff_json);
     if (view->parsed())
       return serve_viewer(trace_dir, port, [](const std::string& url) {
         std::printf(

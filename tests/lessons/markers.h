@@ -434,7 +434,9 @@ inline std::vector<std::string> run_commands(const Readme& r, const RunOptions& 
         command_line(c, o, exe->second) + " > " + shell_quote(log.string()) + " 2>&1";
     const int status = std::system(cmd.c_str());
     const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    if (code != 0) {
+    // `diff` exits 1 when the two traces differ, as diff(1) does: what a lesson shows it for.
+    const bool differ = !c.args.empty() && c.args[0] == "diff" && code == 1;
+    if (code != 0 && !differ) {
       std::ifstream in(log);
       std::stringstream out;
       out << in.rdbuf();
