@@ -8,6 +8,7 @@
 #include <string>
 
 #include "cli_helpers.h"
+#include "grade/compare.h"
 #include "images.h"
 #include "two_squares.h"
 
@@ -89,6 +90,7 @@ TEST_CASE("diff: a span one pixel short is found in the raster stage, and nowher
   CHECK(part.find("scanline 10 of polygon 0") != std::string::npos);
   CHECK(part.find("pixel 12") != std::string::npos);
   CHECK(part.find("E17") != std::string::npos);
+  CHECK(j["view"] == "#stage=raster&polygon=0&scanline=10");  // the viewer opens that span
   no_difference_in(j, {"world", "eye", "cull", "clip", "screen", "depth", "shade"});
   const json& ras = stage(j, "raster");
   CHECK(ras["differing"] == 1);
@@ -114,6 +116,7 @@ TEST_CASE("diff: one pixel of the image changed is counted, located and drawn in
   const std::string part = j["where_they_part"];
   CHECK(part.find("colour.png") != std::string::npos);
   CHECK(part.find("(10, 10)") != std::string::npos);
+  CHECK(j["view"] == "#stage=shade&pixel=10,10");
   no_difference_in(j, {"world", "eye", "cull", "clip", "screen", "raster", "depth", "shade"});
   const json& colour = j["images"][0];
   CHECK(colour["image"] == "colour.png");
@@ -183,4 +186,19 @@ TEST_CASE("diff: traces of two scenes, or a folder that is no trace, are refused
   CHECK(r.code == 2);
   CHECK(r.err.find(t.s / "missing") != std::string::npos);
   CHECK(r.out.empty());
+}
+
+TEST_CASE("diff and grade: a divergence's viewer address is its stage and what its opening names") {
+  using pt::grade::view_address;
+  CHECK(view_address("raster: scanline 10 of polygon 0: pixel 12 MISSING") ==
+        "#stage=raster&polygon=0&scanline=10");
+  CHECK(view_address("depth: polygon 3, pixel (4, 5): z: expected 0.5, got 0.6") ==
+        "#stage=depth&polygon=3&pixel=4,5");
+  CHECK(view_address("shade: the final image (colour.png) at pixel (10, 10): expected 204") ==
+        "#stage=shade&pixel=10,10");
+  // Only the grader's own opening is read: a value after it (perhaps the submission's) is not.
+  CHECK(view_address("cull: polygon 2: expected verdict visible, got polygon 9 scanline 4") ==
+        "#stage=cull&polygon=2");
+  CHECK(view_address("the submission's 03-cull.json: not valid JSON") == "");
+  CHECK(view_address("") == "");
 }

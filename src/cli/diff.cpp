@@ -164,6 +164,8 @@ void print(const Json& r) {
         "\nwhere they part (the grader's first divergence, A as the reference, B as the "
         "submission: \"expected\" is A's value, \"got\" B's):\n  %s\n",
         first.empty() ? "nowhere: every check the grader makes agrees" : first.c_str());
+  if (!r["view"].get<std::string>().empty())
+    std::printf("  in the viewer (pipetrace view B): %s\n", r["view"].get<std::string>().c_str());
   std::printf("\nrecords by stage (the grader's tolerances):\n");
   for (const Json& s : r["stages"]) {
     std::printf("  %-7s", s["stage"].get<std::string>().c_str());
@@ -217,7 +219,8 @@ int compare(const std::string& a, const std::string& b, const std::string& pictu
       {"scene_file", grade::as_str(grade::field(ma, "scene_file"))},
       {"overrides_a", grade::field(ma, "overrides") ? *grade::field(ma, "overrides") : Json()},
       {"overrides_b", grade::field(mb, "overrides") ? *grade::field(mb, "overrides") : Json()},
-      {"where_they_part", graded.error.empty() ? graded.first : ""}};
+      {"where_they_part", graded.error.empty() ? graded.first : ""},
+      {"view", graded.error.empty() ? graded.first_view : ""}};
   bool same = !graded.error.empty() || graded.first.empty();
   r["stages"] = Json::array();
   for (int s = 0; s < kStageCount; ++s) {

@@ -6,6 +6,7 @@
 #include <functional>
 #include <map>
 #include <optional>
+#include <regex>
 #include <set>
 #include <stdexcept>
 
@@ -123,6 +124,24 @@ static void settle(SceneResult& r, const SceneResult* owed) {
   }
 }
 
+std::string view_address(const std::string& message) {
+  // The opening is the grader's own words, up to the second ": "; the values after it may be the
+  // submission's and are not read.
+  const size_t colon = message.find(": ");
+  if (colon == std::string::npos || !stage_from_name(message.substr(0, colon))) return "";
+  const size_t end = message.find(": ", colon + 2);
+  const std::string at =
+      message.substr(colon + 2, end == std::string::npos ? end : end - colon - 2);
+  std::string view = "#stage=" + message.substr(0, colon);
+  static const std::regex polygon(R"(polygon (\d{1,9}))"), scanline(R"(scanline (\d{1,9}))"),
+      pixel(R"(pixel \((\d{1,5}), (\d{1,5})\))");
+  std::smatch m;
+  if (std::regex_search(at, m, polygon)) view += "&polygon=" + m[1].str();
+  if (std::regex_search(at, m, scanline)) view += "&scanline=" + m[1].str();
+  if (std::regex_search(at, m, pixel)) view += "&pixel=" + m[1].str() + "," + m[2].str();
+  return view;
+}
+
 SceneResult failed_scene(const std::string& name, const std::string& error,
                          const std::string& output) {
   SceneResult r = blank(name);
@@ -136,7 +155,7 @@ void hide_details(SceneResult& r) {
   static const std::string hidden = " (a hidden scene: its details are not shown)";
   const bool failed_outright = !r.error.empty();
   r.output.clear(), r.notes.clear();
-  r.first.clear();
+  r.first.clear(), r.first_view.clear();
   for (CheckResult& c : r.checks) {
     if (c.status != Status::Fail) continue;
     const CheckInfo* info = find_check(c.id);
@@ -159,6 +178,7 @@ SceneResult compare_traces(const TraceFolder& reference, const TraceFolder& subm
   SceneResult r = blank(name);
   Comparer(reference, submission, r, scratch).run();
   settle(r, &owed);
+  r.first_view = view_address(r.first);
   return r;
 }
 

@@ -67,9 +67,15 @@ struct SceneResult {
   std::string output;               // the submission's own output (binary mode), bounded
   std::vector<CheckResult> checks;  // one per all_checks(), same order
   std::string first;  // the first divergence, one line; "" when everything compared agreed
+  // Where the viewer shows it (web/app/js/hash.js): "#stage=raster&polygon=0&scanline=10", or ""
+  std::string first_view;
   std::vector<std::string> notes;
   bool hidden = false;  // one of the hidden scenes (--hidden-scenes, or a course's hidden set)
 };
+
+// The viewer's address of a divergence: its stage, and the polygon, scanline or pixel that the
+// message's opening ("raster: scanline 10 of polygon 0: ...") names; "" when it names no stage.
+std::string view_address(const std::string& message);
 
 // A scene whose every check fails with `error` (a crash, a timeout, a broken trace).
 SceneResult failed_scene(const std::string& name, const std::string& error,

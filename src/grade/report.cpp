@@ -204,6 +204,8 @@ std::string to_text(const Report& r) {
   for (const SceneResult& sc : r.scenes) {
     s += "\nscene " + sc.name + ": " +
          (sc.first.empty() ? "no divergence" : "FIRST DIVERGENCE " + sc.first) + "\n";
+    if (!sc.first_view.empty())
+      s += "  in the viewer (pipetrace view on the submission's trace): " + sc.first_view + "\n";
     if (!sc.error.empty() && !sc.output.empty())
       s += "  the submission's output:\n" + sc.output + "\n";
     for (const CheckResult& c : sc.checks) {
@@ -270,6 +272,8 @@ ojson to_json(const Report& r) {
     ojson o = {
         {"name", sc.name},
         {"first_divergence", sc.first.empty() ? ojson(nullptr) : ojson(clean_utf8(sc.first))},
+        {"first_divergence_view",
+         sc.first_view.empty() ? ojson(nullptr) : ojson(clean_utf8(sc.first_view))},
         {"checks", checks}};
     if (!sc.error.empty()) o["error"] = clean_utf8(sc.error);
     if (!sc.output.empty()) o["submission_output"] = clean_utf8(sc.output);
@@ -298,7 +302,8 @@ ojson to_gradescope(const Report& r) {
     if (sc.hidden && r.hidden_visibility != Visibility::Visible)
       ++held_back;
     else
-      summary += "scene " + sc.name + ": " + (sc.first.empty() ? "no divergence" : sc.first) + "\n";
+      summary += "scene " + sc.name + ": " + (sc.first.empty() ? "no divergence" : sc.first) +
+                 (sc.first_view.empty() ? "" : " (in the viewer: " + sc.first_view + ")") + "\n";
   }
   if (held_back)
     summary += std::to_string(held_back) + " hidden scenes: in the hidden scenes' tests (" +
