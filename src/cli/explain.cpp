@@ -9,6 +9,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "cli/trace_files.h"
 #include "scene/scene.h"
 #include "trace/recorder.h"
 
@@ -16,62 +17,16 @@ namespace pt {
 namespace {
 
 namespace fs = std::filesystem;
-
-ojson read(const std::string& dir, const std::string& name) {
-  const std::string path = dir + "/" + name;
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    throw InputError(path + ": missing; is " + dir +
-                     " a finished trace (written by pipetrace trace)?");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  try {
-    return ojson::parse(ss.str());
-  } catch (const std::exception& e) {
-    throw InputError(path + ": not valid JSON: " + e.what());
-  }
-}
-
-std::string stage_file(Stage s) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%02d-%s.json", int(s) + 1, stage_name(s));
-  return buf;
-}
-
-bool traced(const ojson& manifest, Stage s) {
-  for (const ojson& e : manifest.value("stages", ojson::array()))
-    if (e.is_object() && e.value("stage", "") == stage_name(s)) return e.value("traced", false);
-  return false;
-}
-
-// A field of an untrusted record, or null: const operator[] on a missing key is undefined.
-const ojson& get(const ojson& j, const char* key) {
-  static const ojson null;
-  return j.is_object() && j.contains(key) ? j[key] : null;
-}
+using namespace trace_files;
 
 bool at_pixel(const ojson& rec, int i, int j) {
   const ojson* p = rec.contains("pixel") ? &rec["pixel"] : nullptr;
   return p && p->is_array() && p->size() == 2 && (*p)[0] == i && (*p)[1] == j;
 }
 
-std::string num(const ojson& v) {
-  if (v.is_number_float()) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.6g", v.get<double>());
-    return buf;
-  }
-  if (v.is_array()) {
-    std::string s = "[";
-    for (size_t k = 0; k < v.size(); ++k) s += (k ? ", " : "") + num(v[k]);
-    return s + "]";
-  }
-  return v.dump();
-}
-
 // Everything the trace holds about pixel (i, j), gathered from the raster, depth and shade files.
 ojson gather(const std::string& dir, int i, int j) {
-  const ojson manifest = read(dir, "trace.json");
+  const ojson manifest = read_trace_file(dir, "trace.json");
   if (!manifest.is_object() || manifest.value("pipetrace_trace", 0) != 1)
     throw InputError(dir + "/trace.json: not a pipetrace trace (version 1)");
   const ojson image = manifest.value("image", ojson::object());
@@ -97,7 +52,8 @@ ojson gather(const std::string& dir, int i, int j) {
 
   ojson spans = ojson::array();
   if (traced(manifest, Stage::Raster)) {
-    for (const ojson& r : read(dir, stage_file(Stage::Raster)).value("records", ojson::array()))
+    for (const ojson& r :
+         read_trace_file(dir, stage_file(Stage::Raster)).value("records", ojson::array()))
       if (r.is_object() && r.value("scanline", -1) == j && r.value("first", 1) <= i &&
           i <= r.value("last", -1))
         spans.push_back({{"polygon", get(r, "polygon")},
@@ -113,7 +69,8 @@ ojson gather(const std::string& dir, int i, int j) {
   // Depth gives the order and the test (E19); shade gives the values and terms of each fragment.
   ojson fragments = ojson::array();
   if (traced(manifest, Stage::Depth)) {
-    for (const ojson& r : read(dir, stage_file(Stage::Depth)).value("records", ojson::array()))
+    for (const ojson& r :
+         read_trace_file(dir, stage_file(Stage::Depth)).value("records", ojson::array()))
       for (const ojson& f :
            r.is_object() ? r.value("window_fragments", ojson::array()) : ojson::array())
         if (at_pixel(f, i, j))
@@ -126,7 +83,7 @@ ojson gather(const std::string& dir, int i, int j) {
     missing.push_back("depth");
   }
   if (traced(manifest, Stage::Shade)) {
-    const ojson shade = read(dir, stage_file(Stage::Shade));
+    const ojson shade = read_trace_file(dir, stage_file(Stage::Shade));
     for (const ojson& f : shade.value("window_fragments", ojson::array())) {
       if (!at_pixel(f, i, j)) continue;
       ojson* match = nullptr;
@@ -144,7 +101,7 @@ ojson gather(const std::string& dir, int i, int j) {
   }
   // Object names from the world stage, where it was traced (a name is shown as text, never run).
   if (traced(manifest, Stage::World)) {
-    const ojson objects = get(read(dir, stage_file(Stage::World)), "objects");
+    const ojson objects = get(read_trace_file(dir, stage_file(Stage::World)), "objects");
     for (ojson& f : fragments) {
       const ojson& o = get(get(f, "shade"), "object");
       if (o.is_number_unsigned() && objects.is_array() && o.get<size_t>() < objects.size())

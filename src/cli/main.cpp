@@ -259,7 +259,7 @@ int main(int argc, char** argv) {
       "hard-cases", "run the hard-case suite in every arithmetic and print which cases break");
   auto* explain = app.add_subcommand(
       "explain",
-      "the history of one pixel in a trace made with --window: every fragment, its depth test and shading");
+      "why a polygon is or is not drawn (--polygon), or the history of one pixel in a trace made with --window (--pixel)");
   auto* diff = app.add_subcommand(
       "diff", "compare two traces of one scene stage by stage, with the grader's tolerances");
   std::string diff_a, diff_b, diff_pictures;
@@ -280,8 +280,12 @@ int main(int argc, char** argv) {
   bool as_json = false;
   explain->add_option("trace", trace_dir, "trace folder (written by pipetrace trace -o)")
       ->required();
-  explain->add_option("--pixel", pixel, "the pixel: I,J (column, row; row 0 at the top)")
-      ->required();
+  int64_t polygon = -1;
+  auto* pixel_option =
+      explain->add_option("--pixel", pixel, "the pixel: I,J (column, row; row 0 at the top)");
+  auto* polygon_option = explain->add_option(
+      "--polygon", polygon, "the polygon id: its path, verdict by verdict, from cull to the image");
+  polygon_option->check(CLI::NonNegativeNumber)->excludes(pixel_option);
   explain->add_flag("--json", as_json, "print JSON instead of text");
 
   // grade and gen (issue 5): their options are in src/grade/cli.cpp
@@ -298,6 +302,11 @@ int main(int argc, char** argv) {
             url.c_str());
         std::fflush(stdout);
       });
+    if (explain->parsed() && polygon_option->count())
+      return explain_polygon(trace_dir, polygon, as_json);
+    if (explain->parsed() && !pixel_option->count())
+      throw InputError(
+          "explain: give --polygon N (why polygon N is or is not drawn) or --pixel I,J");
     if (explain->parsed()) {
       const auto ij = split(pixel, ',');
       if (ij.size() != 2) throw InputError("--pixel: expected I,J, e.g. --pixel 12,7");

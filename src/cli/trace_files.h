@@ -1,0 +1,23 @@
+// Reading a trace folder back for `explain`: only files whose names are built here (never a
+// path taken from the trace), each parsed as untrusted JSON, every field checked before use.
+#pragma once
+#include <string>
+
+#include "base/json.h"
+#include "base/stage.h"
+
+namespace pt::trace_files {
+
+// The parsed file `name` of the trace folder `dir`; InputError naming the file when it is
+// missing or not JSON.
+ojson read_trace_file(const std::string& dir, const std::string& name);
+// "03-cull.json"
+std::string stage_file(Stage s);
+// Whether the trace's manifest (trace.json) says stage s was traced.
+bool traced(const ojson& manifest, Stage s);
+// A field of an untrusted record, or null: const operator[] on a missing key is undefined.
+const ojson& get(const ojson& j, const char* key);
+// A value as a person reads it: numbers to 6 significant digits, arrays of them in brackets.
+std::string num(const ojson& v);
+
+}  // namespace pt::trace_files
