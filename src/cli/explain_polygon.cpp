@@ -127,7 +127,7 @@ Replay replay(const ojson& spans, int64_t n, int W, int H, bool test, const std:
                        : float(std::nearbyint(std::clamp(z, 0.0, 1.0) * levels) / levels);
   };
   std::vector<float> Z(size_t(W) * H, 1.0f);
-  std::vector<int64_t> owner(Z.size(), -1);
+  std::vector<int64_t> owner(Z.size(), -1);  // the polygon each pixel shows; -1: none
   Replay r;
   for (const ojson& s : spans) {
     const ojson& z = get(s, "z");
@@ -182,6 +182,10 @@ ojson explain_polygon_chain(const std::string& dir, int64_t n) {
     throw InputError(dir + "/trace.json: not a pipetrace trace (version 1)");
   const ojson image = manifest.value("image", ojson::object());
   const int W = image.value("width", 0), H = image.value("height", 0);
+  // The replay holds a z-buffer of the image's size: bounded, as the scene's image is.
+  if (W < 1 || H < 1 || W > 65536 || H > 65536 || int64_t(W) * H > (int64_t(1) << 25))
+    throw InputError(dir + "/trace.json: its image size is missing or larger than explain reads " +
+                     "(at most 2^25 pixels)");
   const ojson filter = manifest.value("trace_filter", ojson::object());
   const std::string rerun =
       "rerun: pipetrace trace SCENE -o " + dir + " (without --stages, --polygons or --window)";
