@@ -82,7 +82,10 @@ test("64 connections that send half a request and wait neither stall others nor 
   assert.equal(await get(`127.0.0.1:${port}`), 200);
   assert.ok(Date.now() - started < 10000, `answered after ${Date.now() - started} ms`);
   const all = Promise.all(closed).then(() => "closed");
-  const late = new Promise((r) => setTimeout(() => r("still open"), 10000));
-  assert.equal(await Promise.race([all, late]), "closed", "the server closes idle connections");
+  let timer;
+  const late = new Promise((r) => (timer = setTimeout(() => r("still open"), 10000)));
+  const outcome = await Promise.race([all, late]);
+  clearTimeout(timer); // else the test waits out the 10 s before it ends
+  assert.equal(outcome, "closed", "the server closes idle connections");
   for (const s of idle) s.destroy();
 });
