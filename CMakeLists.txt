@@ -116,10 +116,15 @@ if(PIPETRACE_LINK_IMAGES)
   target_compile_definitions(pipetrace_core PRIVATE PIPETRACE_IMAGES_LINKED=1)
 endif()
 
-add_executable(pipetrace src/cli/main.cpp src/cli/bench.cpp src/cli/diff.cpp src/cli/explain.cpp src/cli/explain_polygon.cpp src/cli/trace_files.cpp src/cli/view.cpp src/cli/frames.cpp src/cli/output.cpp src/cli/batch.cpp
+add_executable(pipetrace src/cli/main.cpp src/cli/bench.cpp src/cli/diff.cpp src/cli/explain.cpp src/cli/explain_polygon.cpp src/cli/export.cpp src/cli/trace_files.cpp src/cli/view.cpp src/cli/frames.cpp src/cli/output.cpp src/cli/batch.cpp
                src/cli/llvmpipe.cpp)
 target_link_libraries(pipetrace PRIVATE pipetrace_core CLI11::CLI11 PkgConfig::HTTPLIB)
-target_compile_definitions(pipetrace PRIVATE PIPETRACE_WEB_DIR="${PROJECT_SOURCE_DIR}/web")
+target_compile_definitions(pipetrace PRIVATE PIPETRACE_WEB_DIR="${PROJECT_SOURCE_DIR}/web"
+                           PIPETRACE_EXPORT_TEMPLATE="${PROJECT_BINARY_DIR}/viewer-export.html")
+# export's base64 (Strutil::base64_encode): OpenImageIO's utility library alone, which loads 8
+# libraries, not the 260 of the image library (frame/image_module.h).
+find_library(OIIO_UTIL OpenImageIO_Util REQUIRED HINTS ${OIIO_LIBRARY_DIRS})
+target_link_libraries(pipetrace PRIVATE ${OIIO_UTIL})
 target_compile_options(pipetrace PRIVATE -Wall -Wextra)
 
 # bench --scaling's comparator (issue 17): the same scene drawn by Mesa's llvmpipe through

@@ -35,5 +35,6 @@ const noHtml = {
 
 export default [
   { files: ["app/**/*.js"], languageOptions: { ecmaVersion: "latest", sourceType: "module", globals: browser }, rules: { ...rules, ...noHtml } },
-  { files: ["tests/**/*.mjs", "engines.mjs", "eslint.config.js"], languageOptions: { ecmaVersion: "latest", sourceType: "module", globals: node }, rules },
+  { files: ["export/**/*.js"], languageOptions: { ecmaVersion: "latest", sourceType: "module", globals: browser }, rules: { ...rules, ...noHtml } },
+  { files: ["tests/**/*.mjs", "export/**/*.mjs", "engines.mjs", "eslint.config.js"], languageOptions: { ecmaVersion: "latest", sourceType: "module", globals: node }, rules },
 ];

@@ -16,6 +16,7 @@
 #include "cli/bench.h"
 #include "cli/diff.h"
 #include "cli/explain.h"
+#include "cli/export.h"
 #include "cli/frames.h"
 #include "cli/output.h"
 #include "cli/view.h"
@@ -148,6 +149,18 @@ void trace_into(const Scene& scene, const Plan& plan, const TraceFilter& filter,
   write_trace(scene, plan, r, rec, pictures);
 }
 
+// export and trace --html: the file, and what it holds.
+int write_export(const std::string& dir, const std::string& file, std::int64_t limit) {
+  const ExportSummary s = export_trace(dir, file, limit);
+  std::cout << "html: " << file << " (" << (s.bytes + (1 << 19)) / (1 << 20) << " MB, "
+            << s.pictures << " pictures";
+  if (s.left_out)
+    std::cout << "; " << s.left_out << " left out to stay under " << (limit >> 20)
+              << " MB: raise pipetrace export's --limit-mb to hold them";
+  std::cout << ")\n";
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -196,6 +209,10 @@ int main(int argc, char** argv) {
       "--snapshot-every", every,
       "z-buffer snapshot every K polygons (0: only the final one; default: 1, or enough to keep to about " +
           std::to_string(kDefaultSnapshots) + " snapshots)");
+  std::string html;
+  trace->add_option("--html", html,
+                    "also write the trace as one HTML file, the viewer inside, that opens from "
+                    "disk (pipetrace export DIR FILE does the same for a folder)");
   bool pictures = true;
   trace->add_flag("--pictures,!--no-pictures", pictures,
                   "draw each traced stage's state as PNG pictures beside its JSON (default: on)");
@@ -270,6 +287,19 @@ int main(int argc, char** argv) {
   diff->add_option("-o,--out", diff_pictures,
                    "a folder for the difference pictures colour-diff.png and depth-diff.png");
   diff->add_flag("--json", diff_json, "print JSON instead of text");
+  auto* export_command = app.add_subcommand(
+      "export", "write a trace folder as one HTML file, the viewer inside, that opens from disk");
+  std::string export_dir, export_file;
+  int limit_mb = int(kExportLimitBytes >> 20);
+  export_command->add_option("trace", export_dir, "trace folder (written by pipetrace trace -o)")
+      ->required();
+  export_command->add_option("file", export_file, "the HTML file to write, e.g. out/trace.html")
+      ->required();
+  export_command
+      ->add_option("--limit-mb", limit_mb,
+                   "the file's size limit in MB (default " + std::to_string(limit_mb) +
+                       "): pictures that do not fit are left out, the z-buffer snapshots first")
+      ->check(CLI::Range(1, 1024));
   auto* view = app.add_subcommand(
       "view", "serve the web viewer and a trace on 127.0.0.1, and print the address to open");
   std::string trace_dir, pixel;
@@ -295,6 +325,8 @@ int main(int argc, char** argv) {
   if (hard->parsed()) return print_hard_cases();
   try {
     if (diff->parsed()) return diff_traces(diff_a, diff_b, diff_pictures, diff_json);
+    if (export_command->parsed())
+      return write_export(export_dir, export_file, std::int64_t(limit_mb) << 20);
     if (view->parsed())
       return serve_viewer(trace_dir, port, [](const std::string& url) {
         std::printf(
@@ -334,6 +366,10 @@ int main(int argc, char** argv) {
     }
     if (bench->parsed() && scene_path.empty())
       throw InputError("bench: give a SCENE file, or --scaling for the built-in sphere series");
+    if (trace->parsed() && !html.empty() && (!batch.empty() || !frames.empty()))
+      throw InputError(
+          "trace --html: one file holds one trace; give no --batch or --frames (export one "
+          "frame's folder with pipetrace export DIR/frame-NNNN FILE)");
     if (trace->parsed() && !batch.empty()) {
       if (!scene_path.empty() || !out_dir.empty() || !frames.empty())
         throw InputError(
@@ -387,6 +423,7 @@ int main(int argc, char** argv) {
     } else {
       trace_into(scene, plan, filter, out_dir, pictures);
       std::cout << "image: " << out_dir << "/colour.png\ntrace: " << out_dir << "/trace.json\n";
+      if (!html.empty()) return write_export(out_dir, html, kExportLimitBytes);
     }
     return 0;
   } catch (const InputError& e) {

@@ -1,10 +1,16 @@
-// KaTeX, loaded once: from pipetrace view's /vendor/katex/, or from web/node_modules when the
-// page is opened as a file. Without it, equations are shown as their TeX source.
+// KaTeX, loaded once: from pipetrace view's /vendor/katex/, from web/node_modules when the
+// page is opened as a file, or from the exported file's own script. Without it, equations are
+// shown as their TeX source.
 import { el } from "./dom.js";
 
 let katex = null;
 
 export async function loadKatex() {
+  // An exported file carries KaTeX and its styles itself (web/export/).
+  if (globalThis.pipetraceKatex) {
+    katex = globalThis.pipetraceKatex;
+    return true;
+  }
   const root = location.protocol === "file:" ? "../node_modules/katex/dist/" : "vendor/katex/";
   document.head.append(el("link", { rel: "stylesheet", href: new URL(`${root}katex.min.css`, document.baseURI).href }));
   try {

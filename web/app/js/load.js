@@ -2,6 +2,7 @@
 // from the trace that match a strict pattern, are ever fetched, and only under the trace's folder.
 import { TraceError, isObj, isStr, isInt, arr, own, need } from "./check.js";
 import { checkAccuracy } from "./accuracy-check.js";
+import { isEmbedded, embeddedBase, isEmbeddedURL, embeddedJSON, embeddedPicture } from "./embedded.js";
 
 export const STAGES = ["world", "eye", "cull", "clip", "screen", "raster", "depth", "shade"];
 
@@ -11,8 +12,10 @@ const SNAPSHOT = /^07-depth\/[A-Za-z0-9_-]+\.png$/;
 const FRAME = /^[A-Za-z0-9_-]+\.png$/;
 const STAGE_PICTURE = /^0[2-8]-[a-z]+\/[A-Za-z0-9_-]+\.png$/;
 
-// The trace folder: #trace=<url or path relative to this page>, else the server's /trace/.
+// The trace folder: the one inside the page (an exported file), else #trace=<url or path
+// relative to this page>, else the server's /trace/.
 export function traceBase(hashTrace) {
+  if (isEmbedded()) return embeddedBase();
   const base = new URL(hashTrace || "trace/", document.baseURI);
   if (!base.pathname.endsWith("/")) base.pathname += "/";
   base.search = "";
@@ -24,7 +27,8 @@ export function traceBase(hashTrace) {
 // folder, or null when the name is not one pipetrace writes.
 export function pictureURL(base, name, kind) {
   const pattern = kind === "snapshot" ? SNAPSHOT : kind === "stage" ? STAGE_PICTURE : FRAME;
-  return isStr(name) && pattern.test(name) ? new URL(name, base).href : null;
+  if (!isStr(name) || !pattern.test(name)) return null;
+  return isEmbeddedURL(base) ? embeddedPicture(new URL(name, base)) : new URL(name, base).href;
 }
 
 // Text of a URL. fetch() refuses file: URLs, so those go through XMLHttpRequest, which a
@@ -45,6 +49,13 @@ async function getText(url) {
 }
 
 export async function getJSON(base, name) {
+  if (isEmbeddedURL(base)) {
+    const value = embeddedJSON(new URL(name, base));
+    if (value !== undefined) return value;
+    const err = new TraceError(`${name}: not in this exported file; export the trace folder again`);
+    err.missing = true;
+    throw err;
+  }
   let text;
   try {
     text = await getText(new URL(name, base));

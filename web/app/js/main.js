@@ -16,6 +16,7 @@ import { stageFiles } from "./pictures/files.js";
 import { createFrameBar } from "./frames.js";
 import { showAccuracy } from "./accuracy.js";
 import { fmt } from "./format.js";
+import { isEmbedded, embeddedSummary } from "./embedded.js";
 
 const $ = (id) => document.getElementById(id);
 
@@ -61,7 +62,7 @@ function adopt(t) {
   const entry = animation && animation.frames.find((f) => f.frame === state.frame);
   $("trace-info").textContent = entry
     ? `${animation.sceneFile || str(trace.manifest.scene_file) || "scene"} · animation, frame ${entry.frame} (t = ${fmt(entry.t)} s) · ${size} · ${trace.base.href}`
-    : `${str(trace.manifest.scene_file) || "scene"} · ${size} · ${trace.base.href}`;
+    : `${str(trace.manifest.scene_file) || "scene"} · ${size} · ${isEmbedded() ? embeddedSummary() : trace.base.href}`;
   inspector = createInspector({ trace, select });
   clear($("pixel")).append(inspector.node);
   if (!STAGES.includes(state.stage)) state.stage = STAGES.find((s) => trace.files[s]) || "world";
@@ -275,7 +276,7 @@ async function boot() {
   state = readHash();
   window.addEventListener("keydown", onKey);
   const katexReady = loadKatex();
-  if (location.protocol === "file:" && !state.trace) {
+  if (location.protocol === "file:" && !state.trace && !isEmbedded()) {
     $("trace-info").textContent = "no trace";
     showError("Opened as a file without a trace: add #trace=file:///path/to/trace/ to the address (see web/README.md), or run pipetrace view TRACE_DIR.");
     return;

@@ -3,12 +3,14 @@
 import { el, note } from "../dom.js";
 import { arr, obj, str } from "../check.js";
 import { pictureURL } from "../load.js";
+import { leftOut } from "../embedded.js";
 
 export function stageFiles(trace, data) {
   const list = arr(obj(data).pictures);
   if (!list.length) return null;
   const figures = list.map((p) => {
     const name = str(obj(p).file), url = pictureURL(trace.base, name, "stage");
+    if (!url && leftOut(name)) return note("warn", "Left out of this exported file to keep it under its size limit: ", el("code", {}, name));
     if (!url) return note("error", "A picture with a file name pipetrace does not write was not shown: ", el("code", {}, name));
     return el("figure", { class: "stage-file" },
       el("img", { src: url, alt: str(obj(p).shows), loading: "lazy" }),

@@ -2,6 +2,7 @@
 // (after-polygon-NNNN.png, then final.png), from the cleared buffer to the last polygon.
 import { el, note } from "../dom.js";
 import { pictureURL } from "../load.js";
+import { leftOut } from "../embedded.js";
 import { arr, isObj, isInt, own } from "../check.js";
 import { pixelImage, fitWidth } from "./image.js";
 
@@ -53,6 +54,9 @@ export function zbufferPicture({ trace, select }) {
         if (url) {
           pic.setSrc(url);
           file.append("file: ", el("code", { class: "snapshot-file" }, step.name));
+        } else if (leftOut(step.name)) {
+          pic.setSrc(null, "this snapshot was left out of the exported file to keep it under its size limit");
+          file.append("left out: ", el("code", {}, step.name), " (open the trace folder with pipetrace view to see it)");
         } else if (step.name === undefined || step.name === null) {
           pic.setSrc(null, "no snapshot after this polygon (the trace took one every few polygons: --snapshot-every)");
         } else {

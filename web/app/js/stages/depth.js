@@ -3,6 +3,7 @@
 import { el } from "../dom.js";
 import { num } from "../format.js";
 import { pictureURL } from "../load.js";
+import { leftOut } from "../embedded.js";
 import { arr, isObj, pixelOf, str, obj, own } from "../check.js";
 import { recordTable } from "../table.js";
 import { depthRecord, depthFragment } from "../substitute.js";
@@ -13,6 +14,7 @@ export function snapshotCell(trace, snap) {
   if (!isObj(snap)) return el("span", { class: "muted" }, "none");
   const name = own(snap, "png");
   if (pictureURL(trace.base, name, "snapshot")) return el("code", {}, name);
+  if (leftOut(name)) return el("span", { class: "muted" }, el("code", {}, name), " (left out of this exported file)");
   return el("span", { class: "bad-path" }, "refused: ", el("code", {}, typeof name === "string" ? name : "(not a string)"),
     " is not a snapshot name pipetrace writes (07-depth/NAME.png)");
 }
