@@ -116,7 +116,7 @@ if(PIPETRACE_LINK_IMAGES)
   target_compile_definitions(pipetrace_core PRIVATE PIPETRACE_IMAGES_LINKED=1)
 endif()
 
-add_executable(pipetrace src/cli/main.cpp src/cli/bench.cpp src/cli/diff.cpp src/cli/explain.cpp src/cli/explain_polygon.cpp src/cli/export.cpp src/cli/trace_files.cpp src/cli/view.cpp src/cli/frames.cpp src/cli/output.cpp src/cli/batch.cpp
+add_executable(pipetrace src/cli/main.cpp src/cli/bench.cpp src/cli/diff.cpp src/cli/explain.cpp src/cli/explain_polygon.cpp src/cli/depth_replay.cpp src/cli/export.cpp src/cli/trace_files.cpp src/cli/view.cpp src/cli/frames.cpp src/cli/output.cpp src/cli/batch.cpp
                src/cli/llvmpipe.cpp)
 target_link_libraries(pipetrace PRIVATE pipetrace_core CLI11::CLI11 PkgConfig::HTTPLIB)
 target_compile_definitions(pipetrace PRIVATE PIPETRACE_WEB_DIR="${PROJECT_SOURCE_DIR}/web"

@@ -84,6 +84,117 @@ TEST_CASE("explain: a pixel outside both squares shows the background") {
   CHECK(h["final"]["colour"] == "background");
 }
 
+// At ze = 2 (E10, E14, E15 with D = 1, h = 1, 20 x 20): pixel x = 5 xe + 10, pixel y = 10 - 5 ye.
+std::string flat_scene(const std::string& objects) {
+  return R"({"pipetrace": 1, "image": {"width": 20, "height": 20},
+    "camera": {"eye": [0, 0, 0], "target": [0, 0, 1], "up": [0, 1, 0], "D": 1, "F": 10, "h": 1},
+    "shading": "none", "objects": [)" +
+         objects + "]}";
+}
+
+json explain_untraced_pixel(const std::string& scene, int i, int j, const std::string& name,
+                            std::string* text = nullptr) {
+  Scratch s(name);
+  write_file(s / "scene.json", scene);
+  REQUIRE(
+      pipetrace("trace " + quote(s / "scene.json") + " -o " + quote(s / "t") + " --no-pictures", s)
+          .code == 0);
+  const std::string where = std::to_string(i) + "," + std::to_string(j);
+  const Run r = pipetrace("explain " + quote(s / "t") + " --pixel " + where + " --json", s);
+  REQUIRE_MESSAGE(r.code == 0, r.err);
+  const json h = json::parse(r.out);
+  const Run t = pipetrace("explain " + quote(s / "t") + " --pixel " + where, s);
+  CHECK(t.out.rfind(h["verdict"].get<std::string>(), 0) == 0);  // the text's first line
+  if (text) *text = t.out;
+  return h;
+}
+
+TEST_CASE("explain --pixel without a window: the overlap of two squares, replayed from the spans") {
+  // The windowed test above, traced without --window: the same two fragments, by the replay of
+  // E18 and E19 over every span (the near square's z = zs(3), then the far one's zs(5) >= it).
+  std::string text;
+  const json h = explain_untraced_pixel(kTwoSquares, 10, 10, "explain-replay-overlap", &text);
+  CHECK(h.contains("replayed"));
+  const json& f = h["fragments"];
+  REQUIRE(f.size() == 2);
+  CHECK(f[0]["polygon"] == 0);
+  CHECK(f[0]["z"].get<double>() == double(float(zs(3))));
+  CHECK(f[0]["Z_before"].get<double>() == 1.0);
+  CHECK(f[0]["kept"] == true);
+  CHECK(f[1]["polygon"] == 1);
+  CHECK(f[1]["z"].get<double>() == double(float(zs(5))));
+  CHECK(f[1]["Z_before"].get<double>() == double(float(zs(3))));
+  CHECK(f[1]["kept"] == false);
+  CHECK(f[1]["object"]["name"] == "far blue");
+  CHECK(h["final"] == json({{"polygon", 0}, {"depth", double(float(zs(3)))}}));
+  CHECK(h["verdict"].get<std::string>().rfind(
+            "pixel (10, 10) shows polygon 0, its fragment kept by the depth test at z = 0.740741 "
+            "(E19); lost the depth test there: polygon 1 (z = 0.888889 >= Z = 0.740741)",
+            0) == 0);
+  CHECK(text.find("final: polygon 0, depth 0.740741") != std::string::npos);
+}
+
+TEST_CASE(
+    "explain --pixel without a window: on a shared edge the centre on xend is outside the left square, inside the right (E17)") {
+  // Two squares side by side at ze = 2, ye in [-0.5, 0.5] (rows 7.5 to 12.5): the left one
+  // xe in [-0.5, 0.5], pixels x 7.5 to 12.5; the right one xe in [0.5, 1.5], x 12.5 to 17.5.
+  // Pixel 12's centre, x = 12.5, is the left square's xend and the right one's xstart: E17
+  // (xstart <= x < xend) gives it to the right one only. Its z: zs(2) = 10 (1 - 1/2) / 9 = 5/9.
+  const std::string squares = flat_scene(R"({"cull": false,
+      "vertices": [[-0.5, -0.5, 2], [-0.5, 0.5, 2], [0.5, 0.5, 2], [0.5, -0.5, 2], [1.5, 0.5, 2],
+                   [1.5, -0.5, 2]],
+      "faces": [[0, 1, 2, 3], [3, 2, 4, 5]]})");
+  const json h = explain_untraced_pixel(squares, 12, 10, "explain-replay-edge");
+  REQUIRE(h["spans"].size() == 1);
+  CHECK(h["spans"][0]["polygon"] == 1);
+  CHECK(h["spans"][0]["xstart"] == 12.5);
+  REQUIRE(h["fragments"].size() == 1);  // drawn exactly once
+  CHECK(h["fragments"][0]["polygon"] == 1);
+  CHECK(h["fragments"][0]["z"].get<double>() == double(float(5.0 / 9)));
+  REQUIRE(h["near"].size() == 1);
+  const json& n = h["near"][0];
+  CHECK(n["polygon"] == 0);
+  CHECK(n["distance"] == 0.0);
+  CHECK(n["xend"] == 12.5);
+  CHECK(n["why"] ==
+        "its span on row 10 ends at xend = 12.5, and a centre on xend is outside (E17: covered "
+        "iff xstart <= x < xend)");
+  CHECK(h["final"]["polygon"] == 1);
+
+  // Pixel 6, one left of the left square: its centre 6.5 is 1 pixel before xstart = 7.5.
+  const json left = explain_untraced_pixel(squares, 6, 10, "explain-replay-left");
+  CHECK(left["fragments"].empty());
+  REQUIRE(left["near"].size() == 1);
+  CHECK(left["near"][0]["distance"] == 1.0);
+  CHECK(left["verdict"] ==
+        "pixel (6, 10) shows the background: no span covers its centre (6.5, 10.5) (E17); "
+        "nearest, polygon 0: its span on row 10 starts at xstart = 7.5, right of the centre x = "
+        "6.5 (E17: covered iff xstart <= x < xend)");
+}
+
+TEST_CASE(
+    "explain --pixel without a window: a sliver between two rows of centres passes near one and covers none (E17)") {
+  // test_explain_polygon's sliver: its top edge at y = 10.6015625 once snapped to 1/256 pixel,
+  // from x = 5 to 15; pixel (5, 10)'s centre (5.5, 10.5) is 0.1015625 above it, and no span of
+  // row 10 is the sliver's.
+  const json h = explain_untraced_pixel(flat_scene(R"({"cull": false,
+      "vertices": [[-1, -0.12, 2], [1, -0.12, 2], [0, -0.18, 2]], "faces": [[0, 1, 2]]})"),
+                                        5, 10, "explain-replay-sliver");
+  CHECK(h["spans"].empty());
+  CHECK(h["fragments"].empty());
+  REQUIRE(h["near"].size() == 1);
+  const json& n = h["near"][0];
+  CHECK(n["polygon"] == 0);
+  CHECK(n["distance"].get<double>() == doctest::Approx(0.1015625).epsilon(1e-12));
+  CHECK(n["edge"] == json::parse("[[5, 10.6015625], [15, 10.6015625]]"));
+  CHECK(h["final"]["colour"] == "background");
+  CHECK(h["verdict"].get<std::string>().rfind(
+            "pixel (5, 10) shows the background: no span covers its centre (5.5, 10.5) (E17); "
+            "nearest, polygon 0: it covers no pixel centre on row 10; its edge from (5, 10.6016) "
+            "to (15, 10.6016) passes 0.101562 pixels from the centre",
+            0) == 0);
+}
+
 TEST_CASE("explain: clear errors, never a crash") {
   Scratch s("explain-errors");
   write_file(s / "scene.json", kTwoSquares);
@@ -99,9 +210,23 @@ TEST_CASE("explain: clear errors, never a crash") {
     CHECK(r.code == 1);
     for (const char* p : parts) CHECK(r.err.find(p) != std::string::npos);
   };
+  REQUIRE(pipetrace("trace " + quote(s / "scene.json") + " -o " + quote(s / "one") +
+                        " --polygons 0 --no-pictures",
+                    s)
+              .code == 0);
   // One case, not SUBCASEs: doctest would re-run the two traces above for every subcase.
-  // a trace without a window says how to make one
-  fails_with(quote(s / "nowindow") + " --pixel 10,10", {"no pixel window", "--window 10,10,11,11"});
+  // without a window, a trace of some polygons cannot be replayed: it says how to make one
+  fails_with(quote(s / "one") + " --pixel 10,10",
+             {"no pixel window", "--polygons", "--window 10,10,11,11"});
+  // a depth record the replay does not reproduce (an edited trace) is not explained from
+  {
+    json depth = json::parse(std::ifstream(s / "nowindow/07-depth.json"));
+    depth["records"][0]["kept"] = 3;
+    write_file(s / "nowindow/07-depth.json", depth.dump());
+  }
+  fails_with(
+      quote(s / "nowindow") + " --pixel 10,10",
+      {"does not give polygon 0 the fragments its depth record counts", "--window 10,10,11,11"});
   // a pixel outside the window, outside the image, a missing folder, a malformed pixel
   fails_with(quote(s / "w") + " --pixel 1,1", {"outside the trace's window", "--window 1,1,2,2"});
   fails_with(quote(s / "w") + " --pixel 20,3", {"outside the 20 x 20 image"});

@@ -1,4 +1,4 @@
-// `pipetrace explain TRACE_DIR --pixel I,J`: the history of one pixel, read back from a trace.
+// `pipetrace explain TRACE_DIR --pixel I,J`: what one pixel shows and why, read back from a trace.
 // It reads only files whose names it builds itself (never a path taken from the trace), and
 // treats the trace as untrusted: every field is checked before it is used.
 #include "cli/explain.h"
@@ -7,8 +7,10 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <set>
 #include <sstream>
 
+#include "cli/depth_replay.h"
 #include "cli/trace_files.h"
 #include "scene/scene.h"
 #include "trace/recorder.h"
@@ -24,49 +26,93 @@ bool at_pixel(const ojson& rec, int i, int j) {
   return p && p->is_array() && p->size() == 2 && (*p)[0] == i && (*p)[1] == j;
 }
 
-// Everything the trace holds about pixel (i, j), gathered from the raster, depth and shade files.
-ojson gather(const std::string& dir, int i, int j) {
-  const ojson manifest = read_trace_file(dir, "trace.json");
-  if (!manifest.is_object() || manifest.value("pipetrace_trace", 0) != 1)
-    throw InputError(dir + "/trace.json: not a pipetrace trace (version 1)");
-  const ojson image = manifest.value("image", ojson::object());
-  const int W = image.value("width", 0), H = image.value("height", 0);
-  if (i < 0 || j < 0 || i >= W || j >= H)
-    throw InputError("--pixel " + std::to_string(i) + "," + std::to_string(j) + ": outside the " +
-                     std::to_string(W) + " x " + std::to_string(H) + " image (pixels 0.." +
-                     std::to_string(W - 1) + ", rows 0.." + std::to_string(H - 1) + ")");
-  const ojson window =
-      manifest.value("trace_filter", ojson::object()).value("window", ojson("all"));
-  const std::string rerun = "rerun: pipetrace trace SCENE -o " + dir + " --window " +
-                            std::to_string(i) + "," + std::to_string(j) + "," +
-                            std::to_string(i + 1) + "," + std::to_string(j + 1);
-  if (!window.is_array() || window.size() != 4)
-    throw InputError(
-        dir + ": this trace has no pixel window, so it holds no per-fragment detail; " + rerun);
-  if (!(window[0].is_number_integer() && i >= window[0].get<int>() && j >= window[1].get<int>() &&
-        i < window[2].get<int>() && j < window[3].get<int>()))
-    throw InputError(dir + ": pixel (" + std::to_string(i) + ", " + std::to_string(j) +
-                     ") is outside the trace's window " + window.dump() + "; " + rerun);
-  ojson out = {{"pixel", {i, j}}, {"centre", {i + 0.5, j + 0.5}}, {"image", {W, H}}};
-  ojson missing = ojson::array();
-
+// The spans of row j that cover pixel i's centre (E17: xstart <= i + 0.5 < xend).
+ojson covering_spans(const ojson& raster, int i, int j) {
   ojson spans = ojson::array();
-  if (traced(manifest, Stage::Raster)) {
-    for (const ojson& r :
-         read_trace_file(dir, stage_file(Stage::Raster)).value("records", ojson::array()))
-      if (r.is_object() && r.value("scanline", -1) == j && r.value("first", 1) <= i &&
-          i <= r.value("last", -1))
-        spans.push_back({{"polygon", get(r, "polygon")},
-                         {"xstart", get(r, "xstart")},
-                         {"xend", get(r, "xend")},
-                         {"first", get(r, "first")},
-                         {"last", get(r, "last")}});
-  } else {
-    missing.push_back("raster");
-  }
-  out["spans"] = spans;
+  for (const ojson& r : raster.value("records", ojson::array()))
+    if (r.is_object() && r.value("scanline", -1) == j && r.value("first", 1) <= i &&
+        i <= r.value("last", -1))
+      spans.push_back({{"polygon", get(r, "polygon")},
+                       {"xstart", get(r, "xstart")},
+                       {"xend", get(r, "xend")},
+                       {"first", get(r, "first")},
+                       {"last", get(r, "last")}});
+  return spans;
+}
 
-  // Depth gives the order and the test (E19); shade gives the values and terms of each fragment.
+// How far a near miss may be and still be worth naming, in pixels, and how many are named.
+constexpr double kNear = 1.5;
+constexpr size_t kMostNear = 6;
+
+// The polygons that come within kNear pixels of the centre (xc, yc) without covering it, nearest
+// first, each with why (E17): a span of row j that starts after the centre or ends at or before
+// it, or, for a polygon with no span on row j (a sliver), how far its outline passes.
+ojson near_misses(const ojson& raster, int i, int j, const ojson& covering) {
+  const double xc = i + 0.5, yc = j + 0.5;
+  std::vector<std::pair<double, ojson>> near;
+  std::set<int64_t> on_row;
+  for (const ojson& s : covering) on_row.insert(s["polygon"].get<int64_t>());
+  for (const ojson& r : raster.value("records", ojson::array())) {
+    if (!r.is_object() || r.value("scanline", -1) != j || !get(r, "polygon").is_number_integer() ||
+        !get(r, "xstart").is_number() || !get(r, "xend").is_number())
+      continue;
+    const int64_t p = get(r, "polygon").get<int64_t>();
+    const double xs = get(r, "xstart").get<double>(), xe = get(r, "xend").get<double>();
+    if (on_row.count(p) && xs <= xc && xc < xe) continue;
+    on_row.insert(p);
+    const bool before = xc < xs;
+    const double d = before ? xs - xc : xc - xe;
+    if (d > kNear) continue;
+    const std::string why =
+        before
+            ? "its span on row " + std::to_string(j) +
+                  " starts at xstart = " + num(get(r, "xstart")) +
+                  ", right of the centre x = " + num(ojson(xc)) +
+                  " (E17: covered iff xstart <= x < xend)"
+            : "its span on row " + std::to_string(j) + " ends at xend = " + num(get(r, "xend")) +
+                  (d == 0
+                       ? ", and a centre on xend is outside (E17: covered iff xstart <= x < xend)"
+                       : ", left of the centre x = " + num(ojson(xc)) +
+                             " (E17: covered iff xstart <= x < xend)");
+    near.push_back({d,
+                    {{"polygon", p},
+                     {"eq", "E17"},
+                     {"distance", d},
+                     {"scanline", j},
+                     {"xstart", get(r, "xstart")},
+                     {"xend", get(r, "xend")},
+                     {"why", why}}});
+  }
+  for (const ojson& e : raster.value("polygons", ojson::array())) {
+    if (!e.is_object() || !get(e, "polygon").is_number_integer()) continue;
+    const int64_t p = get(e, "polygon").get<int64_t>();
+    const auto outline = snapped_outline(get(e, "snapped"));
+    if (on_row.count(p) || outline.size() < 2) continue;
+    const NearestEdge edge = nearest_edge(outline, xc, yc);
+    if (edge.distance > kNear) continue;
+    const auto [ax, ay] = outline[edge.edge];
+    const auto [bx, by] = outline[(edge.edge + 1) % outline.size()];
+    near.push_back({edge.distance,
+                    {{"polygon", p},
+                     {"eq", "E17"},
+                     {"distance", edge.distance},
+                     {"edge", {{ax, ay}, {bx, by}}},
+                     {"why", "it covers no pixel centre on row " + std::to_string(j) +
+                                 "; its edge from (" + num(ojson(ax)) + ", " + num(ojson(ay)) +
+                                 ") to (" + num(ojson(bx)) + ", " + num(ojson(by)) + ") passes " +
+                                 num(ojson(edge.distance)) + " pixels from the centre"}}});
+  }
+  std::stable_sort(near.begin(), near.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  ojson out = ojson::array();
+  for (size_t k = 0; k < near.size() && k < kMostNear; ++k) out.push_back(near[k].second);
+  return out;
+}
+
+// The fragments the trace holds at (i, j) in its window: depth gives the order and the test
+// (E19), shade the values and terms of each.
+ojson window_fragments(const std::string& dir, const ojson& manifest, int i, int j,
+                       ojson& missing) {
   ojson fragments = ojson::array();
   if (traced(manifest, Stage::Depth)) {
     for (const ojson& r :
@@ -99,30 +145,144 @@ ojson gather(const std::string& dir, int i, int j) {
   } else {
     missing.push_back("shade");
   }
-  // Object names from the world stage, where it was traced (a name is shown as text, never run).
-  if (traced(manifest, Stage::World)) {
-    const ojson objects = get(read_trace_file(dir, stage_file(Stage::World)), "objects");
-    for (ojson& f : fragments) {
-      const ojson& o = get(get(f, "shade"), "object");
-      if (o.is_number_unsigned() && objects.is_array() && o.get<size_t>() < objects.size())
-        f["object"] = {{"index", o}, {"name", get(objects[o.get<size_t>()], "name")}};
-    }
+  return fragments;
+}
+
+// Without a window: the fragments at (i, j) from the depth test replayed over every span, used
+// only when the replay reproduces the depth stage's counts for each polygon that reaches it.
+ojson replayed_fragments(const std::string& dir, const ojson& manifest, const ojson& raster, int i,
+                         int j, const std::string& rerun) {
+  const auto [W, H] = replay_image_size(manifest, dir);
+  const ojson depth = read_trace_file(dir, stage_file(Stage::Depth));
+  const DepthReplay r =
+      replay_depth(raster.value("records", ojson::array()), depth, W, H, ReplayFocus{-1, i, j});
+  ojson fragments = ojson::array();
+  for (const ReplayedFragment& f : r.at_pixel) {
+    if (!reproduces(r, depth, f.polygon))
+      throw InputError(dir +
+                       ": replaying the depth test from the trace's spans does not give "
+                       "polygon " +
+                       std::to_string(f.polygon) +
+                       " the fragments its depth record counts (an edited trace?); " + rerun);
+    fragments.push_back({{"polygon", f.polygon},
+                         {"eq", "E19"},
+                         {"z", f.z},
+                         {"Z_before", f.Z_before},
+                         {"kept", f.kept}});
   }
+  return fragments;
+}
+
+// Object names from the world stage, where it was traced (a name is shown as text, never run):
+// through each fragment's shade record, else through the cull stage's record of its polygon.
+void name_objects(const std::string& dir, const ojson& manifest, ojson& fragments) {
+  if (!traced(manifest, Stage::World)) return;
+  const ojson objects = get(read_trace_file(dir, stage_file(Stage::World)), "objects");
+  const ojson cull =
+      traced(manifest, Stage::Cull) ? read_trace_file(dir, stage_file(Stage::Cull)) : ojson();
+  for (ojson& f : fragments) {
+    ojson o = get(get(f, "shade"), "object");
+    if (!o.is_number_unsigned())
+      for (const ojson& c : cull.value("records", ojson::array()))
+        if (get(c, "polygon") == get(f, "polygon")) o = get(c, "object");
+    if (o.is_number_unsigned() && objects.is_array() && o.get<size_t>() < objects.size())
+      f["object"] = {{"index", o}, {"name", get(objects[o.get<size_t>()], "name")}};
+  }
+}
+
+// The one line a student acts on first: what the pixel shows and why.
+std::string pixel_verdict(const ojson& h, int i, int j) {
+  const std::string p = "pixel (" + std::to_string(i) + ", " + std::to_string(j) + ")";
+  const ojson& fin = get(h, "final");
+  std::string lost;
+  for (const ojson& f : get(h, "fragments"))
+    if (get(f, "kept") == false && get(f, "z").is_number())
+      lost += (lost.empty() ? "" : ", ") + std::string("polygon ") + num(get(f, "polygon")) +
+              " (z = " + num(get(f, "z")) + " >= Z = " + num(get(f, "Z_before")) + ")";
+  if (fin.contains("polygon"))
+    return p + " shows polygon " + num(get(fin, "polygon")) +
+           (get(fin, "depth").is_number() ? ", its fragment kept by the depth test at z = " +
+                                                num(get(fin, "depth")) + " (E19)"
+                                          : "") +
+           (lost.empty() ? "" : "; lost the depth test there: " + lost);
+  if (!get(h, "fragments").empty())
+    return p + " shows the background: no fragment there passed the depth test (E19)" +
+           (lost.empty() ? "" : ": " + lost);
+  const ojson& near = get(h, "near");
+  return p + " shows the background: no span covers its centre (" + num(ojson(i + 0.5)) + ", " +
+         num(ojson(j + 0.5)) + ") (E17)" +
+         (near.is_array() && !near.empty()
+              ? "; nearest, polygon " + num(get(near[0], "polygon")) + ": " +
+                    get(near[0], "why").get<std::string>()
+              : "; no polygon of the raster stage comes within 1.5 pixels of it (one culled or "
+                "clipped away never reaches it: explain --polygon N says why)");
+}
+
+// Everything the trace holds about pixel (i, j): the spans that cover it and those that nearly
+// do, and its fragments, from the window when the trace has one there, else replayed.
+ojson gather(const std::string& dir, int i, int j) {
+  const ojson manifest = read_trace_file(dir, "trace.json");
+  if (!manifest.is_object() || manifest.value("pipetrace_trace", 0) != 1)
+    throw InputError(dir + "/trace.json: not a pipetrace trace (version 1)");
+  const ojson image = manifest.value("image", ojson::object());
+  const int W = image.value("width", 0), H = image.value("height", 0);
+  if (i < 0 || j < 0 || i >= W || j >= H)
+    throw InputError("--pixel " + std::to_string(i) + "," + std::to_string(j) + ": outside the " +
+                     std::to_string(W) + " x " + std::to_string(H) + " image (pixels 0.." +
+                     std::to_string(W - 1) + ", rows 0.." + std::to_string(H - 1) + ")");
+  const ojson filter = manifest.value("trace_filter", ojson::object());
+  const ojson window = filter.value("window", ojson("all"));
+  const std::string rerun = "rerun: pipetrace trace SCENE -o " + dir + " --window " +
+                            std::to_string(i) + "," + std::to_string(j) + "," +
+                            std::to_string(i + 1) + "," + std::to_string(j + 1);
+  const bool in_window = window.is_array() && window.size() == 4 && window[0].is_number_integer() &&
+                         i >= window[0].get<int>() && j >= window[1].get<int>() &&
+                         i < window[2].get<int>() && j < window[3].get<int>();
+  if (!in_window && window != "all")
+    throw InputError(dir + ": pixel (" + std::to_string(i) + ", " + std::to_string(j) +
+                     ") is outside the trace's window " + window.dump() + "; " + rerun);
+  const bool whole = filter.value("polygons", ojson("all")) == "all";
+  if (!in_window && !(whole && traced(manifest, Stage::Raster) && traced(manifest, Stage::Depth)))
+    throw InputError(dir + ": this trace has no pixel window, and without one explain replays " +
+                     "the depth test from every span, which needs the raster and depth stages " +
+                     "of every polygon (it was traced with --stages or --polygons); " + rerun);
+  ojson out = {{"pixel", {i, j}}, {"centre", {i + 0.5, j + 0.5}}, {"image", {W, H}}};
+  ojson missing = ojson::array();
+  const ojson raster =
+      traced(manifest, Stage::Raster) ? read_trace_file(dir, stage_file(Stage::Raster)) : ojson();
+  if (raster.is_null()) missing.push_back("raster");
+  out["spans"] = covering_spans(raster, i, j);
+  out["near"] = near_misses(raster, i, j, out["spans"]);
+  if (!in_window)
+    out["replayed"] =
+        "no --window here: the depth test replayed from every span (E18, E19); for the shading of each fragment, " +
+        rerun;
+  ojson fragments = in_window ? window_fragments(dir, manifest, i, j, missing)
+                              : replayed_fragments(dir, manifest, raster, i, j, rerun);
+  name_objects(dir, manifest, fragments);
   out["fragments"] = fragments;
   ojson final = {{"colour", "background"}};
   for (const ojson& f : fragments)
     if (f.contains("shade") && get(f, "shade").value("visible", false))
       final = {{"polygon", get(f, "polygon")}, {"colour", get(get(f, "shade"), "colour")}};
+  // Without the shade stage's fragments (replayed, or not traced), the last kept one shows.
+  const bool shaded = final.contains("polygon");
   for (const ojson& f : fragments)
-    if (f.value("kept", false)) final["depth"] = get(f, "z");
+    if (f.value("kept", false)) {
+      if (!shaded) final = {{"polygon", get(f, "polygon")}};
+      final["depth"] = get(f, "z");
+    }
   out["final"] = final;
   if (!missing.empty()) out["not_traced"] = missing;
+  out["verdict"] = pixel_verdict(out, i, j);
   return out;
 }
 
 void print(const ojson& h, const std::string& dir) {
   const int i = get(h, "pixel")[0], j = get(h, "pixel")[1];
+  std::printf("%s\n\n", get(h, "verdict").get<std::string>().c_str());
   std::printf("pixel (%d, %d) of %s: centre (%g, %g)\n", i, j, dir.c_str(), i + 0.5, j + 0.5);
+  if (h.contains("replayed")) std::printf("(%s)\n", get(h, "replayed").get<std::string>().c_str());
   if (h.contains("not_traced"))
     std::printf("(stages not in this trace: %s)\n", get(h, "not_traced").dump().c_str());
   std::printf("\nspans covering it (06-raster.json; E16, E17: xstart <= %g < xend):\n", i + 0.5);
@@ -131,6 +291,11 @@ void print(const ojson& h, const std::string& dir) {
     std::printf("  polygon %s: xstart %s, xend %s, pixels %s..%s\n", num(get(s, "polygon")).c_str(),
                 num(get(s, "xstart")).c_str(), num(get(s, "xend")).c_str(),
                 num(get(s, "first")).c_str(), num(get(s, "last")).c_str());
+  std::printf("\npolygons near it that do not cover its centre (E17):\n");
+  if (get(h, "near").empty()) std::printf("  none within 1.5 pixels\n");
+  for (const ojson& n : get(h, "near"))
+    std::printf("  polygon %s: %s\n", num(get(n, "polygon")).c_str(),
+                get(n, "why").get<std::string>().c_str());
   std::printf("\nfragments in draw order (07-depth.json: E19, kept iff z < Z; 08-shade.json):\n");
   if (get(h, "fragments").empty()) std::printf("  none: the pixel shows the background\n");
   int n = 0;
@@ -176,9 +341,13 @@ void print(const ojson& h, const std::string& dir) {
         s.value("visible", false) ? " (shown)" : " (not shown: another fragment is in front)");
   }
   const ojson& fin = get(h, "final");
-  std::printf("\nfinal: colour %s",
-              fin.contains("polygon") ? num(get(fin, "colour")).c_str() : "background");
-  if (fin.contains("polygon")) std::printf(" from polygon %s", num(get(fin, "polygon")).c_str());
+  if (!fin.contains("polygon"))
+    std::printf("\nfinal: colour background");
+  else if (fin.contains("colour"))
+    std::printf("\nfinal: colour %s from polygon %s", num(get(fin, "colour")).c_str(),
+                num(get(fin, "polygon")).c_str());
+  else
+    std::printf("\nfinal: polygon %s", num(get(fin, "polygon")).c_str());
   if (fin.contains("depth")) std::printf(", depth %s", num(get(fin, "depth")).c_str());
   std::printf("\n");
 }

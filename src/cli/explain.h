@@ -1,13 +1,15 @@
-// `pipetrace explain`: the history of one pixel from a trace with a pixel window, and the path
-// of one polygon.
+// `pipetrace explain`: what one pixel shows and why, and the path of one polygon.
 #pragma once
 #include <cstdint>
 #include <string>
 
 namespace pt {
 
-// Prints (as text, or JSON with `json`) every span and fragment that reached pixel (i, j), its
-// depth test (E19), its interpolated values and shading terms, and the final colour.
+// Prints (as text, or JSON with `json`) a verdict line, every span that covers pixel (i, j) and
+// those that come near it (E17), every fragment that reached it with its depth test (E19) and,
+// from a trace whose window holds the pixel, its interpolated values and shading terms; then
+// the final colour. Without a window the fragments come from the depth test replayed from the
+// spans (depth_replay.h).
 int explain_pixel(const std::string& trace_dir, int i, int j, bool json);
 
 // Prints (as text, or JSON with `json`) polygon n's path through the stages as a chain of

@@ -3,8 +3,7 @@
 // (E9), trivial accept and reject and the clipper's planes (E12, E13), the pixel centres it
 // covers (E16, E17; for a sliver that covers none, the nearest centre), the depth test (E19),
 // and how many pixels show it at the end. The depth test is replayed from the trace's spans
-// exactly as the depth stage does it (E18, E19), to say which polygon each lost fragment lost
-// to; the replay must reproduce the trace's own counts, or it is not used.
+// (depth_replay.h) to say which polygon each lost fragment lost to.
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -12,6 +11,7 @@
 #include <limits>
 #include <map>
 
+#include "cli/depth_replay.h"
 #include "cli/explain.h"
 #include "cli/trace_files.h"
 #include "scene/scene.h"
@@ -32,10 +32,6 @@ const ojson* record_of(const ojson& file, int64_t n) {
     for (const ojson& r : records)
       if (is_polygon(r, n)) return &r;
   return nullptr;
-}
-
-double number(const ojson& v, double otherwise = std::nan("")) {
-  return v.is_number() ? v.get<double>() : otherwise;
 }
 
 // E9, as the cull stage recorded it.
@@ -81,10 +77,7 @@ ojson clip_step(const ojson& r) {
 // For a polygon that covers no pixel centre: the centre nearest to it, and how far outside
 // which edge (the rasterizer's own corners, snapped to 1/256 pixel).
 ojson nearest_centre(const ojson& snapped, int W, int H) {
-  std::vector<std::pair<double, double>> v;
-  for (const ojson& p : snapped)
-    if (p.is_array() && p.size() == 2 && p[0].is_number() && p[1].is_number())
-      v.push_back({p[0].get<double>() / 256, p[1].get<double>() / 256});
+  const auto v = snapped_outline(snapped);
   if (v.size() < 2) return nullptr;
   double x0 = v[0].first, x1 = x0, y0 = v[0].second, y1 = y0;
   for (auto [x, y] : v)
@@ -96,70 +89,17 @@ ojson nearest_centre(const ojson& snapped, int W, int H) {
   ojson out;
   for (int j = j0; j <= j1; ++j)
     for (int i = i0; i <= i1; ++i) {
-      const double cx = i + 0.5, cy = j + 0.5;
-      for (size_t k = 0; k < v.size(); ++k) {
-        const auto [ax, ay] = v[k];
-        const auto [bx, by] = v[(k + 1) % v.size()];
-        const double dx = bx - ax, dy = by - ay, len2 = dx * dx + dy * dy;
-        const double t =
-            len2 > 0 ? std::clamp(((cx - ax) * dx + (cy - ay) * dy) / len2, 0.0, 1.0) : 0.0;
-        const double d = std::hypot(cx - (ax + t * dx), cy - (ay + t * dy));
-        if (d < best)
-          best = d, out = {{"pixel", {i, j}},
-                           {"centre", {cx, cy}},
-                           {"distance", d},
-                           {"edge", {{ax, ay}, {bx, by}}}};
-      }
+      const NearestEdge e = nearest_edge(v, i + 0.5, j + 0.5);
+      if (e.distance >= best) continue;
+      best = e.distance;
+      const auto [ax, ay] = v[e.edge];
+      const auto [bx, by] = v[(e.edge + 1) % v.size()];
+      out = {{"pixel", {i, j}},
+             {"centre", {i + 0.5, j + 0.5}},
+             {"distance", e.distance},
+             {"edge", {{ax, ay}, {bx, by}}}};
     }
   return out;
-}
-
-// E18 and E19 replayed over every span of the trace, in draw order, as depth.cpp does them.
-struct Replay {
-  int64_t fragments = 0, kept = 0, shown = 0;
-  std::map<int64_t, int64_t> lost_to, drawn_over_by;  // by polygon; -1: the far plane
-};
-
-Replay replay(const ojson& spans, int64_t n, int W, int H, bool test, const std::string& format) {
-  const double levels = format == "unorm16" ? 65535.0 : format == "unorm24" ? 16777215.0 : 0.0;
-  auto quantize = [&](double z) {
-    return levels == 0 ? float(z)
-                       : float(std::nearbyint(std::clamp(z, 0.0, 1.0) * levels) / levels);
-  };
-  std::vector<float> Z(size_t(W) * H, 1.0f);
-  std::vector<int64_t> owner(Z.size(), -1);  // the polygon each pixel shows; -1: none
-  Replay r;
-  for (const ojson& s : spans) {
-    const ojson& z = get(s, "z");
-    const int64_t p = get(s, "polygon").is_number_integer() ? get(s, "polygon").get<int64_t>() : -2;
-    const ojson &y = get(s, "scanline"), &f = get(s, "first"), &l = get(s, "last");
-    if (!z.is_array() || z.size() != 2 || !y.is_number_integer() || !f.is_number_integer() ||
-        !l.is_number_integer())
-      continue;
-    const int yy = y.get<int>();
-    const double xa = number(get(s, "xstart")), xb = number(get(s, "xend"));
-    const double za = number(z[0]), zb = number(z[1]), slope = (zb - za) / (xb - xa);
-    const double lo = std::min(za, zb), hi = std::max(za, zb);
-    if (yy < 0 || yy >= H) continue;
-    for (int i = std::max(0, f.get<int>()); i <= std::min(W - 1, l.get<int>()); ++i) {
-      const double at = za + (i + 0.5 - xa) * slope;
-      const float zf = quantize(at < lo ? lo : hi < at ? hi : at);
-      const size_t q = size_t(yy) * W + i;
-      const bool keep = zf < (test ? Z[q] : 1.0f);
-      if (p == n) {
-        ++r.fragments;
-        if (keep)
-          ++r.kept;
-        else
-          ++r.lost_to[owner[q]];
-      } else if (keep && owner[q] == n) {
-        ++r.drawn_over_by[p];
-      }
-      if (keep) Z[q] = zf, owner[q] = p;
-    }
-  }
-  for (int64_t o : owner) r.shown += o == n;
-  return r;
 }
 
 ojson counts(const std::map<int64_t, int64_t>& m) {
@@ -180,12 +120,7 @@ ojson explain_polygon_chain(const std::string& dir, int64_t n) {
   const ojson manifest = read_trace_file(dir, "trace.json");
   if (!manifest.is_object() || manifest.value("pipetrace_trace", 0) != 1)
     throw InputError(dir + "/trace.json: not a pipetrace trace (version 1)");
-  const ojson image = manifest.value("image", ojson::object());
-  const int W = image.value("width", 0), H = image.value("height", 0);
-  // The replay holds a z-buffer of the image's size: bounded, as the scene's image is.
-  if (W < 1 || H < 1 || W > 65536 || H > 65536 || int64_t(W) * H > (int64_t(1) << 25))
-    throw InputError(dir + "/trace.json: its image size is missing or larger than explain reads " +
-                     "(at most 2^25 pixels)");
+  const auto [W, H] = replay_image_size(manifest, dir);
   const ojson filter = manifest.value("trace_filter", ojson::object());
   const std::string rerun =
       "rerun: pipetrace trace SCENE -o " + dir + " (without --stages, --polygons or --window)";
@@ -255,20 +190,20 @@ ojson explain_polygon_chain(const std::string& dir, int64_t n) {
     for (const char* key : {"fragments", "kept", "rejected"})
       if (d && !get(*d, key).is_null()) ds[key] = get(*d, key);
     if (pixels > 0 && complete) {
-      const Replay rp =
-          replay(spans, n, W, H, depth.value("depth_test", true), depth.value("format", "float32"));
+      const DepthReplay rp = replay_depth(spans, depth, W, H, ReplayFocus{n});
+      const auto [fragments, kept] =
+          rp.counts.count(n) ? rp.counts.at(n) : std::pair<int64_t, int64_t>{};
       // Used only where it reproduces the depth stage's own counts.
-      if (d && number(get(*d, "fragments")) == double(rp.fragments) &&
-          number(get(*d, "kept")) == double(rp.kept)) {
+      if (d && reproduces(rp, depth, n)) {
         ds["lost_to"] = counts(rp.lost_to);
         ds["drawn_over_by"] = counts(rp.drawn_over_by);
         ds["pixels_shown"] = rp.shown;
-        const int64_t lost = rp.fragments - rp.kept;
+        const int64_t lost = fragments - kept;
         if (rp.shown == 0)
           verdict =
               p + " is hidden: " +
-              (rp.kept == 0
-                   ? "each of its " + std::to_string(rp.fragments) +
+              (kept == 0
+                   ? "each of its " + std::to_string(fragments) +
                          " fragments loses the depth test (E19: kept iff z < Z) to " +
                          lost_text(rp.lost_to)
                    : "the pixels it won are drawn over later by " + lost_text(rp.drawn_over_by) +

@@ -276,7 +276,7 @@ int main(int argc, char** argv) {
       "hard-cases", "run the hard-case suite in every arithmetic and print which cases break");
   auto* explain = app.add_subcommand(
       "explain",
-      "why a polygon is or is not drawn (--polygon), or the history of one pixel in a trace made with --window (--pixel)");
+      "why a polygon is or is not drawn (--polygon), or what one pixel shows and why (--pixel; its shading needs a trace made with --window)");
   auto* diff = app.add_subcommand(
       "diff", "compare two traces of one scene stage by stage, with the grader's tolerances");
   std::string diff_a, diff_b, diff_pictures;

@@ -1,8 +1,11 @@
 // Reading a trace folder back for `explain` (trace_files.h).
 #include "cli/trace_files.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "scene/scene.h"
@@ -53,6 +56,28 @@ std::string num(const ojson& v) {
     return s + "]";
   }
   return v.dump();
+}
+
+std::vector<std::pair<double, double>> snapped_outline(const ojson& snapped) {
+  std::vector<std::pair<double, double>> v;
+  if (snapped.is_array())
+    for (const ojson& p : snapped)
+      if (p.is_array() && p.size() == 2 && p[0].is_number() && p[1].is_number())
+        v.push_back({p[0].get<double>() / 256, p[1].get<double>() / 256});
+  return v;
+}
+
+NearestEdge nearest_edge(const std::vector<std::pair<double, double>>& v, double x, double y) {
+  NearestEdge best{0, std::numeric_limits<double>::infinity()};
+  for (size_t k = 0; k < v.size(); ++k) {
+    const auto [ax, ay] = v[k];
+    const auto [bx, by] = v[(k + 1) % v.size()];
+    const double dx = bx - ax, dy = by - ay, len2 = dx * dx + dy * dy;
+    const double t = len2 > 0 ? std::clamp(((x - ax) * dx + (y - ay) * dy) / len2, 0.0, 1.0) : 0.0;
+    const double d = std::hypot(x - (ax + t * dx), y - (ay + t * dy));
+    if (d < best.distance) best = {k, d};
+  }
+  return best;
 }
 
 }  // namespace pt::trace_files

@@ -2,6 +2,8 @@
 // path taken from the trace), each parsed as untrusted JSON, every field checked before use.
 #pragma once
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "base/json.h"
 #include "base/stage.h"
@@ -19,5 +21,16 @@ bool traced(const ojson& manifest, Stage s);
 const ojson& get(const ojson& j, const char* key);
 // A value as a person reads it: numbers to 6 significant digits, arrays of them in brackets.
 std::string num(const ojson& v);
+
+// A polygon's outline in pixels as the rasterizer snapped it (06-raster.json's "snapped", in
+// 1/256 pixel); empty when it is not a list of points.
+std::vector<std::pair<double, double>> snapped_outline(const ojson& snapped);
+// The edge of `outline` nearest to (x, y): its index k (from corner k to corner k + 1) and how
+// far (x, y) is from it, in pixels.
+struct NearestEdge {
+  size_t edge = 0;
+  double distance = 0;
+};
+NearestEdge nearest_edge(const std::vector<std::pair<double, double>>& outline, double x, double y);
 
 }  // namespace pt::trace_files
