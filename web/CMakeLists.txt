@@ -42,6 +42,13 @@ set_tests_properties(web.export PROPERTIES
   ENVIRONMENT "PIPETRACE_BIN=$<TARGET_FILE:pipetrace>;PIPETRACE_ARTEFACTS=${viewer_artefacts}"
   TIMEOUT 120)
 
+# web.compare: two traces of lesson 01 (flat, Gouraud) served by `pipetrace view A B` and compared
+# in chromium (web/tests/compare.test.mjs). Same screenshots folder.
+add_test(NAME web.compare COMMAND ${NODE} --test ${PROJECT_SOURCE_DIR}/web/tests/compare.test.mjs)
+set_tests_properties(web.compare PROPERTIES
+  ENVIRONMENT "PIPETRACE_BIN=$<TARGET_FILE:pipetrace>;PIPETRACE_ARTEFACTS=${viewer_artefacts}"
+  TIMEOUT 120)
+
 # web.server: `pipetrace view`'s server without a browser: the Host check, idle connections
 # timed out while others are served, --port 0 (web/tests/server.test.mjs).
 add_test(NAME web.server COMMAND ${NODE} --test ${PROJECT_SOURCE_DIR}/web/tests/server.test.mjs)

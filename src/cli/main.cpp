@@ -301,10 +301,15 @@ int main(int argc, char** argv) {
                        "): pictures that do not fit are left out, the z-buffer snapshots first")
       ->check(CLI::Range(1, 1024));
   auto* view = app.add_subcommand(
-      "view", "serve the web viewer and a trace on 127.0.0.1, and print the address to open");
+      "view",
+      "serve the web viewer and a trace (or two, to compare) on 127.0.0.1, and print the address to open");
   std::string trace_dir, pixel;
   int port = 0;
   view->add_option("trace", trace_dir, "trace folder (written by pipetrace trace -o)")->required();
+  std::string compare_dir;
+  view->add_option(
+      "compare", compare_dir,
+      "a second trace folder of the same scene, to compare with the first side by side");
   view->add_option("--port", port, "port to listen on (0, the default: a free one)")
       ->check(CLI::Range(0, 65535));
   bool as_json = false;
@@ -328,7 +333,7 @@ int main(int argc, char** argv) {
     if (export_command->parsed())
       return write_export(export_dir, export_file, std::int64_t(limit_mb) << 20);
     if (view->parsed())
-      return serve_viewer(trace_dir, port, [](const std::string& url) {
+      return serve_viewer(trace_dir, compare_dir, port, [](const std::string& url) {
         std::printf(
             "viewer: %s\n(serving the viewer and this trace on 127.0.0.1 only; Ctrl-C stops it)\n",
             url.c_str());

@@ -1,7 +1,8 @@
 // `pipetrace view TRACE_DIR`: serves the web viewer and one trace on 127.0.0.1 only.
-// Exactly two folders are served: the viewer's own files (web/app, and KaTeX from web's npm
-// packages) under /, and the trace folder under /trace/. A request is answered only when its
-// path, resolved, is a regular file inside one of them with an extension on the list below.
+// Exactly these folders are served: the viewer's own files (web/app, and KaTeX from web's npm
+// packages) under /, the trace folder under /trace/, and with `view A B` B under /compare/. A
+// request is answered only when its path, resolved, is a regular file inside one of them with an
+// extension on the list below.
 #include "cli/view.h"
 
 #include <cstdio>
@@ -98,7 +99,7 @@ std::string web_dir() {
   return PIPETRACE_WEB_DIR;
 }
 
-int serve_viewer(const std::string& trace_dir, int port,
+int serve_viewer(const std::string& trace_dir, const std::string& compare_dir, int port,
                  const std::function<void(const std::string&)>& ready) {
   const fs::path trace = canonical_dir(
       trace_dir, "no such trace folder; give the folder written by pipetrace trace -o");
@@ -114,6 +115,17 @@ int serve_viewer(const std::string& trace_dir, int port,
         "run pipetrace trace SCENE -o " + trace_dir +
         " (add --frames all for an animated scene), or pipetrace bench --accuracy SCENE -o " +
         trace_dir);
+  // The trace to compare with: one trace folder, served under /compare/.
+  fs::path compare;
+  if (!compare_dir.empty()) {
+    compare = canonical_dir(compare_dir,
+                            "no such trace folder to compare with; give a folder written by "
+                            "pipetrace trace -o");
+    if (!fs::is_regular_file(compare / "trace.json", ec))
+      throw InputError(compare_dir +
+                       ": has no trace.json; the viewer compares two single traces, each written "
+                       "by pipetrace trace SCENE -o DIR");
+  }
   const fs::path app = canonical_dir(
       web_dir() + "/app",
       "the viewer's files are missing (web/app); set PIPETRACE_WEB to pipetrace's web folder");
@@ -157,6 +169,8 @@ int serve_viewer(const std::string& trace_dir, int port,
       file = inside(app, "index.html");
     else if (path.rfind("trace/", 0) == 0)
       file = inside(trace, path.substr(6));
+    else if (path.rfind("compare/", 0) == 0 && !compare.empty())
+      file = inside(compare, path.substr(8));
     else if (path.rfind("vendor/katex/", 0) == 0)
       file = inside(katex, path.substr(13));
     else
@@ -173,7 +187,8 @@ int serve_viewer(const std::string& trace_dir, int port,
     throw InputError(
         "--port " + std::to_string(port) +
         ": cannot listen on 127.0.0.1 there (in use?); leave --port out (or give 0) to pick a free one");
-  ready("http://127.0.0.1:" + std::to_string(bound) + "/");
+  ready("http://127.0.0.1:" + std::to_string(bound) + "/" +
+        (compare.empty() ? "" : "#compare=compare/"));
   return server.listen_after_bind() ? 0 : 3;
 }
 

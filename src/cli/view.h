@@ -1,4 +1,4 @@
-// `pipetrace view`: the web viewer and one trace, served on 127.0.0.1.
+// `pipetrace view`: the web viewer and one trace (or two, compared), served on 127.0.0.1.
 #pragma once
 #include <functional>
 #include <string>
@@ -9,7 +9,8 @@ namespace pt {
 std::string web_dir();
 
 // Serves until stopped; calls `ready` with the address once it listens. port 0: a free one.
-int serve_viewer(const std::string& trace_dir, int port,
+// compare_dir: "" or a second trace, served under /compare/ and named in the address's #compare=.
+int serve_viewer(const std::string& trace_dir, const std::string& compare_dir, int port,
                  const std::function<void(const std::string&)>& ready);
 
 }  // namespace pt

@@ -18,8 +18,8 @@ export function startServer(dir, args = []) {
     let out = "";
     child.stdout.on("data", (d) => {
       out += d;
-      const m = /viewer: (http:\/\/127\.0\.0\.1:\d+\/)/.exec(out);
-      if (m) resolve({ child, url: m[1] });
+      const m = /viewer: (http:\/\/127\.0\.0\.1:\d+\/)(\S*)\n/.exec(out);
+      if (m) resolve({ child, url: m[1], hash: m[2] });
     });
     child.stderr.on("data", (d) => (out += d));
     child.on("exit", (code) => reject(new Error(`pipetrace view exited (${code}): ${out}`)));

@@ -89,22 +89,23 @@ function history(trace, p, select) {
   ];
 }
 
-export function createInspector({ trace, select }) {
+// `suffix` tells apart the ids of a second inspector on the page (a compared trace's).
+export function createInspector({ trace, select, suffix = "", title = "Pixel history" }) {
   const src = pictureURL(trace.base, own(trace.manifest.frame, "colour"), "frame");
   const pic = pixelImage({ W: trace.W, H: trace.H, alt: "the final image, colour.png", width: fitWidth(trace.W, 384), onPixel: (p) => select({ pixel: p }) });
-  pic.img.id = "final-image";
+  pic.img.id = `final-image${suffix}`;
   pic.setSrc(src, "the frame's file name (frame.colour) is not one pipetrace writes");
-  const iIn = el("input", { type: "number", min: "0", max: String(trace.W - 1), id: "pixel-i", "aria-label": "column i" });
-  const jIn = el("input", { type: "number", min: "0", max: String(trace.H - 1), id: "pixel-j", "aria-label": "row j" });
-  const form = el("form", { class: "pixel-form" }, el("label", { for: "pixel-i" }, "pixel i "), iIn, el("label", { for: "pixel-j" }, " j "), jIn,
+  const iIn = el("input", { type: "number", min: "0", max: String(trace.W - 1), id: `pixel-i${suffix}`, "aria-label": "column i" });
+  const jIn = el("input", { type: "number", min: "0", max: String(trace.H - 1), id: `pixel-j${suffix}`, "aria-label": "row j" });
+  const form = el("form", { class: "pixel-form" }, el("label", { for: `pixel-i${suffix}` }, "pixel i "), iIn, el("label", { for: `pixel-j${suffix}` }, " j "), jIn,
     el("button", { type: "submit" }, "show"));
   form.addEventListener("submit", (e) => {
     e.preventDefault();
     const i = Number(iIn.value), j = Number(jIn.value);
     if (Number.isInteger(i) && Number.isInteger(j) && i >= 0 && j >= 0 && i < trace.W && j < trace.H) select({ pixel: [i, j] });
   });
-  const out = el("div", { id: "pixel-history", "aria-live": "polite" });
-  const node = el("div", {}, el("h2", {}, "Pixel history"), el("p", { class: "note" }, "The final image (colour.png): click a pixel."), pic.node, form, out);
+  const out = el("div", { id: `pixel-history${suffix}`, "aria-live": "polite" });
+  const node = el("div", {}, el("h2", {}, title), el("p", { class: "note" }, "The final image (colour.png): click a pixel."), pic.node, form, out);
   let shown = "";
   return {
     node,

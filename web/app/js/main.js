@@ -17,6 +17,8 @@ import { createFrameBar } from "./frames.js";
 import { showAccuracy } from "./accuracy.js";
 import { fmt } from "./format.js";
 import { isEmbedded, embeddedSummary } from "./embedded.js";
+import { stageDifferences, blendCard, compareSummary } from "./compare.js";
+import { collectTables, withCounterparts } from "./table.js";
 
 const $ = (id) => document.getElementById(id);
 
@@ -25,6 +27,10 @@ let state = {};
 let view = null;
 let picture = null;
 let inspector = null;
+// A second trace to compare with (#compare=URL): its trace, per stage what differs, its inspector.
+let compared = null;
+let diffs = null;
+let comparedInspector = null;
 // An animation (animation.json): its checked index, the frame strip, and the frames read so far.
 let animation = null;
 let frameBar = null;
@@ -65,6 +71,10 @@ function adopt(t) {
     : `${str(trace.manifest.scene_file) || "scene"} · ${size} · ${isEmbedded() ? embeddedSummary() : trace.base.href}`;
   inspector = createInspector({ trace, select });
   clear($("pixel")).append(inspector.node);
+  if (compared) {
+    comparedInspector = createInspector({ trace: compared, select, suffix: "-compared", title: "Pixel history of the compared trace" });
+    $("pixel").append(comparedInspector.node);
+  }
   if (!STAGES.includes(state.stage)) state.stage = STAGES.find((s) => trace.files[s]) || "world";
 }
 
@@ -146,16 +156,30 @@ function missingStage(stage) {
   return note("error", `${stageFile(stage)} was not loaded.`);
 }
 
+// The stage's view; when comparing, with the cells that differ from the compared trace's marked.
+function stageView(stage, data) {
+  const build = () => VIEWS[stage]({ trace, data, stage, select });
+  const other = compared && compared.files[stage];
+  if (!other) return build();
+  let tables = null;
+  try {
+    tables = collectTables(() => VIEWS[stage]({ trace: compared, data: other, stage, select: () => {} }));
+  } catch (e) {
+    if (!(e instanceof TraceError) && !(e instanceof TypeError)) throw e;
+  }
+  return tables ? withCounterparts(tables, build) : build();
+}
+
 function showStage() {
   const stage = state.stage;
-  renderStrip($("strip"), trace.manifest, stage, (s) => select({ stage: s }));
+  renderStrip($("strip"), trace.manifest, stage, (s) => select({ stage: s }), diffs);
   const left = clear($("left"));
-  left.append(aboutTrace(trace.manifest), stageHeader(stage));
+  left.append(aboutTrace(trace.manifest), compared ? compareSummary(compared, diffs) : null, stageHeader(stage));
   view = null;
   const data = trace.files[stage];
   if (data) {
     try {
-      view = VIEWS[stage]({ trace, data, stage, select });
+      view = stageView(stage, data);
       left.append(view.node);
       const files = stageFiles(trace, data);
       if (files) left.append(files);
@@ -197,6 +221,7 @@ function update() {
       stageEquations(arr(data && data.eq)), "No equations for this stage.");
   });
   guard(() => inspector.update(state));
+  if (comparedInspector) guard(() => comparedInspector.update(state));
   if (focused) {
     const again = document.querySelector(`[data-focus="${CSS.escape(focused)}"]`);
     if (again && again !== document.activeElement) again.focus();
@@ -239,7 +264,7 @@ function onKey(e) {
 
 function onHashChange() {
   const next = readHash();
-  if ((next.trace || "") !== (state.trace || "")) {
+  if ((next.trace || "") !== (state.trace || "") || (next.compare || "") !== (state.compare || "")) {
     location.reload();
     return;
   }
@@ -269,6 +294,27 @@ function onHashChange() {
   frameBar.warn(null);
   if (frameChanged) showFrame(next.frame);
   else redraw();
+}
+
+// The trace #compare= names, beside the one shown; one that cannot be read is said, and the
+// page goes on without it.
+async function loadCompared(shown) {
+  const box = $("compare");
+  try {
+    if (isEmbedded()) throw new TraceError("an exported file holds one trace; compare two trace folders with pipetrace view A B");
+    const found = await loadLocation(traceBase(state.compare));
+    if (!found.trace) throw new TraceError("it is not a single trace (an animation or an accuracy study is not compared)");
+    compared = found.trace;
+    compared.names = arr(own(compared.files.world, "objects")).map((o) => (isObj(o) ? str(o.name) : ""));
+  } catch (e) {
+    box.hidden = false;
+    clear(box).append(note("error", "The trace to compare with cannot be shown: ", e instanceof Error ? e.message : String(e)));
+    return;
+  }
+  diffs = stageDifferences(shown, compared);
+  box.hidden = false;
+  clear(box).append(shown.W === compared.W && shown.H === compared.H ? blendCard(shown, compared)
+    : note("warn", `The two images differ in size (${shown.W} × ${shown.H} and ${compared.W} × ${compared.H}): they are not blended.`));
 }
 
 async function boot() {
@@ -303,6 +349,7 @@ async function boot() {
       delete state.frame;
       writeHash(state);
     }
+    if (state.compare) await loadCompared(found.trace);
     adopt(found.trace);
     showStage();
     document.body.dataset.ready = "true";

@@ -22,7 +22,8 @@ export function planSays(info) {
   return info.reduced ? `left out: ${info.leftOut || "(not named)"}, because ${info.why || "no reason given"}` : info.why;
 }
 
-export function renderStrip(node, manifest, current, onPick) {
+// diffs: when comparing two traces, per stage { differ, why } (compare.js).
+export function renderStrip(node, manifest, current, onPick, diffs = null) {
   clear(node);
   const list = el("ol", { class: "stages" });
   STAGES.forEach((stage, k) => {
@@ -30,9 +31,11 @@ export function renderStrip(node, manifest, current, onPick) {
     const badges = [];
     if (info.reduced) badges.push(el("span", { class: "badge reduced" }, "reduced by the plan"));
     if (!info.traced) badges.push(el("span", { class: "badge untraced" }, "not traced"));
+    const diff = diffs && diffs[stage];
+    if (diff && diff.differ) badges.push(el("span", { class: "badge differs", title: diff.why }, `differs: ${diff.records === null ? "traced in one" : diff.records}`));
     const button = el("button", {
       type: "button",
-      class: `stage${info.reduced ? " reduced" : ""}${info.traced ? "" : " untraced"}`,
+      class: `stage${info.reduced ? " reduced" : ""}${info.traced ? "" : " untraced"}${diff && diff.differ ? " differs" : ""}`,
       "data-stage": stage,
       "aria-current": stage === current ? "step" : null,
       title: info.why ? `${info.reduced ? "reduced" : "plan"}: ${planSays(info)}` : null,

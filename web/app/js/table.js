@@ -2,13 +2,82 @@
 // reach every row); the selected row may open a detail row beneath it.
 import { el } from "./dom.js";
 import { value } from "./format.js";
+import { differingFields } from "./compare.js";
 
 const PAGE = 300;
+
+// Comparing two traces (compare.js): the compared trace's view is built first, off the page,
+// while `collecting` keeps each of its tables' rows by key; the shown trace's view is built
+// next, each of its tables finding its counterpart by the same name and order in
+// `counterparts`, and each row its counterpart by key. A cell whose text or exact values
+// (the titles of its numbers) differ is marked, the compared value in its tooltip.
+let collecting = null;
+let counterparts = null;
+let made = 0;
+
+export function collectTables(build) {
+  collecting = new Map();
+  made = 0;
+  try {
+    build();
+    return collecting;
+  } finally {
+    collecting = null;
+  }
+}
+
+export function withCounterparts(tables, build) {
+  counterparts = tables;
+  made = 0;
+  try {
+    return build();
+  } finally {
+    counterparts = null;
+  }
+}
+
+// What a cell shows, exactly: its text and the exact values its numbers carry in their titles.
+function signature(v) {
+  if (!(v instanceof Node)) return JSON.stringify(v);
+  const titled = v.nodeType === 1 ? [v, ...v.querySelectorAll("[title]")].filter((n) => n.hasAttribute("title")) : [];
+  const titles = titled.map((n) => n.getAttribute("title"));
+  return `${v.textContent}|${titles.join("|")}`;
+}
+
+// counterpart: { row, columns } of the compared trace's table, whose cells are its own view's (a cell
+// may read its view's other rows).
+function compareCells(tr, columns, counterpart) {
+  if (counterpart === undefined) {
+    tr.classList.add("only-here");
+    tr.title = "not in the compared trace";
+    return;
+  }
+  const { row: other, columns: theirColumns } = counterpart;
+  columns.forEach((c, k) => {
+    if (!theirColumns[k]) return;
+    const mine = c.cell(tr.record), theirs = theirColumns[k].cell(other);
+    if (signature(mine) === signature(theirs)) return;
+    const td = tr.children[k + 1];
+    td.classList.add("differs");
+    td.title = `compared trace: ${theirs instanceof Node ? theirs.textContent : String(theirs)}`;
+    tr.classList.add("differs");
+  });
+  // Fields the table does not show may differ too: the row names them.
+  const fields = differingFields(tr.record, other);
+  if (!fields.length) return;
+  tr.classList.add("differs");
+  const th = tr.children[0];
+  th.title = `differs from the compared trace in: ${fields.join(", ")}`;
+  th.dataset.differs = fields.join(",");
+}
 
 // columns: [{ head, cell(row) -> Node | number | array | string, title? }]
 // rows: the records; key(row) -> string; label(row) -> the button's text
 // onSelect(row); detail(row) -> Node | null
 export function recordTable({ caption, columns, rows, key, label, onSelect, detail, name }) {
+  const id = `${name || ""}#${made++}`;
+  if (collecting) collecting.set(id, { columns, rows: new Map(rows.map((r) => [key(r), r])) });
+  const others = counterparts ? counterparts.get(id) || { columns: [], rows: new Map() } : null;
   const tbody = el("tbody");
   const byKey = new Map();
   let shown = 0;
@@ -31,6 +100,11 @@ export function recordTable({ caption, columns, rows, key, label, onSelect, deta
     tr.addEventListener("click", (e) => {
       if (!e.target.closest("button, a, input")) onSelect(row);
     });
+    if (others) {
+      tr.record = row;
+      const theirs = others.rows.get(k);
+      compareCells(tr, columns, theirs === undefined ? undefined : { row: theirs, columns: others.columns });
+    }
     byKey.set(k, tr);
     return tr;
   }
