@@ -1,6 +1,7 @@
 // pipetrace explain: a pixel's history read back from a windowed trace.
 #include <doctest/doctest.h>
 
+#include <cstdio>
 #include <string>
 
 #include "cli_helpers.h"
@@ -127,10 +128,14 @@ TEST_CASE("explain --pixel without a window: the overlap of two squares, replaye
   CHECK(f[1]["kept"] == false);
   CHECK(f[1]["object"]["name"] == "far blue");
   CHECK(h["final"] == json({{"polygon", 0}, {"depth", double(float(zs(3)))}}));
-  CHECK(h["verdict"].get<std::string>().rfind(
-            "pixel (10, 10) shows polygon 0, its fragment kept by the depth test at z = 0.740741 "
-            "(E19); lost the depth test there: polygon 1 (z = 0.888889 >= Z = 0.740741)",
-            0) == 0);
+  // zs(5) - zs(3) = 10 (1/3 - 1/5) / 9 = 4/27 = 0.148148, up to the float z-buffer's rounding.
+  char by[32];
+  std::snprintf(by, sizeof by, "%.6g", double(float(zs(5))) - double(float(zs(3))));
+  CHECK(std::string(by) == "0.148148");
+  CHECK(h["verdict"] ==
+        "pixel (10, 10) shows polygon 0, its fragment kept by the depth test at z = 0.740741 "
+        "(E19); lost the depth test there: polygon 1 (z = 0.888889 >= Z = 0.740741, farther by "
+        "0.148148)");
   CHECK(text.find("final: polygon 0, depth 0.740741") != std::string::npos);
 }
 

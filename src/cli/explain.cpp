@@ -198,7 +198,12 @@ std::string pixel_verdict(const ojson& h, int i, int j) {
   for (const ojson& f : get(h, "fragments"))
     if (get(f, "kept") == false && get(f, "z").is_number())
       lost += (lost.empty() ? "" : ", ") + std::string("polygon ") + num(get(f, "polygon")) +
-              " (z = " + num(get(f, "z")) + " >= Z = " + num(get(f, "Z_before")) + ")";
+              " (z = " + num(get(f, "z")) + " >= Z = " + num(get(f, "Z_before")) +
+              (get(f, "Z_before").is_number()
+                   ? ", farther by " +
+                         num(ojson(get(f, "z").get<double>() - get(f, "Z_before").get<double>()))
+                   : "") +
+              ")";
   if (fin.contains("polygon"))
     return p + " shows polygon " + num(get(fin, "polygon")) +
            (get(fin, "depth").is_number() ? ", its fragment kept by the depth test at z = " +
@@ -354,18 +359,21 @@ void print(const ojson& h, const std::string& dir) {
 
 }  // namespace
 
-int explain_pixel(const std::string& dir, int i, int j, bool json) {
+ojson explain_pixel_json(const std::string& dir, int i, int j) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec))
     throw InputError(dir + ": no such trace folder; give the folder written by pipetrace trace -o");
-  ojson h;
   try {
-    h = gather(dir, i, j);
+    return gather(dir, i, j);
     // a field of the wrong type: the trace was edited or broken
   } catch (const ojson::exception& e) {
     throw InputError(dir + ": a trace file does not have the shape pipetrace writes (" +
                      std::string(e.what()) + "); trace the scene again");
   }
+}
+
+int explain_pixel(const std::string& dir, int i, int j, bool json) {
+  const ojson h = explain_pixel_json(dir, i, j);
   if (json)
     std::cout << h.dump(2) << "\n";
   else

@@ -182,8 +182,10 @@ ojson explain_polygon_chain(const std::string& dir, int64_t n) {
                    " pixels from its edge " + near["edge"].dump();
     }
     steps.push_back(r);
+    // A window keeps only its rows' spans, unless it is the whole image.
+    const ojson window = filter.value("window", ojson("all"));
     const bool complete = filter.value("polygons", ojson("all")) == "all" &&
-                          filter.value("window", ojson("all")) == "all";
+                          (window == "all" || window == ojson::array({0, 0, W, H}));
     const ojson depth = read_trace_file(dir, stage_file(Stage::Depth));
     const ojson* d = record_of(depth, n);
     ojson ds = {{"stage", "depth"}, {"eq", "E19"}};
@@ -236,17 +238,20 @@ ojson explain_polygon_chain(const std::string& dir, int64_t n) {
 
 }  // namespace
 
-int explain_polygon(const std::string& dir, int64_t n, bool json) {
+ojson explain_polygon_json(const std::string& dir, int64_t n) {
   std::error_code ec;
   if (!std::filesystem::is_directory(dir, ec))
     throw InputError(dir + ": no such trace folder; give the folder written by pipetrace trace -o");
-  ojson h;
   try {
-    h = explain_polygon_chain(dir, n);
+    return explain_polygon_chain(dir, n);
   } catch (const ojson::exception& e) {
     throw InputError(dir + ": a trace file does not have the shape pipetrace writes (" +
                      std::string(e.what()) + "); trace the scene again");
   }
+}
+
+int explain_polygon(const std::string& dir, int64_t n, bool json) {
+  const ojson h = explain_polygon_json(dir, n);
   if (json) {
     std::cout << h.dump(2) << "\n";
     return 0;

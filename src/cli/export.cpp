@@ -14,6 +14,7 @@
 #include <OpenImageIO/strutil.h>
 
 #include "base/json.h"
+#include "cli/explain.h"
 #include "scene/scene.h"
 
 namespace pt {
@@ -165,6 +166,31 @@ std::vector<Picture> pictures_by_need(const fs::path& dir, const ojson& files) {
   return all;
 }
 
+// explain --polygon's answer for each polygon, for the viewer's "why" panel (the file has no
+// server to ask). Each answer reads the trace again, so only for a scene of a lesson's size.
+constexpr size_t kMostExplained = 256;
+
+ojson polygon_answers(const std::string& dir, const ojson& files) {
+  const ojson* cull = files.contains("03-cull.json") ? &files["03-cull.json"] : nullptr;
+  const ojson records =
+      cull && cull->is_object() ? cull->value("records", ojson::array()) : ojson::array();
+  if (records.size() > kMostExplained)
+    return {{"why", "the trace has " + std::to_string(records.size()) +
+                        " polygons, more than the " + std::to_string(kMostExplained) +
+                        " an exported file explains; run pipetrace " + "explain DIR --polygon N"}};
+  ojson answers = ojson::object();
+  try {
+    for (const ojson& r : records)
+      if (r.is_object() && r.contains("polygon") && r["polygon"].is_number_unsigned()) {
+        const int64_t n = r["polygon"].get<int64_t>();
+        answers[std::to_string(n)] = explain_polygon_json(dir, n);
+      }
+  } catch (const InputError& e) {
+    return {{"why", e.what()}};
+  }
+  return {{"polygons", answers}};
+}
+
 // What a picture adds to the data block: "NAME":"data:image/png;base64,...", and its comma.
 std::int64_t picture_cost(const Picture& p) {
   return std::int64_t(p.name.size() + kDataURL.size()) + 6 + 4 * ((p.bytes + 2) / 3);
@@ -195,6 +221,7 @@ ExportSummary export_trace(const std::string& dir_name, const std::string& file,
   ojson block = {{"pipetrace_export", 1},       {"source", dir_name},
                  {"limit_bytes", limit},        {"files", json_files(dir, limit)},
                  {"pictures", ojson::object()}, {"left_out", ojson::array()}};
+  block["explain"] = polygon_answers(dir.string(), block["files"]);
   const std::vector<Picture> pictures = pictures_by_need(dir, block["files"]);
   // Everything but the pictures, with room for every picture's name in left_out.
   std::int64_t used = std::int64_t(html.size() - kMarker.size() + kOpen.size() + kClose.size() +

@@ -15,6 +15,7 @@
 
 #include <httplib.h>
 
+#include "cli/explain.h"
 #include "scene/scene.h"
 
 namespace pt {
@@ -162,6 +163,27 @@ int serve_viewer(const std::string& trace_dir, const std::string& compare_dir, i
     const_cast<httplib::Request&>(req).headers.erase("Accept-Encoding");
     return httplib::Server::HandlerResponse::Unhandled;
   });
+  // explain's answers for the inspector: /explain/polygon/N and /explain/pixel/I,J, as JSON;
+  // a question explain refuses gets its message (422), which the page shows.
+  auto answer = [](httplib::Response& res, const std::function<ojson()>& ask) {
+    try {
+      res.set_content(ask().dump(), "application/json");
+    } catch (const InputError& e) {
+      res.status = 422;
+      res.set_content(ojson{{"error", e.what()}}.dump(), "application/json");
+    }
+  };
+  server.Get(R"(/explain/polygon/([0-9]{1,9}))", [&](const httplib::Request& req,
+                                                     httplib::Response& res) {
+    answer(res, [&] { return explain_polygon_json(trace.string(), std::stoll(req.matches[1])); });
+  });
+  server.Get(R"(/explain/pixel/([0-9]{1,5}),([0-9]{1,5}))",
+             [&](const httplib::Request& req, httplib::Response& res) {
+               answer(res, [&] {
+                 return explain_pixel_json(trace.string(), std::stoi(req.matches[1]),
+                                           std::stoi(req.matches[2]));
+               });
+             });
   server.Get(R"(/(.*))", [&](const httplib::Request& req, httplib::Response& res) {
     const std::string path = req.matches[1];
     std::string file;

@@ -126,6 +126,16 @@ test("an address such as #stage=clip&polygon=N&pixel=I,J opens that record and p
   await p.close();
 });
 
+test("the exported file carries explain's answer for each polygon, and says what to run for a pixel", async () => {
+  const culled = json("03-cull.json").records.find((r) => r.verdict === "culled");
+  const answer = JSON.parse(execFileSync(BIN, ["explain", traceDir, "--polygon", String(culled.polygon), "--json"], { encoding: "utf8" }));
+  const { p } = await openFile(htmlFile, `stage=cull&polygon=${culled.polygon}&pixel=30,20`);
+  await p.waitForSelector("#why-polygon");
+  assert.equal(await p.locator("#why-polygon").textContent(), answer.verdict);
+  assert.match(await p.locator("#why").textContent(), /this exported file carries no answers for pixels\. Run pipetrace explain DIR --pixel 30,20/);
+  await p.close();
+});
+
 test("a hostile trace's strings stay text in the exported file, and nothing runs", async () => {
   const dir = path.join(tmp, "hostile");
   fs.cpSync(traceDir, dir, { recursive: true });

@@ -89,3 +89,21 @@ test("64 connections that send half a request and wait neither stall others nor 
   assert.equal(outcome, "closed", "the server closes idle connections");
   for (const s of idle) s.destroy();
 });
+
+test("/explain/ answers with pipetrace explain's JSON, and a question it refuses with its message", async () => {
+  const base = `http://127.0.0.1:${port}/explain/`;
+  const cli = (...args) => JSON.parse(execFileSync(BIN, ["explain", traceDir, ...args, "--json"], { encoding: "utf8" }));
+  const polygon = await fetch(`${base}polygon/2`);
+  assert.equal(polygon.status, 200);
+  assert.deepEqual(await polygon.json(), JSON.parse(JSON.stringify(cli("--polygon", "2")).replaceAll(traceDir, fs.realpathSync(traceDir))));
+  const pixel = await fetch(`${base}pixel/30,20`);
+  assert.equal(pixel.status, 200);
+  assert.equal((await pixel.json()).verdict, cli("--pixel", "30,20").verdict);
+  const none = await fetch(`${base}polygon/99`);
+  assert.equal(none.status, 422);
+  assert.match((await none.json()).error, /no polygon 99 in this trace/);
+  const outside = await fetch(`${base}pixel/640,1`);
+  assert.equal(outside.status, 422);
+  assert.match((await outside.json()).error, /outside the 64 x 48 image/);
+  assert.equal((await fetch(`${base}polygon/-1`)).status, 404);
+});

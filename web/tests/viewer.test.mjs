@@ -253,6 +253,26 @@ test("a pixel's history lists the fragments pipetrace explain gives", async () =
   assert.ok((await page.locator("#pixel-history").textContent()).includes("--window 2,1,3,2"));
 });
 
+test("the why panel shows pipetrace explain's answers for the selected polygon and pixel", async () => {
+  const culled = json("03-cull.json").records.find((r) => r.verdict === "culled");
+  const [i, j] = [30, 20];
+  const ask = (...args) => JSON.parse(execFileSync(BIN, ["explain", traceDir, ...args, "--json"], { encoding: "utf8" }));
+  await open(page, `stage=cull&polygon=${culled.polygon}&pixel=${i},${j}`);
+  await page.waitForSelector("#why-polygon");
+  assert.equal(await page.locator("#why-polygon").textContent(), ask("--polygon", String(culled.polygon)).verdict);
+  assert.match(await page.locator("#why-polygon").textContent(), /faces away \(Np \. V = .* <= 0, E9\)/);
+  assert.equal(await page.locator('#why .why-steps > li[data-stage="cull"]').count(), 1);
+  await page.waitForSelector("#why-pixel");
+  assert.equal(await page.locator("#why-pixel").textContent(), ask("--pixel", `${i},${j}`).verdict);
+  // Another polygon: the panel follows the selection.
+  const visible = json("03-cull.json").records.find((r) => r.verdict === "visible");
+  await page.click('#strip button[data-stage="cull"]');
+  await page.click(`tr[data-key="polygon-${visible.polygon}"] button.rowsel`);
+  const verdict = ask("--polygon", String(visible.polygon)).verdict;
+  await page.locator("#why-polygon", { hasText: verdict }).waitFor();
+  assert.equal(await page.locator("#why-polygon").textContent(), verdict);
+});
+
 test("a #hash address restores the view, and the arrow keys step through the stages", async () => {
   const clipped = json("04-clip.json").records.find((r) => r.verdict === "clipped");
   const plane = clipped.planes.find((p) => p.crossings.length);

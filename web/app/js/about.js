@@ -4,7 +4,7 @@ import { el } from "./dom.js";
 import { isObj, own, arr } from "./check.js";
 import { fmt } from "./format.js";
 
-function show(v, depth = 0) {
+export function show(v, depth = 0) {
   if (typeof v === "number") return el("span", { class: "num", title: String(v) }, fmt(v));
   if (typeof v === "string" || typeof v === "boolean" || v === null) return el("span", {}, String(v));
   if (depth > 4) return el("span", { class: "muted" }, "…");

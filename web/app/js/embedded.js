@@ -53,6 +53,12 @@ export function leftOut(name) {
   return isEmbedded() && arr(own(block, "left_out")).includes(name);
 }
 
+// explain --polygon's answers the file carries: { polygons: { N: answer } } or { why }.
+export function embeddedAnswers() {
+  const a = own(block, "explain");
+  return isObj(a) ? a : { why: "this exported file carries no answers" };
+}
+
 // What the page says about where the trace came from: the folder pipetrace exported, its size
 // limit, and how many pictures were left out.
 export function embeddedSummary() {

@@ -10,6 +10,7 @@ import { planSays, renderStrip, stageInfo, STAGE_TITLES } from "./strip.js";
 import { renderEquations, stageEquations } from "./eqpanel.js";
 import { equation } from "./equations.js";
 import { createInspector } from "./inspector.js";
+import { createWhy } from "./why.js";
 import { aboutTrace } from "./about.js";
 import { VIEWS, PICTURES } from "./registry.js";
 import { stageFiles } from "./pictures/files.js";
@@ -27,6 +28,7 @@ let state = {};
 let view = null;
 let picture = null;
 let inspector = null;
+let why = null;
 // A second trace to compare with (#compare=URL): its trace, per stage what differs, its inspector.
 let compared = null;
 let diffs = null;
@@ -71,6 +73,8 @@ function adopt(t) {
     : `${str(trace.manifest.scene_file) || "scene"} · ${size} · ${isEmbedded() ? embeddedSummary() : trace.base.href}`;
   inspector = createInspector({ trace, select });
   clear($("pixel")).append(inspector.node);
+  why = createWhy({ trace });
+  clear($("why-card")).append(why.node);
   if (compared) {
     comparedInspector = createInspector({ trace: compared, select, suffix: "-compared", title: "Pixel history of the compared trace" });
     $("pixel").append(comparedInspector.node);
@@ -221,6 +225,7 @@ function update() {
       stageEquations(arr(data && data.eq)), "No equations for this stage.");
   });
   guard(() => inspector.update(state));
+  why.update(state).catch((e) => clear($("why")).append(note("error", `explain's answer could not be shown (${e.message})`)));
   if (comparedInspector) guard(() => comparedInspector.update(state));
   if (focused) {
     const again = document.querySelector(`[data-focus="${CSS.escape(focused)}"]`);
