@@ -15,6 +15,7 @@
 
 #include "base/json.h"
 #include "cli/explain.h"
+#include "cli/view.h"
 #include "scene/scene.h"
 
 namespace pt {
@@ -36,13 +37,15 @@ const std::regex kPicture("[A-Za-z0-9_-]+\\.png");
 const std::regex kStageFolder("0[2-8]-[a-z]+");
 
 // PIPETRACE_EXPORT_TEMPLATE if set; else viewer-export.html beside this executable (the build
-// folder makes it there); else the build folder pipetrace was built in.
+// folder makes it there), or in the viewer's folder (a student kit's web/); else the build
+// folder pipetrace was built in.
 std::string template_path() {
   if (const char* env = std::getenv("PIPETRACE_EXPORT_TEMPLATE")) return env;
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec && fs::is_regular_file(exe.parent_path() / "viewer-export.html", ec))
-    return (exe.parent_path() / "viewer-export.html").string();
+  for (const fs::path& p : {ec ? fs::path() : exe.parent_path() / "viewer-export.html",
+                            fs::path(web_dir()) / "viewer-export.html"})
+    if (!p.empty() && fs::is_regular_file(p, ec)) return p.string();
   return PIPETRACE_EXPORT_TEMPLATE;
 }
 

@@ -59,7 +59,7 @@ function(pipetrace_kit stage)
     COMMENT "pipetrace kit: every stage but ${stage}, in one library")
   add_custom_target(pipetrace-kit-${stage}
     COMMAND ${CMAKE_COMMAND} -DSTAGE=${stage} -DSOURCE=${PROJECT_SOURCE_DIR} -DLIB=${lib} -DREFERENCE=$<TARGET_FILE:pipetrace>
-            -DIMAGES=$<TARGET_FILE:pipetrace_images>
+            -DIMAGES=$<TARGET_FILE:pipetrace_images> -DEXPORT_TEMPLATE=${PROJECT_BINARY_DIR}/viewer-export.html
             -DOUT=${CMAKE_BINARY_DIR}/kits/${stage} -DOBJCOPY=${PIPETRACE_OBJCOPY}
             "-DHEADERS_LEFT_OUT=${PIPETRACE_KIT_HEADERS_${stage}}" "-DLESSONS=${PIPETRACE_KIT_LESSONS_${stage}}"
             -DCXX_ID=${CMAKE_CXX_COMPILER_ID} -DCXX_VERSION=${CMAKE_CXX_COMPILER_VERSION}

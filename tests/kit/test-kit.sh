@@ -37,6 +37,9 @@ if grep -rlxF -f "$work/answer-lines" --exclude-dir=web "$kit" > "$work/leaks"; 
 fi
 echo "no reference source: $(wc -l < "$work/answer-lines") lines of the reference $stage.cpp, none in the kit"
 
+# pipetrace export finds the viewer's one-file template in kit/web, as pipetrace view finds the viewer.
+cmp -s "$kit/web/viewer-export.html" "$build/viewer-export.html" || fail "the kit's web/ lacks the build's viewer-export.html"
+
 # No symbol that computes the stage: the reference object's strong definitions, and the helpers.
 object=$(find "$build/CMakeFiles/pipetrace_core.dir" -path "*/src/pipeline/$stage.cpp.o" | head -1)
 [ -f "$object" ] || fail "no object of the reference $stage.cpp in $build"

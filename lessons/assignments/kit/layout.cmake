@@ -55,6 +55,8 @@ endforeach()
 
 # The viewer (pipetrace view finds kit/web beside the folder its executable is in).
 file(COPY ${SOURCE}/web/app DESTINATION ${OUT}/web)
+# pipetrace export's template (the viewer in one HTML file), which it finds in kit/web.
+file(COPY ${EXPORT_TEMPLATE} DESTINATION ${OUT}/web)
 if(EXISTS ${SOURCE}/web/node_modules/katex/dist)
   file(COPY ${SOURCE}/web/node_modules/katex/dist DESTINATION ${OUT}/web/node_modules/katex)
 else()
