@@ -19,10 +19,12 @@
 
 namespace pt {
 
-// Which object and face a polygon came from, and its corners in the shared vertex arrays.
+// Which object and face a polygon came from, and its corners in the shared vertex arrays. For
+// a scene of one object the corner list and the offsets are the object's own, viewed (the
+// caller keeps the scene beside the run's output, as every caller of run_pipeline does).
 struct Topology {
-  std::vector<uint32_t> corner_vertex;  // corner by corner, polygon by polygon: its vertex
-  std::vector<uint32_t> offsets;        // polygon p: corner_vertex[offsets[p] .. offsets[p+1])
+  IndexList corner_vertex;              // corner by corner, polygon by polygon: its vertex
+  IndexList offsets;                    // polygon p: corner_vertex[offsets[p] .. offsets[p+1])
   std::vector<uint32_t> object;         // per polygon
   std::vector<uint32_t> first_polygon;  // per object: its first polygon
   std::vector<uint32_t> first_vertex;   // per object: where its vertices start

@@ -20,6 +20,19 @@ constexpr size_t kGrain = 4096;
 // list, so its corners are copied in one go, shifted to the shared vertex numbering.
 void build_topology(const Scene& scene, Topology& t) {
   t.clear();
+  // One object, numbered from its first vertex: its own corner list and face offsets are the
+  // topology's, so they are viewed, not copied (12 + 4 MB at a million triangles).
+  if (scene.objects.size() == 1 && scene.objects[0].face_count() &&
+      scene.objects[0].face_offsets[0] == 0) {
+    const Object& obj = scene.objects[0];
+    const uint32_t faces = uint32_t(obj.face_count());
+    t.corner_vertex.view({obj.corners.data(), obj.face_offsets[faces]});
+    t.offsets.view(obj.face_offsets);
+    t.object.assign(faces, 0);
+    t.first_polygon = {0}, t.first_vertex = {0};
+    t.vertices = obj.vertices.size();
+    return;
+  }
   uint32_t base = 0;
   t.offsets.push_back(0);
   for (uint32_t o = 0; o < scene.objects.size(); ++o) {
