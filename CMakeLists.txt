@@ -121,10 +121,6 @@ add_executable(pipetrace src/cli/main.cpp src/cli/bench.cpp src/cli/diff.cpp src
 target_link_libraries(pipetrace PRIVATE pipetrace_core CLI11::CLI11 PkgConfig::HTTPLIB)
 target_compile_definitions(pipetrace PRIVATE PIPETRACE_WEB_DIR="${PROJECT_SOURCE_DIR}/web"
                            PIPETRACE_EXPORT_TEMPLATE="${PROJECT_BINARY_DIR}/viewer-export.html")
-# export's base64 (Strutil::base64_encode): OpenImageIO's utility library alone, which loads 8
-# libraries, not the 260 of the image library (frame/image_module.h).
-find_library(OIIO_UTIL OpenImageIO_Util REQUIRED HINTS ${OIIO_LIBRARY_DIRS})
-target_link_libraries(pipetrace PRIVATE ${OIIO_UTIL})
 target_compile_options(pipetrace PRIVATE -Wall -Wextra)
 
 # bench --scaling's comparator (issue 17): the same scene drawn by Mesa's llvmpipe through

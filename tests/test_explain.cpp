@@ -2,12 +2,14 @@
 #include <doctest/doctest.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <string>
 
 #include "cli_helpers.h"
 #include "two_squares.h"
 
 using nlohmann::json;
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -223,6 +225,23 @@ TEST_CASE("explain: clear errors, never a crash") {
   // without a window, a trace of some polygons cannot be replayed: it says how to make one
   fails_with(quote(s / "one") + " --pixel 10,10",
              {"no pixel window", "--polygons", "--window 10,10,11,11"});
+  // a trace of some stages only: the pixel's fragments, and the stages it lacks named
+  REQUIRE(pipetrace("trace " + quote(s / "scene.json") + " -o " + quote(s / "some") +
+                        " --stages depth,shade --window 9,9,12,12 --no-pictures",
+                    s)
+              .code == 0);
+  {
+    const Run r = pipetrace("explain " + quote(s / "some") + " --pixel 10,10 --json", s);
+    REQUIRE_MESSAGE(r.code == 0, r.err);
+    const json h = json::parse(r.out);
+    CHECK(h["not_traced"] == json::parse(R"(["raster"])"));
+    CHECK(h["fragments"].size() == 2);
+  }
+  // a trace file that is a link (here to a device that never ends) is refused, not read
+  fs::copy(s / "w", s / "linked", fs::copy_options::recursive);
+  fs::remove(s / "linked/06-raster.json");
+  fs::create_symlink("/dev/zero", s / "linked/06-raster.json");
+  fails_with(quote(s / "linked") + " --pixel 10,10", {"06-raster.json", "not a regular file"});
   // a depth record the replay does not reproduce (an edited trace) is not explained from
   {
     json depth = json::parse(std::ifstream(s / "nowindow/07-depth.json"));

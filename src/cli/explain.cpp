@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -44,63 +45,60 @@ ojson covering_spans(const ojson& raster, int i, int j) {
 constexpr double kNear = 1.5;
 constexpr size_t kMostNear = 6;
 
-// The polygons that come within kNear pixels of the centre (xc, yc) without covering it, nearest
-// first, each with why (E17): a span of row j that starts after the centre or ends at or before
-// it, or, for a polygon with no span on row j (a sliver), how far its outline passes.
-ojson near_misses(const ojson& raster, int i, int j, const ojson& covering) {
+// E17's reason a span of row j does not cover the centre x = xc: it starts after it, or ends
+// on or before it.
+std::string span_reason(const ojson& r, int j, double xc) {
+  const std::string rule = " (E17: covered iff xstart <= x < xend)";
+  const double xs = get(r, "xstart").get<double>(), xe = get(r, "xend").get<double>();
+  const std::string row = "its span on row " + std::to_string(j);
+  if (xc < xs)
+    return row + " starts at xstart = " + num(get(r, "xstart")) +
+           ", right of the centre x = " + num(ojson(xc)) + rule;
+  return row + " ends at xend = " + num(get(r, "xend")) +
+         (xc == xe ? ", and a centre on xend is outside" + rule
+                   : ", left of the centre x = " + num(ojson(xc)) + rule);
+}
+
+// The polygons whose outline comes within kNear pixels of the centre (xc, yc) without covering
+// it, nearest first, each with why (E17): its span of row j that starts after the centre or
+// ends on or before it; or, with no span there, how far its nearest edge passes (and, when the
+// trace holds every span, that it covers no centre of the row: a sliver).
+ojson near_misses(const ojson& raster, int i, int j, const ojson& covering, bool every_span) {
   const double xc = i + 0.5, yc = j + 0.5;
+  std::set<int64_t> covers;
+  for (const ojson& s : covering) covers.insert(s["polygon"].get<int64_t>());
+  std::map<int64_t, const ojson*> span_of;  // each polygon's span on row j, in `raster`
+  const ojson& records = get(raster, "records");
+  if (records.is_array())
+    for (const ojson& r : records)
+      if (r.is_object() && r.value("scanline", -1) == j && get(r, "polygon").is_number_integer() &&
+          get(r, "xstart").is_number() && get(r, "xend").is_number())
+        span_of.emplace(get(r, "polygon").get<int64_t>(), &r);
   std::vector<std::pair<double, ojson>> near;
-  std::set<int64_t> on_row;
-  for (const ojson& s : covering) on_row.insert(s["polygon"].get<int64_t>());
-  for (const ojson& r : raster.value("records", ojson::array())) {
-    if (!r.is_object() || r.value("scanline", -1) != j || !get(r, "polygon").is_number_integer() ||
-        !get(r, "xstart").is_number() || !get(r, "xend").is_number())
-      continue;
-    const int64_t p = get(r, "polygon").get<int64_t>();
-    const double xs = get(r, "xstart").get<double>(), xe = get(r, "xend").get<double>();
-    if (on_row.count(p) && xs <= xc && xc < xe) continue;
-    on_row.insert(p);
-    const bool before = xc < xs;
-    const double d = before ? xs - xc : xc - xe;
-    if (d > kNear) continue;
-    const std::string why =
-        before
-            ? "its span on row " + std::to_string(j) +
-                  " starts at xstart = " + num(get(r, "xstart")) +
-                  ", right of the centre x = " + num(ojson(xc)) +
-                  " (E17: covered iff xstart <= x < xend)"
-            : "its span on row " + std::to_string(j) + " ends at xend = " + num(get(r, "xend")) +
-                  (d == 0
-                       ? ", and a centre on xend is outside (E17: covered iff xstart <= x < xend)"
-                       : ", left of the centre x = " + num(ojson(xc)) +
-                             " (E17: covered iff xstart <= x < xend)");
-    near.push_back({d,
-                    {{"polygon", p},
-                     {"eq", "E17"},
-                     {"distance", d},
-                     {"scanline", j},
-                     {"xstart", get(r, "xstart")},
-                     {"xend", get(r, "xend")},
-                     {"why", why}}});
-  }
   for (const ojson& e : raster.value("polygons", ojson::array())) {
     if (!e.is_object() || !get(e, "polygon").is_number_integer()) continue;
     const int64_t p = get(e, "polygon").get<int64_t>();
     const auto outline = snapped_outline(get(e, "snapped"));
-    if (on_row.count(p) || outline.size() < 2) continue;
+    if (covers.count(p) || outline.size() < 2) continue;
     const NearestEdge edge = nearest_edge(outline, xc, yc);
     if (edge.distance > kNear) continue;
     const auto [ax, ay] = outline[edge.edge];
     const auto [bx, by] = outline[(edge.edge + 1) % outline.size()];
-    near.push_back({edge.distance,
-                    {{"polygon", p},
-                     {"eq", "E17"},
-                     {"distance", edge.distance},
-                     {"edge", {{ax, ay}, {bx, by}}},
-                     {"why", "it covers no pixel centre on row " + std::to_string(j) +
-                                 "; its edge from (" + num(ojson(ax)) + ", " + num(ojson(ay)) +
-                                 ") to (" + num(ojson(bx)) + ", " + num(ojson(by)) + ") passes " +
-                                 num(ojson(edge.distance)) + " pixels from the centre"}}});
+    const std::string passes = "its edge from (" + num(ojson(ax)) + ", " + num(ojson(ay)) +
+                               ") to (" + num(ojson(bx)) + ", " + num(ojson(by)) + ") passes " +
+                               num(ojson(edge.distance)) + " pixels from the centre";
+    ojson n = {
+        {"polygon", p}, {"eq", "E17"}, {"distance", edge.distance}, {"edge", {{ax, ay}, {bx, by}}}};
+    if (const auto it = span_of.find(p); it != span_of.end()) {
+      n["scanline"] = j, n["xstart"] = get(*it->second, "xstart"),
+      n["xend"] = get(*it->second, "xend");
+      n["why"] = span_reason(*it->second, j, xc);
+    } else {
+      n["why"] = every_span
+                     ? "it covers no pixel centre on row " + std::to_string(j) + "; " + passes
+                     : passes + ", which it does not cover";
+    }
+    near.push_back({edge.distance, n});
   }
   std::stable_sort(near.begin(), near.end(),
                    [](const auto& a, const auto& b) { return a.first < b.first; });
@@ -156,6 +154,8 @@ ojson replayed_fragments(const std::string& dir, const ojson& manifest, const oj
   const ojson depth = read_trace_file(dir, stage_file(Stage::Depth));
   const DepthReplay r =
       replay_depth(raster.value("records", ojson::array()), depth, W, H, ReplayFocus{-1, i, j});
+  // Without a depth test (the plan left it out, E18 only) every fragment is drawn.
+  const char* eq = depth.value("depth_test", true) ? "E19" : "E18";
   ojson fragments = ojson::array();
   for (const ReplayedFragment& f : r.at_pixel) {
     if (!reproduces(r, depth, f.polygon))
@@ -165,7 +165,7 @@ ojson replayed_fragments(const std::string& dir, const ojson& manifest, const oj
                        std::to_string(f.polygon) +
                        " the fragments its depth record counts (an edited trace?); " + rerun);
     fragments.push_back({{"polygon", f.polygon},
-                         {"eq", "E19"},
+                         {"eq", eq},
                          {"z", f.z},
                          {"Z_before", f.Z_before},
                          {"kept", f.kept}});
@@ -178,8 +178,8 @@ ojson replayed_fragments(const std::string& dir, const ojson& manifest, const oj
 void name_objects(const std::string& dir, const ojson& manifest, ojson& fragments) {
   if (!traced(manifest, Stage::World)) return;
   const ojson objects = get(read_trace_file(dir, stage_file(Stage::World)), "objects");
-  const ojson cull =
-      traced(manifest, Stage::Cull) ? read_trace_file(dir, stage_file(Stage::Cull)) : ojson();
+  const ojson cull = traced(manifest, Stage::Cull) ? read_trace_file(dir, stage_file(Stage::Cull))
+                                                   : ojson::object();
   for (ojson& f : fragments) {
     ojson o = get(get(f, "shade"), "object");
     if (!o.is_number_unsigned())
@@ -204,11 +204,15 @@ std::string pixel_verdict(const ojson& h, int i, int j) {
                          num(ojson(get(f, "z").get<double>() - get(f, "Z_before").get<double>()))
                    : "") +
               ")";
+  bool tested = true;  // false where the plan left the depth test out (the fragments say E18)
+  for (const ojson& f : get(h, "fragments")) tested = tested && get(f, "eq") != "E18";
   if (fin.contains("polygon"))
     return p + " shows polygon " + num(get(fin, "polygon")) +
-           (get(fin, "depth").is_number() ? ", its fragment kept by the depth test at z = " +
-                                                num(get(fin, "depth")) + " (E19)"
-                                          : "") +
+           (!get(fin, "depth").is_number() ? ""
+            : tested ? ", its fragment kept by the depth test at z = " + num(get(fin, "depth")) +
+                           " (E19)"
+                     : ", drawn last, at z = " + num(get(fin, "depth")) +
+                           " (the plan left the depth test out: E18 only)") +
            (lost.empty() ? "" : "; lost the depth test there: " + lost);
   if (!get(h, "fragments").empty())
     return p + " shows the background: no fragment there passed the depth test (E19)" +
@@ -253,11 +257,14 @@ ojson gather(const std::string& dir, int i, int j) {
                      "of every polygon (it was traced with --stages or --polygons); " + rerun);
   ojson out = {{"pixel", {i, j}}, {"centre", {i + 0.5, j + 0.5}}, {"image", {W, H}}};
   ojson missing = ojson::array();
-  const ojson raster =
-      traced(manifest, Stage::Raster) ? read_trace_file(dir, stage_file(Stage::Raster)) : ojson();
-  if (raster.is_null()) missing.push_back("raster");
+  const ojson raster = traced(manifest, Stage::Raster)
+                           ? read_trace_file(dir, stage_file(Stage::Raster))
+                           : ojson::object();
+  if (!traced(manifest, Stage::Raster)) missing.push_back("raster");
   out["spans"] = covering_spans(raster, i, j);
-  out["near"] = near_misses(raster, i, j, out["spans"]);
+  // With a window, only the spans that reach it are in the trace.
+  const bool every_span = whole && (window == "all" || window == ojson::array({0, 0, W, H}));
+  out["near"] = near_misses(raster, i, j, out["spans"], every_span);
   if (!in_window)
     out["replayed"] =
         "no --window here: the depth test replayed from every span (E18, E19); for the shading of each fragment, " +
@@ -374,10 +381,16 @@ ojson explain_pixel_json(const std::string& dir, int i, int j) {
 
 int explain_pixel(const std::string& dir, int i, int j, bool json) {
   const ojson h = explain_pixel_json(dir, i, j);
-  if (json)
-    std::cout << h.dump(2) << "\n";
-  else
+  if (json) {
+    std::cout << h.dump(2, ' ', false, ojson::error_handler_t::replace) << "\n";
+    return 0;
+  }
+  try {
     print(h, dir);
+  } catch (const ojson::exception& e) {  // a field the print reads has another type
+    throw InputError(dir + ": a trace file does not have the shape pipetrace writes (" +
+                     std::string(e.what()) + "); trace the scene again");
+  }
   return 0;
 }
 

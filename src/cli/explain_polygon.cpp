@@ -253,7 +253,7 @@ ojson explain_polygon_json(const std::string& dir, int64_t n) {
 int explain_polygon(const std::string& dir, int64_t n, bool json) {
   const ojson h = explain_polygon_json(dir, n);
   if (json) {
-    std::cout << h.dump(2) << "\n";
+    std::cout << h.dump(2, ' ', false, ojson::error_handler_t::replace) << "\n";
     return 0;
   }
   std::printf("%s\n\n", h["verdict"].get<std::string>().c_str());

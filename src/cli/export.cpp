@@ -11,11 +11,10 @@
 #include <sstream>
 #include <vector>
 
-#include <OpenImageIO/strutil.h>
-
 #include "base/json.h"
 #include "cli/explain.h"
 #include "cli/view.h"
+#include "frame/image_module.h"
 #include "scene/scene.h"
 
 namespace pt {
@@ -70,6 +69,9 @@ std::string megabytes(std::int64_t bytes) {
   return ss.str();
 }
 
+// A folder's name need not be UTF-8: such bytes are written as U+FFFD rather than refused.
+std::string dump(const ojson& j) { return j.dump(-1, ' ', false, ojson::error_handler_t::replace); }
+
 // JSON in an HTML data block: a "<" could start "</script" or "<!--", so every one is written
 // as \u003c (it only ever occurs inside strings).
 std::string html_safe(const std::string& json) {
@@ -103,16 +105,22 @@ ojson json_files(const fs::path& dir, std::int64_t limit) {
   std::vector<std::string> names{"trace.json"};
   for (const auto& e : fs::directory_iterator(dir)) {
     const std::string name = e.path().filename().string();
-    if (std::regex_match(name, kStageFile) && plain_file(e.path())) names.push_back(name);
+    if (!std::regex_match(name, kStageFile)) continue;
+    if (!plain_file(e.path()))
+      throw InputError(e.path().string() + ": not a regular file (a link?); export takes only " +
+                       "the files pipetrace wrote; trace the scene again");
+    names.push_back(name);
   }
   std::sort(names.begin() + 1, names.end());
   for (const std::string& name : names) {
     const fs::path path = dir / name;
+    if (!plain_file(path))
+      throw InputError(path.string() + ": not a regular file (a link?); trace the scene again");
     if (std::int64_t(fs::file_size(path)) > limit)
       throw InputError(path.string() + ": " + megabytes(std::int64_t(fs::file_size(path))) +
                        " on its own, more than the file's limit of " + megabytes(limit) +
                        "; trace fewer stages (--stages), polygons (--polygons) or pixels "
-                       "(--window), or raise --limit-mb");
+                       "(--window), or raise pipetrace export's --limit-mb");
     try {
       files[name] = ojson::parse(read_file(path));
     } catch (const ojson::exception& e) {
@@ -182,15 +190,15 @@ ojson polygon_answers(const std::string& dir, const ojson& files) {
                         " polygons, more than the " + std::to_string(kMostExplained) +
                         " an exported file explains; run pipetrace " + "explain DIR --polygon N"}};
   ojson answers = ojson::object();
-  try {
-    for (const ojson& r : records)
-      if (r.is_object() && r.contains("polygon") && r["polygon"].is_number_unsigned()) {
-        const int64_t n = r["polygon"].get<int64_t>();
+  for (const ojson& r : records)
+    if (r.is_object() && r.contains("polygon") && r["polygon"].is_number_unsigned()) {
+      const int64_t n = r["polygon"].get<int64_t>();
+      try {
         answers[std::to_string(n)] = explain_polygon_json(dir, n);
+      } catch (const InputError& e) {
+        answers[std::to_string(n)] = {{"error", e.what()}};
       }
-  } catch (const InputError& e) {
-    return {{"why", e.what()}};
-  }
+    }
   return {{"polygons", answers}};
 }
 
@@ -224,17 +232,18 @@ ExportSummary export_trace(const std::string& dir_name, const std::string& file,
   ojson block = {{"pipetrace_export", 1},       {"source", dir_name},
                  {"limit_bytes", limit},        {"files", json_files(dir, limit)},
                  {"pictures", ojson::object()}, {"left_out", ojson::array()}};
-  block["explain"] = polygon_answers(dir.string(), block["files"]);
+  // Answers name the folder as it was given: the file may go to someone else.
+  block["explain"] = polygon_answers(dir_name, block["files"]);
   const std::vector<Picture> pictures = pictures_by_need(dir, block["files"]);
   // Everything but the pictures, with room for every picture's name in left_out.
   std::int64_t used = std::int64_t(html.size() - kMarker.size() + kOpen.size() + kClose.size() +
-                                   html_safe(block.dump()).size());
+                                   html_safe(dump(block)).size());
   for (const Picture& p : pictures) used += std::int64_t(p.name.size()) + 3;
   if (used > limit)
     throw InputError(dir_name + ": its trace is " + megabytes(used) +
                      " without its pictures, more than the file's limit of " + megabytes(limit) +
                      "; trace fewer stages (--stages), polygons (--polygons) or pixels "
-                     "(--window), or raise --limit-mb");
+                     "(--window), or raise pipetrace export's --limit-mb");
 
   ExportSummary summary;
   for (const Picture& p : pictures) {
@@ -244,12 +253,17 @@ ExportSummary export_trace(const std::string& dir_name, const std::string& file,
       continue;
     }
     used += picture_cost(p);
-    block["pictures"][p.name] =
-        std::string(kDataURL) + OIIO::Strutil::base64_encode(read_file(p.path));
+    block["pictures"][p.name] = std::string(kDataURL) + image_module().base64(read_file(p.path));
     ++summary.pictures;
   }
 
-  const std::string out = html.substr(0, at) + std::string(kOpen) + html_safe(block.dump()) +
+  // Never over the trace's own files.
+  const fs::path parent = fs::weakly_canonical(fs::absolute(file).parent_path(), ec);
+  if (!ec && std::mismatch(dir.begin(), dir.end(), parent.begin(), parent.end()).first == dir.end())
+    throw InputError(file + ": inside the trace folder " + dir_name +
+                     "; write the file beside it, e.g. " +
+                     (dir.parent_path() / "trace.html").string());
+  const std::string out = html.substr(0, at) + std::string(kOpen) + html_safe(dump(block)) +
                           std::string(kClose) + html.substr(at + kMarker.size());
   std::ofstream of(file, std::ios::binary);
   if (!of)

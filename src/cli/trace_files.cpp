@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -12,8 +13,21 @@
 
 namespace pt::trace_files {
 
+// A trace file larger than this is not one pipetrace wrote for a scene explain can answer about.
+constexpr std::uintmax_t kLargestTraceFile = std::uintmax_t(1) << 30;
+
 ojson read_trace_file(const std::string& dir, const std::string& name) {
   const std::string path = dir + "/" + name;
+  // Only the trace's own regular files: a link could lead anywhere, and a device or a pipe
+  // would never end.
+  std::error_code ec;
+  const auto status = std::filesystem::symlink_status(path, ec);
+  if (!ec && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
+    throw InputError(path + ": not a regular file (a link, a folder or a device); a trace " +
+                     "folder holds the files pipetrace wrote; trace the scene again");
+  if (!ec && std::filesystem::is_regular_file(status) &&
+      std::filesystem::file_size(path, ec) > kLargestTraceFile)
+    throw InputError(path + ": larger than 1 GB, more than explain reads");
   std::ifstream in(path, std::ios::binary);
   if (!in)
     throw InputError(path + ": missing; is " + dir +

@@ -122,6 +122,11 @@ int serve_viewer(const std::string& trace_dir, const std::string& compare_dir, i
     compare = canonical_dir(compare_dir,
                             "no such trace folder to compare with; give a folder written by "
                             "pipetrace trace -o");
+    if (!fs::is_regular_file(trace / "trace.json", ec))
+      throw InputError(trace_dir +
+                       ": not a single trace (an animation's or an accuracy study's "
+                       "folder); the viewer compares two traces, each written by "
+                       "pipetrace trace SCENE -o DIR");
     if (!fs::is_regular_file(compare / "trace.json", ec))
       throw InputError(compare_dir +
                        ": has no trace.json; the viewer compares two single traces, each written "
@@ -166,11 +171,18 @@ int serve_viewer(const std::string& trace_dir, const std::string& compare_dir, i
   // explain's answers for the inspector: /explain/polygon/N and /explain/pixel/I,J, as JSON;
   // a question explain refuses gets its message (422), which the page shows.
   auto answer = [](httplib::Response& res, const std::function<ojson()>& ask) {
+    const auto dump = [](const ojson& j) {
+      return j.dump(-1, ' ', false, ojson::error_handler_t::replace);
+    };
     try {
-      res.set_content(ask().dump(), "application/json");
+      res.set_content(dump(ask()), "application/json");
     } catch (const InputError& e) {
       res.status = 422;
-      res.set_content(ojson{{"error", e.what()}}.dump(), "application/json");
+      res.set_content(dump({{"error", e.what()}}), "application/json");
+    } catch (const std::exception& e) {
+      res.status = 500;
+      res.set_content(dump({{"error", std::string("explain failed: ") + e.what()}}),
+                      "application/json");
     }
   };
   server.Get(R"(/explain/polygon/([0-9]{1,9}))", [&](const httplib::Request& req,

@@ -8,6 +8,7 @@
 #include <array>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -70,6 +71,8 @@ class ImageModule {
   virtual std::unique_ptr<ImageFile> open(const std::string& path, bool unassociated,
                                           std::string& error) const = 0;
   virtual std::unique_ptr<ImageSurface> surface(int w, int h, std::array<float, 3> fill) const = 0;
+  // Bytes in base64 (Strutil::base64_encode), for the data: URLs of pipetrace export's file.
+  virtual std::string base64(std::string_view bytes) const = 0;
 };
 
 // The module, loaded on first use (from pipetrace's own folder, else where the build put it).

@@ -3,6 +3,7 @@
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/imageio.h>
+#include <OpenImageIO/strutil.h>
 
 #include "frame/image_module.h"
 
@@ -141,6 +142,9 @@ class Oiio final : public ImageModule {
   }
   std::unique_ptr<ImageSurface> surface(int w, int h, std::array<float, 3> fill) const override {
     return std::make_unique<OiioSurface>(w, h, fill);
+  }
+  std::string base64(std::string_view bytes) const override {
+    return OIIO::Strutil::base64_encode(bytes);
   }
 };
 

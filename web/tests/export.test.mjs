@@ -205,6 +205,19 @@ test("export refuses what is not one finished trace, naming the folder and the f
   const manifest = json("trace.json", big);
   manifest.padding = "x".repeat(600000);
   fs.writeFileSync(path.join(big, "trace.json"), JSON.stringify(manifest));
+  // A stage file that is a link (to a device that never ends) is refused, not followed.
+  const linked = path.join(tmp, "linked");
+  fs.cpSync(traceDir, linked, { recursive: true });
+  fs.rmSync(path.join(linked, "06-raster.json"));
+  fs.symlinkSync("/dev/zero", path.join(linked, "06-raster.json"));
+  const l = run(["export", linked, path.join(tmp, "x.html")]);
+  assert.equal(l.status, 1);
+  assert.match(l.stderr, /06-raster\.json: not a regular file \(a link\?\)/);
+  // Nor is the file written inside the trace folder.
+  const inside = run(["export", traceDir, path.join(traceDir, "trace.html")]);
+  assert.equal(inside.status, 1);
+  assert.match(inside.stderr, /inside the trace folder/);
+
   const tooSmall = run(["export", big, path.join(tmp, "x.html"), "--limit-mb", "1"]);
   assert.equal(tooSmall.status, 1);
   assert.match(tooSmall.stderr, /without its pictures, more than the file's limit of 1 MB; trace fewer stages/);

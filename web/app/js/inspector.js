@@ -75,7 +75,7 @@ function history(trace, p, select) {
   const scene = str(trace.manifest.scene_file);
   const how = [" To record it, trace the scene again with a window around it: ", code(rerun), scene ? ` (the scene was ${scene}).` : "."];
   if (i >= trace.W || j >= trace.H) return [note("warn", `Pixel (${i}, ${j}) is outside the ${trace.W} × ${trace.H} image.`)];
-  if (!w) return [note("warn", `This trace has no pixel window, so it holds no per-fragment detail for pixel (${i}, ${j}); the Why card shows what pipetrace explain replays of its depth test.`, ...how)];
+  if (!w) return [note("warn", `This trace has no pixel window, so it holds no per-fragment detail for pixel (${i}, ${j}); with pipetrace view, the Why card shows what pipetrace explain replays of its depth test.`, ...how)];
   if (!inWindow(w, i, j)) return [note("warn", `Pixel (${i}, ${j}) is outside the trace's window (columns ${w[0]}–${w[2] - 1}, rows ${w[1]}–${w[3] - 1}).`, ...how)];
   const h = pixelHistory(trace, i, j);
   const fin = h.final;

@@ -36,11 +36,13 @@ export function withCounterparts(tables, build) {
   }
 }
 
-// What a cell shows, exactly: its text and the exact values its numbers carry in their titles.
+// What a cell shows: its text and the values its numbers carry in their titles, each number to
+// 9 significant digits, as compare.js compares records (the text shows 6).
+const nine = (t) => (t !== "" && Number.isFinite(Number(t)) ? String(Number(Number(t).toPrecision(9))) : t);
 function signature(v) {
-  if (!(v instanceof Node)) return JSON.stringify(v);
+  if (!(v instanceof Node)) return typeof v === "number" ? nine(String(v)) : JSON.stringify(v);
   const titled = v.nodeType === 1 ? [v, ...v.querySelectorAll("[title]")].filter((n) => n.hasAttribute("title")) : [];
-  const titles = titled.map((n) => n.getAttribute("title"));
+  const titles = titled.map((n) => nine(n.getAttribute("title")));
   return `${v.textContent}|${titles.join("|")}`;
 }
 
@@ -54,8 +56,10 @@ function compareCells(tr, columns, counterpart) {
   }
   const { row: other, columns: theirColumns } = counterpart;
   columns.forEach((c, k) => {
-    if (!theirColumns[k]) return;
-    const mine = c.cell(tr.record), theirs = theirColumns[k].cell(other);
+    // By heading: one trace's table may have a column the other's has not (an animation's).
+    const their = theirColumns.find((t) => t.head === c.head);
+    if (!their) return;
+    const mine = c.cell(tr.record), theirs = their.cell(other);
     if (signature(mine) === signature(theirs)) return;
     const td = tr.children[k + 1];
     td.classList.add("differs");

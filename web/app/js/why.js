@@ -18,17 +18,23 @@ async function ask(trace, kind, arg) {
     const polygons = embeddedAnswers();
     answer = kind === "polygon" && isObj(own(polygons.polygons, arg)) ? polygons.polygons[arg]
       : { unavailable: kind === "pixel" ? "this exported file carries no answers for pixels" : polygons.why || `no answer for polygon ${arg} in this file` };
-  } else if (location.protocol !== "http:" || trace.base.href !== new URL("trace/", document.baseURI).href) {
+  } else if (location.protocol !== "http:") {
     answer = { unavailable: "no server to ask (the page was opened as a file)" };
+  } else if (trace.base.href !== new URL("trace/", document.baseURI).href) {
+    answer = { unavailable: "the server explains only the trace it serves (not an animation's frames)" };
   } else {
     try {
       const res = await fetch(new URL(`explain/${key}`, document.baseURI), { cache: "no-store" });
       const body = await res.json();
       answer = res.ok && isObj(body) ? body : { unavailable: isObj(body) && isStr(body.error) ? body.error : `the server answered ${res.status}` };
+      if (res.status === 422) cache.set(key, answer);  // explain's own refusal stands
     } catch (e) {
       answer = { unavailable: `the server could not be asked (${e.message})` };
     }
+    if (!answer.unavailable) cache.set(key, answer);
+    return answer;
   }
+  if (isObj(answer) && isStr(answer.error)) answer = { unavailable: answer.error };
   cache.set(key, answer);
   return answer;
 }
