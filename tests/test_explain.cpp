@@ -29,10 +29,10 @@ TEST_CASE(
   // Pixel (10, 10): centre (10.5, 10.5) is 0.5 px right of and below the image centre; the near
   // square spans xs = D xe / (a h ze) in [-1/3, 1/3], px = (xs + 1) / 2 * 20 in [20/3, 40/3] =
   // [6.67, 13.33], so it covers it.
-  REQUIRE(
-      pipetrace(
-          "trace " + quote(s / "scene.json") + " -o " + quote(s / "t") + " --window 9,9,12,12", s)
-          .code == 0);
+  REQUIRE(pipetrace("trace " + quote(s / "scene.json") + " -o " + quote(s / "t") +
+                        " --window 9,9,12,12 --no-pictures",
+                    s)
+              .code == 0);
   const Run r = pipetrace("explain " + quote(s / "t") + " --pixel 10,10 --json", s);
   INFO(r.err);
   REQUIRE(r.code == 0);
@@ -76,8 +76,9 @@ TEST_CASE("explain: a pixel outside both squares shows the background") {
   Scratch s("explain-background");
   write_file(s / "scene.json", kTwoSquares);
   // Pixel (0, 0): the far square spans xs in [-0.4, 0.4], pixels 6 .. 14: (0, 0) is uncovered.
-  REQUIRE(pipetrace(
-              "trace " + quote(s / "scene.json") + " -o " + quote(s / "t") + " --window 0,0,2,2", s)
+  REQUIRE(pipetrace("trace " + quote(s / "scene.json") + " -o " + quote(s / "t") +
+                        " --window 0,0,2,2 --no-pictures",
+                    s)
               .code == 0);
   const Run r = pipetrace("explain " + quote(s / "t") + " --pixel 0,0 --json", s);
   REQUIRE(r.code == 0);
@@ -205,12 +206,14 @@ TEST_CASE(
 TEST_CASE("explain: clear errors, never a crash") {
   Scratch s("explain-errors");
   write_file(s / "scene.json", kTwoSquares);
-  REQUIRE(pipetrace("trace " + quote(s / "scene.json") + " -o " + quote(s / "nowindow"), s).code ==
-          0);
   REQUIRE(
       pipetrace(
-          "trace " + quote(s / "scene.json") + " -o " + quote(s / "w") + " --window 9,9,12,12", s)
+          "trace " + quote(s / "scene.json") + " -o " + quote(s / "nowindow") + " --no-pictures", s)
           .code == 0);
+  REQUIRE(pipetrace("trace " + quote(s / "scene.json") + " -o " + quote(s / "w") +
+                        " --window 9,9,12,12 --no-pictures",
+                    s)
+              .code == 0);
   auto fails_with = [&](const std::string& args, std::initializer_list<const char*> parts) {
     const Run r = pipetrace("explain " + args, s);
     INFO("explain " << args << " -> " << r.code << ": " << r.err);
