@@ -262,9 +262,7 @@ ojson gather(const std::string& dir, int i, int j) {
                            : ojson::object();
   if (!traced(manifest, Stage::Raster)) missing.push_back("raster");
   out["spans"] = covering_spans(raster, i, j);
-  // With a window, only the spans that reach it are in the trace.
-  const bool every_span = whole && (window == "all" || window == ojson::array({0, 0, W, H}));
-  out["near"] = near_misses(raster, i, j, out["spans"], every_span);
+  out["near"] = near_misses(raster, i, j, out["spans"], holds_every_span(manifest, W, H));
   if (!in_window)
     out["replayed"] =
         "no --window here: the depth test replayed from every span (E18, E19); for the shading of each fragment, " +

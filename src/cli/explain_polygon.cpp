@@ -182,10 +182,7 @@ ojson explain_polygon_chain(const std::string& dir, int64_t n) {
                    " pixels from its edge " + near["edge"].dump();
     }
     steps.push_back(r);
-    // A window keeps only its rows' spans, unless it is the whole image.
-    const ojson window = filter.value("window", ojson("all"));
-    const bool complete = filter.value("polygons", ojson("all")) == "all" &&
-                          (window == "all" || window == ojson::array({0, 0, W, H}));
+    const bool complete = holds_every_span(manifest, W, H);
     const ojson depth = read_trace_file(dir, stage_file(Stage::Depth));
     const ojson* d = record_of(depth, n);
     ojson ds = {{"stage", "depth"}, {"eq", "E19"}};

@@ -105,17 +105,14 @@ ojson json_files(const fs::path& dir, std::int64_t limit) {
   std::vector<std::string> names{"trace.json"};
   for (const auto& e : fs::directory_iterator(dir)) {
     const std::string name = e.path().filename().string();
-    if (!std::regex_match(name, kStageFile)) continue;
-    if (!plain_file(e.path()))
-      throw InputError(e.path().string() + ": not a regular file (a link?); export takes only " +
-                       "the files pipetrace wrote; trace the scene again");
-    names.push_back(name);
+    if (std::regex_match(name, kStageFile)) names.push_back(name);
   }
   std::sort(names.begin() + 1, names.end());
   for (const std::string& name : names) {
     const fs::path path = dir / name;
     if (!plain_file(path))
-      throw InputError(path.string() + ": not a regular file (a link?); trace the scene again");
+      throw InputError(path.string() + ": not a regular file (a link?); export takes only the " +
+                       "files pipetrace wrote; trace the scene again");
     if (std::int64_t(fs::file_size(path)) > limit)
       throw InputError(path.string() + ": " + megabytes(std::int64_t(fs::file_size(path))) +
                        " on its own, more than the file's limit of " + megabytes(limit) +

@@ -53,6 +53,13 @@ bool traced(const ojson& manifest, Stage s) {
   return false;
 }
 
+bool holds_every_span(const ojson& manifest, int W, int H) {
+  const ojson filter = manifest.value("trace_filter", ojson::object());
+  const ojson window = filter.value("window", ojson("all"));
+  return filter.value("polygons", ojson("all")) == "all" &&
+         (window == "all" || window == ojson::array({0, 0, W, H}));
+}
+
 const ojson& get(const ojson& j, const char* key) {
   static const ojson null;
   return j.is_object() && j.contains(key) ? j[key] : null;

@@ -17,6 +17,9 @@ ojson read_trace_file(const std::string& dir, const std::string& name);
 std::string stage_file(Stage s);
 // Whether the trace's manifest (trace.json) says stage s was traced.
 bool traced(const ojson& manifest, Stage s);
+// Whether the trace holds every polygon's every span: traced for all polygons, and with no
+// window or one that is the whole W x H image (a window keeps only the spans that reach it).
+bool holds_every_span(const ojson& manifest, int W, int H);
 // A field of an untrusted record, or null: const operator[] on a missing key is undefined.
 const ojson& get(const ojson& j, const char* key);
 // A value as a person reads it: numbers to 6 significant digits, arrays of them in brackets.

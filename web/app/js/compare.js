@@ -7,7 +7,9 @@ import { arr, isObj, own } from "./check.js";
 import { STAGES, pictureURL } from "./load.js";
 import { fitWidth } from "./pictures/image.js";
 
-const canonical = (record) => JSON.stringify(record, (k, v) => (typeof v === "number" && Number.isFinite(v) ? Number(v.toPrecision(9)) : v));
+// A number as the comparison sees it: to 9 significant digits.
+export const toNine = (x) => Number(x.toPrecision(9));
+const canonical = (record) => JSON.stringify(record, (k, v) => (typeof v === "number" && Number.isFinite(v) ? toNine(v) : v));
 
 // The top-level fields in which two records differ.
 export function differingFields(a, b) {

@@ -2,7 +2,7 @@
 // reach every row); the selected row may open a detail row beneath it.
 import { el } from "./dom.js";
 import { value } from "./format.js";
-import { differingFields } from "./compare.js";
+import { differingFields, toNine } from "./compare.js";
 
 const PAGE = 300;
 
@@ -38,7 +38,7 @@ export function withCounterparts(tables, build) {
 
 // What a cell shows: its text and the values its numbers carry in their titles, each number to
 // 9 significant digits, as compare.js compares records (the text shows 6).
-const nine = (t) => (t !== "" && Number.isFinite(Number(t)) ? String(Number(Number(t).toPrecision(9))) : t);
+const nine = (t) => (t !== "" && Number.isFinite(Number(t)) ? String(toNine(Number(t))) : t);
 function signature(v) {
   if (!(v instanceof Node)) return typeof v === "number" ? nine(String(v)) : JSON.stringify(v);
   const titled = v.nodeType === 1 ? [v, ...v.querySelectorAll("[title]")].filter((n) => n.hasAttribute("title")) : [];
